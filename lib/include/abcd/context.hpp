@@ -1,0 +1,71 @@
+// abcd: the OpenGL 4.5 core context the detector runs on (headless EGL, or the caller's).
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace abcd {
+
+/// How a headless context is found.
+enum class Platform {
+    Auto,        ///< ABCD_PLATFORM if set, else a hardware EGL device if there is one, else surfaceless
+    Device,      ///< EGL_EXT_platform_device: a GPU without a display (NVIDIA, Mesa drivers)
+    Surfaceless, ///< EGL_MESA_platform_surfaceless: Mesa's llvmpipe (CI, machines without a GPU)
+};
+
+struct ContextOptions {
+    /// Platform::Auto reads the environment variable ABCD_PLATFORM
+    /// ("device", "surfaceless" or "auto") so that a program can be steered
+    /// without a rebuild; an explicit platform here wins over the variable.
+    Platform platform = Platform::Auto;
+    /// Index among the EGL devices (Platform::Device only). -1: the first
+    /// hardware device, or with none the first device at all.
+    int device = -1;
+    /// A KHR_debug context whose messages reach abcd::log. Defaults to on in
+    /// debug builds (where the library is compiled with ABCD_GL_DEBUG).
+    bool debug = default_debug();
+
+    static constexpr bool default_debug()
+    {
+#ifdef NDEBUG
+        return false;
+#else
+        return true;
+#endif
+    }
+};
+
+/// An OpenGL 4.5 core context, current on the calling thread while the
+/// detector uses it. Move-only; destroying an owned context releases it.
+class Context {
+public:
+    /// Creates a headless context (no window, no surface) and makes it current.
+    /// Throws abcd::Error when there is no EGL display on the chosen platform
+    /// or the driver offers less than OpenGL 4.5 core (the message says what
+    /// was found).
+    static Context create(const ContextOptions& options = {});
+
+    /// Wraps the EGL context that is current on this thread (the caller's own,
+    /// e.g. a GPU simulation's); abcd never destroys it. Throws abcd::Error
+    /// if none is current or it is below OpenGL 4.5 core.
+    static Context adopt_current();
+
+    Context(Context&&) noexcept;
+    Context& operator=(Context&&) noexcept;
+    ~Context();
+
+    /// Makes the context current on the calling thread (owned contexts only;
+    /// an adopted one is the caller's to bind).
+    void make_current() const;
+
+    std::string renderer() const;  ///< GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string version() const;   ///< GL_VERSION
+    std::string platform() const;  ///< "surfaceless", "device N" or "adopted"
+
+private:
+    struct State;
+    explicit Context(std::unique_ptr<State> state);
+    std::unique_ptr<State> state_;
+};
+
+} // namespace abcd

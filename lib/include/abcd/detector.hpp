@@ -1,0 +1,48 @@
+// abcd: collision queries between two posed meshes.
+#pragma once
+
+#include <memory>
+
+#include <glm/mat4x4.hpp>
+
+#include "abcd/context.hpp"
+#include "abcd/mesh.hpp"
+#include "abcd/options.hpp"
+#include "abcd/result.hpp"
+
+namespace abcd {
+
+/// A mesh's placement in the world: an affine map from its own frame (a
+/// rigid pose in practice; scale is allowed). Doubles, so that coordinates
+/// far from the origin keep their precision up to the narrow phase.
+using Pose = glm::dmat4;
+
+/// Runs the pipeline (broad phase, A-buffer, PCS reduction, narrow phase) on
+/// a context. Keeps its GL objects between calls and grows them on demand.
+/// The context must be current on the calling thread for every call and must
+/// outlive the detector. Not thread-safe.
+class Detector {
+public:
+    /// Compiles the shaders and checks the GL limits it needs. Throws
+    /// abcd::Error if a shader fails (the log names the file).
+    explicit Detector(const Context& context);
+    Detector(Detector&&) noexcept;
+    Detector& operator=(Detector&&) noexcept;
+    ~Detector();
+
+    /// Colliding triangle pairs of `a` posed by `pose_a` against `b` posed by
+    /// `pose_b`. Throws abcd::Error for an invalid mesh or option (nothing is
+    /// computed then). Pairs in the result intersect exactly; pairs may be
+    /// missed where the A-buffer does not see them (resolution, view axis).
+    Result collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
+                   const Options& options = {});
+
+    /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
+    int samples() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace abcd

@@ -1,0 +1,18 @@
+// abcd: runtime errors (bad input, no GL 4.5, shader or framebuffer failure).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace abcd {
+
+/// Thrown for every runtime failure the caller can cause or meet: bad meshes
+/// and options, unreadable files, a missing EGL display, GL below 4.5, a
+/// shader that does not compile. The message names the cause and the object.
+/// Programmer errors (broken internal invariants) are asserts instead.
+class Error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+} // namespace abcd

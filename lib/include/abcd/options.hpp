@@ -1,0 +1,47 @@
+// abcd: what a collision query may vary, with documented defaults.
+#pragma once
+
+#include <optional>
+
+namespace abcd {
+
+/// The axis the ROI is viewed along (the A-buffer's depth axis).
+enum class Axis {
+    Auto, ///< the ROI's shortest extent: the two longer ones get the pixels
+    X,
+    Y,
+    Z,
+};
+
+struct Options {
+    /// A-buffer cell side in pixels: the ROI's longer side across the view
+    /// maps to this many pixels, the other side keeps square pixels. 128 is
+    /// the paper's main setting (under 30% missed on a deep interpenetration);
+    /// accuracy grows and speed falls with it. Range 1 to 4096.
+    int resolution = 128;
+
+    /// Depth threshold in world units: two fragments of one pixel form a PCS
+    /// when their depths are closer than this. Unset: one pixel's side in the
+    /// ROI, which scales with the scene and the resolution.
+    std::optional<double> eps;
+
+    /// Widens each fragment's depth by half its depth change across the
+    /// pixel (the triangle plane's slope), clamped to the triangle's own depth
+    /// range, before the eps test. Steep surfaces then pair as they should;
+    /// off gives the paper's plain point test.
+    bool slope_aware = true;
+
+    /// Upper bound on stencil-routing passes (each captures K fragments a
+    /// pixel, K = GL_MAX_INTEGER_SAMPLES). Pixels deeper than K*max_passes
+    /// lose fragments; Stats::overflowed_pixels reports them. 16 holds depth
+    /// complexity 64 at K = 4. The 8-bit stencil caps it at (253 / K).
+    int max_passes = 16;
+
+    /// View direction of the A-buffer.
+    Axis axis = Axis::Auto;
+
+    /// Throws abcd::Error naming the first option out of range.
+    void validate() const;
+};
+
+} // namespace abcd

@@ -1,0 +1,63 @@
+// abcd: what a collision query returns.
+#pragma once
+
+#include <compare>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace abcd {
+
+/// Triangle `a` of the first mesh against triangle `b` of the second (for
+/// self-collision: two triangles of one mesh, a < b).
+struct TrianglePair {
+    std::uint32_t a = 0;
+    std::uint32_t b = 0;
+    auto operator<=>(const TrianglePair&) const = default;
+};
+
+/// Where two triangles meet, in world coordinates (a == b for one point;
+/// for coplanar overlap, the longest chord of the overlap polygon).
+struct Segment {
+    glm::dvec3 a{0.0};
+    glm::dvec3 b{0.0};
+};
+
+struct Stats {
+    // Sizes: every buffer that could fill up says how full it was.
+    int width = 0, height = 0;        ///< A-buffer cell in pixels (0: no ROI, no GPU work)
+    int axis = -1;                    ///< view axis 0/1/2 (x/y/z), -1 without a ROI
+    int samples = 0;                  ///< K, fragments per pixel per pass
+    int passes = 0;                   ///< stencil-routing passes run
+    std::uint64_t triangles_rendered = 0;  ///< triangles of both meshes that touch the ROI
+    std::uint64_t fragments = 0;      ///< fragments generated in the ROI
+    std::uint64_t fragments_captured = 0;  ///< of those, held in the A-buffer
+    std::uint32_t max_depth_complexity = 0; ///< most fragments of one pixel
+    std::uint64_t overflowed_pixels = 0;    ///< pixels deeper than K*max_passes: fragments lost
+    std::uint64_t pcs = 0;            ///< PCSs from the GPU, duplicates included
+    std::uint64_t pcs_unique = 0;     ///< distinct triangle pairs tested exactly
+    std::uint64_t collisions = 0;     ///< pairs that intersect
+    int feedback_regrows = 0;         ///< reductions run again with a larger buffer
+    double eps = 0.0;                 ///< depth threshold used, world units
+    double pixel_size = 0.0;          ///< world units per pixel
+
+    // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
+    double broadphase_ms = 0.0;       ///< AABBs, ROI, triangle selection and upload
+    double gpu_surface_ms = 0.0;      ///< stencil initialisation and surface passes
+    double gpu_pcs_ms = 0.0;          ///< transform-feedback reduction
+    double gpu_wall_ms = 0.0;         ///< wall time of the GPU stages as the CPU saw it (waits, read-backs)
+    double narrowphase_ms = 0.0;      ///< de-duplication and exact triangle tests
+    double total_ms = 0.0;            ///< the whole call
+
+    /// True unless fragments were lost (overflowed_pixels > 0).
+    bool complete() const { return overflowed_pixels == 0; }
+};
+
+struct Result {
+    std::vector<TrianglePair> pairs;  ///< sorted, distinct, every one intersecting
+    std::vector<Segment> segments;    ///< segments[k] belongs to pairs[k]
+    Stats stats;
+};
+
+} // namespace abcd

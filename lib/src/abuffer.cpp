@@ -1,0 +1,347 @@
+#include "abuffer.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include <glm/common.hpp>
+
+#include "abcd/error.hpp"
+
+namespace abcd::detail {
+
+namespace {
+
+// Samples of one pixel: stencil routing needs a distinct stencil value per
+// sample and a sample-mask word to address them, so 8 at most.
+constexpr int kMaxSamples = 8;
+// Stencil values start at 2 (the routing's EQUAL 2) and pass p starts sample
+// i at i + 2 + K*p; the 8-bit stencil bounds that by 255.
+constexpr int kStencilTop = 255;
+
+int gl_integer(GLenum name)
+{
+    GLint value = 0;
+    glGetIntegerv(name, &value);
+    return value;
+}
+
+} // namespace
+
+View make_view(const Aabb& roi, int resolution, Axis axis)
+{
+    const glm::dvec3 extent = roi.extent();
+    View view;
+    if (axis == Axis::Auto) {
+        view.axis = 0;
+        for (int i = 1; i < 3; ++i)
+            if (extent[i] < extent[view.axis]) view.axis = i;
+    } else {
+        view.axis = static_cast<int>(axis) - static_cast<int>(Axis::X);
+    }
+    view.u = (view.axis + 1) % 3;
+    view.v = (view.axis + 2) % 3;
+    view.origin = roi.lo;
+    view.depth = extent[view.axis];
+    const double across = std::max(extent[view.u], extent[view.v]);
+    // A ROI that is a point or a segment across the view (touching corners
+    // or edges) still gets one pixel of a size that the coordinates resolve.
+    const double floor_size = 1e-9 * std::max({1.0, std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z)});
+    view.pixel = std::max(across / resolution, floor_size);
+    view.width = std::clamp(static_cast<int>(std::ceil(extent[view.u] / view.pixel)), 1, resolution);
+    view.height = std::clamp(static_cast<int>(std::ceil(extent[view.v] / view.pixel)), 1, resolution);
+    return view;
+}
+
+std::size_t append_surface(std::span<const glm::dvec3> positions,
+                           std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
+                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out)
+{
+    std::size_t appended = 0;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const glm::dvec3& a = positions[triangles[t][0]];
+        const glm::dvec3& b = positions[triangles[t][1]];
+        const glm::dvec3& c = positions[triangles[t][2]];
+        const glm::dvec3 lo = glm::min(a, glm::min(b, c));
+        const glm::dvec3 hi = glm::max(a, glm::max(b, c));
+        if (lo.x > roi.hi.x || lo.y > roi.hi.y || lo.z > roi.hi.z || hi.x < roi.lo.x ||
+            hi.y < roi.lo.y || hi.z < roi.lo.z)
+            continue;
+        const std::uint32_t id = object_bit | static_cast<std::uint32_t>(t);
+        for (const glm::dvec3* p : {&a, &b, &c}) {
+            // Subtracting the ROI origin in doubles first keeps float precision
+            // for scenes far from the world origin.
+            const glm::dvec3 local = *p - view.origin;
+            out.push_back({static_cast<float>(local[view.u] / view.pixel),
+                           static_cast<float>(local[view.v] / view.pixel),
+                           static_cast<float>(local[view.axis]), id});
+        }
+        ++appended;
+    }
+    return appended;
+}
+
+ABuffer::ABuffer()
+{
+    samples_ = std::min({gl_integer(GL_MAX_INTEGER_SAMPLES), gl_integer(GL_MAX_DEPTH_TEXTURE_SAMPLES),
+                         kMaxSamples});
+    if (samples_ < 2)
+        throw Error("stencil routing needs a multisample integer texture; GL_MAX_INTEGER_SAMPLES is " +
+                    std::to_string(samples_));
+    GLint dims[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+    max_viewport_ = std::min(dims[0], dims[1]);
+
+    stencil_program_ = link_program("abcd stencil init", {"fullscreen.vert", "stencil_init.frag"});
+    surface_program_ = link_program("abcd surface", {"surface.vert", "surface.geom", "surface.frag"});
+    dump_program_ = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
+    stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
+
+    framebuffer_ = make_framebuffer("abcd A-buffer");
+    totals_ = make_buffer("abcd fragment totals");
+    glNamedBufferStorage(totals_.id(), 2 * sizeof(std::uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    vertices_ = make_buffer("abcd surface vertices");
+    vertex_array_ = make_vertex_array("abcd surface vertices");
+    empty_array_ = make_vertex_array("abcd attribute-less draws");
+    glVertexArrayAttribFormat(vertex_array_.id(), 0, 3, GL_FLOAT, GL_FALSE, offsetof(SurfaceVertex, x));
+    glVertexArrayAttribIFormat(vertex_array_.id(), 1, 1, GL_UNSIGNED_INT, offsetof(SurfaceVertex, id));
+    glVertexArrayAttribBinding(vertex_array_.id(), 0, 0);
+    glVertexArrayAttribBinding(vertex_array_.id(), 1, 0);
+    glEnableVertexArrayAttrib(vertex_array_.id(), 0);
+    glEnableVertexArrayAttrib(vertex_array_.id(), 1);
+    check_errors("A-buffer set-up");
+}
+
+std::uint32_t ABuffer::capacity() const { return static_cast<std::uint32_t>(samples_ * passes_); }
+
+void ABuffer::reserve(int width, int height, int layers)
+{
+    if (width <= capacity_width_ && height <= capacity_height_ && layers <= capacity_layers_) return;
+    capacity_width_ = std::max(width, capacity_width_);
+    capacity_height_ = std::max(height, capacity_height_);
+    capacity_layers_ = std::max(layers, capacity_layers_);
+
+    colour_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE_ARRAY, "abcd A-buffer fragments");
+    glTextureStorage3DMultisample(colour_.id(), samples_, GL_RGBA32UI, capacity_width_,
+                                  capacity_height_, capacity_layers_, GL_TRUE);
+    GLint allocated = 0;
+    glGetTextureLevelParameteriv(colour_.id(), 0, GL_TEXTURE_SAMPLES, &allocated);
+    if (allocated != samples_)
+        throw Error("the driver allocated " + std::to_string(allocated) + " samples for " +
+                    std::to_string(samples_) + " requested: stencil routing needs them equal");
+
+    stencil_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE, "abcd routing stencil");
+    glTextureStorage2DMultisample(stencil_.id(), samples_, GL_DEPTH24_STENCIL8, capacity_width_,
+                                  capacity_height_, GL_TRUE);
+    glTextureParameteri(stencil_.id(), GL_DEPTH_STENCIL_TEXTURE_MODE, GL_STENCIL_INDEX);
+
+    counts_ = make_texture(GL_TEXTURE_2D, "abcd fragment counts");
+    glTextureStorage2D(counts_.id(), 1, GL_R32UI, capacity_width_, capacity_height_);
+    // Integer textures are incomplete (texelFetch returns 0) under the
+    // default linear filters.
+    glTextureParameteri(counts_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(counts_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+    glNamedFramebufferTexture(framebuffer_.id(), GL_DEPTH_STENCIL_ATTACHMENT, stencil_.id(), 0);
+    glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, 0);
+    glNamedFramebufferDrawBuffer(framebuffer_.id(), GL_COLOR_ATTACHMENT0);
+    check_framebuffer(framebuffer_.id(), "abcd A-buffer");
+    check_errors("A-buffer allocation");
+}
+
+void ABuffer::init_stencil(int pass)
+{
+    // One full-cell draw per sample with the sample mask: portable, where
+    // stencil export (gl_FragStencilRefARB) is an extension NVIDIA lacks.
+    glUseProgram(stencil_program_.id());
+    glBindVertexArray(empty_array_.id());
+    glColorMaski(0, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glEnable(GL_SAMPLE_MASK);
+    glStencilOp(GL_REPLACE, GL_REPLACE, GL_REPLACE);
+    for (int i = 0; i < samples_; ++i) {
+        glSampleMaski(0, 1u << i);
+        glStencilFunc(GL_ALWAYS, i + 2 + samples_ * pass, 0xFF);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    glDisable(GL_SAMPLE_MASK);
+    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
+ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices,
+                                 bool slope_aware, int max_passes)
+{
+    assert(vertices.size() % 3 == 0);
+    const int guard_limit = (max_viewport_ - 6) / 3;
+    if (view.width > guard_limit || view.height > guard_limit)
+        throw Error("A-buffer cell of " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+                    " exceeds this GPU's guard band (GL_MAX_VIEWPORT_DIMS " +
+                    std::to_string(max_viewport_) + " allows " + std::to_string(guard_limit) + ")");
+    width_ = view.width;
+    height_ = view.height;
+    max_passes_hw_ = (kStencilTop - 1) / samples_;
+    const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
+    reserve(width_, height_, 1);
+
+    const std::size_t bytes = vertices.size_bytes();
+    if (bytes > vertex_capacity_) {
+        vertex_capacity_ = std::max(bytes, 2 * vertex_capacity_);
+        vertices_ = make_buffer("abcd surface vertices");
+        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(vertex_capacity_), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+        glVertexArrayVertexBuffer(vertex_array_.id(), 0, vertices_.id(), 0, sizeof(SurfaceVertex));
+    }
+    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(bytes), vertices.data());
+
+    const GLuint zero = 0;
+    glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glClearNamedBufferData(totals_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+
+    // GL's clipper splits triangles that cross the view volume into fans whose
+    // inner edges split pixels; a viewport far larger than the cell keeps the
+    // x/y clip planes away (the guard band), the scissor cuts at the cell.
+    const int guard = (max_viewport_ - std::max(width_, height_)) / 2;
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+    glViewport(-guard, -guard, width_ + 2 * guard, height_ + 2 * guard);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, 0, width_, height_);
+    // Multisampling must stay on: without it llvmpipe routes sample 0 only.
+    glEnable(GL_MULTISAMPLE);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glEnable(GL_STENCIL_TEST);
+    glStencilMask(0xFF);
+
+    const GLuint program = surface_program_.id();
+    glProgramUniform2f(program, uniform(program, "u_viewport_origin"), static_cast<float>(-guard),
+                       static_cast<float>(-guard));
+    glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard),
+                       static_cast<float>(height_ + 2 * guard));
+    glProgramUniform2f(program, uniform(program, "u_cell"), static_cast<float>(width_),
+                       static_cast<float>(height_));
+    glProgramUniform1f(program, uniform(program, "u_depth"), static_cast<float>(view.depth));
+    glProgramUniform1i(program, uniform(program, "u_slope_aware"), slope_aware ? 1 : 0);
+    glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, totals_.id());
+
+    const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
+    auto draw_pass = [&](int pass) {
+        glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, pass);
+        glClearNamedFramebufferuiv(framebuffer_.id(), GL_COLOR, 0, empty);
+        init_stencil(pass);
+        glUseProgram(program);
+        glProgramUniform1i(program, uniform(program, "u_count"), pass == 0 ? 1 : 0);
+        glBindVertexArray(vertex_array_.id());
+        glStencilFunc(GL_EQUAL, 2, 0xFF);
+        glStencilOp(GL_DECR, GL_DECR, GL_DECR);
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+    };
+
+    Report report;
+    draw_pass(0);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
+                    GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    std::uint32_t totals[2] = {0, 0};
+    glGetNamedBufferSubData(totals_.id(), 0, sizeof totals, totals);
+    report.max_count = totals[0];
+    report.fragments = totals[1];
+
+    const int needed = std::max(1, static_cast<int>((report.max_count + samples_ - 1) / samples_));
+    passes_ = std::min(needed, pass_limit);
+    if (passes_ > capacity_layers_) {
+        // Pass 0 went into the old storage: grow and draw it again.
+        reserve(width_, height_, passes_);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferData(totals_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+        draw_pass(0);
+    }
+    for (int pass = 1; pass < passes_; ++pass) draw_pass(pass);
+    report.passes = passes_;
+
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    check_errors("A-buffer surface passes");
+
+    report.captured = report.fragments;
+    if (report.max_count > capacity()) {
+        // Rare path (the pass limit was reached): count what was lost.
+        report.captured = 0;
+        for (std::uint32_t n : read_counts()) {
+            report.captured += std::min(n, capacity());
+            report.overflowed_pixels += n > capacity() ? 1 : 0;
+        }
+    }
+    return report;
+}
+
+std::vector<std::uint32_t> ABuffer::read_counts() const
+{
+    std::vector<std::uint32_t> counts(static_cast<std::size_t>(width_) * height_);
+    glGetTextureSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT,
+                         static_cast<GLsizei>(counts.size() * sizeof(std::uint32_t)), counts.data());
+    check_errors("reading fragment counts");
+    return counts;
+}
+
+namespace {
+
+// Runs a dump compute shader over the cell into a fresh buffer and reads it.
+template <class T>
+std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
+{
+    Buffer out = make_buffer("abcd dump");
+    glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)),
+                         nullptr, 0);
+    glUseProgram(program);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
+    glDispatchCompute(static_cast<GLuint>((width + 7) / 8), static_cast<GLuint>((height + 7) / 8), 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<T> data(elements);
+    glGetNamedBufferSubData(out.id(), 0, static_cast<GLsizeiptr>(elements * sizeof(T)), data.data());
+    check_errors("A-buffer dump");
+    return data;
+}
+
+} // namespace
+
+std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
+{
+    const std::size_t per_pixel = capacity();
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    glProgramUniform2i(dump_program_.id(), uniform(dump_program_.id(), "u_cell"), width_, height_);
+    glProgramUniform1i(dump_program_.id(), uniform(dump_program_.id(), "u_samples"), samples_);
+    glProgramUniform1ui(dump_program_.id(), uniform(dump_program_.id(), "u_capacity"),
+                        static_cast<GLuint>(per_pixel));
+    glBindTextureUnit(0, colour_.id());
+    glBindTextureUnit(1, counts_.id());
+    const auto raw = dump<glm::uvec4>(dump_program_.id(), pixels * per_pixel, width_, height_);
+    const auto counts = read_counts();
+    std::vector<std::vector<Fragment>> pixels_out(pixels);
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const std::size_t n = std::min<std::size_t>(counts[p], per_pixel);
+        for (std::size_t f = 0; f < n; ++f) {
+            const glm::uvec4& s = raw[p * per_pixel + f];
+            pixels_out[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z)});
+        }
+    }
+    return pixels_out;
+}
+
+std::vector<std::uint8_t> ABuffer::read_stencil() const
+{
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    glProgramUniform2i(stencil_dump_program_.id(), uniform(stencil_dump_program_.id(), "u_cell"), width_,
+                       height_);
+    glProgramUniform1i(stencil_dump_program_.id(), uniform(stencil_dump_program_.id(), "u_samples"), samples_);
+    glBindTextureUnit(0, stencil_.id());
+    const auto raw = dump<std::uint32_t>(stencil_dump_program_.id(), pixels * samples_, width_, height_);
+    return {raw.begin(), raw.end()};
+}
+
+} // namespace abcd::detail

@@ -1,0 +1,116 @@
+// Surface buffering (the paper's section 4.2): both objects' triangles in the
+// ROI rendered orthographically into a stencil-routed multisample A-buffer,
+// so that the n-th fragment of a pixel lands in sample (n-1) mod K of layer
+// (n-1) / K, one layer per pass.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "abcd/options.hpp"
+#include "broadphase.hpp"
+#include "gl.hpp"
+
+namespace abcd::detail {
+
+/// Bit 31 of a fragment's triangle ID tells the object (0: first, 1: second).
+constexpr std::uint32_t kObjectBit = 1u << 31;
+
+/// The orthographic view of one ROI: world point p maps to window pixel
+/// ((p[u] - origin[u]) / pixel, (p[v] - origin[v]) / pixel) at depth
+/// p[axis] - origin[axis] (world units, 0 at the ROI's near side).
+struct View {
+    int axis = 2, u = 0, v = 1;
+    glm::dvec3 origin{0.0};
+    double pixel = 1.0;   ///< world units per pixel (square pixels)
+    int width = 1, height = 1;
+    double depth = 0.0;   ///< ROI extent along the view axis
+};
+
+/// The view of `roi` whose longer side across `axis` spans `resolution`
+/// pixels (Axis::Auto: look along the ROI's shortest extent).
+View make_view(const Aabb& roi, int resolution, Axis axis);
+
+/// One vertex of a triangle prepared for the A-buffer: window position in
+/// pixels, depth in world units, and the triangle ID with the object bit.
+struct SurfaceVertex {
+    float x, y, depth;
+    std::uint32_t id;
+};
+
+/// Appends the triangles of `triangles` (over world-space `positions`) whose
+/// bounding box touches `roi`, three vertices each, tagged `object_bit | i`.
+/// Only these reach the GPU. Returns how many were appended.
+std::size_t append_surface(std::span<const glm::dvec3> positions,
+                           std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
+                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out);
+
+/// One captured fragment: triangle ID (with object bit) and its depth
+/// interval [lo, hi] (lo == hi without the slope-aware widening).
+struct Fragment {
+    std::uint32_t id;
+    float lo, hi;
+};
+
+/// The multisample A-buffer with its stencil, per-pixel fragment counter and
+/// the programs that fill it. Grows on demand, keeps its storage between
+/// queries.
+class ABuffer {
+public:
+    ABuffer();
+
+    struct Report {
+        int passes = 0;
+        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
+        std::uint64_t fragments = 0;      ///< all fragments in the cell
+        std::uint64_t captured = 0;       ///< fragments held in the layers
+        std::uint64_t overflowed_pixels = 0;
+    };
+
+    /// Renders `vertices` (triangles) into a width x height cell: pass 0
+    /// counts every pixel's fragments, then as many passes as the deepest
+    /// pixel needs, up to `max_passes`. Needs one read-back (the deepest
+    /// count) after pass 0, and one more only when pixels overflowed.
+    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
+                  int max_passes);
+
+    int samples() const { return samples_; }
+    /// Fragments a pixel can hold after the last render: K * passes.
+    std::uint32_t capacity() const;
+    int width() const { return width_; }
+    int height() const { return height_; }
+    GLuint fragments_texture() const { return colour_.id(); }  ///< RGBA32UI 2D multisample array
+    GLuint counts_texture() const { return counts_.id(); }     ///< R32UI: fragments per pixel
+
+    /// Every pixel's captured fragments, row-major, in arrival order (for
+    /// tests and the CPU reference reduction: it stalls the pipeline).
+    std::vector<std::vector<Fragment>> read_fragments() const;
+    /// Every pixel's fragment count, row-major, from the counter.
+    std::vector<std::uint32_t> read_counts() const;
+    /// The routing stencil of every pixel's samples after the last pass,
+    /// row-major, K values a pixel (tests only).
+    std::vector<std::uint8_t> read_stencil() const;
+
+private:
+    void reserve(int width, int height, int layers);
+    void init_stencil(int pass);
+
+    int samples_ = 0;
+    int max_passes_hw_ = 0;
+    int max_viewport_ = 0;
+    int width_ = 0, height_ = 0, passes_ = 0;
+    int capacity_width_ = 0, capacity_height_ = 0, capacity_layers_ = 0;
+
+    Program stencil_program_, surface_program_, dump_program_, stencil_dump_program_;
+    Texture colour_, counts_, stencil_;
+    Framebuffer framebuffer_;
+    Buffer vertices_, totals_;
+    std::size_t vertex_capacity_ = 0;
+    VertexArray vertex_array_, empty_array_;
+};
+
+} // namespace abcd::detail

@@ -1,0 +1,29 @@
+// Broad phase: world-space bounding boxes and the region of interest (ROI)
+// where two of them overlap (the paper's section 4.1).
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <span>
+
+#include <glm/vec3.hpp>
+
+namespace abcd::detail {
+
+struct Aabb {
+    glm::dvec3 lo{std::numeric_limits<double>::infinity()};
+    glm::dvec3 hi{-std::numeric_limits<double>::infinity()};
+
+    bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+    glm::dvec3 extent() const { return hi - lo; }
+    void extend(const glm::dvec3& p);
+    Aabb grown(double margin) const;
+};
+
+Aabb bounds(std::span<const glm::dvec3> points);
+
+/// The closed intersection of two boxes (touching boxes give a flat ROI);
+/// nullopt when they are apart.
+std::optional<Aabb> overlap(const Aabb& a, const Aabb& b);
+
+} // namespace abcd::detail

@@ -1,0 +1,156 @@
+// The pipeline for one pair of posed meshes: broad phase, surface buffering,
+// PCS reduction, narrow phase, each stage in its own file.
+#include "abcd/detector.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "abcd/error.hpp"
+#include "abcd/log.hpp"
+#include "abuffer.hpp"
+#include "broadphase.hpp"
+#include "gl.hpp"
+#include "narrowphase.hpp"
+#include "pcs.hpp"
+
+namespace abcd {
+
+void Options::validate() const
+{
+    if (resolution < 1 || resolution > 4096)
+        throw Error("option resolution=" + std::to_string(resolution) + " is outside 1..4096");
+    if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
+        throw Error("option eps=" + std::to_string(*eps) + " must be finite and not negative");
+    if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
+    if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
+        throw Error("option axis has an unknown value");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void check_pose(const Pose& pose, const char* name)
+{
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(pose[c][r]))
+                throw Error(std::string("pose of mesh ") + name + " is not finite");
+    if (pose[0][3] != 0.0 || pose[1][3] != 0.0 || pose[2][3] != 0.0 || pose[3][3] != 1.0)
+        throw Error(std::string("pose of mesh ") + name + " is not affine (projective last row)");
+}
+
+std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose)
+{
+    std::vector<glm::dvec3> world(mesh.positions.size());
+    for (std::size_t i = 0; i < world.size(); ++i)
+        world[i] = glm::dvec3(pose * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+    return world;
+}
+
+} // namespace
+
+struct Detector::Impl {
+    detail::ABuffer abuffer;
+    detail::PcsReducer reducer;
+    detail::Query timestamps[3];
+    std::vector<detail::SurfaceVertex> vertices;
+    std::vector<glm::uvec2> pcs;
+
+    Impl()
+    {
+        for (auto& query : timestamps) query = detail::make_query(GL_TIMESTAMP);
+    }
+};
+
+Detector::Detector(const Context&) : impl_(std::make_unique<Impl>()) {}
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+Detector::~Detector() = default;
+
+int Detector::samples() const { return impl_->abuffer.samples(); }
+
+Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
+                         const Options& options)
+{
+    const auto start = Clock::now();
+    options.validate();
+    validate(a, "a");
+    validate(b, "b");
+    check_pose(pose_a, "a");
+    check_pose(pose_b, "b");
+
+    Result result;
+    Stats& stats = result.stats;
+    stats.samples = impl_->abuffer.samples();
+
+    // Broad phase: the ROI is where the world boxes overlap, grown by eps.
+    const auto world_a = to_world(a, pose_a);
+    const auto world_b = to_world(b, pose_b);
+    const auto roi0 = detail::overlap(detail::bounds(world_a), detail::bounds(world_b));
+    if (!roi0) {
+        stats.broadphase_ms = stats.total_ms = ms_since(start);
+        return result;
+    }
+    const double eps = options.eps.value_or(detail::make_view(*roi0, options.resolution, options.axis).pixel);
+    const detail::Aabb roi = roi0->grown(eps);
+    const detail::View view = detail::make_view(roi, options.resolution, options.axis);
+    stats.eps = eps;
+    stats.pixel_size = view.pixel;
+    stats.axis = view.axis;
+
+    auto& vertices = impl_->vertices;
+    vertices.clear();
+    const std::size_t in_a = detail::append_surface(world_a, a.triangles, roi, view, 0, vertices);
+    const std::size_t in_b = detail::append_surface(world_b, b.triangles, roi, view, detail::kObjectBit, vertices);
+    stats.triangles_rendered = in_a + in_b;
+    stats.broadphase_ms = ms_since(start);
+    if (in_a == 0 || in_b == 0) {
+        stats.total_ms = ms_since(start);
+        return result;
+    }
+    stats.width = view.width;
+    stats.height = view.height;
+
+    // Surface buffering and PCS reduction on the GPU, timed by timestamps.
+    const auto gpu_start = Clock::now();
+    glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
+    const auto surface = impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes);
+    glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
+    stats.passes = surface.passes;
+    stats.fragments = surface.fragments;
+    stats.fragments_captured = surface.captured;
+    stats.max_depth_complexity = surface.max_count;
+    stats.overflowed_pixels = surface.overflowed_pixels;
+    if (!stats.complete())
+        log(LogLevel::Warning, std::to_string(stats.overflowed_pixels) + " pixels hold more than " +
+                                   std::to_string(impl_->abuffer.capacity()) +
+                                   " fragments (max_passes reached): some PCSs may be missed");
+
+    auto& pcs = impl_->pcs;
+    pcs.clear();
+    const auto reduction = impl_->reducer.reduce(impl_->abuffer, surface.max_count, static_cast<float>(eps), pcs);
+    glQueryCounter(impl_->timestamps[2].id(), GL_TIMESTAMP);
+    stats.pcs = reduction.pcs;
+    stats.feedback_regrows = reduction.regrows;
+    GLuint64 t[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(impl_->timestamps[i].id(), GL_QUERY_RESULT, &t[i]);
+    stats.gpu_surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
+    stats.gpu_pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
+    stats.gpu_wall_ms = ms_since(gpu_start);
+
+    const auto narrow_start = Clock::now();
+    stats.pcs_unique = detail::narrow_phase(pcs, world_a, a.triangles, world_b, b.triangles, result);
+    stats.collisions = result.pairs.size();
+    stats.narrowphase_ms = ms_since(narrow_start);
+    stats.total_ms = ms_since(start);
+    return result;
+}
+
+} // namespace abcd

@@ -1,0 +1,90 @@
+// Move-only RAII wrappers for GL objects, checked calls and program building.
+// Everything uses GL 4.5 direct state access, so no binding leaks between stages.
+#pragma once
+
+#include <epoxy/gl.h>
+
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace abcd::detail {
+
+/// One GL object name with its deleter; move-only, deletes on destruction.
+template <void (*Delete)(GLuint)>
+class Handle {
+public:
+    Handle() = default;
+    explicit Handle(GLuint id) : id_(id) {}
+    Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, 0)) {}
+    Handle& operator=(Handle&& other) noexcept
+    {
+        if (this != &other) {
+            reset();
+            id_ = std::exchange(other.id_, 0);
+        }
+        return *this;
+    }
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    ~Handle() { reset(); }
+
+    GLuint id() const { return id_; }
+    explicit operator bool() const { return id_ != 0; }
+    void reset()
+    {
+        if (id_ != 0) Delete(id_);
+        id_ = 0;
+    }
+
+private:
+    GLuint id_ = 0;
+};
+
+void delete_buffer(GLuint id);
+void delete_texture(GLuint id);
+void delete_framebuffer(GLuint id);
+void delete_renderbuffer(GLuint id);
+void delete_vertex_array(GLuint id);
+void delete_query(GLuint id);
+void delete_program(GLuint id);
+
+using Buffer = Handle<delete_buffer>;
+using Texture = Handle<delete_texture>;
+using Framebuffer = Handle<delete_framebuffer>;
+using Renderbuffer = Handle<delete_renderbuffer>;
+using VertexArray = Handle<delete_vertex_array>;
+using Query = Handle<delete_query>;
+using Program = Handle<delete_program>;
+
+// Creation through DSA, with a KHR_debug label so debug output names the object.
+Buffer make_buffer(std::string_view label);
+Texture make_texture(GLenum target, std::string_view label);
+Framebuffer make_framebuffer(std::string_view label);
+Renderbuffer make_renderbuffer(std::string_view label);
+VertexArray make_vertex_array(std::string_view label);
+Query make_query(GLenum target);
+
+/// Links a program from embedded glsl/ files (stage from the extension:
+/// .vert .geom .frag .comp). Each file gets "#version 450 core", then
+/// `defines` (lines like "#define X 1"), then "#line 1", so log line numbers
+/// are the file's. Throws abcd::Error with the file name and the driver's log.
+Program link_program(std::string_view label, std::initializer_list<std::string_view> files,
+                     std::string_view defines = {});
+
+/// Throws abcd::Error naming `what` if the framebuffer is not complete.
+void check_framebuffer(GLuint framebuffer, std::string_view what);
+
+/// Throws abcd::Error naming `where` if glGetError reports anything. Called
+/// at the end of each stage: cheap, and catches what KHR_debug would log.
+void check_errors(std::string_view where);
+
+/// Uniform location that must exist (a typo or an optimised-out uniform is a
+/// programmer error worth failing on).
+GLint uniform(GLuint program, const char* name);
+
+/// Routes KHR_debug output to abcd::log (debug contexts only).
+void install_debug_callback();
+
+} // namespace abcd::detail

@@ -1,0 +1,511 @@
+// abcd: loading triangle meshes with assimp (see mesh.hpp and docs/meshes.md).
+//
+// The contract is file order: for a file of triangles only, triangle i is the
+// i-th face of the file, several meshes are concatenated in the order of
+// scene->mMeshes and a polygon becomes consecutive triangles in its place.
+// Hence only aiProcess_Triangulate is applied, and only to meshes that hold
+// polygons; everything that reorders, drops or merges (SortByPType,
+// FindDegenerates, FindInvalidData, OptimizeMeshes, PreTransformVertices,
+// JoinIdenticalVertices) is left out, and vertices are welded here by exact
+// position instead.
+#include "abcd/mesh.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <unordered_map>
+#include <vector>
+
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "abcd/error.hpp"
+
+namespace abcd {
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- zero area: the same predicate as validate() in mesh.cpp -----------------
+
+double diff_of_products(double a, double b, double c, double d)
+{
+    const double w = c * d;
+    const double e = std::fma(-c, d, w);
+    const double f = std::fma(a, b, -w);
+    return f + e;
+}
+
+bool zero_area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c)
+{
+    const double ux = double(b.x) - double(a.x), uy = double(b.y) - double(a.y), uz = double(b.z) - double(a.z);
+    const double vx = double(c.x) - double(a.x), vy = double(c.y) - double(a.y), vz = double(c.z) - double(a.z);
+    return diff_of_products(uy, vz, uz, vy) == 0.0 && diff_of_products(uz, vx, ux, vz) == 0.0 &&
+           diff_of_products(ux, vy, uy, vx) == 0.0;
+}
+
+// --- welding by exact position ---------------------------------------------
+
+struct PositionKey {
+    std::array<std::uint32_t, 3> bits;
+    bool operator==(const PositionKey&) const = default;
+};
+
+PositionKey key_of(const glm::vec3& p)
+{
+    PositionKey k{};
+    for (int i = 0; i < 3; ++i) {
+        std::uint32_t b = 0;
+        std::memcpy(&b, &p[i], sizeof b);
+        if (b == 0x80000000u) b = 0; // -0 and +0 are the same position
+        k.bits[std::size_t(i)] = b;
+    }
+    return k;
+}
+
+struct PositionHash {
+    std::size_t operator()(const PositionKey& k) const noexcept
+    {
+        std::uint64_t h = 0x9E3779B97F4A7C15ull;
+        for (std::uint32_t b : k.bits) {
+            h ^= b;
+            h *= 0xBF58476D1CE4E5B9ull;
+            h ^= h >> 31;
+        }
+        return std::size_t(h);
+    }
+};
+
+// --- the OFF pre-check -------------------------------------------------------
+//
+// assimp 5.2's OFF reader trusts the vertex and face counts of the header: it
+// reads them as 32-bit numbers (wrapping around) and allocates and
+// zero-fills the arrays before reading a single vertex. For
+// models/invalid/OutOfMemory.off (353535235358 vertices) that is 1.3e9
+// vertices: 16 GB and over a minute on a machine with enough memory, the OOM
+// killer on one without. So a file that looks like OFF must declare no more
+// elements than its size can hold (every vertex and face takes a line of at
+// least two bytes) before assimp sees it. The reader also skips faces with 0
+// or more than 9 corners without failing; the declared face count lets
+// load_mesh notice that.
+
+struct OffHeader {
+    bool keyword = false;                  ///< the file starts with an [ST][C][N][4][n]OFF keyword
+    std::optional<std::uint64_t> vertices; ///< declared counts, saturated
+    std::optional<std::uint64_t> faces;
+};
+
+bool is_off_keyword(std::string_view t)
+{
+    if (t.starts_with("ST")) t.remove_prefix(2);
+    for (char c : {'C', 'N', '4', 'n'}) {
+        if (!t.empty() && t.front() == c) t.remove_prefix(1);
+    }
+    return t == "OFF";
+}
+
+std::optional<std::uint64_t> parse_count(std::string_view t)
+{
+    if (t.empty()) return std::nullopt;
+    std::uint64_t v = 0;
+    for (char c : t) {
+        if (c < '0' || c > '9') return std::nullopt;
+        const auto digit = std::uint64_t(c - '0');
+        if (v > (std::numeric_limits<std::uint64_t>::max() - digit) / 10) {
+            v = std::numeric_limits<std::uint64_t>::max();
+        } else {
+            v = v * 10 + digit;
+        }
+    }
+    return v;
+}
+
+// Reads the OFF header tokens from the start of the file (comment lines
+// starting with '#' skipped, as assimp does).
+OffHeader read_off_header(const fs::path& path)
+{
+    OffHeader h;
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
+
+    std::size_t pos = 0;
+    auto next_token = [&]() -> std::string_view {
+        for (;;) {
+            while (pos < head.size() && std::isspace(static_cast<unsigned char>(head[pos]))) ++pos;
+            if (pos < head.size() && head[pos] == '#') {
+                while (pos < head.size() && head[pos] != '\n') ++pos;
+                continue;
+            }
+            break;
+        }
+        const std::size_t start = pos;
+        while (pos < head.size() && !std::isspace(static_cast<unsigned char>(head[pos])) && head[pos] != '#') ++pos;
+        return std::string_view(head).substr(start, pos - start);
+    };
+
+    std::string_view t = next_token();
+    if (is_off_keyword(t)) {
+        h.keyword = true;
+        if (t.find('n') != std::string_view::npos) next_token(); // the dimension
+        t = next_token();
+    }
+    h.vertices = parse_count(t);
+    h.faces = parse_count(next_token());
+    return h;
+}
+
+std::string lowercase_extension(const fs::path& path)
+{
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// --- scene traversal ---------------------------------------------------------
+
+struct Transform {
+    bool identity = true;
+    std::array<double, 12> m{}; // rows a, b, c of the aiMatrix4x4 (affine part)
+};
+
+bool is_identity(const aiMatrix4x4& m)
+{
+    return m.a1 == 1 && m.a2 == 0 && m.a3 == 0 && m.a4 == 0 && m.b1 == 0 && m.b2 == 1 && m.b3 == 0 &&
+           m.b4 == 0 && m.c1 == 0 && m.c2 == 0 && m.c3 == 1 && m.c4 == 0 && m.d1 == 0 && m.d2 == 0 &&
+           m.d3 == 0 && m.d4 == 1;
+}
+
+// The global transform of the first node (depth first, parents before
+// children, children in order) that references each mesh; identity for a
+// mesh no node references.
+std::vector<Transform> mesh_transforms(const aiScene& scene)
+{
+    std::vector<Transform> out(scene.mNumMeshes);
+    std::vector<bool> seen(scene.mNumMeshes, false);
+    if (!scene.mRootNode) return out;
+
+    struct Item {
+        const aiNode* node;
+        aiMatrix4x4 parent;
+    };
+    std::vector<Item> stack{{scene.mRootNode, aiMatrix4x4()}};
+    while (!stack.empty()) {
+        const Item item = stack.back();
+        stack.pop_back();
+        const aiMatrix4x4 global = item.parent * item.node->mTransformation;
+        for (unsigned i = 0; i < item.node->mNumMeshes; ++i) {
+            const unsigned m = item.node->mMeshes[i];
+            if (m >= scene.mNumMeshes || seen[m]) continue;
+            seen[m] = true;
+            Transform& t = out[m];
+            t.identity = is_identity(global);
+            t.m = {global.a1, global.a2, global.a3, global.a4, global.b1, global.b2,
+                   global.b3, global.b4, global.c1, global.c2, global.c3, global.c4};
+        }
+        for (unsigned i = item.node->mNumChildren; i-- > 0;) {
+            if (item.node->mChildren[i]) stack.push_back({item.node->mChildren[i], global});
+        }
+    }
+    return out;
+}
+
+glm::vec3 apply(const Transform& t, const aiVector3D& v)
+{
+    if (t.identity) return {v.x, v.y, v.z};
+    const double x = v.x, y = v.y, z = v.z;
+    const auto& m = t.m;
+    return {float(m[0] * x + m[1] * y + m[2] * z + m[3]), float(m[4] * x + m[5] * y + m[6] * z + m[7]),
+            float(m[8] * x + m[9] * y + m[10] * z + m[11])};
+}
+
+// The faces of one mesh as the file gave them, before triangulation.
+struct FaceList {
+    std::vector<std::uint32_t> offsets{0}; // face f: indices[offsets[f], offsets[f + 1])
+    std::vector<std::uint32_t> indices;
+};
+
+FaceList copy_faces(const aiMesh& mesh)
+{
+    FaceList list;
+    list.offsets.reserve(std::size_t(mesh.mNumFaces) + 1);
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        list.indices.insert(list.indices.end(), face.mIndices, face.mIndices + face.mNumIndices);
+        list.offsets.push_back(std::uint32_t(list.indices.size()));
+    }
+    return list;
+}
+
+// Gives every face corner a vertex of its own: face f's corners become
+// vertices offsets[f] .. offsets[f + 1] - 1, at the positions they had. Only
+// the positions are kept (the other per-vertex arrays would no longer match
+// and are not used); `faces` keeps the file's indices.
+void unshare_corners(aiMesh& mesh, const FaceList& faces)
+{
+    auto* positions = new aiVector3D[faces.indices.size()];
+    for (std::size_t c = 0; c < faces.indices.size(); ++c) positions[c] = mesh.mVertices[faces.indices[c]];
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        aiFace& face = mesh.mFaces[f];
+        for (unsigned i = 0; i < face.mNumIndices; ++i) face.mIndices[i] = faces.offsets[f] + i;
+    }
+    delete[] mesh.mVertices;
+    mesh.mVertices = positions;
+    mesh.mNumVertices = unsigned(faces.indices.size());
+    delete[] mesh.mNormals;
+    delete[] mesh.mTangents;
+    delete[] mesh.mBitangents;
+    mesh.mNormals = mesh.mTangents = mesh.mBitangents = nullptr;
+    for (auto& colors : mesh.mColors) {
+        delete[] colors;
+        colors = nullptr;
+    }
+    for (auto& uvs : mesh.mTextureCoords) {
+        delete[] uvs;
+        uvs = nullptr;
+    }
+}
+
+unsigned primitive_types(const aiMesh& mesh)
+{
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const unsigned n = mesh.mFaces[f].mNumIndices;
+        types |= n == 1   ? aiPrimitiveType_POINT
+                 : n == 2 ? aiPrimitiveType_LINE
+                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                          : aiPrimitiveType_POLYGON;
+    }
+    return types;
+}
+
+} // namespace
+
+Mesh load_mesh(const fs::path& path, LoadReport* report)
+{
+    const std::string where = path.string();
+    const auto fail = [&](const std::string& why) { return Error("cannot load mesh '" + where + "': " + why); };
+
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) throw fail("no such file");
+    if (fs::is_directory(status)) throw fail("it is a directory");
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw fail("cannot read the file size: " + ec.message());
+    if (size == 0) throw fail("the file is empty");
+
+    // See "the OFF pre-check" above.
+    const std::string ext = lowercase_extension(path);
+    const OffHeader off = read_off_header(path);
+    if (ext == ".off" || off.keyword) {
+        const std::uint64_t lines = std::max(off.vertices.value_or(0), off.faces.value_or(0));
+        const std::uint64_t limit = std::min<std::uint64_t>(std::uint64_t(size / 2 + 1), UINT32_MAX);
+        if (lines > limit || off.vertices.value_or(0) + off.faces.value_or(0) > limit) {
+            throw fail("the OFF header declares " + std::to_string(off.vertices.value_or(0)) + " vertices and " +
+                       std::to_string(off.faces.value_or(0)) + " faces, more than a file of " +
+                       std::to_string(size) + " bytes can hold");
+        }
+    }
+
+    Assimp::Importer importer;
+    // Files without meshes (a skeleton, an animation) must not turn into a
+    // mesh of bone sticks.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    const aiScene* scene = nullptr;
+    try {
+        scene = importer.ReadFile(where, 0);
+        if (!scene) throw fail(importer.GetErrorString());
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw fail(e.what());
+    }
+
+    // A scene assimp did not validate (no aiProcess_ValidateDataStructure: it
+    // also rejects things that do not matter here): check what is used below
+    // before anything dereferences it.
+    LoadReport r;
+    r.meshes = scene->mNumMeshes;
+    if (r.meshes > 0 && !scene->mMeshes) throw fail("malformed scene (no mesh array)");
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh* mesh = scene->mMeshes[m];
+        if (!mesh) throw fail("malformed scene (mesh " + std::to_string(m) + " is missing)");
+        if (mesh->mNumFaces > 0 && !mesh->mFaces) throw fail("malformed mesh " + std::to_string(m) + " (no faces)");
+        if (mesh->mNumVertices > 0 && !mesh->mVertices) {
+            throw fail("malformed mesh " + std::to_string(m) + " (no vertex positions)");
+        }
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+            const aiFace& face = mesh->mFaces[f];
+            if (face.mNumIndices == 0 || !face.mIndices) {
+                throw fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) +
+                           " has no corners (truncated or malformed file)");
+            }
+            for (unsigned k = 0; k < face.mNumIndices; ++k) {
+                if (face.mIndices[k] >= mesh->mNumVertices) {
+                    throw fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) + " has index " +
+                               std::to_string(face.mIndices[k]) + " but the mesh has " +
+                               std::to_string(mesh->mNumVertices) + " vertices");
+                }
+            }
+        }
+    }
+
+    // assimp 5.2's OFF reader skips faces with 0 or more than 9 corners
+    // without an error; the header says how many there should be.
+    const bool off_reader = ext == ".off" || (off.keyword && !importer.IsExtensionSupported(ext));
+    if (off_reader && off.keyword && off.faces && scene->mNumMeshes == 1 &&
+        scene->mMeshes[0]->mNumFaces != *off.faces) {
+        throw fail("the OFF header declares " + std::to_string(*off.faces) + " faces but assimp read " +
+                   std::to_string(scene->mMeshes[0]->mNumFaces) +
+                   " (it skips faces with 0 or more than 9 corners)");
+    }
+
+    // Triangulate only meshes with polygons. TriangulateProcess trusts
+    // aiMesh::mPrimitiveTypes, so the types are set from the faces. Before it
+    // runs, a mesh with polygons is unshared: every face corner gets a vertex
+    // of its own (the OBJ reader does the same), so that each triangle it
+    // makes names the face it came from by its corners. Its output is then
+    // matched to the file's faces exactly, even where its ear cutting fails
+    // and it silently keeps fewer than k - 2 triangles of a k-gon. (It also
+    // rotates the corners of some triangles for its "NGON encoding"; the
+    // file's triangles are taken from the copies kept here instead.)
+    std::vector<std::optional<FaceList>> original(scene->mNumMeshes);
+    bool any_polygon = false;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        aiMesh* mesh = scene->mMeshes[m];
+        mesh->mPrimitiveTypes = primitive_types(*mesh);
+        if (mesh->mPrimitiveTypes & aiPrimitiveType_POLYGON) {
+            std::uint64_t corners = 0;
+            for (unsigned f = 0; f < mesh->mNumFaces; ++f) corners += mesh->mFaces[f].mNumIndices;
+            if (corners >= UINT32_MAX) throw fail("mesh " + std::to_string(m) + " has too many face corners");
+            original[m] = copy_faces(*mesh);
+            unshare_corners(*mesh, *original[m]);
+            any_polygon = true;
+        }
+    }
+    if (any_polygon) {
+        try {
+            scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
+            if (!scene) throw fail(importer.GetErrorString());
+        } catch (const Error&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw fail(e.what());
+        }
+    }
+
+    const std::vector<Transform> transforms = mesh_transforms(*scene);
+
+    Mesh out;
+    std::unordered_map<PositionKey, std::uint32_t, PositionHash> welded;
+    std::vector<std::uint32_t> remap; // mesh vertex -> welded vertex, per mesh
+    constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh& mesh = *scene->mMeshes[m];
+        remap.assign(mesh.mNumVertices, unset);
+        const auto vertex = [&](std::uint32_t v) -> std::uint32_t {
+            if (remap[v] != unset) return remap[v];
+            const glm::vec3 p = apply(transforms[m], mesh.mVertices[v]);
+            const auto [it, inserted] = welded.try_emplace(key_of(p), std::uint32_t(out.positions.size()));
+            if (inserted) {
+                if (out.positions.size() == unset) throw fail("more than 2^32 - 1 distinct vertices");
+                out.positions.push_back(p);
+            }
+            return remap[v] = it->second;
+        };
+        const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+            out.triangles.emplace_back(vertex(a), vertex(b), vertex(c));
+        };
+
+        if (!original[m]) { // untouched by assimp's post-processing: the file's faces
+            for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+                const aiFace& face = mesh.mFaces[f];
+                if (face.mNumIndices == 3) {
+                    emit(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+                } else {
+                    ++r.points_and_lines;
+                }
+            }
+            continue;
+        }
+
+        // Every face of assimp's output names its face of the file by its
+        // first corner (see unshare_corners): a point, line or triangle is
+        // one face, a k-gon a run of k - 2 triangles in its place (fewer where
+        // assimp's ear cutting failed: such a polygon is fanned from its first
+        // corner here instead, so that it keeps all its area).
+        const FaceList& faces = *original[m];
+        const std::size_t nfaces = faces.offsets.size() - 1;
+        const auto mismatch = [&]() {
+            return fail("assimp's triangulation of mesh " + std::to_string(m) + " does not match the file's faces");
+        };
+        const auto owner = [&](const aiFace& t) -> std::size_t {
+            const auto it = std::upper_bound(faces.offsets.begin(), faces.offsets.end(), t.mIndices[0]);
+            return std::size_t(it - faces.offsets.begin()) - 1;
+        };
+
+        std::size_t g = 0; // next face of assimp's output
+        for (std::size_t f = 0; f < nfaces; ++f) {
+            const std::uint32_t first = faces.offsets[f];
+            const std::uint32_t k = faces.offsets[f + 1] - first;
+            std::size_t run = 0;
+            while (g + run < mesh.mNumFaces && owner(mesh.mFaces[g + run]) == f) {
+                const aiFace& t = mesh.mFaces[g + run];
+                for (unsigned i = 0; i < t.mNumIndices; ++i) {
+                    if (t.mIndices[i] < first || t.mIndices[i] >= first + k) throw mismatch();
+                }
+                ++run;
+            }
+            if (k <= 3) {
+                if (run != 1 || mesh.mFaces[g].mNumIndices != k) throw mismatch();
+                if (k == 3) {
+                    emit(first, first + 1, first + 2); // the file's corner order
+                } else {
+                    ++r.points_and_lines;
+                }
+            } else {
+                ++r.polygons_split;
+                if (run > k - 2) throw mismatch();
+                if (run == k - 2) {
+                    for (std::size_t i = 0; i < run; ++i) {
+                        const aiFace& t = mesh.mFaces[g + i];
+                        if (t.mNumIndices != 3) throw mismatch();
+                        emit(t.mIndices[0], t.mIndices[1], t.mIndices[2]);
+                    }
+                } else {
+                    for (std::uint32_t i = 1; i + 1 < k; ++i) {
+                        emit(first, first + i, first + i + 1);
+                    }
+                }
+            }
+            g += run;
+        }
+        if (g != mesh.mNumFaces) throw mismatch();
+    }
+
+    if (out.triangles.empty()) {
+        throw fail("the file holds no triangles (" + std::to_string(r.meshes) + " meshes, " +
+                   std::to_string(r.points_and_lines) + " points and lines)");
+    }
+    for (const glm::uvec3& t : out.triangles) {
+        if (zero_area(out.positions[t.x], out.positions[t.y], out.positions[t.z])) ++r.degenerate_triangles;
+    }
+    validate(out, where);
+    if (report) *report = r;
+    return out;
+}
+
+} // namespace abcd

@@ -1,0 +1,23 @@
+// Narrow phase (the paper's section 4.4): PCSs de-duplicated (neighbouring
+// pixels repeat them), then one exact triangle-triangle test per distinct pair.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "abcd/result.hpp"
+
+namespace abcd::detail {
+
+/// Sorts and de-duplicates `pcs` in place (pairs of triangle indices of a and
+/// b), tests each distinct pair exactly over the world-space positions, and
+/// appends the intersecting ones with their segments to `result` (sorted,
+/// as the de-duplicated PCSs are). Returns the number of distinct PCSs.
+std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
+                         std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
+                         std::span<const glm::uvec3> triangles_b, Result& result);
+
+} // namespace abcd::detail

@@ -1,0 +1,103 @@
+#include "pcs.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <string>
+
+#include "abcd/error.hpp"
+
+namespace abcd::detail {
+
+namespace {
+constexpr std::size_t kInitialCapacity = 1 << 16;
+}
+
+PcsReducer::PcsReducer()
+{
+    GLint max_vertices = 0, max_components = 0;
+    glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
+    glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
+    if (max_vertices < kPcsPerRound || max_components < 2 * kPcsPerRound)
+        throw Error("the PCS reduction needs " + std::to_string(kPcsPerRound) +
+                    " geometry-shader output vertices; GL_MAX_GEOMETRY_OUTPUT_VERTICES is " +
+                    std::to_string(max_vertices));
+    const std::string defines = "#define PCS_PER_ROUND " + std::to_string(kPcsPerRound) +
+                                "\n#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n";
+    program_ = link_program("abcd PCS reduction", {"pcs_reduce.vert", "pcs_reduce.geom"}, defines);
+    generated_ = make_query(GL_PRIMITIVES_GENERATED);
+    written_ = make_query(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
+    // The surfaceless default framebuffer is incomplete and draws into it
+    // fail even under rasterizer discard: an attachment-less one serves.
+    framebuffer_ = make_framebuffer("abcd PCS reduction");
+    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, 1);
+    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, 1);
+    empty_array_ = make_vertex_array("abcd PCS points");
+    check_errors("PCS reduction set-up");
+}
+
+PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps,
+                                      std::vector<glm::uvec2>& out)
+{
+    Report report;
+    const std::uint32_t n = std::min(max_count, abuffer.capacity());
+    // Most cross-object pairs n fragments can form: floor(n/2) * ceil(n/2).
+    const std::uint64_t most = static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
+    report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + kPcsPerRound - 1) / kPcsPerRound));
+
+    const GLuint program = program_.id();
+    glProgramUniform1i(program, uniform(program, "u_width"), abuffer.width());
+    glProgramUniform1i(program, uniform(program, "u_samples"), abuffer.samples());
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), abuffer.capacity());
+    glProgramUniform1f(program, uniform(program, "u_eps"), eps);
+    glBindTextureUnit(0, abuffer.fragments_texture());
+    glBindTextureUnit(1, abuffer.counts_texture());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+    glBindVertexArray(empty_array_.id());
+    glUseProgram(program);
+    glEnable(GL_RASTERIZER_DISCARD);
+
+    const GLsizei points = abuffer.width() * abuffer.height();
+    GLuint64 generated = 0, written = 0;
+    for (;;) {
+        if (capacity_ == 0) {
+            capacity_ = kInitialCapacity;
+            feedback_ = make_buffer("abcd PCS feedback");
+            glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec2)),
+                                 nullptr, 0);
+        }
+        glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_.id());
+        glBeginQuery(GL_PRIMITIVES_GENERATED, generated_.id());
+        glBeginQuery(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN, written_.id());
+        glBeginTransformFeedback(GL_POINTS);
+        glDrawArraysInstanced(GL_POINTS, 0, points, report.rounds);
+        glEndTransformFeedback();
+        glEndQuery(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
+        glEndQuery(GL_PRIMITIVES_GENERATED);
+        glGetQueryObjectui64v(generated_.id(), GL_QUERY_RESULT, &generated);
+        glGetQueryObjectui64v(written_.id(), GL_QUERY_RESULT, &written);
+        if (generated <= capacity_) break;
+        // A full buffer drops the rest silently in GL: grow it and run again.
+        ++report.regrows;
+        capacity_ = std::bit_ceil(static_cast<std::size_t>(generated));
+        feedback_ = make_buffer("abcd PCS feedback");
+        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec2)),
+                             nullptr, 0);
+    }
+    glDisable(GL_RASTERIZER_DISCARD);
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    if (written != generated)
+        throw Error("transform feedback wrote " + std::to_string(written) + " of " +
+                    std::to_string(generated) + " PCSs into a buffer that holds them all");
+
+    report.pcs = written;
+    const std::size_t start = out.size();
+    out.resize(start + written);
+    if (written > 0)
+        glGetNamedBufferSubData(feedback_.id(), 0, static_cast<GLsizeiptr>(written * sizeof(glm::uvec2)),
+                                out.data() + start);
+    check_errors("PCS reduction");
+    return report;
+}
+
+} // namespace abcd::detail

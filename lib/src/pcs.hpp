@@ -1,0 +1,43 @@
+// PCS generation (the paper's section 4.3): every pixel's fragment pairs of
+// different objects close in depth, compacted on the GPU by a
+// transform-feedback geometry shader so that only PCSs are read back.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "abuffer.hpp"
+#include "gl.hpp"
+
+namespace abcd::detail {
+
+class PcsReducer {
+public:
+    PcsReducer();
+
+    struct Report {
+        std::uint64_t pcs = 0;   ///< PCSs written (duplicates included)
+        int regrows = 0;         ///< times the feedback buffer was too small and the pass ran again
+        int rounds = 0;          ///< instances drawn (see pcs_reduce.geom)
+    };
+
+    /// Appends to `out` one (triangle of object 0, triangle of object 1) per
+    /// PCS of the A-buffer's last render, in GPU order (not de-duplicated).
+    /// `max_count` is the deepest pixel's fragment count from the render.
+    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out);
+
+private:
+    Program program_;
+    Buffer feedback_;
+    std::size_t capacity_ = 0;  ///< PCSs the feedback buffer holds
+    Query generated_, written_;
+    Framebuffer framebuffer_;
+    VertexArray empty_array_;
+};
+
+/// PCSs one geometry-shader invocation may emit (GS output limit).
+constexpr int kPcsPerRound = 128;
+
+} // namespace abcd::detail

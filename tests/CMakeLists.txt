@@ -1,0 +1,18 @@
+find_package(Catch2 2 REQUIRED)
+find_package(CGAL REQUIRED)          # exact reference: tests only, never linked into the library
+find_package(nlohmann_json 3 REQUIRED)
+include(Catch)
+
+file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(abcd-tests ${ABCD_TEST_SOURCES})
+target_link_libraries(abcd-tests PRIVATE abcd::abcd Catch2::Catch2 CGAL::CGAL PkgConfig::GMP
+                      PkgConfig::EPOXY nlohmann_json::nlohmann_json)
+# Tests reach internal stages (the A-buffer, the reduction) through lib/src headers.
+target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(abcd-tests PRIVATE -Wall -Wextra)
+target_compile_definitions(abcd-tests PRIVATE
+  ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  ABCD_TESTMODELS_DIR="/usr/share/assimp/models"
+  ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
+add_dependencies(abcd-tests collide)
+catch_discover_tests(abcd-tests)

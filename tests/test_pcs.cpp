@@ -1,0 +1,111 @@
+// The transform-feedback reduction against a CPU reduction of the same A-buffer.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "abuffer.hpp"
+#include "gl_fixture.hpp"
+#include "pcs.hpp"
+
+using namespace abcd;
+using namespace abcd::detail;
+
+namespace {
+
+std::vector<glm::uvec2> cpu_reduce(const std::vector<std::vector<Fragment>>& pixels, float eps)
+{
+    std::vector<glm::uvec2> out;
+    for (const auto& fragments : pixels)
+        for (std::size_t i = 0; i < fragments.size(); ++i)
+            for (std::size_t j = i + 1; j < fragments.size(); ++j) {
+                const Fragment& a = fragments[i];
+                const Fragment& b = fragments[j];
+                if (((a.id ^ b.id) & kObjectBit) == 0) continue;
+                if (b.lo > a.hi + eps || b.hi < a.lo - eps) continue;
+                out.push_back((a.id & kObjectBit) == 0 ? glm::uvec2(a.id, b.id & ~kObjectBit)
+                                                       : glm::uvec2(b.id, a.id & ~kObjectBit));
+            }
+    return out;
+}
+
+void sort_pairs(std::vector<glm::uvec2>& pairs)
+{
+    std::sort(pairs.begin(), pairs.end(),
+              [](const glm::uvec2& l, const glm::uvec2& r) { return l.x != r.x ? l.x < r.x : l.y < r.y; });
+}
+
+View cell_view(int width, int height, double depth)
+{
+    View view;
+    view.width = width;
+    view.height = height;
+    view.depth = depth;
+    return view;
+}
+
+} // namespace
+
+TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs]")
+{
+    test::context();
+    ABuffer abuffer;
+    PcsReducer reducer;
+    const int W = 48, H = 40;
+    const double depth = 4.0;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> pos(-4.0, W + 4.0), z(0.0, depth), offset(-6.0, 6.0);
+    std::vector<SurfaceVertex> vertices;
+    for (std::uint32_t t = 0; t < 600; ++t) {
+        const double x = pos(rng), y = pos(rng);
+        const std::uint32_t id = t | (t % 3 == 0 ? kObjectBit : 0u);
+        vertices.push_back({float(x), float(y), float(z(rng)), id});
+        vertices.push_back({float(x + offset(rng)), float(y + offset(rng)), float(z(rng)), id});
+        vertices.push_back({float(x + offset(rng)), float(y + offset(rng)), float(z(rng)), id});
+    }
+    for (bool slope : {false, true}) {
+        for (float eps : {0.0f, 0.05f, 0.5f}) {
+            const auto report = abuffer.render(cell_view(W, H, depth), vertices, slope, 64);
+            REQUIRE(report.overflowed_pixels == 0);
+            std::vector<glm::uvec2> gpu;
+            const auto reduced = reducer.reduce(abuffer, report.max_count, eps, gpu);
+            auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
+            INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
+            CHECK(reduced.pcs == gpu.size());
+            sort_pairs(gpu);
+            sort_pairs(cpu);
+            if (slope || eps > 0.0f) CHECK(cpu.size() > 10);  // point depths never tie exactly
+            CHECK(gpu == cpu);
+        }
+    }
+}
+
+TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback buffer, lose nothing",
+          "[pcs]")
+{
+    test::context();
+    ABuffer abuffer;
+    PcsReducer reducer;
+    const int W = 40, H = 40;
+    const int layers = 24;  // 12 x 12 = 144 cross pairs a pixel: two rounds of 128
+    std::vector<SurfaceVertex> vertices;
+    for (int l = 0; l < layers; ++l) {
+        const std::uint32_t id = static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u);
+        const float d = 0.01f * static_cast<float>(l);
+        vertices.push_back({-5, -5, d, id});
+        vertices.push_back({3 * W, -5, d, id});
+        vertices.push_back({-5, 3 * H, d, id});
+    }
+    const auto report = abuffer.render(cell_view(W, H, 1.0), vertices, false, 64);
+    REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
+    std::vector<glm::uvec2> gpu;
+    const auto reduced = reducer.reduce(abuffer, report.max_count, 1.0f, gpu);
+    CHECK(reduced.rounds == 2);
+    CHECK(reduced.regrows >= 1);  // 230,400 PCSs outgrow the first 65,536
+    CHECK(gpu.size() == static_cast<std::size_t>(W * H * 144));
+    auto cpu = cpu_reduce(abuffer.read_fragments(), 1.0f);
+    sort_pairs(gpu);
+    sort_pairs(cpu);
+    CHECK(gpu == cpu);
+}
