@@ -51,7 +51,7 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
 nlohmann::json stats_json(const abcd::Stats& s)
 {
     return {
-        {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
+        {"views", s.views}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
         {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
         {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
         {"overflowed_pixels", s.overflowed_pixels}, {"complete", s.complete()}, {"pcs", s.pcs},
@@ -68,13 +68,13 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     const abcd::Stats& s = result.stats;
     std::printf("%s (%zu triangles) against %s (%zu triangles) on %s\n", name_a.c_str(), a.triangles.size(),
                 name_b.c_str(), b.triangles.size(), context.renderer().c_str());
-    if (s.width == 0) {
+    if (s.views == 0) {
         std::printf("no overlap of bounding boxes in the region of interest: no collision\n");
         return;
     }
     static const char* axes[] = {"x", "y", "z"};
-    std::printf("A-buffer %dx%d along %s, %d pass%s of %d samples, %llu fragments (deepest pixel %u)%s\n",
-                s.width, s.height, axes[s.axis], s.passes, s.passes == 1 ? "" : "es", s.samples,
+    std::printf("%d view%s, A-buffer %dx%d along %s, %d pass%s of %d samples, %llu fragments (deepest pixel %u)%s\n",
+                s.views, s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], s.passes, s.passes == 1 ? "" : "es", s.samples,
                 static_cast<unsigned long long>(s.fragments), s.max_depth_complexity,
                 s.complete() ? "" : ", SOME PIXELS OVERFLOWED");
     std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n",
@@ -108,6 +108,8 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"fast", "conservative"}));
     app.add_option("--axis", axis, "view axis: auto, x, y or z")->capture_default_str()
         ->check(CLI::IsMember({"auto", "x", "y", "z"}));
+    app.add_option("--views", options.views, "1: one view (along --axis); 3: along x, y and z")
+        ->capture_default_str()->check(CLI::IsMember({1, 3}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--translate-b", translate, "move B by X,Y,Z (after --rotate-b)");

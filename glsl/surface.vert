@@ -1,13 +1,35 @@
-// Surface buffering: vertices arrive in window pixels (x, y) and world depth,
-// already relative to the ROI; the geometry shader does the real work.
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in uint a_id;
+// Surface buffering, per pass: draws the triangles that surface_setup.comp
+// prepared, three vertices each from gl_VertexID, with flat copies of the
+// original triangle for the fragment shader.
+struct Triangle {
+    vec2 corner[3];
+    vec2 p[3];
+    vec4 plane;
+    vec2 range;
+    uint id;
+    uint pad;
+};
+layout(std430, binding = 3) readonly buffer Triangles { Triangle triangles[]; };
 
-out vec3 v_position;
-flat out uint v_id;
+uniform vec2 u_viewport_origin; // window position of the viewport's corner (the guard band)
+uniform vec2 u_viewport_size;
+
+flat out uint g_id;
+flat out vec2 g_p0;
+flat out vec2 g_p1;
+flat out vec2 g_p2;
+flat out vec3 g_plane;
+flat out vec2 g_range;
 
 void main()
 {
-    v_position = a_position;
-    v_id = a_id;
+    const int t = gl_VertexID / 3;
+    const vec2 corner = triangles[t].corner[gl_VertexID % 3];
+    gl_Position = vec4((corner - u_viewport_origin) / u_viewport_size * 2.0 - 1.0, 0.0, 1.0);
+    g_id = triangles[t].id;
+    g_p0 = triangles[t].p[0];
+    g_p1 = triangles[t].p[1];
+    g_p2 = triangles[t].p[2];
+    g_plane = triangles[t].plane.xyz;
+    g_range = triangles[t].range;
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <glm/common.hpp>
+#include <glm/vec2.hpp>
 
 #include "abcd/error.hpp"
 
@@ -14,6 +15,8 @@ namespace abcd::detail {
 
 namespace {
 
+// sizeof the std430 Triangle of surface_setup.comp: vec2[3], vec2[3], vec4, vec2, uint, uint.
+constexpr std::size_t kTriangleSetupBytes = 80;
 // Samples of one pixel: stencil routing needs a distinct stencil value per
 // sample and a sample-mask word to address them, so 8 at most.
 constexpr int kMaxSamples = 8;
@@ -95,22 +98,15 @@ ABuffer::ABuffer()
     max_viewport_ = std::min(dims[0], dims[1]);
 
     stencil_program_ = link_program("abcd stencil init", {"fullscreen.vert", "stencil_init.frag"});
-    surface_program_ = link_program("abcd surface", {"surface.vert", "surface.geom", "surface.frag"});
+    setup_program_ = link_program("abcd triangle setup", {"surface_setup.comp"});
+    surface_program_ = link_program("abcd surface", {"surface.vert", "surface.frag"});
     dump_program_ = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
     stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
 
     framebuffer_ = make_framebuffer("abcd A-buffer");
     totals_ = make_buffer("abcd fragment totals");
     glNamedBufferStorage(totals_.id(), 2 * sizeof(std::uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
-    vertices_ = make_buffer("abcd surface vertices");
-    vertex_array_ = make_vertex_array("abcd surface vertices");
     empty_array_ = make_vertex_array("abcd attribute-less draws");
-    glVertexArrayAttribFormat(vertex_array_.id(), 0, 3, GL_FLOAT, GL_FALSE, offsetof(SurfaceVertex, x));
-    glVertexArrayAttribIFormat(vertex_array_.id(), 1, 1, GL_UNSIGNED_INT, offsetof(SurfaceVertex, id));
-    glVertexArrayAttribBinding(vertex_array_.id(), 0, 0);
-    glVertexArrayAttribBinding(vertex_array_.id(), 1, 0);
-    glEnableVertexArrayAttrib(vertex_array_.id(), 0);
-    glEnableVertexArrayAttrib(vertex_array_.id(), 1);
     check_errors("A-buffer set-up");
 }
 
@@ -184,16 +180,17 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
     reserve(width_, height_, 1);
 
-    const std::size_t bytes = vertices.size_bytes();
-    if (bytes > vertex_capacity_) {
-        vertex_capacity_ = std::max(bytes, 2 * vertex_capacity_);
+    const std::size_t triangles = vertices.size() / 3;
+    if (triangles > triangle_capacity_) {
+        triangle_capacity_ = std::max(triangles, 2 * triangle_capacity_);
         vertices_ = make_buffer("abcd surface vertices");
-        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(vertex_capacity_), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-        glVertexArrayVertexBuffer(vertex_array_.id(), 0, vertices_.id(), 0, sizeof(SurfaceVertex));
+        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(SurfaceVertex)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+        triangles_ = make_buffer("abcd triangle setup");
+        glNamedBufferStorage(triangles_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * kTriangleSetupBytes),
+                             nullptr, 0);
     }
-    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(bytes), vertices.data());
-
+    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
     const GLuint zero = 0;
     glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     glClearNamedBufferData(totals_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
@@ -214,13 +211,25 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     glEnable(GL_STENCIL_TEST);
     glStencilMask(0xFF);
 
+    const GLuint setup = setup_program_.id();
+    const glm::vec2 band_lo(static_cast<float>(1 - guard));
+    const glm::vec2 band_hi(static_cast<float>(width_ + guard - 1), static_cast<float>(height_ + guard - 1));
+    glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles));
+    glProgramUniform2f(setup, uniform(setup, "u_band_lo"), band_lo.x, band_lo.y);
+    glProgramUniform2f(setup, uniform(setup, "u_band_hi"), band_hi.x, band_hi.y);
+    glProgramUniform2f(setup, uniform(setup, "u_cell"), static_cast<float>(width_), static_cast<float>(height_));
+    glProgramUniform1f(setup, uniform(setup, "u_depth"), static_cast<float>(view.depth));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vertices_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangles_.id());
+    glUseProgram(setup);
+    glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+
     const GLuint program = surface_program_.id();
     glProgramUniform2f(program, uniform(program, "u_viewport_origin"), static_cast<float>(-guard),
                        static_cast<float>(-guard));
     glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard),
                        static_cast<float>(height_ + 2 * guard));
-    glProgramUniform2f(program, uniform(program, "u_cell"), static_cast<float>(width_),
-                       static_cast<float>(height_));
     glProgramUniform1f(program, uniform(program, "u_depth"), static_cast<float>(view.depth));
     glProgramUniform1i(program, uniform(program, "u_slope_aware"), slope_aware ? 1 : 0);
     glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
@@ -233,7 +242,7 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
         init_stencil(pass);
         glUseProgram(program);
         glProgramUniform1i(program, uniform(program, "u_count"), pass == 0 ? 1 : 0);
-        glBindVertexArray(vertex_array_.id());
+        glBindVertexArray(empty_array_.id());
         glStencilFunc(GL_EQUAL, 2, 0xFF);
         glStencilOp(GL_DECR, GL_DECR, GL_DECR);
         glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));

@@ -71,7 +71,8 @@ public:
         std::uint64_t overflowed_pixels = 0;
     };
 
-    /// Renders `vertices` (triangles) into a width x height cell: pass 0
+    /// Renders `vertices` (triangles) into a width x height cell: one
+    /// compute dispatch prepares the triangles (surface_setup.comp), pass 0
     /// counts every pixel's fragments, then as many passes as the deepest
     /// pixel needs, up to `max_passes`. Needs one read-back (the deepest
     /// count) after pass 0, and one more only when pixels overflowed.
@@ -105,12 +106,12 @@ private:
     int width_ = 0, height_ = 0, passes_ = 0;
     int capacity_width_ = 0, capacity_height_ = 0, capacity_layers_ = 0;
 
-    Program stencil_program_, surface_program_, dump_program_, stencil_dump_program_;
+    Program stencil_program_, setup_program_, surface_program_, dump_program_, stencil_dump_program_;
     Texture colour_, counts_, stencil_;
     Framebuffer framebuffer_;
-    Buffer vertices_, totals_;
-    std::size_t vertex_capacity_ = 0;
-    VertexArray vertex_array_, empty_array_;
+    Buffer vertices_, triangles_, totals_;
+    std::size_t triangle_capacity_ = 0;
+    VertexArray empty_array_;
 };
 
 } // namespace abcd::detail

@@ -3,7 +3,9 @@
 #include "abcd/detector.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "abcd/error.hpp"
@@ -25,6 +27,7 @@ void Options::validate() const
     if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
         throw Error("option axis has an unknown value");
+    if (views != 1 && views != 3) throw Error("option views=" + std::to_string(views) + " must be 1 or 3");
 }
 
 namespace {
@@ -94,56 +97,65 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     const auto world_a = to_world(a, pose_a);
     const auto world_b = to_world(b, pose_b);
     const auto roi0 = detail::overlap(detail::bounds(world_a), detail::bounds(world_b));
-    if (!roi0) {
-        stats.broadphase_ms = stats.total_ms = ms_since(start);
-        return result;
-    }
-    const double eps = options.eps.value_or(detail::make_view(*roi0, options.resolution, options.axis).pixel);
-    const detail::Aabb roi = roi0->grown(eps);
-    const detail::View view = detail::make_view(roi, options.resolution, options.axis);
-    stats.eps = eps;
-    stats.pixel_size = view.pixel;
-    stats.axis = view.axis;
-
-    auto& vertices = impl_->vertices;
-    vertices.clear();
-    const std::size_t in_a = detail::append_surface(world_a, a.triangles, roi, view, 0, vertices);
-    const std::size_t in_b = detail::append_surface(world_b, b.triangles, roi, view, detail::kObjectBit, vertices);
-    stats.triangles_rendered = in_a + in_b;
     stats.broadphase_ms = ms_since(start);
-    if (in_a == 0 || in_b == 0) {
+    if (!roi0) {
         stats.total_ms = ms_since(start);
         return result;
     }
-    stats.width = view.width;
-    stats.height = view.height;
-
-    // Surface buffering and PCS reduction on the GPU, timed by timestamps.
-    const auto gpu_start = Clock::now();
-    glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
-    const auto surface = impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes);
-    glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
-    stats.passes = surface.passes;
-    stats.fragments = surface.fragments;
-    stats.fragments_captured = surface.captured;
-    stats.max_depth_complexity = surface.max_count;
-    stats.overflowed_pixels = surface.overflowed_pixels;
-    if (!stats.complete())
-        log(LogLevel::Warning, std::to_string(stats.overflowed_pixels) + " pixels hold more than " +
-                                   std::to_string(impl_->abuffer.capacity()) +
-                                   " fragments (max_passes reached): some PCSs may be missed");
+    const glm::dvec3 extent0 = roi0->extent();
+    const double eps = options.eps.value_or(std::max({extent0.x, extent0.y, extent0.z}) / options.resolution);
+    const detail::Aabb roi = roi0->grown(eps);
+    stats.eps = eps;
 
     auto& pcs = impl_->pcs;
     pcs.clear();
-    const auto reduction = impl_->reducer.reduce(impl_->abuffer, surface.max_count, static_cast<float>(eps), pcs);
-    glQueryCounter(impl_->timestamps[2].id(), GL_TIMESTAMP);
-    stats.pcs = reduction.pcs;
-    stats.feedback_regrows = reduction.regrows;
-    GLuint64 t[3] = {0, 0, 0};
-    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(impl_->timestamps[i].id(), GL_QUERY_RESULT, &t[i]);
-    stats.gpu_surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
-    stats.gpu_pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
-    stats.gpu_wall_ms = ms_since(gpu_start);
+    const Axis one[] = {options.axis};
+    const Axis three[] = {Axis::X, Axis::Y, Axis::Z};
+    const std::span<const Axis> axes = options.views == 3 ? std::span<const Axis>(three) : std::span<const Axis>(one);
+    for (const Axis axis : axes) {
+        const auto view_start = Clock::now();
+        const detail::View view = detail::make_view(roi, options.resolution, axis);
+        auto& vertices = impl_->vertices;
+        vertices.clear();
+        const std::size_t in_a = detail::append_surface(world_a, a.triangles, roi, view, 0, vertices);
+        const std::size_t in_b = detail::append_surface(world_b, b.triangles, roi, view, detail::kObjectBit, vertices);
+        stats.broadphase_ms += ms_since(view_start);
+        // No triangle of one mesh reaches into the ROI: nothing can collide.
+        if (in_a == 0 || in_b == 0) break;
+        if (stats.views++ == 0) {
+            stats.triangles_rendered = in_a + in_b;
+            stats.width = view.width;
+            stats.height = view.height;
+            stats.axis = view.axis;
+            stats.pixel_size = view.pixel;
+        }
+
+        // Surface buffering and PCS reduction on the GPU, timed by timestamps.
+        const auto gpu_start = Clock::now();
+        glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
+        const auto surface = impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes);
+        glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
+        stats.passes += surface.passes;
+        stats.fragments += surface.fragments;
+        stats.fragments_captured += surface.captured;
+        stats.max_depth_complexity = std::max(stats.max_depth_complexity, surface.max_count);
+        stats.overflowed_pixels += surface.overflowed_pixels;
+        if (surface.overflowed_pixels > 0)
+            log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) + " pixels hold more than " +
+                                       std::to_string(impl_->abuffer.capacity()) +
+                                       " fragments (max_passes reached): some PCSs may be missed");
+
+        const auto reduction =
+            impl_->reducer.reduce(impl_->abuffer, surface.max_count, static_cast<float>(eps), pcs);
+        glQueryCounter(impl_->timestamps[2].id(), GL_TIMESTAMP);
+        stats.pcs += reduction.pcs;
+        stats.feedback_regrows += reduction.regrows;
+        GLuint64 t[3] = {0, 0, 0};
+        for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(impl_->timestamps[i].id(), GL_QUERY_RESULT, &t[i]);
+        stats.gpu_surface_ms += static_cast<double>(t[1] - t[0]) * 1e-6;
+        stats.gpu_pcs_ms += static_cast<double>(t[2] - t[1]) * 1e-6;
+        stats.gpu_wall_ms += ms_since(gpu_start);
+    }
 
     const auto narrow_start = Clock::now();
     stats.pcs_unique = detail::narrow_phase(pcs, world_a, a.triangles, world_b, b.triangles, result);

@@ -75,6 +75,7 @@ struct PredicateStats {
     std::uint64_t orient3d_gmp = 0;   ///< ... of which needed GMP (differences not exact)
     std::uint64_t orient2d_exact = 0;
     std::uint64_t orient2d_gmp = 0;
+    std::uint64_t crossing_exact = 0; ///< crossing parameters computed exactly (ill-conditioned)
 };
 PredicateStats predicate_stats();
 
@@ -97,21 +98,28 @@ public:
     /// Exact sign of det(b - a, c - a, d - a): +1 when d lies on the side the
     /// normal (b - a) x (c - a) points to, -1 on the other side, 0 on the plane.
     int operator()(const glm::dvec3& d) const {
-        const glm::dvec3 w = d - a_;
-        const double det = w.x * m_.x + w.y * m_.y + w.z * m_.z;
-        const double ax = std::fabs(w.x), ay = std::fabs(w.y), az = std::fabs(w.z);
-        const double perm = ax * mabs_.x + ay * mabs_.y + az * mabs_.z;
-        const double err = kO3dErrBound * perm + kUnderflowGuard * (1.0 + ax + ay + az);
+        double err;
+        const double det = value(d, err);
         if (det > err) return 1;
         if (-det > err) return -1;
         return orient3d_exact(a_, b_, c_, d);
     }
 
-    /// The filter's double value of the determinant: (b - a) x (c - a) . (d - a).
-    double approx(const glm::dvec3& d) const {
+    /// The filter's double value of det(b - a, c - a, d - a) and in `err` a
+    /// rigorous bound on its error.
+    double value(const glm::dvec3& d, double& err) const {
         const glm::dvec3 w = d - a_;
-        return w.x * m_.x + w.y * m_.y + w.z * m_.z;
+        const double det = w.x * m_.x + w.y * m_.y + w.z * m_.z;
+        const double ax = std::fabs(w.x), ay = std::fabs(w.y), az = std::fabs(w.z);
+        const double perm = ax * mabs_.x + ay * mabs_.y + az * mabs_.z;
+        err = kO3dErrBound * perm + kUnderflowGuard * (1.0 + ax + ay + az);
+        return det;
     }
+
+    /// Where segment x-y crosses the plane, as the parameter t of x + t (y - x),
+    /// for x and y strictly on opposite sides: computed in doubles when that is
+    /// accurate to 2^-40, exactly (then rounded) when not.
+    double crossing(const glm::dvec3& x, const glm::dvec3& y) const;
 
     /// The double normal (b - a) x (c - a).
     const glm::dvec3& normal() const { return m_; }
@@ -130,16 +138,27 @@ inline int orient3d(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& 
     return PlaneOrient(a, b, c)(d);
 }
 
-/// Exact sign of det(b - a, c - a): +1 when a, b, c turn counterclockwise.
-inline int orient2d(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+/// The filter's double value of det(b - a, c - a) and in `err` a rigorous bound on its error.
+inline double orient2d_value(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, double& err) {
     const double acx = a.x - c.x, bcx = b.x - c.x;
     const double acy = a.y - c.y, bcy = b.y - c.y;
     const double l = acx * bcy, r = acy * bcx;
-    const double det = l - r;
-    const double err = kO2dErrBound * (std::fabs(l) + std::fabs(r)) + kUnderflowGuard;
+    err = kO2dErrBound * (std::fabs(l) + std::fabs(r)) + kUnderflowGuard;
+    return l - r;
+}
+
+/// Exact sign of det(b - a, c - a): +1 when a, b, c turn counterclockwise.
+inline int orient2d(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+    double err;
+    const double det = orient2d_value(a, b, c, err);
     if (det > err) return 1;
     if (-det > err) return -1;
     return orient2d_exact(a, b, c);
 }
+
+/// Where segment x-y crosses the line a-b (x and y strictly on opposite
+/// sides), as the parameter t of x + t (y - x): in doubles when that is
+/// accurate to 2^-40, exactly (then rounded) when not.
+double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& x, const glm::dvec2& y);
 
 } // namespace abcd::detail

@@ -22,9 +22,10 @@ double diff_of_products(double a, double b, double c, double d)
 
 // Zero area: the cross product of the two edge vectors is the zero vector.
 // The edge vectors are differences of floats computed in double (exact unless
-// the coordinates span more than ~29 binades), and each component of the
-// cross product is zero exactly when its true value is, so for all practical
-// meshes this is the exact predicate "the three corners are collinear".
+// two coordinates differ in magnitude by a factor of more than about 2^28),
+// and each component of the cross product is zero exactly when its true value
+// is, so for all practical meshes this is the exact predicate "the three
+// corners are collinear".
 // Keep in step with the copy in mesh_io.cpp, which counts the degenerate
 // triangles of loaded meshes.
 bool zero_area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c)

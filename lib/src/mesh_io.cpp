@@ -15,6 +15,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
@@ -23,6 +24,7 @@
 #include <string>
 #include <system_error>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -167,6 +169,13 @@ OffHeader read_off_header(const fs::path& path)
     return h;
 }
 
+std::string number(float v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", double(v));
+    return buf;
+}
+
 std::string lowercase_extension(const fs::path& path)
 {
     std::string ext = path.extension().string();
@@ -202,9 +211,11 @@ std::vector<Transform> mesh_transforms(const aiScene& scene)
         aiMatrix4x4 parent;
     };
     std::vector<Item> stack{{scene.mRootNode, aiMatrix4x4()}};
+    std::unordered_set<const aiNode*> visited; // a malformed graph with a cycle must not hang
     while (!stack.empty()) {
         const Item item = stack.back();
         stack.pop_back();
+        if (!visited.insert(item.node).second) continue;
         const aiMatrix4x4 global = item.parent * item.node->mTransformation;
         for (unsigned i = 0; i < item.node->mNumMeshes; ++i) {
             const unsigned m = item.node->mMeshes[i];
@@ -323,6 +334,9 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     // Files without meshes (a skeleton, an animation) must not turn into a
     // mesh of bone sticks.
     importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    // The file's axes: no rotation of Z-up Collada files to Y-up. (Its unit
+    // is still applied: assimp 5.2 has no switch for that.)
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
     const aiScene* scene = nullptr;
     try {
         scene = importer.ReadFile(where, 0);
@@ -338,10 +352,12 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     // before anything dereferences it.
     LoadReport r;
     r.meshes = scene->mNumMeshes;
+    std::uint64_t file_vertices = 0;
     if (r.meshes > 0 && !scene->mMeshes) throw fail("malformed scene (no mesh array)");
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* mesh = scene->mMeshes[m];
         if (!mesh) throw fail("malformed scene (mesh " + std::to_string(m) + " is missing)");
+        file_vertices += mesh->mNumVertices;
         if (mesh->mNumFaces > 0 && !mesh->mFaces) throw fail("malformed mesh " + std::to_string(m) + " (no faces)");
         if (mesh->mNumVertices > 0 && !mesh->mVertices) {
             throw fail("malformed mesh " + std::to_string(m) + " (no vertex positions)");
@@ -427,7 +443,11 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
             return remap[v] = it->second;
         };
         const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-            out.triangles.emplace_back(vertex(a), vertex(b), vertex(c));
+            // One statement each: new positions are numbered in corner order.
+            const std::uint32_t va = vertex(a);
+            const std::uint32_t vb = vertex(b);
+            const std::uint32_t vc = vertex(c);
+            out.triangles.emplace_back(va, vb, vc);
         };
 
         if (!original[m]) { // untouched by assimp's post-processing: the file's faces
@@ -498,12 +518,26 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
 
     if (out.triangles.empty()) {
         throw fail("the file holds no triangles (" + std::to_string(r.meshes) + " meshes, " +
-                   std::to_string(r.points_and_lines) + " points and lines)");
+                   std::to_string(file_vertices) + " vertices, " + std::to_string(r.points_and_lines) +
+                   " point and line primitives)");
+    }
+    // Name a bad coordinate by its triangle, which follows the file's faces
+    // (positions are numbered by first use, which means little to a reader).
+    for (std::size_t t = 0; t < out.triangles.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec3& p = out.positions[out.triangles[t][k]];
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+                const bool nan = std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z);
+                throw fail("triangle " + std::to_string(t) + " has a corner with " +
+                           (nan ? "a NaN" : "an infinite") + " coordinate (" + number(p.x) + ", " + number(p.y) +
+                           ", " + number(p.z) + ")");
+            }
+        }
     }
     for (const glm::uvec3& t : out.triangles) {
         if (zero_area(out.positions[t.x], out.positions[t.y], out.positions[t.z])) ++r.degenerate_triangles;
     }
-    validate(out, where);
+    validate(out, where); // what is left: every triangle degenerate
     if (report) *report = r;
     return out;
 }

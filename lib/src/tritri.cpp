@@ -56,8 +56,6 @@ inline dvec2 drop(const dvec3& p, int axis) {
     }
 }
 
-inline double cross2(const dvec2& u, const dvec2& v) { return u.x * v.y - u.y * v.x; }
-
 /// The point of segment x-y at parameter t in [0, 1], interpolated from the
 /// nearer end (better precision next to that end).
 inline dvec3 lerp(const dvec3& x, const dvec3& y, double t) {
@@ -65,14 +63,14 @@ inline dvec3 lerp(const dvec3& x, const dvec3& y, double t) {
     return t <= 0.5 ? x + t * (y - x) : y + (1.0 - t) * (x - y);
 }
 
-/// Where segment x-y meets a plane, given the exact signs sx, sy of x and y
-/// against it (opposite or zero) and double values dx, dy proportional to
-/// their signed distances. Exact when an end is on the plane.
-inline dvec3 plane_crossing(const dvec3& x, const dvec3& y, int sx, int sy, double dx, double dy) {
+/// Where segment x-y meets the plane, given the exact signs sx, sy of x and y
+/// against it (opposite, or one zero). Exact when an end is on the plane; else
+/// the crossing parameter is accurate to 2^-40 (exact arithmetic where the
+/// double one is ill-conditioned: nearly parallel planes).
+inline dvec3 plane_crossing(const PlaneOrient& plane, const dvec3& x, const dvec3& y, int sx, int sy) {
     if (sx == 0) return x;
     if (sy == 0) return y;
-    const double den = dx - dy;
-    return lerp(x, y, den != 0.0 ? dx / den : 0.5);
+    return lerp(x, y, plane.crossing(x, y));
 }
 
 /// A coordinate axis along which the projection of a, b, c is a proper
@@ -241,11 +239,7 @@ void flat_chord(const Flat& a, const Flat& b, Segment* seg) {
             if (s0 == 0 || s0 != -s1) continue;
             const int t0 = orient2d(b.v[j], b.v[j1], a.v[i]), t1 = orient2d(b.v[j], b.v[j1], a.v[i1]);
             if (t0 == 0 || t0 != -t1) continue;
-            const dvec2 e = b.v[j1] - b.v[j];
-            const double d0 = std::fabs(cross2(e, a.v[i] - b.v[j]));
-            const double d1 = std::fabs(cross2(e, a.v[i1] - b.v[j]));
-            const double den = d0 + d1;
-            pts[n++] = lerp(a.w[i], a.w[i1], den > 0.0 ? d0 / den : 0.5);
+            pts[n++] = lerp(a.w[i], a.w[i1], line_crossing(b.v[j], b.v[j1], a.v[i], a.v[i1]));
         }
     }
     diameter(pts, n, seg);
@@ -306,7 +300,7 @@ bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
         const int e2 = orient3d(b.v[0], b.v[1], a.v[2], a.v[0]);
         if ((e0 > 0 || e1 > 0 || e2 > 0) && (e0 < 0 || e1 < 0 || e2 < 0)) return false;
         if (seg)
-            set_point(seg, plane_crossing(b.v[0], b.v[1], o0, o1, plane.approx(b.v[0]), plane.approx(b.v[1])));
+            set_point(seg, plane_crossing(plane, b.v[0], b.v[1], o0, o1));
         return true;
     }
     if (a.n == 2) {
@@ -401,19 +395,16 @@ bool crossing_planes(const dvec3 p[3], const dvec3 q[3], const int sp[3], const 
     // sign(t(j2) - t(i)) = orient3d(a, b, a2, c2).
     const int sa = sp[ip[0]], sb = sp[ip[1]], sc = sp[ip[2]];
     const int sa2 = sq[iq[0]], sb2 = sq[iq[1]], sc2 = sq[iq[2]];
-    const double da = pq.approx(a);
     const bool lower_is_j = orient3d(a, c, a2, b2) <= 0;
     const bool upper_is_i = orient3d(a, b, a2, c2) >= 0;
-    const dvec3 lower = lower_is_j ? plane_crossing(a, c, sa, sc, da, pq.approx(c))
-                                   : plane_crossing(a2, b2, sa2, sb2, pp.approx(a2), pp.approx(b2));
+    const dvec3 lower = lower_is_j ? plane_crossing(pq, a, c, sa, sc) : plane_crossing(pp, a2, b2, sa2, sb2);
     dvec3 upper;
     if (lower_is_j && !upper_is_i && oj == 0) // t(j) == t(j2)
         upper = lower;
     else if (!lower_is_j && upper_is_i && oi == 0) // t(i2) == t(i)
         upper = lower;
     else
-        upper = upper_is_i ? plane_crossing(a, b, sa, sb, da, pq.approx(b))
-                           : plane_crossing(a2, c2, sa2, sc2, pp.approx(a2), pp.approx(c2));
+        upper = upper_is_i ? plane_crossing(pq, a, b, sa, sb) : plane_crossing(pp, a2, c2, sa2, sc2);
     *seg = {lower, upper};
     return true;
 }

@@ -46,9 +46,13 @@ struct LoadReport {
 /// ...). Face order is kept: for a file of triangles only, triangle i is the
 /// i-th face of the file (several meshes: concatenated in file order); a
 /// polygon becomes consecutive triangles in its place. Vertices at identical
-/// positions are merged so that adjacency (self-collision) is visible.
-/// Throws abcd::Error for an unreadable or malformed file, or one that holds
-/// no triangle; the result passes `validate`.
+/// positions (bit for bit, with +0 == -0) are merged so that adjacency
+/// (self-collision) is visible; positions are numbered in order of first use
+/// and vertices of no triangle are left out. Each mesh is placed by the global
+/// transform of the first scene node that references it (identity for OBJ,
+/// PLY, STL, OFF). Throws abcd::Error for an unreadable or malformed file, or
+/// one that holds no triangle; the result passes `validate`. `report` is
+/// written only on success. See docs/meshes.md.
 Mesh load_mesh(const std::filesystem::path& path, LoadReport* report = nullptr);
 
 } // namespace abcd

@@ -21,8 +21,9 @@ struct Options {
     int resolution = 128;
 
     /// Depth threshold in world units: two fragments of one pixel form a PCS
-    /// when their depths are closer than this. Unset: one pixel's side in the
-    /// ROI, which scales with the scene and the resolution.
+    /// when their depths are closer than this. Unset: one pixel, i.e. the
+    /// ROI's longest side / resolution, which scales with the scene and the
+    /// resolution (docs/accuracy.md has the measurements behind it).
     std::optional<double> eps;
 
     /// Widens each fragment's depth by half its depth change across the
@@ -37,8 +38,14 @@ struct Options {
     /// complexity 64 at K = 4. The 8-bit stencil caps it at (253 / K).
     int max_passes = 16;
 
-    /// View direction of the A-buffer.
+    /// View direction of the A-buffer (with views == 1).
     Axis axis = Axis::Auto;
+
+    /// 1: one A-buffer along `axis`, the paper's method. 3: one along each of
+    /// x, y and z, PCSs united: a pair whose intersection no pixel centre
+    /// sees in one view is often seen in another, for three times the GPU
+    /// work. (Measured on a deep interpenetration at 128: docs/accuracy.md.)
+    int views = 1;
 
     /// Throws abcd::Error naming the first option out of range.
     void validate() const;

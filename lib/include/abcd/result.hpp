@@ -26,7 +26,10 @@ struct Segment {
 
 struct Stats {
     // Sizes: every buffer that could fill up says how full it was.
-    int width = 0, height = 0;        ///< A-buffer cell in pixels (0: no ROI, no GPU work)
+    // With several views, sizes and times add up over them and width,
+    // height and axis are the first view's.
+    int views = 0;                    ///< A-buffers rendered (0: no ROI, no GPU work)
+    int width = 0, height = 0;        ///< A-buffer cell in pixels
     int axis = -1;                    ///< view axis 0/1/2 (x/y/z), -1 without a ROI
     int samples = 0;                  ///< K, fragments per pixel per pass
     int passes = 0;                   ///< stencil-routing passes run
@@ -40,10 +43,10 @@ struct Stats {
     std::uint64_t collisions = 0;     ///< pairs that intersect
     int feedback_regrows = 0;         ///< reductions run again with a larger buffer
     double eps = 0.0;                 ///< depth threshold used, world units
-    double pixel_size = 0.0;          ///< world units per pixel
+    double pixel_size = 0.0;          ///< world units per pixel (first view)
 
     // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
-    double broadphase_ms = 0.0;       ///< AABBs, ROI, triangle selection and upload
+    double broadphase_ms = 0.0;       ///< AABBs, ROI and the selection of triangles in it (CPU)
     double gpu_surface_ms = 0.0;      ///< stencil initialisation and surface passes
     double gpu_pcs_ms = 0.0;          ///< transform-feedback reduction
     double gpu_wall_ms = 0.0;         ///< wall time of the GPU stages as the CPU saw it (waits, read-backs)

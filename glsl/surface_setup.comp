@@ -1,0 +1,130 @@
+// Surface buffering, once per triangle and query (the passes then only
+// rasterise). Stencil routing needs every fragment to cover all of a pixel's
+// samples or none: a pixel that a triangle covers only partly would decrement
+// only some stencils and break the routing. So each triangle is enlarged
+// until it covers whole pixels, and the fragment shader decides per whole
+// pixel (centre inside the original triangle) from flat copies of the
+// original. Exactly one triangle is drawn per input triangle: strips or fans
+// would split pixels along their inner edges. Done in a compute shader rather
+// than a geometry shader so that the work is not repeated in every pass
+// (llvmpipe spent about 1 us per triangle and pass in a geometry shader).
+layout(local_size_x = 64) in;
+
+struct Vertex {
+    float x, y, depth;   // window pixels, world depth from the ROI's near side
+    uint id;             // triangle ID with the object bit
+};
+struct Triangle {
+    vec2 corner[3];      // the enlarged triangle, window pixels (all zero: culled)
+    vec2 p[3];           // the original, counter-clockwise
+    vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z)
+    vec2 range;          // the triangle's own depth range
+    uint id;
+    uint pad;
+};
+
+layout(std430, binding = 2) readonly buffer Vertices { Vertex vertices[]; };
+layout(std430, binding = 3) writeonly buffer Triangles { Triangle triangles[]; };
+
+uniform uint u_count;           // triangles
+uniform vec2 u_band_lo;         // the guard band: where the viewport ends
+uniform vec2 u_band_hi;
+uniform vec2 u_cell;            // cell size in pixels
+uniform float u_depth;          // ROI depth extent, world units
+
+// Half a pixel square's extent along a unit normal, plus a little so that
+// samples on the enlarged edge are not lost to the rasteriser's tie rule.
+float half_extent(vec2 n)
+{
+    return 0.5 * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
+}
+
+vec2 outward(vec2 a, vec2 b)
+{
+    const vec2 d = normalize(b - a);
+    return vec2(d.y, -d.x); // counter-clockwise triangle: right of the edge is outside
+}
+
+// The corner where the offset lines of edges (n0, c0) and (n1, c1) meet.
+vec2 meet(vec2 n0, float c0, vec2 n1, float c1)
+{
+    const float det = n0.x * n1.y - n0.y * n1.x;
+    return vec2(c0 * n1.y - c1 * n0.y, n0.x * c1 - n1.x * c0) / det;
+}
+
+void cull(uint t)
+{
+    triangles[t].corner[0] = vec2(0.0);
+    triangles[t].corner[1] = vec2(0.0);
+    triangles[t].corner[2] = vec2(0.0);
+}
+
+void main()
+{
+    const uint t = gl_GlobalInvocationID.x;
+    if (t >= u_count) return;
+    const Vertex va = vertices[3u * t], vb = vertices[3u * t + 1u], vc = vertices[3u * t + 2u];
+    vec3 a = vec3(va.x, va.y, va.depth);
+    vec3 b = vec3(vb.x, vb.y, vb.depth);
+    vec3 c = vec3(vc.x, vc.y, vc.depth);
+    const float zmin = min(a.z, min(b.z, c.z));
+    const float zmax = max(a.z, max(b.z, c.z));
+    const vec2 lo = min(a.xy, min(b.xy, c.xy));
+    const vec2 hi = max(a.xy, max(b.xy, c.xy));
+    float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    // Wholly in front of, behind or beside the cell; or edge-on to the view,
+    // where no pixel centre can be inside.
+    if (zmax < 0.0 || zmin > u_depth || any(greaterThan(lo, u_cell)) || any(lessThan(hi, vec2(0.0))) ||
+        area == 0.0) {
+        cull(t);
+        return;
+    }
+    if (area < 0.0) {
+        const vec3 swap = b;
+        b = c;
+        c = swap;
+        area = -area;
+    }
+    const vec2 e1 = b.xy - a.xy;
+    const vec2 e2 = c.xy - a.xy;
+    const vec2 gradient = vec2((b.z - a.z) * e2.y - (c.z - a.z) * e1.y,
+                               (c.z - a.z) * e1.x - (b.z - a.z) * e2.x) / area;
+    triangles[t].p[0] = a.xy;
+    triangles[t].p[1] = b.xy;
+    triangles[t].p[2] = c.xy;
+    triangles[t].plane = vec4(gradient, a.z, 0.0);
+    triangles[t].range = vec2(zmin, zmax);
+    triangles[t].id = va.id;
+
+    // Offset each edge line outwards by half a pixel's extent along its normal.
+    const vec2 n0 = outward(a.xy, b.xy);
+    const vec2 n1 = outward(b.xy, c.xy);
+    const vec2 n2 = outward(c.xy, a.xy);
+    const float c0 = dot(n0, a.xy) + half_extent(n0);
+    const float c1 = dot(n1, b.xy) + half_extent(n1);
+    const float c2 = dot(n2, c.xy) + half_extent(n2);
+    const vec2 qa = meet(n2, c2, n0, c0);
+    const vec2 qb = meet(n0, c0, n1, c1);
+    const vec2 qc = meet(n1, c1, n2, c2);
+
+    // Sharp corners push the enlarged corner far out, and huge triangles
+    // would reach past the guard band: both get a triangle around their
+    // bounding box (clamped to the cell) instead, which the fragment shader
+    // trims back to the original.
+    const float limit = 4.0;
+    const vec2 qlo = min(qa, min(qb, qc));
+    const vec2 qhi = max(qa, max(qb, qc));
+    const bool sharp = distance(qa, a.xy) > limit || distance(qb, b.xy) > limit || distance(qc, c.xy) > limit;
+    const bool outside = any(lessThan(qlo, u_band_lo)) || any(greaterThan(qhi, u_band_hi));
+    if (sharp || outside || any(isnan(qlo)) || any(isnan(qhi))) {
+        const vec2 box_lo = max(lo - 1.0, vec2(-1.0));
+        const vec2 box_hi = min(hi + 1.0, u_cell + 1.0);
+        triangles[t].corner[0] = box_lo;
+        triangles[t].corner[1] = vec2(2.0 * box_hi.x - box_lo.x, box_lo.y);
+        triangles[t].corner[2] = vec2(box_lo.x, 2.0 * box_hi.y - box_lo.y);
+    } else {
+        triangles[t].corner[0] = qa;
+        triangles[t].corner[1] = qb;
+        triangles[t].corner[2] = qc;
+    }
+}

@@ -1,0 +1,130 @@
+// collide, run as a user runs it: design.md's contract of output and exit status.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "abcd/detector.hpp"
+#include "gl_fixture.hpp"
+
+namespace {
+
+struct Run {
+    int status = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path)
+{
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+Run collide(const std::string& arguments, const std::string& environment = "")
+{
+    const std::string out = "abcd-cli-test.out", err = "abcd-cli-test.err";
+    const std::string command =
+        environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
+    const int raw = std::system(command.c_str());
+    Run run;
+    run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    run.out = slurp(out);
+    run.err = slurp(err);
+    std::remove(out.c_str());
+    std::remove(err.c_str());
+    return run;
+}
+
+const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
+
+bool one_line(const std::string& text) { return !text.empty() && text.find('\n') == text.size() - 1; }
+
+} // namespace
+
+TEST_CASE("collide --json prints pairs, segments and stats that match the library", "[cli]")
+{
+    const Run run = collide(bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --json");
+    REQUIRE(run.status == 0);
+    const auto json = nlohmann::json::parse(run.out);
+    const auto& pairs = json.at("pairs");
+    const auto& segments = json.at("segments");
+    REQUIRE(pairs.size() > 50);
+    REQUIRE(segments.size() == pairs.size());
+    CHECK(json.at("stats").at("collisions") == pairs.size());
+    CHECK(json.at("stats").at("complete") == true);
+
+    std::vector<abcd::TrianglePair> listed;
+    for (const auto& pair : pairs) listed.push_back({pair.at(0).get<std::uint32_t>(), pair.at(1).get<std::uint32_t>()});
+    CHECK(std::is_sorted(listed.begin(), listed.end()));
+    CHECK(std::adjacent_find(listed.begin(), listed.end()) == listed.end());
+    for (const auto& segment : segments) {
+        REQUIRE(segment.size() == 2);
+        REQUIRE(segment.at(0).size() == 3);
+    }
+
+    // The same query through the API gives the same pairs.
+    const abcd::Mesh mesh = abcd::load_mesh(bunny);
+    const abcd::Pose pose_b = glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0),
+                                          glm::dvec3(0, 1, 0));
+    abcd::Detector detector(abcd::test::context());
+    const auto result = detector.collide(mesh, abcd::Pose(1.0), mesh, pose_b);
+    CHECK(result.pairs == listed);
+}
+
+TEST_CASE("collide without --json prints a readable summary", "[cli]")
+{
+    const Run run = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64");
+    REQUIRE(run.status == 0);
+    CHECK_THAT(run.out, Catch::Contains("colliding triangle pairs") && Catch::Contains("A-buffer"));
+    const Run apart = collide(bunny + " " + bunny + " --translate-b 100,0,0");
+    REQUIRE(apart.status == 0);
+    CHECK_THAT(apart.out, Catch::Contains("no collision"));
+}
+
+TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
+{
+    const std::string models = ABCD_TESTMODELS_DIR;
+    const struct {
+        std::string arguments, reason;
+    } cases[] = {
+        {"", "A is required"},
+        {bunny, "B is required"},
+        {"/no/such/file.obj " + bunny, "/no/such/file.obj"},
+        {models + "/invalid/malformed.obj " + bunny, "malformed.obj"},
+        {models + "/invalid/empty.obj " + bunny, "empty.obj"},
+        {bunny + " " + bunny + " --resolution 0", "resolution"},
+        {bunny + " " + bunny + " --eps -1", "eps"},
+        {bunny + " " + bunny + " --translate-b 1,2", "translate-b"},
+        {bunny + " " + bunny + " --rotate-b 10,0,0,0", "axis"},
+        {bunny + " " + bunny + " --mode sideways", "mode"},
+        {bunny + " " + bunny + " --no-such-option", "no-such-option"},
+    };
+    for (const auto& c : cases) {
+        INFO("collide " << c.arguments);
+        const Run run = collide(c.arguments);
+        CHECK(run.status == 2);
+        CHECK(one_line(run.err));
+        CHECK_THAT(run.err, Catch::Contains(c.reason));
+        CHECK(run.out.empty());
+    }
+}
+
+TEST_CASE("collide: a machine without OpenGL 4.5 gets a clear error naming what it found", "[cli]")
+{
+    // Mesa caps the version it offers to what this variable says.
+    const Run old = collide(bunny + " " + bunny, "MESA_GL_VERSION_OVERRIDE=4.1 ABCD_PLATFORM=surfaceless");
+    CHECK(old.status == 1);
+    CHECK(one_line(old.err));
+    CHECK_THAT(old.err, Catch::Contains("OpenGL 4.5 core is required") && Catch::Contains("4.1"));
+    const Run wrong = collide(bunny + " " + bunny, "ABCD_PLATFORM=sideways");
+    CHECK(wrong.status == 1);
+    CHECK_THAT(wrong.err, Catch::Contains("ABCD_PLATFORM"));
+}

@@ -1,0 +1,203 @@
+// The whole pipeline on real meshes against the exact CGAL reference.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "abcd/detector.hpp"
+#include "abcd/error.hpp"
+#include "gl_fixture.hpp"
+#include "reference.hpp"
+
+using namespace abcd;
+
+namespace {
+
+const Mesh& mesh(const std::string& path)
+{
+    static std::map<std::string, Mesh> cache;
+    auto it = cache.find(path);
+    if (it == cache.end()) it = cache.emplace(path, load_mesh(path)).first;
+    return it->second;
+}
+
+std::string data(const char* name) { return std::string(ABCD_DATA_DIR) + "/" + name; }
+std::string model(const char* name) { return std::string(ABCD_TESTMODELS_DIR) + "/" + name; }
+
+struct Box {
+    glm::dvec3 lo, hi;
+    glm::dvec3 centre() const { return (lo + hi) * 0.5; }
+    double diagonal() const { return glm::length(hi - lo); }
+};
+
+Box box(const Mesh& m)
+{
+    Box b{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(-std::numeric_limits<double>::max())};
+    for (const auto& p : m.positions) {
+        b.lo = glm::min(b.lo, glm::dvec3(p));
+        b.hi = glm::max(b.hi, glm::dvec3(p));
+    }
+    return b;
+}
+
+// A pose that scales `m` to a bounding-box diagonal of `size`, turns it by
+// `degrees` about `axis` and puts its box centre at `centre`.
+Pose fit(const Mesh& m, double size, glm::dvec3 centre, double degrees = 0.0, glm::dvec3 axis = {0, 1, 0})
+{
+    const Box b = box(m);
+    Pose pose = glm::translate(Pose(1.0), centre);
+    pose = glm::rotate(pose, glm::radians(degrees), glm::normalize(axis));
+    pose = glm::scale(pose, glm::dvec3(size / b.diagonal()));
+    return glm::translate(pose, -b.centre());
+}
+
+struct Case {
+    const char* name;
+    std::string a, b;
+    Pose pose_a, pose_b;
+};
+
+std::vector<Case> cases()
+{
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Box bunny_box = box(bunny);
+    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
+    const Mesh& spider = mesh(model("OBJ/spider.obj"));
+    const Mesh& wuson_ply = mesh(model("PLY/Wuson.ply"));
+    return {
+        {"bunny x rotated, moved bunny", data("bunny.obj"), data("bunny.obj"), Pose(1.0),
+         fit(bunny, bunny_box.diagonal(), bunny_box.centre() + bunny_box.diagonal() * glm::dvec3(0.2, 0.03, 0.05),
+             40.0)},
+        {"Wuson.off x spider.obj", model("OFF/Wuson.off"), model("OBJ/spider.obj"),
+         fit(wuson, 2.0, {0, 0, 0}), fit(spider, 2.0, {0.6, 0.2, 0.0}, 30.0, {1, 1, 0})},
+        {"Wuson.ply x bunny", model("PLY/Wuson.ply"), data("bunny.obj"),
+         fit(wuson_ply, 2.0, {0, 0, 0}, 0.0), fit(bunny, 2.0, {0.0, 0.5, 0.4}, 75.0, {0, 0, 1})},
+    };
+}
+
+void print_accuracy(const char* name, int resolution, const test::Accuracy& acc, const Stats& stats)
+{
+    std::printf("[accuracy] %-32s %4d px: %5zu / %5zu true pairs = %5.1f%%, %llu PCSs, %d passes\n", name,
+                resolution, acc.found, acc.truth, 100.0 * acc.hit_ratio(),
+                static_cast<unsigned long long>(stats.pcs_unique), stats.passes);
+}
+
+} // namespace
+
+TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, hit ratio grows with resolution",
+          "[e2e]")
+{
+    Detector detector(test::context());
+    for (const Case& c : cases()) {
+        const Mesh& a = mesh(c.a);
+        const Mesh& b = mesh(c.b);
+        const auto truth = test::exact_pairs(a, c.pose_a, b, c.pose_b);
+        INFO(c.name << ": " << truth.size() << " true pairs");
+        REQUIRE(truth.size() > 50);
+        double previous = 0.0, first = 0.0;
+        for (int resolution : {64, 128, 256}) {
+            Options options;
+            options.resolution = resolution;
+            const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
+            const auto acc = test::accuracy(result.pairs, truth);
+            print_accuracy(c.name, resolution, acc, result.stats);
+            CHECK(acc.false_positives == 0);
+            CHECK(std::is_sorted(result.pairs.begin(), result.pairs.end()));
+            CHECK(std::adjacent_find(result.pairs.begin(), result.pairs.end()) == result.pairs.end());
+            CHECK(result.segments.size() == result.pairs.size());
+            CHECK(result.stats.collisions == result.pairs.size());
+            CHECK(result.stats.complete());
+            CHECK(result.stats.pcs >= result.stats.pcs_unique);
+            CHECK(result.stats.pcs_unique >= result.stats.collisions);
+            if (resolution == 64) first = acc.hit_ratio();
+            previous = acc.hit_ratio();
+        }
+        CHECK(previous > first);
+        CHECK(previous >= 0.4);
+    }
+}
+
+TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find at least 70% of colliding pairs",
+          "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
+    const Pose pose_a = fit(bunny, 2.0, {0, 0, 0});
+    const Pose pose_b = fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0);
+    const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
+    REQUIRE(truth.size() > 200);
+    Options options;
+    options.resolution = 128;
+    const Result one = detector.collide(bunny, pose_a, wuson, pose_b, options);
+    const auto acc_one = test::accuracy(one.pairs, truth);
+    print_accuracy("deep: bunny x Wuson, 1 view", 128, acc_one, one.stats);
+    // One point-sampled view cannot see a pair unless some pixel centre lies
+    // in both projections: about 60% of these pairs at 128 (docs/accuracy.md).
+    CHECK(acc_one.false_positives == 0);
+    CHECK(acc_one.hit_ratio() >= 0.50);
+
+    options.views = 3;
+    const Result three = detector.collide(bunny, pose_a, wuson, pose_b, options);
+    const auto acc_three = test::accuracy(three.pairs, truth);
+    print_accuracy("deep: bunny x Wuson, 3 views", 128, acc_three, three.stats);
+    CHECK(three.stats.views == 3);
+    CHECK(acc_three.false_positives == 0);
+    CHECK(acc_three.hit_ratio() >= 0.70);
+    CHECK(acc_three.found >= acc_one.found);
+}
+
+TEST_CASE("the same input gives the same sorted pairs", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Pose pose_b = glm::rotate(glm::translate(Pose(1.0), {0.3, 0.1, 0.0}), 0.7, glm::dvec3(0, 1, 0));
+    const Result first = detector.collide(bunny, Pose(1.0), bunny, pose_b);
+    REQUIRE(!first.pairs.empty());
+    for (int run = 0; run < 3; ++run) {
+        const Result again = detector.collide(bunny, Pose(1.0), bunny, pose_b);
+        CHECK(again.pairs == first.pairs);
+        CHECK(again.stats.pcs == first.stats.pcs);
+    }
+}
+
+TEST_CASE("boxes apart: no GPU work and no pairs; boxes overlapping but surfaces apart: no pairs", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Result apart = detector.collide(bunny, Pose(1.0), bunny, glm::translate(Pose(1.0), {100.0, 0, 0}));
+    CHECK(apart.pairs.empty());
+    CHECK(apart.stats.views == 0);
+    CHECK(apart.stats.width == 0);
+    CHECK(apart.stats.passes == 0);
+    // A small copy inside the bunny's box, near its centre: the exact
+    // reference decides whether any surface meets.
+    const Pose inside = fit(bunny, 0.05, {0.0, 0.0, 0.0});
+    const auto truth = test::exact_pairs(bunny, fit(bunny, 2.0, {0, 0, 0}), bunny, inside);
+    const Result near = detector.collide(bunny, fit(bunny, 2.0, {0, 0, 0}), bunny, inside);
+    CHECK(test::accuracy(near.pairs, truth).false_positives == 0);
+    if (truth.empty()) CHECK(near.pairs.empty());
+}
+
+TEST_CASE("bad poses and options are clear errors", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    Pose nan_pose(1.0);
+    nan_pose[3][0] = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, nan_pose), Catch::Contains("not finite"));
+    Options bad;
+    bad.resolution = 0;
+    CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), bad), Catch::Contains("resolution"));
+    bad = {};
+    bad.eps = -1.0;
+    CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), bad), Catch::Contains("eps"));
+    Mesh broken = bunny;
+    broken.triangles[5].y = 1u << 30;
+    CHECK_THROWS_AS(detector.collide(bunny, Pose(1.0), broken, Pose(1.0)), abcd::Error);
+}
