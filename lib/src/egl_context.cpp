@@ -30,7 +30,9 @@ struct Context::State {
                 eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
             eglDestroyContext(display, context);
         }
-        if (display != EGL_NO_DISPLAY) eglTerminate(display);
+        // No eglTerminate: an EGLDisplay is shared by everything in the
+        // process that asked for the same platform, and terminating it would
+        // destroy those contexts too (another abcd context, the caller's).
     }
 };
 

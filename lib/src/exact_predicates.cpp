@@ -1,22 +1,31 @@
 // abcd: the exact stages of orient3d / orient2d (see exact_predicates.hpp).
 //
-// Reached only when the floating-point filter cannot decide. Two exact
-// methods, cheapest first:
+// Reached only when the floating-point filter cannot decide. Cheapest first:
 //
-// 1. Floating-point expansions (Shewchuk's error-free transformations). When
-//    every coordinate difference is computed exactly in double (checked with
-//    TwoSum: true for the grid-like, shared-vertex and axis-aligned inputs
-//    that make a determinant exactly zero) and every nonzero difference lies
-//    in [2^-250, 2^250], the determinant is a sum of products of exact doubles
-//    and is evaluated exactly as a sum of doubles with TwoProduct and
-//    Grow-Expansion. The range keeps every partial result free of overflow and
-//    of underflow: a nonzero difference >= 2^-250 is a multiple of 2^-302, so
-//    every exact product of three is a multiple of 2^-906, a normal number.
+// 0. Exact zeros that need no arithmetic: two equal points (shared vertices
+//    and edges), or one coordinate equal in all points (axis-aligned coplanar
+//    or collinear contact: a zero column of differences).
+// 1. Floating-point expansions (Shewchuk's error-free transformations, in the
+//    spirit of his adaptive stages B and C). The coordinate differences are
+//    computed with TwoSum as a rounded value x~ and an exact tail t
+//    (x = x~ + t, |t| <= u |x~|, u = 2^-53). With every nonzero x~ in
+//    [2^-250, 2^250], the determinant B of the rounded differences is
+//    evaluated exactly as a sum of doubles (TwoProduct, Grow-Expansion): a
+//    nonzero x~ >= 2^-250 is a multiple of 2^-302, so every exact product of
+//    three is a multiple of 2^-906, a normal number, and nothing overflows.
+//    - All tails zero (grid-like, axis-aligned, small-integer inputs: the
+//      usual source of exact zeros): B is the determinant. Done.
+//    - Otherwise det = B + F + S, F the terms linear in the tails, S the rest.
+//      F is evaluated in doubles (F~) and B + F~ summed exactly; the sign is
+//      certain when |B + F~| exceeds the bound on |S| + |F - F~| derived
+//      below. This decides the nearly-but-not-exactly degenerate inputs
+//      (coordinates rounded after a transform) without GMP.
 //    No heap allocation, a few hundred flops at most.
-// 2. GMP for everything else. Doubles convert exactly to GMP numbers (mpq_class
-//    directly; for the signs we scale all coordinates of one call to integers
-//    by a common power of two, mpz_class, which avoids the rationals' gcds) and
-//    the determinant is then computed without any rounding.
+// 2. GMP for everything else (true zeros with inexact differences, extreme
+//    magnitudes). Doubles convert exactly to GMP numbers: for signs all
+//    coordinates of one call are scaled to integers by a common power of two
+//    (mpz_class, which avoids the gcds of rationals); the crossing parameters
+//    use mpq_class. Nothing is rounded.
 #include "exact_predicates.hpp"
 
 #include <algorithm>
@@ -79,13 +88,30 @@ inline int grow_expansion(double* e, int n, double b) {
 /// The sign of an expansion is the sign of its largest component.
 inline int expansion_sign(const double* e, int n) { return n == 0 ? 0 : (e[n - 1] > 0.0 ? 1 : -1); }
 
-/// Whether b - a is exact in double and, if nonzero, within [2^-250, 2^250].
-inline bool exact_difference(double b, double a, double& d) {
-    double t;
+/// b - a as its rounded value d and exact tail t (b - a == d + t); whether d
+/// is zero or within [2^-250, 2^250] (the expansions' range).
+inline bool split_difference(double b, double a, double& d, double& t) {
     two_sum(b, -a, d, t);
     const double m = std::fabs(d);
-    return t == 0.0 && (d == 0.0 || (m >= 0x1p-250 && m <= 0x1p250));
+    return d == 0.0 || (m >= 0x1p-250 && m <= 0x1p250);
 }
+
+/// Tails must be zero or >= 2^-300 for the double evaluation of the tail terms
+/// to be free of underflow (every product there is then >= 2^-800).
+inline bool tail_ok(double t) { return t == 0.0 || std::fabs(t) >= 0x1p-300; }
+
+// Stage C bounds. With x = x~ + t, |t| <= u|x~|, and P~ the permanent of the
+// rounded differences:
+// orient3d: each of the 6 terms x1 x2 x3 has higher-order tail terms of at most
+//   (3u^2 + u^3)|x~1 x~2 x~3|, so |S| <= (3u^2 + u^3) P~; F has 18 products,
+//   each at most u |x~1 x~2 x~3| of its term (sum <= 3u P~), and each passes
+//   through at most 9 roundings in the evaluation below, so
+//   |F - F~| <= (27u^2 + O(u^3)) P~. With P~ <= (1 + 5u) P (the permanent as
+//   the filter computes it) and |B + F~| >= (1 - 2u) |top component|, a top
+//   component above 64 u^2 P = 2^-100 P decides.
+// orient2d: |S| <= u^2 P~, |F - F~| <= 3u * 2u P~, total 7u^2 P~: the same
+//   2^-100 P is ample.
+inline constexpr double kStageCBound = 0x1p-100;
 
 /// Adds the exact product sign * x * y * z to the expansion.
 inline int add_triple(double* e, int n, double x, double y, double z, bool negate) {
@@ -173,30 +199,41 @@ double exact_parameter(const mpq_class& dx, const mpq_class& dy) {
 
 int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
     g_o3d_exact.fetch_add(1, std::memory_order_relaxed);
-    // Cheap exact zeros: two equal points (a shared vertex or edge), or all
-    // four points with the same x, y or z (axis-aligned coplanar contact: a
-    // zero column of differences, whatever the other differences are).
     if (a == b || a == c || a == d || b == c || b == d || c == d) return 0;
     for (int k = 0; k < 3; ++k)
         if (a[k] == b[k] && a[k] == c[k] && a[k] == d[k]) return 0;
-    double u[3], v[3], w[3];
-    bool exact = true;
+
+    double u[3], v[3], w[3], tu[3], tv[3], tw[3];
+    bool in_range = true, exact = true, tails_ok = true;
     for (int k = 0; k < 3; ++k) {
-        exact = exact_difference(b[k], a[k], u[k]) && exact;
-        exact = exact_difference(c[k], a[k], v[k]) && exact;
-        exact = exact_difference(d[k], a[k], w[k]) && exact;
+        in_range = split_difference(b[k], a[k], u[k], tu[k]) && in_range;
+        in_range = split_difference(c[k], a[k], v[k], tv[k]) && in_range;
+        in_range = split_difference(d[k], a[k], w[k], tw[k]) && in_range;
+        exact = exact && tu[k] == 0.0 && tv[k] == 0.0 && tw[k] == 0.0;
+        tails_ok = tails_ok && tail_ok(tu[k]) && tail_ok(tv[k]) && tail_ok(tw[k]);
     }
-    if (exact) {
-        // det(u, v, w) = sum_k w_k (u_{k+1} v_{k+2} - u_{k+2} v_{k+1}):
-        // six products of three doubles, each at most four doubles exactly.
-        double e[32];
+    if (in_range && tails_ok) {
+        // Stage B: det(u~, v~, w~) = sum_k w_k (u_{k+1} v_{k+2} - u_{k+2} v_{k+1})
+        // exactly: six products of three doubles, each at most four doubles.
+        double e[40];
         int n = 0;
         for (int k = 0; k < 3; ++k) {
             const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
             n = add_triple(e, n, w[k], u[k1], v[k2], false);
             n = add_triple(e, n, w[k], u[k2], v[k1], true);
         }
-        return expansion_sign(e, n);
+        if (exact) return expansion_sign(e, n);
+        // Stage C: add the terms linear in the tails, evaluated in doubles.
+        double f = 0.0, perm = 0.0;
+        for (int k = 0; k < 3; ++k) {
+            const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            const double m = u[k1] * v[k2] - u[k2] * v[k1];
+            const double dm = (tu[k1] * v[k2] + u[k1] * tv[k2]) - (tu[k2] * v[k1] + u[k2] * tv[k1]);
+            f += tw[k] * m + w[k] * dm;
+            perm += std::fabs(w[k]) * (std::fabs(u[k1] * v[k2]) + std::fabs(u[k2] * v[k1]));
+        }
+        n = grow_expansion(e, n, f);
+        if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
     g_o3d_gmp.fetch_add(1, std::memory_order_relaxed);
@@ -214,27 +251,32 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
     g_o2d_exact.fetch_add(1, std::memory_order_relaxed);
     if (a == b || a == c || b == c) return 0;
     if ((a.x == b.x && a.x == c.x) || (a.y == b.y && a.y == c.y)) return 0;
-    double u[2], v[2];
-    bool exact = true;
+
+    double u[2], v[2], tu[2], tv[2];
+    bool in_range = true, exact = true, tails_ok = true;
     for (int k = 0; k < 2; ++k) {
-        exact = exact_difference(b[k], a[k], u[k]) && exact;
-        exact = exact_difference(c[k], a[k], v[k]) && exact;
+        in_range = split_difference(b[k], a[k], u[k], tu[k]) && in_range;
+        in_range = split_difference(c[k], a[k], v[k], tv[k]) && in_range;
+        exact = exact && tu[k] == 0.0 && tv[k] == 0.0;
+        tails_ok = tails_ok && tail_ok(tu[k]) && tail_ok(tv[k]);
     }
-    if (exact) {
+    if (in_range && tails_ok) {
+        // Stage B: u~0 v~1 - u~1 v~0 exactly.
         double e[8];
         int n = 0;
         double h, l;
-        if (u[0] != 0.0 && v[1] != 0.0) {
-            two_product(u[0], v[1], h, l);
-            n = grow_expansion(e, n, h);
-            if (l != 0.0) n = grow_expansion(e, n, l);
-        }
-        if (u[1] != 0.0 && v[0] != 0.0) {
-            two_product(u[1], v[0], h, l);
-            n = grow_expansion(e, n, -h);
-            if (l != 0.0) n = grow_expansion(e, n, -l);
-        }
-        return expansion_sign(e, n);
+        two_product(u[0], v[1], h, l);
+        if (l != 0.0) n = grow_expansion(e, n, l);
+        if (h != 0.0) n = grow_expansion(e, n, h);
+        two_product(u[1], v[0], h, l);
+        if (l != 0.0) n = grow_expansion(e, n, -l);
+        if (h != 0.0) n = grow_expansion(e, n, -h);
+        if (exact) return expansion_sign(e, n);
+        // Stage C.
+        const double f = (tu[0] * v[1] + u[0] * tv[1]) - (tu[1] * v[0] + u[1] * tv[0]);
+        const double perm = std::fabs(u[0] * v[1]) + std::fabs(u[1] * v[0]);
+        n = grow_expansion(e, n, f);
+        if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
     g_o2d_gmp.fetch_add(1, std::memory_order_relaxed);
