@@ -468,7 +468,7 @@ TEST_CASE("orient2d and orient3d are exact on nearly degenerate inputs", "[tritr
         CHECK(mismatches == 0);
         CHECK(zeros == 31); // i == -j
     }
-    SECTION("random nearly coplanar / collinear points (inexact differences: GMP path)") {
+    SECTION("random nearly coplanar / collinear points (inexact differences: expansion stage C)") {
         std::mt19937_64 rng(5);
         std::uniform_real_distribution<double> u(-1, 1);
         int mismatches = 0, zeros3 = 0;
@@ -485,9 +485,34 @@ TEST_CASE("orient2d and orient3d are exact on nearly degenerate inputs", "[tritr
         }
         const auto after = abcd::detail::predicate_stats();
         CHECK(mismatches == 0);
+        CHECK(after.orient3d_exact > before.orient3d_exact);
+        CHECK(after.orient2d_exact > before.orient2d_exact);
+        (void)zeros3;
+    }
+    SECTION("exact zeros with inexact differences (GMP path)") {
+        std::mt19937_64 rng(4);
+        std::uniform_real_distribution<double> u(-1, 1);
+        int mismatches = 0;
+        const auto before = abcd::detail::predicate_stats();
+        for (int i = 0; i < 2000; ++i) {
+            // Four points on the plane z = x, three on the line y = x.
+            dvec3 v[4];
+            for (dvec3& x : v) {
+                x.x = u(rng);
+                x.y = u(rng);
+                x.z = x.x;
+            }
+            mismatches += orient3d(v[0], v[1], v[2], v[3]) != 0;
+            const dvec2 a(v[0].x, v[0].x), b(v[1].x, v[1].x), c(v[2].x, v[2].x);
+            mismatches += orient2d(a, b, c) != 0;
+            // And just off them.
+            const dvec3 d = v[3] + dvec3(0, 0, 0x1p-60);
+            mismatches += orient3d(v[0], v[1], v[2], d) != cgal3(v[0], v[1], v[2], d);
+        }
+        const auto after = abcd::detail::predicate_stats();
+        CHECK(mismatches == 0);
         CHECK(after.orient3d_gmp > before.orient3d_gmp);
         CHECK(after.orient2d_gmp > before.orient2d_gmp);
-        (void)zeros3;
     }
     SECTION("exact zeros on integer points (expansion path)") {
         std::mt19937_64 rng(6);

@@ -6,35 +6,10 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "zero_area.hpp"
 
 namespace abcd {
 namespace {
-
-// a*b - c*d with Kahan's fma algorithm: relative error at most 2u (Jeannerod,
-// Louvet and Muller, 2013), so the result is zero exactly when a*b == c*d.
-double diff_of_products(double a, double b, double c, double d)
-{
-    const double w = c * d;
-    const double e = std::fma(-c, d, w); // w - c*d, exact
-    const double f = std::fma(a, b, -w); // a*b - w, rounded once
-    return f + e;
-}
-
-// Zero area: the cross product of the two edge vectors is the zero vector.
-// The edge vectors are differences of floats computed in double (exact unless
-// two coordinates differ in magnitude by a factor of more than about 2^28),
-// and each component of the cross product is zero exactly when its true value
-// is, so for all practical meshes this is the exact predicate "the three
-// corners are collinear".
-// Keep in step with the copy in mesh_io.cpp, which counts the degenerate
-// triangles of loaded meshes.
-bool zero_area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c)
-{
-    const double ux = double(b.x) - double(a.x), uy = double(b.y) - double(a.y), uz = double(b.z) - double(a.z);
-    const double vx = double(c.x) - double(a.x), vy = double(c.y) - double(a.y), vz = double(c.z) - double(a.z);
-    return diff_of_products(uy, vz, uz, vy) == 0.0 && diff_of_products(uz, vx, ux, vz) == 0.0 &&
-           diff_of_products(ux, vy, uy, vx) == 0.0;
-}
 
 std::string prefix(std::string_view name)
 {
@@ -80,7 +55,7 @@ void validate(MeshView mesh, std::string_view name)
         }
     }
     for (const glm::uvec3& tri : mesh.triangles) {
-        if (!zero_area(mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z])) return;
+        if (!detail::zero_area(mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z])) return;
     }
     throw Error(prefix(name) + ": every triangle is degenerate (zero area), all " +
                 std::to_string(mesh.triangles.size()) + " of them");

@@ -33,29 +33,12 @@
 #include <assimp/scene.h>
 
 #include "abcd/error.hpp"
+#include "zero_area.hpp"
 
 namespace abcd {
 namespace {
 
 namespace fs = std::filesystem;
-
-// --- zero area: the same predicate as validate() in mesh.cpp -----------------
-
-double diff_of_products(double a, double b, double c, double d)
-{
-    const double w = c * d;
-    const double e = std::fma(-c, d, w);
-    const double f = std::fma(a, b, -w);
-    return f + e;
-}
-
-bool zero_area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c)
-{
-    const double ux = double(b.x) - double(a.x), uy = double(b.y) - double(a.y), uz = double(b.z) - double(a.z);
-    const double vx = double(c.x) - double(a.x), vy = double(c.y) - double(a.y), vz = double(c.z) - double(a.z);
-    return diff_of_products(uy, vz, uz, vy) == 0.0 && diff_of_products(uz, vx, ux, vz) == 0.0 &&
-           diff_of_products(ux, vy, uy, vx) == 0.0;
-}
 
 // --- welding by exact position ---------------------------------------------
 
@@ -535,7 +518,7 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
         }
     }
     for (const glm::uvec3& t : out.triangles) {
-        if (zero_area(out.positions[t.x], out.positions[t.y], out.positions[t.z])) ++r.degenerate_triangles;
+        if (detail::zero_area(out.positions[t.x], out.positions[t.y], out.positions[t.z])) ++r.degenerate_triangles;
     }
     validate(out, where); // what is left: every triangle degenerate
     if (report) *report = r;
