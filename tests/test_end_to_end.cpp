@@ -82,7 +82,7 @@ std::vector<Case> cases()
 
 void print_accuracy(const char* name, int resolution, const test::Accuracy& acc, const Stats& stats)
 {
-    std::printf("[accuracy] %-32s %4d px: %5zu / %5zu true pairs = %5.1f%%, %llu PCSs, %d passes\n", name,
+    std::printf("[accuracy] %-40s %4d px: %5zu / %5zu true pairs = %5.1f%%, %llu PCSs, %d passes\n", name,
                 resolution, acc.found, acc.truth, 100.0 * acc.hit_ratio(),
                 static_cast<unsigned long long>(stats.pcs_unique), stats.passes);
 }
@@ -116,6 +116,14 @@ TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, h
             CHECK(result.stats.pcs_unique >= result.stats.collisions);
             if (resolution == 64) first = acc.hit_ratio();
             previous = acc.hit_ratio();
+
+            // Three views see what one sees and more.
+            options.views = 3;
+            const Result three = detector.collide(a, c.pose_a, b, c.pose_b, options);
+            const auto acc_three = test::accuracy(three.pairs, truth);
+            print_accuracy((std::string(c.name) + ", 3 views").c_str(), resolution, acc_three, three.stats);
+            CHECK(acc_three.false_positives == 0);
+            CHECK(acc_three.found >= acc.found);
         }
         CHECK(previous > first);
         CHECK(previous >= 0.4);

@@ -328,6 +328,8 @@ const Named kNamed[] = {
     {"two segments crossing", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{0, 2, 0}, {2, 0, 2}, {1, 1, 1}}}, true},
     {"two segments skew", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{0, 2, 0}, {2, 0, 3}, {1, 1, 1.5}}}, false},
     {"two segments collinear overlapping", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{1, 1, 1}, {3, 3, 3}, {4, 4, 4}}}, true},
+    {"two segments collinear touching", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{2, 2, 2}, {3, 3, 3}, {2, 2, 2}}}, true},
+    {"segment (repeated corner) and point at its end", {{{0, 0, 0}, {2, 2, 2}, {2, 2, 2}}}, {{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}}, true},
     {"two segments collinear apart", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{3, 3, 3}, {5, 5, 5}, {4, 4, 4}}}, false},
     {"segment and point on it", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}}}, true},
     {"segment and point off it", {{{0, 0, 0}, {2, 2, 2}, {1, 1, 1}}}, {{{0.5, 0.5, 0.75}, {0.5, 0.5, 0.75}, {0.5, 0.5, 0.75}}}, false},
