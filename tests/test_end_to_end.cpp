@@ -12,49 +12,18 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "gl_fixture.hpp"
+#include "poses.hpp"
 #include "reference.hpp"
 
 using namespace abcd;
+using test::box;
+using test::Box;
+using test::fit;
+using test::mesh;
+using test::data;
+using test::model;
 
 namespace {
-
-const Mesh& mesh(const std::string& path)
-{
-    static std::map<std::string, Mesh> cache;
-    auto it = cache.find(path);
-    if (it == cache.end()) it = cache.emplace(path, load_mesh(path)).first;
-    return it->second;
-}
-
-std::string data(const char* name) { return std::string(ABCD_DATA_DIR) + "/" + name; }
-std::string model(const char* name) { return std::string(ABCD_TESTMODELS_DIR) + "/" + name; }
-
-struct Box {
-    glm::dvec3 lo, hi;
-    glm::dvec3 centre() const { return (lo + hi) * 0.5; }
-    double diagonal() const { return glm::length(hi - lo); }
-};
-
-Box box(const Mesh& m)
-{
-    Box b{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(-std::numeric_limits<double>::max())};
-    for (const auto& p : m.positions) {
-        b.lo = glm::min(b.lo, glm::dvec3(p));
-        b.hi = glm::max(b.hi, glm::dvec3(p));
-    }
-    return b;
-}
-
-// A pose that scales `m` to a bounding-box diagonal of `size`, turns it by
-// `degrees` about `axis` and puts its box centre at `centre`.
-Pose fit(const Mesh& m, double size, glm::dvec3 centre, double degrees = 0.0, glm::dvec3 axis = {0, 1, 0})
-{
-    const Box b = box(m);
-    Pose pose = glm::translate(Pose(1.0), centre);
-    pose = glm::rotate(pose, glm::radians(degrees), glm::normalize(axis));
-    pose = glm::scale(pose, glm::dvec3(size / b.diagonal()));
-    return glm::translate(pose, -b.centre());
-}
 
 struct Case {
     const char* name;

@@ -93,7 +93,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     Stats& stats = result.stats;
     stats.samples = impl_->abuffer.samples();
 
-    // Broad phase: the ROI is where the world boxes overlap, grown by eps.
+    // Broad phase: the ROI is where the world boxes overlap.
     const auto world_a = to_world(a, pose_a);
     const auto world_b = to_world(b, pose_b);
     const auto roi0 = detail::overlap(detail::bounds(world_a), detail::bounds(world_b));
@@ -102,9 +102,13 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
         stats.total_ms = ms_since(start);
         return result;
     }
+    // Where two triangles meet lies in both boxes, so roi0 holds every
+    // intersection; a pixel's margin keeps fragments whose interval reaches
+    // just past its sides. Not eps: a large eps would coarsen the pixels.
     const glm::dvec3 extent0 = roi0->extent();
-    const double eps = options.eps.value_or(std::max({extent0.x, extent0.y, extent0.z}) / options.resolution);
-    const detail::Aabb roi = roi0->grown(eps);
+    const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / options.resolution;
+    const double eps = options.eps.value_or(pixel0);
+    const detail::Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
 
     auto& pcs = impl_->pcs;

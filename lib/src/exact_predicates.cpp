@@ -131,9 +131,10 @@ inline int add_triple(double* e, int n, double x, double y, double z, bool negat
     return n;
 }
 
-[[maybe_unused]] inline bool finite(const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+[[maybe_unused]] inline bool finite(const glm::dvec3& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 [[maybe_unused]] inline bool finite(const glm::dvec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
-
 
 /// The doubles x[i] as integers z[i] with x[i] = z[i] * 2^e for one common
 /// exponent e (exact: a double is a 53-bit integer times a power of two). The
@@ -176,12 +177,13 @@ mpq_class det2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
     return (mpq_class(b.x) - ax) * (mpq_class(c.y) - ay) - (mpq_class(b.y) - ay) * (mpq_class(c.x) - ax);
 }
 
-/// The crossing parameter t = dx / (dx - dy) of values of opposite exact signs,
-/// from their double values and error bounds, when its error is below 2^-40:
-/// with |dx - Dx| <= ex and |dy - Dy| <= ey, |t - T| <= (ex + ey) / (|Dx| + |Dy|).
+/// The crossing parameter t = Dx / (Dx - Dy) of two determinants of opposite
+/// exact signs, from their double values dx, dy and filter thresholds ex, ey,
+/// when its error is below about 2^-40: with |dx - Dx| <= 2 ex and
+/// |dy - Dy| <= 2 ey, |t - T| <= 2 (ex + ey) / (|Dx| + |Dy|).
 inline bool fast_parameter(double dx, double ex, double dy, double ey, double& t) {
     const double den = std::fabs(dx) + std::fabs(dy);
-    if (!(ex + ey <= 0x1p-40 * den)) return false; // also false for inf / NaN
+    if (!(2.0 * (ex + ey) <= 0x1p-40 * den)) return false; // also false for inf / NaN
     t = std::fabs(dx) / den;
     return true;
 }

@@ -9,9 +9,11 @@
 // sign is certain when |det| exceeds a rigorous bound C * permanent on the
 // rounding error. Only when it does not (the inputs are degenerate or very
 // nearly so, or the numbers are far outside the usual range) does the
-// out-of-line exact path run (exact_predicates.cpp): floating-point
-// expansions when the coordinate differences are exact, GMP rationals
-// otherwise.
+// out-of-line exact path run (exact_predicates.cpp): trivial exact zeros
+// first (repeated points, a coordinate shared by all points), then
+// floating-point expansions (exact when the coordinate differences are exact,
+// with a certified tail correction when they are not), and GMP only for what
+// is left (true zeros with inexact differences, extreme magnitudes).
 //
 // The filter needs IEEE double arithmetic with round-to-nearest and no
 // value-changing optimisations: -ffast-math (or -Ofast) would break it.
@@ -72,7 +74,7 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
 /// Counters of the slow paths (relaxed atomics, bumped only on those paths).
 struct PredicateStats {
     std::uint64_t orient3d_exact = 0; ///< orient3d calls the filter could not decide
-    std::uint64_t orient3d_gmp = 0;   ///< ... of which needed GMP (differences not exact)
+    std::uint64_t orient3d_gmp = 0;   ///< ... of which the expansions could not decide either (GMP)
     std::uint64_t orient2d_exact = 0;
     std::uint64_t orient2d_gmp = 0;
     std::uint64_t crossing_exact = 0; ///< crossing parameters computed exactly (ill-conditioned)
@@ -80,8 +82,9 @@ struct PredicateStats {
 PredicateStats predicate_stats();
 
 /// orient3d(a, b, c, .) for a fixed plane a, b, c: the minors of b - a and c - a
-/// are computed once. Gives exactly the answers of orient3d(a, b, c, d): the
-/// same double operations in the same order.
+/// (the plane's normal) and their permanents are computed once, so each query
+/// costs 3 subtractions, 6 multiplications and a few additions. The answers are
+/// those of orient3d(a, b, c, d) (orient3d is this class; both are exact).
 class PlaneOrient {
 public:
     PlaneOrient(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
@@ -105,8 +108,9 @@ public:
         return orient3d_exact(a_, b_, c_, d);
     }
 
-    /// The filter's double value of det(b - a, c - a, d - a) and in `err` a
-    /// rigorous bound on its error.
+    /// The filter's double value of det(b - a, c - a, d - a) and in `err` its
+    /// threshold: |value| > err certifies the sign, and |value - det| <= 2 err
+    /// always (the final rounding adds at most u |value| to the bound above).
     double value(const glm::dvec3& d, double& err) const {
         const glm::dvec3 w = d - a_;
         const double det = w.x * m_.x + w.y * m_.y + w.z * m_.z;
@@ -138,7 +142,8 @@ inline int orient3d(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& 
     return PlaneOrient(a, b, c)(d);
 }
 
-/// The filter's double value of det(b - a, c - a) and in `err` a rigorous bound on its error.
+/// The filter's double value of det(b - a, c - a) and in `err` its threshold:
+/// |value| > err certifies the sign, and |value - det| <= 2 err always.
 inline double orient2d_value(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, double& err) {
     const double acx = a.x - c.x, bcx = b.x - c.x;
     const double acy = a.y - c.y, bcy = b.y - c.y;
