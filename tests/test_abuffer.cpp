@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "pcs.hpp"
+#include "poses.hpp"
+#include "reference.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -32,29 +35,75 @@ void add_triangle(std::vector<SurfaceVertex>& out, glm::dvec3 a, glm::dvec3 b, g
         out.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), id});
 }
 
-// The CPU's view of one pixel centre against one triangle: inside (closed),
-// and whether the centre is so close to an edge (in pixels) that float
-// rounding on the GPU may decide either way.
+// The CPU's view of one pixel centre against one prepared triangle, in
+// double precision: certainly inside (every edge and the ROI's depth bounds
+// at least `tol` away), and possibly inside (within `tol` of them), where
+// float rounding on the GPU may decide either way.
 struct Coverage {
-    bool inside = false;
-    bool ambiguous = false;
+    bool certain = false;
+    bool possible = false;
 };
 
-Coverage cover(const SurfaceVertex* t, double px, double py)
+Coverage cover(const SurfaceVertex* t, double px, double py, double depth_max)
 {
-    const glm::dvec2 p[3] = {{t[0].x, t[0].y}, {t[1].x, t[1].y}, {t[2].x, t[2].y}};
-    double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    const double tol = 2e-3;  // pixels, and depth units relative to the ROI's depth
+    const glm::dvec3 p[3] = {{t[0].x, t[0].y, t[0].depth}, {t[1].x, t[1].y, t[1].depth}, {t[2].x, t[2].y, t[2].depth}};
+    const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
     if (area == 0.0) return {};
     const double sign = area > 0 ? 1.0 : -1.0;
-    Coverage c{true, false};
+    double nearest = std::numeric_limits<double>::max();
     for (int e = 0; e < 3; ++e) {
-        const glm::dvec2 a = p[e], b = p[(e + 1) % 3];
-        const glm::dvec2 d = b - a;
-        const double dist = sign * (d.x * (py - a.y) - d.y * (px - a.x)) / std::hypot(d.x, d.y);
-        if (std::abs(dist) < 2e-3) c.ambiguous = true;
-        if (dist < 0) c.inside = false;
+        const glm::dvec3 a = p[e], b = p[(e + 1) % 3];
+        nearest = std::min(nearest, sign * ((b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x)) /
+                                        std::hypot(b.x - a.x, b.y - a.y));
     }
-    return c;
+    const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+    const double d = p[0].z - (n.x * (px - p[0].x) + n.y * (py - p[0].y)) / n.z;
+    const double depth_tol = tol * (1.0 + depth_max);
+    const double inside_depth = std::min(d, depth_max - d);
+    return {nearest > tol && inside_depth > depth_tol, nearest > -tol && inside_depth > -depth_tol};
+}
+
+struct CpuCheck {
+    std::size_t mismatched = 0;  ///< pixels whose fragments are not what the CPU allows
+    std::size_t ambiguous = 0;   ///< pixels with a centre within float rounding of an edge (allowed either way)
+    std::size_t covered = 0;     ///< pixels the CPU finds any fragment at
+    int passes = 0;
+};
+
+// Renders `vertices` and checks every pixel's captured fragments against a
+// double-precision rasterization of pixel centres (no slope widening): each
+// triangle certainly over the centre is there, nothing that cannot be over it
+// is, in primitive (arrival) order, and the counter agrees with the layers.
+CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices)
+{
+    const auto report = abuffer.render(view, vertices, false, 64);
+    REQUIRE(report.overflowed_pixels == 0);
+    const auto pixels = abuffer.read_fragments();
+    const auto counts = abuffer.read_counts();
+    const int W = view.width, H = view.height;
+    CpuCheck check;
+    check.passes = report.passes;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const auto& got = pixels[y * W + x];
+            bool ok = counts[y * W + x] == got.size();
+            bool ambiguous = false, any = false;
+            std::size_t next = 0;  // position in `got`
+            for (std::size_t t = 0; t < vertices.size(); t += 3) {
+                const Coverage c = cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
+                any = any || c.certain;
+                ambiguous = ambiguous || (c.possible && !c.certain);
+                const bool present = next < got.size() && got[next].id == vertices[t].id;
+                if (present) ++next;
+                if ((c.certain && !present) || (present && !c.possible)) ok = false;
+            }
+            ok = ok && next == got.size();  // nothing left over, nothing out of order
+            check.covered += any ? 1 : 0;
+            check.ambiguous += ambiguous ? 1 : 0;
+            check.mismatched += ok ? 0 : 1;
+        }
+    return check;
 }
 
 } // namespace
@@ -152,48 +201,33 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
     add_triangle(vertices, {3, 3, 1}, {40, 30, 2}, {3, 30, 3}, 400);
     add_triangle(vertices, {3, 3, 1}, {40, 3, 2}, {40, 30, 2}, 401 | kObjectBit);
 
-    const auto report = abuffer.render(cell_view(W, H, depth), vertices, false, 64);
-    REQUIRE(report.overflowed_pixels == 0);
-    const auto pixels = abuffer.read_fragments();
-    const auto counts = abuffer.read_counts();
+    const auto check = against_cpu(abuffer, cell_view(W, H, depth), vertices);
+    INFO("pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
+    CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
+    CHECK(check.mismatched == 0);
+}
 
-    std::size_t mismatched = 0, ambiguous_pixels = 0, covered_pixels = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            std::vector<std::uint32_t> expected;
-            bool ambiguous = false;
-            for (std::size_t t = 0; t < vertices.size(); t += 3) {
-                const Coverage c = cover(&vertices[t], x + 0.5, y + 0.5);
-                if (c.ambiguous) ambiguous = true;
-                if (!c.inside) continue;
-                // Depth at the centre (no slope widening), inside the ROI.
-                const glm::dvec3 p0{vertices[t].x, vertices[t].y, vertices[t].depth};
-                const glm::dvec3 p1{vertices[t + 1].x, vertices[t + 1].y, vertices[t + 1].depth};
-                const glm::dvec3 p2{vertices[t + 2].x, vertices[t + 2].y, vertices[t + 2].depth};
-                const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
-                const double d = p0.z - (n.x * (x + 0.5 - p0.x) + n.y * (y + 0.5 - p0.y)) / n.z;
-                if (std::abs(d) < 1e-3 || std::abs(d - depth) < 1e-3) ambiguous = true;
-                if (d < 0.0 || d > depth) continue;
-                expected.push_back(vertices[t].id);
-            }
-            const auto& got_fragments = pixels[y * W + x];
-            std::vector<std::uint32_t> got;
-            for (const auto& f : got_fragments) got.push_back(f.id);
-            // Arrival order is primitive order: the captured list must be sorted
-            // by triangle index, as the CPU's list is.
-            std::vector<std::uint32_t> got_sorted = got, expected_sorted = expected;
-            auto by_index = [](std::uint32_t l, std::uint32_t r) { return (l & ~kObjectBit) < (r & ~kObjectBit); };
-            std::sort(got_sorted.begin(), got_sorted.end(), by_index);
-            std::sort(expected_sorted.begin(), expected_sorted.end(), by_index);
-            covered_pixels += expected.empty() ? 0 : 1;
-            if (counts[y * W + x] != got.size()) ++mismatched;  // counter and routing disagree: never allowed
-            else if (got != got_sorted || got_sorted != expected_sorted) {
-                if (ambiguous) ++ambiguous_pixels;
-                else ++mismatched;
-            }
-        }
-    INFO("pixels with fragments " << covered_pixels << ", centre-on-edge pixels that differ " << ambiguous_pixels);
-    CHECK(covered_pixels > W * H / 2);
-    CHECK(mismatched == 0);
-    CHECK(ambiguous_pixels <= 10);
+TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge included, holds what a CPU rasterizer finds",
+          "[abuffer]")
+{
+    test::context();
+    ABuffer abuffer;
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
+                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
+    const auto wa = test::world_positions(bunny, Pose(1.0));
+    const auto wb = test::world_positions(bunny, pose_b);
+    const Aabb roi = *overlap(bounds(wa), bounds(wb));
+    for (int resolution : {64, 200}) {
+        const View view = make_view(roi, resolution, Axis::Auto);
+        std::vector<SurfaceVertex> vertices;
+        append_surface(wa, bunny.triangles, roi, view, 0, vertices);
+        append_surface(wb, bunny.triangles, roi, view, kObjectBit, vertices);
+        const auto check = against_cpu(abuffer, view, vertices);
+        INFO(resolution << " px: pixels with fragments " << check.covered << ", with a centre on an edge "
+                        << check.ambiguous << ", passes " << check.passes);
+        CHECK(check.passes >= 2);
+        CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
+        CHECK(check.mismatched == 0);
+    }
 }

@@ -205,6 +205,7 @@ TEST_CASE("random triangle pairs agree with CGAL", "[tritri]") {
     CHECK(t.bad_segments == 0);
     CHECK(t.hits >= t.pairs / 5); // the set must stay a meaningful mix
     CHECK(t.hits <= t.pairs * 3 / 5);
+    CHECK(t.exact_pairs * 100 <= t.pairs); // generic inputs stay in the filter (measured: none leave it)
 }
 
 TEST_CASE("grid triangle pairs agree with CGAL", "[tritri]") {
@@ -221,7 +222,8 @@ TEST_CASE("grid triangle pairs agree with CGAL", "[tritri]") {
         check_pair(p, q, g2, true);
     }
     // Multiples of 0.1 (rounded): nearly but mostly not exactly degenerate, and
-    // coordinate differences that are not exact in double (the GMP path).
+    // coordinate differences that are not exact in double (the expansions'
+    // tail correction, and GMP for the exact zeros among them).
     for (int i = 0; i < 20000; ++i) {
         const Tri p = grid_triangle(rng, 4, 0.1, 0.0), q = grid_triangle(rng, 4, 0.1, 0.0);
         check_pair(p, q, g01, true);
