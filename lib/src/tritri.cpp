@@ -172,8 +172,8 @@ bool separated_by_edge(const Flat& t, const Flat& x) {
 /// Whether two coplanar shapes intersect. Two disjoint convex polygons are
 /// always separated by the line of an edge of one of them, with the other
 /// strictly outside (the Minkowski difference's edges are parallel to those
-/// edges); a segment counts as a two-sided edge. Collinear segments and points
-/// are handled on their own.
+/// edges); a segment counts as a two-sided edge. Points are handled on their
+/// own.
 bool flat_intersect(const Flat& a, const Flat& b) {
     if (a.n < b.n) return flat_intersect(b, a);
     if (b.n == 1) return point_in_flat(a, b.v[0]);
@@ -194,12 +194,8 @@ bool flat_intersect(const Flat& a, const Flat& b) {
     const int o2 = orient2d(b.v[0], b.v[1], a.v[0]);
     const int o3 = orient2d(b.v[0], b.v[1], a.v[1]);
     if (o2 == o3 && o2 != 0) return false;
-    if (o0 == 0 && o1 == 0) { // collinear: the intervals overlap iff the boxes do
-        return std::max(std::min(a.v[0].x, a.v[1].x), std::min(b.v[0].x, b.v[1].x)) <=
-                   std::min(std::max(a.v[0].x, a.v[1].x), std::max(b.v[0].x, b.v[1].x)) &&
-               std::max(std::min(a.v[0].y, a.v[1].y), std::min(b.v[0].y, b.v[1].y)) <=
-                   std::min(std::max(a.v[0].y, a.v[1].y), std::max(b.v[0].y, b.v[1].y));
-    }
+    // Collinear segments are decided in 3D (collinear_intersect) before this.
+    assert(!(o0 == 0 && o1 == 0));
     return true;
 }
 
