@@ -82,27 +82,50 @@ CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<Surfa
     const auto pixels = abuffer.read_fragments();
     const auto counts = abuffer.read_counts();
     const int W = view.width, H = view.height;
+    // Per pixel, the triangles possibly over its centre in primitive order
+    // (each triangle visits only the pixels of its bounding box).
+    struct Candidate {
+        std::uint32_t id;
+        bool certain;
+    };
+    std::vector<std::vector<Candidate>> candidates(static_cast<std::size_t>(W) * H);
+    std::vector<char> ambiguous(candidates.size(), 0);
+    for (std::size_t t = 0; t < vertices.size(); t += 3) {
+        double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+        for (std::size_t k = t; k < t + 3; ++k) {
+            lo_x = std::min(lo_x, double(vertices[k].x));
+            lo_y = std::min(lo_y, double(vertices[k].y));
+            hi_x = std::max(hi_x, double(vertices[k].x));
+            hi_y = std::max(hi_y, double(vertices[k].y));
+        }
+        const int x0 = std::max(0, int(std::floor(lo_x)) - 1), x1 = std::min(W - 1, int(std::ceil(hi_x)) + 1);
+        const int y0 = std::max(0, int(std::floor(lo_y)) - 1), y1 = std::min(H - 1, int(std::ceil(hi_y)) + 1);
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+                const Coverage c = cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
+                if (!c.possible) continue;
+                candidates[y * W + x].push_back({vertices[t].id, c.certain});
+                if (!c.certain) ambiguous[y * W + x] = 1;
+            }
+    }
     CpuCheck check;
     check.passes = report.passes;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const auto& got = pixels[y * W + x];
-            bool ok = counts[y * W + x] == got.size();
-            bool ambiguous = false, any = false;
-            std::size_t next = 0;  // position in `got`
-            for (std::size_t t = 0; t < vertices.size(); t += 3) {
-                const Coverage c = cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
-                any = any || c.certain;
-                ambiguous = ambiguous || (c.possible && !c.certain);
-                const bool present = next < got.size() && got[next].id == vertices[t].id;
-                if (present) ++next;
-                if ((c.certain && !present) || (present && !c.possible)) ok = false;
-            }
-            ok = ok && next == got.size();  // nothing left over, nothing out of order
-            check.covered += any ? 1 : 0;
-            check.ambiguous += ambiguous ? 1 : 0;
-            check.mismatched += ok ? 0 : 1;
+    for (std::size_t p = 0; p < candidates.size(); ++p) {
+        const auto& got = pixels[p];
+        bool ok = counts[p] == got.size();
+        bool any = false;
+        std::size_t next = 0;  // position in `got`
+        for (const Candidate& c : candidates[p]) {
+            any = any || c.certain;
+            const bool present = next < got.size() && got[next].id == c.id;
+            if (present) ++next;
+            if (c.certain && !present) ok = false;
         }
+        ok = ok && next == got.size();  // nothing that cannot be there, nothing out of order
+        check.covered += any ? 1 : 0;
+        check.ambiguous += ambiguous[p];
+        check.mismatched += ok ? 0 : 1;
+    }
     return check;
 }
 
