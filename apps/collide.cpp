@@ -98,6 +98,7 @@ int main(int argc, char** argv)
     abcd::Options options;
     double eps = -1.0;
     bool json = false;
+    int repeat = 1;
     app.add_option("A", path_a, "first mesh file (any format assimp reads)")->required();
     app.add_option("B", path_b, "second mesh file")->required();
     app.add_option("--resolution", options.resolution, "A-buffer cell side in pixels")
@@ -114,6 +115,9 @@ int main(int argc, char** argv)
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--translate-b", translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
+    app.add_option("--repeat", repeat,
+                   "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
+        ->capture_default_str()->check(CLI::Range(1, 100000));
     app.add_flag("--json", json, "print one JSON object: pairs, segments, stats");
     try {
         app.parse(argc, argv);
@@ -161,7 +165,8 @@ int main(int argc, char** argv)
     try {
         abcd::Context context = abcd::Context::create();
         abcd::Detector detector(context);
-        const abcd::Result result = detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
+        abcd::Result result;
+        for (int run = 0; run < repeat; ++run) result = detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
         if (json) {
             nlohmann::json out;
             out["pairs"] = nlohmann::json::array();

@@ -105,6 +105,9 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --translate-b 1,2", "translate-b"},
         {bunny + " " + bunny + " --rotate-b 10,0,0,0", "axis"},
         {bunny + " " + bunny + " --mode sideways", "mode"},
+        {bunny + " " + bunny + " --mode conservative", "conservative"},
+        {bunny + " " + bunny + " --repeat 0", "repeat"},
+        {bunny + " " + bunny + " --views 2", "views"},
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},
     };
     for (const auto& c : cases) {
