@@ -20,15 +20,6 @@ using namespace abcd::detail;
 
 namespace {
 
-View cell_view(int width, int height, double depth)
-{
-    View view;
-    view.width = width;
-    view.height = height;
-    view.depth = depth;
-    return view;
-}
-
 void add_triangle(std::vector<SurfaceVertex>& out, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, std::uint32_t id)
 {
     for (const auto& p : {a, b, c})
@@ -144,7 +135,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u));
 
-    const auto report = abuffer.render(cell_view(W, H, layers + 1.0), vertices, true, 16);
+    const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 16);
     CHECK(report.passes == (layers + K - 1) / K);
     CHECK(report.max_count == static_cast<std::uint32_t>(layers));
     CHECK(report.fragments == static_cast<std::uint64_t>(layers) * W * H);
@@ -186,7 +177,7 @@ TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l));
-    const auto report = abuffer.render(cell_view(W, H, layers + 1.0), vertices, true, 2);
+    const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 2);
     CHECK(report.passes == 2);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H));
     CHECK(report.captured == static_cast<std::uint64_t>(2 * K * W * H));
@@ -224,7 +215,7 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
     add_triangle(vertices, {3, 3, 1}, {40, 30, 2}, {3, 30, 3}, 400);
     add_triangle(vertices, {3, 3, 1}, {40, 3, 2}, {40, 30, 2}, 401 | kObjectBit);
 
-    const auto check = against_cpu(abuffer, cell_view(W, H, depth), vertices);
+    const auto check = against_cpu(abuffer, View::cell(W, H, depth), vertices);
     INFO("pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
     CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
     CHECK(check.mismatched == 0);

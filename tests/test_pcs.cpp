@@ -36,15 +36,6 @@ void sort_pairs(std::vector<glm::uvec2>& pairs)
               [](const glm::uvec2& l, const glm::uvec2& r) { return l.x != r.x ? l.x < r.x : l.y < r.y; });
 }
 
-View cell_view(int width, int height, double depth)
-{
-    View view;
-    view.width = width;
-    view.height = height;
-    view.depth = depth;
-    return view;
-}
-
 } // namespace
 
 TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs]")
@@ -66,7 +57,7 @@ TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs
     }
     for (bool slope : {false, true}) {
         for (float eps : {0.0f, 0.05f, 0.5f}) {
-            const auto report = abuffer.render(cell_view(W, H, depth), vertices, slope, 64);
+            const auto report = abuffer.render(View::cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
             const auto reduced = reducer.reduce(abuffer, report.max_count, eps, gpu);
@@ -97,7 +88,7 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
         vertices.push_back({3 * W, -5, d, id});
         vertices.push_back({-5, 3 * H, d, id});
     }
-    const auto report = abuffer.render(cell_view(W, H, 1.0), vertices, false, 64);
+    const auto report = abuffer.render(View::cell(W, H, 1.0), vertices, false, 64);
     REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
     const auto reduced = reducer.reduce(abuffer, report.max_count, 1.0f, gpu);

@@ -29,6 +29,18 @@ struct View {
     double pixel = 1.0;   ///< world units per pixel (square pixels)
     int width = 1, height = 1;
     double depth = 0.0;   ///< ROI extent along the view axis
+
+    /// A width x height cell whose window coordinates are the world's own
+    /// (origin 0, one unit a pixel, depth along z): for geometry that is
+    /// already in window coordinates.
+    static View cell(int width, int height, double depth)
+    {
+        View view;
+        view.width = width;
+        view.height = height;
+        view.depth = depth;
+        return view;
+    }
 };
 
 /// The view of `roi` whose longer side across `axis` spans `resolution`
