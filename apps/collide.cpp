@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -69,7 +70,7 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     std::printf("%s (%zu triangles) against %s (%zu triangles) on %s\n", name_a.c_str(), a.triangles.size(),
                 name_b.c_str(), b.triangles.size(), context.renderer().c_str());
     if (s.views == 0) {
-        std::printf("no overlap of bounding boxes in the region of interest: no collision\n");
+        std::printf("the bounding boxes do not overlap, or no triangle reaches into their overlap: no collision\n");
         return;
     }
     static const char* axes[] = {"x", "y", "z"};

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
@@ -30,7 +32,10 @@ std::string slurp(const std::string& path)
 
 Run collide(const std::string& arguments, const std::string& environment = "")
 {
-    const std::string out = "abcd-cli-test.out", err = "abcd-cli-test.err";
+    // ctest runs test cases in parallel processes: each gets its own files.
+    static int runs = 0;
+    const std::string stem = "abcd-cli-test-" + std::to_string(getpid()) + "-" + std::to_string(runs++);
+    const std::string out = stem + ".out", err = stem + ".err";
     const std::string command =
         environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
     const int raw = std::system(command.c_str());

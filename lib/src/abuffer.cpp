@@ -93,6 +93,7 @@ ABuffer::ABuffer()
     if (samples_ < 2)
         throw Error("stencil routing needs a multisample integer texture; GL_MAX_INTEGER_SAMPLES is " +
                     std::to_string(samples_));
+    max_passes_hw_ = (kStencilTop - 1) / samples_;
     GLint dims[2] = {0, 0};
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
     max_viewport_ = std::min(dims[0], dims[1]);
@@ -176,7 +177,6 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
                     std::to_string(max_viewport_) + " allows " + std::to_string(guard_limit) + ")");
     width_ = view.width;
     height_ = view.height;
-    max_passes_hw_ = (kStencilTop - 1) / samples_;
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
     reserve(width_, height_, 1);
 

@@ -23,7 +23,7 @@ std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec
         Segment segment;
         if (triangles_intersect(p, q, &segment)) {
             result.pairs.push_back({pair.x, pair.y});
-            result.segments.push_back({segment.a, segment.b});
+            result.segments.push_back(segment);
         }
     }
     return pcs.size();

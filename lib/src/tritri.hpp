@@ -4,11 +4,11 @@
 
 #include <glm/vec3.hpp>
 
+#include "abcd/result.hpp"
+
 namespace abcd::detail {
 
-struct Segment {
-    glm::dvec3 a, b;
-};
+using abcd::Segment;
 
 /// Whether the closed triangles p and q intersect (touching counts), decided exactly.
 /// Degenerate triangles (collinear or coincident corners) are treated as the segment or point they are.
