@@ -10,9 +10,11 @@ struct Triangle {
     uint pad;
 };
 layout(std430, binding = 3) readonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = 4) readonly buffer Drawn { vec2 drawn[]; }; // pass >= 1: surface_cull.comp's choice
 
 uniform vec2 u_viewport_origin; // window position of the viewport's corner (the guard band)
 uniform vec2 u_viewport_size;
+uniform bool u_culled;          // draw `drawn` rather than every triangle
 
 flat out uint g_id;
 flat out vec2 g_p0;
@@ -24,7 +26,7 @@ flat out vec2 g_range;
 void main()
 {
     const int t = gl_VertexID / 3;
-    const vec2 corner = triangles[t].corner[gl_VertexID % 3];
+    const vec2 corner = u_culled ? drawn[gl_VertexID] : triangles[t].corner[gl_VertexID % 3];
     gl_Position = vec4((corner - u_viewport_origin) / u_viewport_size * 2.0 - 1.0, 0.0, 1.0);
     g_id = triangles[t].id;
     g_p0 = triangles[t].p[0];

@@ -100,6 +100,7 @@ ABuffer::ABuffer()
 
     stencil_program_ = link_program("abcd stencil init", {"fullscreen.vert", "stencil_init.frag"});
     setup_program_ = link_program("abcd triangle setup", {"surface_setup.comp"});
+    cull_program_ = link_program("abcd pass culling", {"surface_cull.comp"});
     surface_program_ = link_program("abcd surface", {"surface.vert", "surface.frag"});
     dump_program_ = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
     stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
@@ -189,6 +190,8 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
         triangles_ = make_buffer("abcd triangle setup");
         glNamedBufferStorage(triangles_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * kTriangleSetupBytes),
                              nullptr, 0);
+        drawn_ = make_buffer("abcd triangles drawn in a pass");
+        glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(glm::vec2)), nullptr, 0);
     }
     glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
     const GLuint zero = 0;
@@ -221,6 +224,7 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     glProgramUniform1f(setup, uniform(setup, "u_depth"), static_cast<float>(view.depth));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vertices_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangles_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, drawn_.id());
     glUseProgram(setup);
     glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -235,13 +239,25 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, totals_.id());
 
+    const GLuint cull = cull_program_.id();
+    glProgramUniform1ui(cull, uniform(cull, "u_count"), static_cast<GLuint>(triangles));
+    glProgramUniform2i(cull, uniform(cull, "u_cell"), width_, height_);
+
     const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
     auto draw_pass = [&](int pass) {
+        if (pass > 0) {
+            glProgramUniform1ui(cull, uniform(cull, "u_threshold"), static_cast<GLuint>(samples_ * pass));
+            glBindTextureUnit(1, counts_.id());
+            glUseProgram(cull);
+            glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
+            glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        }
         glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, pass);
         glClearNamedFramebufferuiv(framebuffer_.id(), GL_COLOR, 0, empty);
         init_stencil(pass);
         glUseProgram(program);
         glProgramUniform1i(program, uniform(program, "u_count"), pass == 0 ? 1 : 0);
+        glProgramUniform1i(program, uniform(program, "u_culled"), pass == 0 ? 0 : 1);
         glBindVertexArray(empty_array_.id());
         glStencilFunc(GL_EQUAL, 2, 0xFF);
         glStencilOp(GL_DECR, GL_DECR, GL_DECR);

@@ -86,8 +86,10 @@ public:
     /// Renders `vertices` (triangles) into a width x height cell: one
     /// compute dispatch prepares the triangles (surface_setup.comp), pass 0
     /// counts every pixel's fragments, then as many passes as the deepest
-    /// pixel needs, up to `max_passes`. Needs one read-back (the deepest
-    /// count) after pass 0, and one more only when pixels overflowed.
+    /// pixel needs, up to `max_passes`, each drawing only the triangles that
+    /// reach a pixel still deeper than the passes so far (surface_cull.comp).
+    /// Needs one read-back (the deepest count) after pass 0, and one more
+    /// only when pixels overflowed.
     Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
                   int max_passes);
 
@@ -118,10 +120,10 @@ private:
     int width_ = 0, height_ = 0, passes_ = 0;
     int capacity_width_ = 0, capacity_height_ = 0, capacity_layers_ = 0;
 
-    Program stencil_program_, setup_program_, surface_program_, dump_program_, stencil_dump_program_;
+    Program stencil_program_, setup_program_, cull_program_, surface_program_, dump_program_, stencil_dump_program_;
     Texture colour_, counts_, stencil_;
     Framebuffer framebuffer_;
-    Buffer vertices_, triangles_, totals_;
+    Buffer vertices_, triangles_, drawn_, totals_;
     std::size_t triangle_capacity_ = 0;
     VertexArray empty_array_;
 };
