@@ -1,5 +1,5 @@
 // collide: which triangles of two meshes intersect (design.md's contract).
-//   collide A B [--resolution N] [--eps E] [--mode fast] [--json]
+//   collide A B [--resolution N] [--eps E] [--mode fast|conservative] [--json]
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
@@ -106,7 +106,8 @@ int main(int argc, char** argv)
         ->capture_default_str()->check(CLI::Range(1, 4096));
     app.add_option("--eps", eps, "depth threshold in world units (default: one pixel)")
         ->check(CLI::NonNegativeNumber);
-    app.add_option("--mode", mode, "fast (point-sampled A-buffer)")->capture_default_str()
+    app.add_option("--mode", mode, "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
+        ->capture_default_str()
         ->check(CLI::IsMember({"fast", "conservative"}));
     app.add_option("--axis", axis, "view axis: auto, x, y or z")->capture_default_str()
         ->check(CLI::IsMember({"auto", "x", "y", "z"}));
@@ -129,10 +130,7 @@ int main(int argc, char** argv)
         return kUsage;
     }
 
-    if (mode == "conservative") {
-        std::fprintf(stderr, "collide: --mode conservative is not implemented yet; use --mode fast\n");
-        return kUsage;
-    }
+    options.mode = mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
     if (eps >= 0.0) options.eps = eps;
     options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
                                                                                           : abcd::Axis::Auto;

@@ -7,11 +7,12 @@ flat in uint g_id;
 flat in vec2 g_p0;
 flat in vec2 g_p1;
 flat in vec2 g_p2;
-flat in vec3 g_plane;
+flat in vec4 g_plane;            // depth gradient (xy), depth at g_p0 (z), edge-on (w)
 flat in vec2 g_range;
 
 uniform float u_depth;
 uniform bool u_slope_aware;
+uniform bool u_conservative;    // every pixel the triangle touches (implies slope-aware)
 uniform bool u_count;           // pass 0 counts every pixel's fragments
 
 layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
@@ -31,17 +32,44 @@ float edge(vec2 a, vec2 b, vec2 p)
     return (d.x * (p.y - a.y) - d.y * (p.x - a.x)) / length(d);
 }
 
+// Whether the closed pixel square around c (grown by `slack`) meets the
+// closed triangle: the separating-axis test over the square's axes and the
+// triangle's edge normals, which is exact for two convex polygons and needs
+// no orientation, so edge-on triangles (a segment) take it too.
+bool touches(vec2 c, float slack)
+{
+    const vec2 a = g_p0 - c, b = g_p1 - c, d = g_p2 - c;
+    if (any(greaterThan(min(a, min(b, d)), vec2(0.5 + slack))) || any(lessThan(max(a, max(b, d)), vec2(-0.5 - slack))))
+        return false;
+    const vec2 edges[3] = vec2[3](b - a, d - b, a - d);
+    for (int e = 0; e < 3; ++e) {
+        const vec2 n = vec2(-edges[e].y, edges[e].x);
+        const float reach = (0.5 + slack) * (abs(n.x) + abs(n.y));
+        const float t0 = dot(n, a), t1 = dot(n, b), t2 = dot(n, d);
+        if (min(t0, min(t1, t2)) > reach || max(t0, max(t1, t2)) < -reach) return false;
+    }
+    return true;
+}
+
 void main()
 {
     const vec2 p = gl_FragCoord.xy;
     const float slack = 1.0 / 4096.0;
-    if (edge(g_p0, g_p1, p) < -slack || edge(g_p1, g_p2, p) < -slack || edge(g_p2, g_p0, p) < -slack)
+    if (u_conservative) {
+        if (!touches(p, slack)) discard;
+    } else if (edge(g_p0, g_p1, p) < -slack || edge(g_p1, g_p2, p) < -slack || edge(g_p2, g_p0, p) < -slack) {
         discard;
+    }
 
-    const float depth = g_plane.z + dot(g_plane.xy, p - g_p0);
-    const float half_range = u_slope_aware ? 0.5 * (abs(g_plane.x) + abs(g_plane.y)) : 0.0;
-    const float lo = clamp(depth - half_range, g_range.x, g_range.y);
-    const float hi = clamp(depth + half_range, g_range.x, g_range.y);
+    // The plane's depth range over the pixel square holds the triangle's
+    // depth wherever in the pixel it is; its own range bounds that too.
+    float lo = g_range.x, hi = g_range.y;
+    if (g_plane.w == 0.0) {
+        const float depth = g_plane.z + dot(g_plane.xy, p - g_p0);
+        const float half_range = u_slope_aware || u_conservative ? 0.5 * (abs(g_plane.x) + abs(g_plane.y)) : 0.0;
+        lo = clamp(depth - half_range, g_range.x, g_range.y);
+        hi = clamp(depth + half_range, g_range.x, g_range.y);
+    }
     if (hi < 0.0 || lo > u_depth) discard;
 
     if (u_count) {

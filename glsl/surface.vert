@@ -20,7 +20,7 @@ flat out uint g_id;
 flat out vec2 g_p0;
 flat out vec2 g_p1;
 flat out vec2 g_p2;
-flat out vec3 g_plane;
+flat out vec4 g_plane;
 flat out vec2 g_range;
 
 void main()
@@ -32,6 +32,6 @@ void main()
     g_p0 = triangles[t].p[0];
     g_p1 = triangles[t].p[1];
     g_p2 = triangles[t].p[2];
-    g_plane = triangles[t].plane.xyz;
+    g_plane = triangles[t].plane;
     g_range = triangles[t].range;
 }

@@ -17,7 +17,7 @@ struct Vertex {
 struct Triangle {
     vec2 corner[3];      // the enlarged triangle, window pixels (all zero: culled)
     vec2 p[3];           // the original, counter-clockwise
-    vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z)
+    vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z), 1 if edge-on (w)
     vec2 range;          // the triangle's own depth range
     uint id;
     uint pad;
@@ -31,12 +31,15 @@ uniform vec2 u_band_lo;         // the guard band: where the viewport ends
 uniform vec2 u_band_hi;
 uniform vec2 u_cell;            // cell size in pixels
 uniform float u_depth;          // ROI depth extent, world units
+uniform bool u_conservative;    // every pixel the triangle touches, not only those whose centre it holds
 
-// Half a pixel square's extent along a unit normal, plus a little so that
-// samples on the enlarged edge are not lost to the rasteriser's tie rule.
-float half_extent(vec2 n)
+// How far to push an edge along its unit normal: half a pixel square's
+// extent covers every pixel whose centre is inside, the full extent every
+// pixel the triangle touches (conservative); plus a little so that samples on
+// the enlarged edge are not lost to the rasteriser's tie rule.
+float push(vec2 n)
 {
-    return 0.5 * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
+    return (u_conservative ? 1.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
 }
 
 vec2 outward(vec2 a, vec2 b)
@@ -59,6 +62,17 @@ void cull(uint t)
     triangles[t].corner[2] = vec2(0.0);
 }
 
+// A triangle around the bounding box [lo, hi] grown by a pixel (which holds
+// the square of every pixel the triangle touches), clamped to the cell.
+void cover_box(uint t, vec2 lo, vec2 hi)
+{
+    const vec2 box_lo = max(lo - 1.0, vec2(-1.0));
+    const vec2 box_hi = min(hi + 1.0, u_cell + 1.0);
+    triangles[t].corner[0] = box_lo;
+    triangles[t].corner[1] = vec2(2.0 * box_hi.x - box_lo.x, box_lo.y);
+    triangles[t].corner[2] = vec2(box_lo.x, 2.0 * box_hi.y - box_lo.y);
+}
+
 void main()
 {
     const uint t = gl_GlobalInvocationID.x;
@@ -72,11 +86,26 @@ void main()
     const vec2 lo = min(a.xy, min(b.xy, c.xy));
     const vec2 hi = max(a.xy, max(b.xy, c.xy));
     float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    // Wholly in front of, behind or beside the cell; or edge-on to the view,
-    // where no pixel centre can be inside.
+    // Edge-on to the view (or so nearly that the depth plane is meaningless
+    // in floats): no pixel centre can be inside it, but it touches pixels.
+    const vec2 size = hi - lo;
+    const bool edge_on = abs(area) <= 1e-6 * dot(size, size);
+    // Wholly in front of, behind or beside the cell.
     if (zmax < 0.0 || zmin > u_depth || any(greaterThan(lo, u_cell)) || any(lessThan(hi, vec2(0.0))) ||
-        area == 0.0) {
+        (edge_on && !u_conservative)) {
         cull(t);
+        return;
+    }
+    triangles[t].range = vec2(zmin, zmax);
+    triangles[t].id = va.id;
+    if (edge_on) {
+        // Its whole depth range at every pixel it touches; orientation and
+        // plane are undefined, and the bounding box stands in for enlarging.
+        triangles[t].p[0] = a.xy;
+        triangles[t].p[1] = b.xy;
+        triangles[t].p[2] = c.xy;
+        triangles[t].plane = vec4(0.0, 0.0, zmin, 1.0);
+        cover_box(t, lo, hi);
         return;
     }
     if (area < 0.0) {
@@ -93,16 +122,14 @@ void main()
     triangles[t].p[1] = b.xy;
     triangles[t].p[2] = c.xy;
     triangles[t].plane = vec4(gradient, a.z, 0.0);
-    triangles[t].range = vec2(zmin, zmax);
-    triangles[t].id = va.id;
 
     // Offset each edge line outwards by half a pixel's extent along its normal.
     const vec2 n0 = outward(a.xy, b.xy);
     const vec2 n1 = outward(b.xy, c.xy);
     const vec2 n2 = outward(c.xy, a.xy);
-    const float c0 = dot(n0, a.xy) + half_extent(n0);
-    const float c1 = dot(n1, b.xy) + half_extent(n1);
-    const float c2 = dot(n2, c.xy) + half_extent(n2);
+    const float c0 = dot(n0, a.xy) + push(n0);
+    const float c1 = dot(n1, b.xy) + push(n1);
+    const float c2 = dot(n2, c.xy) + push(n2);
     const vec2 qa = meet(n2, c2, n0, c0);
     const vec2 qb = meet(n0, c0, n1, c1);
     const vec2 qc = meet(n1, c1, n2, c2);
@@ -117,11 +144,7 @@ void main()
     const bool sharp = distance(qa, a.xy) > limit || distance(qb, b.xy) > limit || distance(qc, c.xy) > limit;
     const bool outside = any(lessThan(qlo, u_band_lo)) || any(greaterThan(qhi, u_band_hi));
     if (sharp || outside || any(isnan(qlo)) || any(isnan(qhi))) {
-        const vec2 box_lo = max(lo - 1.0, vec2(-1.0));
-        const vec2 box_hi = min(hi + 1.0, u_cell + 1.0);
-        triangles[t].corner[0] = box_lo;
-        triangles[t].corner[1] = vec2(2.0 * box_hi.x - box_lo.x, box_lo.y);
-        triangles[t].corner[2] = vec2(box_lo.x, 2.0 * box_hi.y - box_lo.y);
+        cover_box(t, lo, hi);
     } else {
         triangles[t].corner[0] = qa;
         triangles[t].corner[1] = qb;

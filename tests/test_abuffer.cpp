@@ -55,6 +55,50 @@ Coverage cover(const SurfaceVertex* t, double px, double py, double depth_max)
     return {nearest > tol && inside_depth > depth_tol, nearest > -tol && inside_depth > -depth_tol};
 }
 
+// The same for conservative coverage: the pixel square meets the triangle
+// (separating axes, as the shader does), and the triangle's depth range over
+// the pixel (its whole range if edge-on) meets the ROI's.
+Coverage touch(const SurfaceVertex* t, double px, double py, double depth_max)
+{
+    const double tol = 2e-3;
+    const glm::dvec3 p[3] = {{t[0].x, t[0].y, t[0].depth}, {t[1].x, t[1].y, t[1].depth}, {t[2].x, t[2].y, t[2].depth}};
+    const glm::dvec2 c{px, py};
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (const auto& v : p) {
+        lo = glm::min(lo, glm::dvec2(v));
+        hi = glm::max(hi, glm::dvec2(v));
+    }
+    // The largest separation along any axis (negative: overlap).
+    double gap = std::max({lo.x - (c.x + 0.5), (c.x - 0.5) - hi.x, lo.y - (c.y + 0.5), (c.y - 0.5) - hi.y});
+    for (int e = 0; e < 3; ++e) {
+        const glm::dvec2 d = glm::dvec2(p[(e + 1) % 3]) - glm::dvec2(p[e]);
+        const double length = std::hypot(d.x, d.y);
+        if (length == 0.0) continue;
+        const glm::dvec2 n{-d.y / length, d.x / length};
+        const double reach = 0.5 * (std::abs(n.x) + std::abs(n.y));
+        double t0 = 1e300, t1 = -1e300;
+        for (const auto& v : p) {
+            t0 = std::min(t0, glm::dot(n, glm::dvec2(v) - c));
+            t1 = std::max(t1, glm::dot(n, glm::dvec2(v) - c));
+        }
+        gap = std::max({gap, t0 - reach, -reach - t1});
+    }
+    const double zmin = std::min({p[0].z, p[1].z, p[2].z}), zmax = std::max({p[0].z, p[1].z, p[2].z});
+    const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    double z0 = zmin, z1 = zmax;
+    if (std::abs(area) > 1e-6 * glm::dot(hi - lo, hi - lo)) {
+        const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+        const glm::dvec2 g{-n.x / n.z, -n.y / n.z};
+        const double d = p[0].z + g.x * (px - p[0].x) + g.y * (py - p[0].y);
+        const double r = 0.5 * (std::abs(g.x) + std::abs(g.y));
+        z0 = std::clamp(d - r, zmin, zmax);
+        z1 = std::clamp(d + r, zmin, zmax);
+    }
+    const double depth_gap = std::max(z0 - depth_max, -z1);
+    const double depth_tol = tol * (1.0 + depth_max);
+    return {gap < -tol && depth_gap < -depth_tol, gap < tol && depth_gap < depth_tol};
+}
+
 struct CpuCheck {
     std::size_t mismatched = 0;  ///< pixels whose fragments are not what the CPU allows
     std::size_t ambiguous = 0;   ///< pixels with a centre within float rounding of an edge (allowed either way)
@@ -66,9 +110,10 @@ struct CpuCheck {
 // double-precision rasterization of pixel centres (no slope widening): each
 // triangle certainly over the centre is there, nothing that cannot be over it
 // is, in primitive (arrival) order, and the counter agrees with the layers.
-CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices)
+CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
+                     bool conservative = false)
 {
-    const auto report = abuffer.render(view, vertices, false, 64);
+    const auto report = abuffer.render(view, vertices, false, 63, conservative);
     REQUIRE(report.overflowed_pixels == 0);
     const auto pixels = abuffer.read_fragments();
     const auto counts = abuffer.read_counts();
@@ -93,7 +138,8 @@ CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<Surfa
         const int y0 = std::max(0, int(std::floor(lo_y)) - 1), y1 = std::min(H - 1, int(std::ceil(hi_y)) + 1);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
-                const Coverage c = cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
+                const Coverage c = conservative ? touch(&vertices[t], x + 0.5, y + 0.5, view.depth)
+                                                : cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
                 if (!c.possible) continue;
                 candidates[y * W + x].push_back({vertices[t].id, c.certain});
                 if (!c.certain) ambiguous[y * W + x] = 1;
@@ -188,7 +234,9 @@ TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
     }
 }
 
-TEST_CASE("every pixel captures exactly the triangles whose closed area holds its centre", "[abuffer]")
+TEST_CASE("every pixel captures exactly the triangles whose closed area holds its centre (or, conservative, "
+          "touches it)",
+          "[abuffer]")
 {
     test::context();
     ABuffer abuffer;
@@ -215,10 +263,19 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
     add_triangle(vertices, {3, 3, 1}, {40, 30, 2}, {3, 30, 3}, 400);
     add_triangle(vertices, {3, 3, 1}, {40, 3, 2}, {40, 30, 2}, 401 | kObjectBit);
 
-    const auto check = against_cpu(abuffer, View::cell(W, H, depth), vertices);
-    INFO("pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
-    CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
-    CHECK(check.mismatched == 0);
+    // Edge-on to the view: collinear in x, y, spread in depth.
+    for (std::uint32_t t = 402; t < 420; ++t) {
+        const glm::dvec3 a{pos(rng), pos(rng), z(rng)};
+        const glm::dvec3 d{size(rng) * 20 - 10, size(rng) * 20 - 10, 0};
+        add_triangle(vertices, a, a + d + glm::dvec3(0, 0, z(rng) - a.z), a + 0.5 * d + glm::dvec3(0, 0, 1.0), t);
+    }
+    for (bool conservative : {false, true}) {
+        const auto check = against_cpu(abuffer, View::cell(W, H, depth), vertices, conservative);
+        INFO((conservative ? "conservative" : "fast") << ": pixels with fragments " << check.covered
+                                                       << ", with a centre on an edge " << check.ambiguous);
+        CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
+        CHECK(check.mismatched == 0);
+    }
 }
 
 TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge included, holds what a CPU rasterizer finds",
@@ -237,11 +294,14 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
         std::vector<SurfaceVertex> vertices;
         append_surface(wa, bunny.triangles, roi, view, 0, vertices);
         append_surface(wb, bunny.triangles, roi, view, kObjectBit, vertices);
-        const auto check = against_cpu(abuffer, view, vertices);
-        INFO(resolution << " px: pixels with fragments " << check.covered << ", with a centre on an edge "
-                        << check.ambiguous << ", passes " << check.passes);
-        CHECK(check.passes >= 2);
-        CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
-        CHECK(check.mismatched == 0);
+        for (bool conservative : {false, true}) {
+            const auto check = against_cpu(abuffer, view, vertices, conservative);
+            INFO(resolution << " px, " << (conservative ? "conservative" : "fast") << ": pixels with fragments "
+                            << check.covered << ", with a centre on an edge " << check.ambiguous << ", passes "
+                            << check.passes);
+            CHECK(check.passes >= 2);
+            CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
+            CHECK(check.mismatched == 0);
+        }
     }
 }

@@ -94,6 +94,19 @@ TEST_CASE("collide without --json prints a readable summary", "[cli]")
     CHECK_THAT(apart.out, Catch::Contains("no collision"));
 }
 
+TEST_CASE("collide --mode conservative finds at least what fast mode finds", "[cli]")
+{
+    const std::string args = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --json --mode ";
+    const Run fast = collide(args + "fast");
+    const Run conservative = collide(args + "conservative");
+    REQUIRE(fast.status == 0);
+    REQUIRE(conservative.status == 0);
+    const auto f = nlohmann::json::parse(fast.out).at("pairs");
+    const auto c = nlohmann::json::parse(conservative.out).at("pairs");
+    CHECK(c.size() > f.size());
+    for (const auto& pair : f) CHECK(std::find(c.begin(), c.end(), pair) != c.end());
+}
+
 TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
 {
     const std::string models = ABCD_TESTMODELS_DIR;
@@ -110,7 +123,6 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --translate-b 1,2", "translate-b"},
         {bunny + " " + bunny + " --rotate-b 10,0,0,0", "axis"},
         {bunny + " " + bunny + " --mode sideways", "mode"},
-        {bunny + " " + bunny + " --mode conservative", "conservative"},
         {bunny + " " + bunny + " --repeat 0", "repeat"},
         {bunny + " " + bunny + " --views 2", "views"},
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},

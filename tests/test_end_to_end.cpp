@@ -129,6 +129,34 @@ TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find
     CHECK(acc_three.found >= acc_one.found);
 }
 
+TEST_CASE("conservative mode finds every colliding pair of real meshes, deep interpenetration included", "[e2e]")
+{
+    Detector detector(test::context());
+    std::vector<Case> all = cases();
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
+    all.push_back({"deep: bunny x Wuson", data("bunny.obj"), model("OFF/Wuson.off"), fit(bunny, 2.0, {0, 0, 0}),
+                   fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0)});
+    for (const Case& c : all) {
+        const Mesh& a = mesh(c.a);
+        const Mesh& b = mesh(c.b);
+        const auto truth = test::exact_pairs(a, c.pose_a, b, c.pose_b);
+        for (int resolution : {64, 128}) {
+            Options options;
+            options.mode = Mode::Conservative;
+            options.resolution = resolution;
+            options.max_passes = 63;  // coarse pixels touch many triangles
+            const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
+            const auto acc = test::accuracy(result.pairs, truth);
+            print_accuracy((std::string(c.name) + ", conservative").c_str(), resolution, acc, result.stats);
+            INFO(c.name << " at " << resolution);
+            REQUIRE(result.stats.complete());
+            CHECK(acc.false_positives == 0);
+            CHECK(acc.found == acc.truth);
+        }
+    }
+}
+
 TEST_CASE("the same input gives the same sorted pairs", "[e2e]")
 {
     Detector detector(test::context());

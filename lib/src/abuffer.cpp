@@ -168,7 +168,7 @@ void ABuffer::init_stencil(int pass)
 }
 
 ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices,
-                                 bool slope_aware, int max_passes)
+                                 bool slope_aware, int max_passes, bool conservative)
 {
     assert(vertices.size() % 3 == 0);
     const int guard_limit = (max_viewport_ - 6) / 3;
@@ -222,6 +222,7 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     glProgramUniform2f(setup, uniform(setup, "u_band_hi"), band_hi.x, band_hi.y);
     glProgramUniform2f(setup, uniform(setup, "u_cell"), static_cast<float>(width_), static_cast<float>(height_));
     glProgramUniform1f(setup, uniform(setup, "u_depth"), static_cast<float>(view.depth));
+    glProgramUniform1i(setup, uniform(setup, "u_conservative"), conservative ? 1 : 0);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vertices_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangles_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, drawn_.id());
@@ -236,6 +237,7 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
                        static_cast<float>(height_ + 2 * guard));
     glProgramUniform1f(program, uniform(program, "u_depth"), static_cast<float>(view.depth));
     glProgramUniform1i(program, uniform(program, "u_slope_aware"), slope_aware ? 1 : 0);
+    glProgramUniform1i(program, uniform(program, "u_conservative"), conservative ? 1 : 0);
     glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, totals_.id());
 

@@ -89,9 +89,12 @@ public:
     /// pixel needs, up to `max_passes`, each drawing only the triangles that
     /// reach a pixel still deeper than the passes so far (surface_cull.comp).
     /// Needs one read-back (the deepest count) after pass 0, and one more
-    /// only when pixels overflowed.
+    /// only when pixels overflowed. A fragment is kept where the triangle
+    /// holds the pixel centre, or (`conservative`) wherever it touches the
+    /// pixel; its depth interval is the plane's range over the pixel with
+    /// `slope_aware` or `conservative`, else the depth at the centre.
     Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
-                  int max_passes);
+                  int max_passes, bool conservative = false);
 
     int samples() const { return samples_; }
     /// Fragments a pixel can hold after the last render: K * passes.

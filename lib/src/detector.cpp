@@ -27,6 +27,7 @@ void Options::validate() const
     if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
         throw Error("option axis has an unknown value");
+    if (mode != Mode::Fast && mode != Mode::Conservative) throw Error("option mode has an unknown value");
     if (views != 1 && views != 3) throw Error("option views=" + std::to_string(views) + " must be 1 or 3");
 }
 
@@ -107,7 +108,8 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     // just past its sides. Not eps: a large eps would coarsen the pixels.
     const glm::dvec3 extent0 = roi0->extent();
     const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / options.resolution;
-    const double eps = options.eps.value_or(pixel0);
+    const bool conservative = options.mode == Mode::Conservative;
+    const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * options.resolution : pixel0);
     const detail::Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
 
@@ -137,7 +139,8 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
         // Surface buffering and PCS reduction on the GPU, timed by timestamps.
         const auto gpu_start = Clock::now();
         glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
-        const auto surface = impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes);
+        const auto surface =
+            impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes, conservative);
         glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
         stats.passes += surface.passes;
         stats.fragments += surface.fragments;

@@ -13,7 +13,22 @@ enum class Axis {
     Z,
 };
 
+/// What the A-buffer holds.
+enum class Mode {
+    /// The paper's: a triangle's fragment at every pixel whose centre it
+    /// holds. Pairs whose intersection no pixel centre sees are missed.
+    Fast,
+    /// A fragment at every pixel the triangle touches, with its depth range
+    /// over the pixel: every intersecting pair becomes a PCS (docs/conservative.md
+    /// has the argument), for more fragments and PCSs. Misses nothing unless
+    /// Stats::complete() is false (the pass limit was reached).
+    Conservative,
+};
+
 struct Options {
+    /// Mode::Fast by default, as in the paper.
+    Mode mode = Mode::Fast;
+
     /// A-buffer cell side in pixels: the ROI's longer side across the view
     /// maps to this many pixels, the other side keeps square pixels. 128 is
     /// the paper's main setting (under 30% missed on a deep interpenetration);
@@ -21,15 +36,18 @@ struct Options {
     int resolution = 128;
 
     /// Depth threshold in world units: two fragments of one pixel form a PCS
-    /// when their depths are closer than this. Unset: one pixel, i.e. the
-    /// ROI's longest side / resolution, which scales with the scene and the
-    /// resolution (docs/accuracy.md has the measurements behind it).
+    /// when their depth intervals come closer than this. Unset: in fast mode
+    /// one pixel, i.e. the ROI's longest side / resolution, which scales with
+    /// the scene and the resolution (docs/accuracy.md has the measurements
+    /// behind it); in conservative mode 1e-4 of that side, a margin for float
+    /// rounding, since the intervals already hold the true depths.
     std::optional<double> eps;
 
     /// Widens each fragment's depth by half its depth change across the
     /// pixel (the triangle plane's slope), clamped to the triangle's own depth
     /// range, before the eps test. Steep surfaces then pair as they should;
-    /// off gives the paper's plain point test.
+    /// off gives the paper's plain point test. (Conservative mode always
+    /// uses the range.)
     bool slope_aware = true;
 
     /// Upper bound on stencil-routing passes (each captures K fragments a
