@@ -11,6 +11,7 @@
 
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
+#include "abcd/log.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
@@ -145,7 +146,6 @@ TEST_CASE("conservative mode finds every colliding pair of real meshes, deep int
             Options options;
             options.mode = Mode::Conservative;
             options.resolution = resolution;
-            options.max_passes = 63;  // coarse pixels touch many triangles
             const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
             const auto acc = test::accuracy(result.pairs, truth);
             print_accuracy((std::string(c.name) + ", conservative").c_str(), resolution, acc, result.stats);
@@ -155,6 +155,42 @@ TEST_CASE("conservative mode finds every colliding pair of real meshes, deep int
             CHECK(acc.found == acc.truth);
         }
     }
+}
+
+TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Pose pose_a = fit(bunny, 2.0, {0, 0, 0});
+    const Pose pose_b = fit(bunny, 2.0, {0.1, 0.0, 0.0}, 60.0);
+    std::vector<std::string> warnings;
+    set_log_handler([&](LogLevel level, std::string_view text) {
+        if (level == LogLevel::Warning) warnings.emplace_back(text);
+    });
+    Options options;
+    options.mode = Mode::Conservative;
+    const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
+    REQUIRE(full.stats.complete());
+    REQUIRE(full.stats.passes > 2);
+    CHECK(warnings.empty());
+
+    for (int limit : {0, 1}) {
+        Options capped = options;
+        if (limit == 0) capped.max_passes = 2;
+        else capped.max_memory_mib = 1;  // 1 MiB: under two 128 x 128 layers of 4 samples
+        const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
+        INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 1"));
+        CHECK(result.stats.passes <= 2);
+        CHECK_FALSE(result.stats.complete());
+        CHECK(result.stats.overflowed_pixels > 0);
+        CHECK(result.stats.fragments_captured < result.stats.fragments);
+        CHECK(result.stats.fragments == full.stats.fragments);
+        // What it finds still collides.
+        CHECK(std::includes(full.pairs.begin(), full.pairs.end(), result.pairs.begin(), result.pairs.end()));
+        CHECK(result.pairs.size() < full.pairs.size());
+    }
+    set_log_handler({});
+    CHECK(warnings.size() == 2);
 }
 
 TEST_CASE("the same input gives the same sorted pairs", "[e2e]")

@@ -20,6 +20,9 @@ namespace abcd::detail {
 /// Bit 31 of a fragment's triangle ID tells the object (0: first, 1: second).
 constexpr std::uint32_t kObjectBit = 1u << 31;
 
+/// Bytes of one sample of the A-buffer (RGBA32UI: ID, depth lo, depth hi, unused).
+constexpr std::size_t kSampleBytes = 16;
+
 /// The orthographic view of one ROI: world point p maps to window pixel
 /// ((p[u] - origin[u]) / pixel, (p[v] - origin[v]) / pixel) at depth
 /// p[axis] - origin[axis] (world units, 0 at the ROI's near side).

@@ -25,6 +25,8 @@ void Options::validate() const
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
         throw Error("option eps=" + std::to_string(*eps) + " must be finite and not negative");
     if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
+    if (max_memory_mib < 1)
+        throw Error("option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
         throw Error("option axis has an unknown value");
     if (mode != Mode::Fast && mode != Mode::Conservative) throw Error("option mode has an unknown value");
@@ -48,6 +50,14 @@ void check_pose(const Pose& pose, const char* name)
                 throw Error(std::string("pose of mesh ") + name + " is not finite");
     if (pose[0][3] != 0.0 || pose[1][3] != 0.0 || pose[2][3] != 0.0 || pose[3][3] != 1.0)
         throw Error(std::string("pose of mesh ") + name + " is not affine (projective last row)");
+}
+
+// The pass bound, lowered so that the layers fit max_memory_mib.
+int passes_within(const Options& options, const detail::View& view, int samples)
+{
+    const double layer = double(view.width) * view.height * samples * detail::kSampleBytes;
+    const int fit = static_cast<int>(double(options.max_memory_mib) * 1024 * 1024 / layer);
+    return std::max(1, std::min(options.max_passes, fit));
 }
 
 std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose)
@@ -140,7 +150,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
         const auto gpu_start = Clock::now();
         glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
         const auto surface =
-            impl_->abuffer.render(view, vertices, options.slope_aware, options.max_passes, conservative);
+            impl_->abuffer.render(view, vertices, options.slope_aware, passes_within(options, view, impl_->abuffer.samples()), conservative);
         glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
         stats.passes += surface.passes;
         stats.fragments += surface.fragments;
@@ -150,7 +160,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
         if (surface.overflowed_pixels > 0)
             log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) + " pixels hold more than " +
                                        std::to_string(impl_->abuffer.capacity()) +
-                                       " fragments (max_passes reached): some PCSs may be missed");
+                                       " fragments (max_passes or max_memory_mib reached): some PCSs may be missed");
 
         const auto reduction =
             impl_->reducer.reduce(impl_->abuffer, surface.max_count, static_cast<float>(eps), pcs);

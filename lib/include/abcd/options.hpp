@@ -51,10 +51,19 @@ struct Options {
     bool slope_aware = true;
 
     /// Upper bound on stencil-routing passes (each captures K fragments a
-    /// pixel, K = GL_MAX_INTEGER_SAMPLES). Pixels deeper than K*max_passes
-    /// lose fragments; Stats::overflowed_pixels reports them. 16 holds depth
-    /// complexity 64 at K = 4. The 8-bit stencil caps it at (253 / K).
-    int max_passes = 16;
+    /// pixel, K = GL_MAX_INTEGER_SAMPLES). Passes run only as the deepest
+    /// pixel needs them, so the bound costs nothing until it is reached;
+    /// pixels deeper than K*max_passes lose fragments, and
+    /// Stats::overflowed_pixels reports them. The 8-bit stencil caps it at
+    /// 254 / K (63 passes, 252 fragments, at K = 4), which the default asks
+    /// for: conservative mode at coarse resolutions needs tens of passes.
+    int max_passes = 64;
+
+    /// Upper bound on the A-buffer's fragment layers in MiB (16 bytes a
+    /// fragment, K a pixel, one layer a pass): it caps the passes too, and a
+    /// capped pixel is reported like one past max_passes. 1024 holds 64
+    /// passes of a 512 x 512 cell at K = 4.
+    int max_memory_mib = 1024;
 
     /// View direction of the A-buffer (with views == 1).
     Axis axis = Axis::Auto;
