@@ -30,6 +30,8 @@ void main()
     const uint n = min(texelFetch(u_counts, p, 0).r, u_capacity);
     if (n < 2u) return;
     const int skip = v_round[0] * PCS_PER_ROUND;
+    // Pixels too shallow for this round's share of PCSs end at once.
+    if ((n / 2u) * ((n + 1u) / 2u) <= uint(skip)) return;
     int seen = 0;
     int emitted = 0;
     for (uint i = 0u; i + 1u < n; ++i) {

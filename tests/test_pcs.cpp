@@ -64,6 +64,7 @@ TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs
             auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
+            CHECK(reduced.per_round == 128);  // shallow pixels: the small program
             sort_pairs(gpu);
             sort_pairs(cpu);
             if (slope || eps > 0.0f) CHECK(cpu.size() > 10);  // point depths never tie exactly
@@ -79,7 +80,7 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
     ABuffer abuffer;
     PcsReducer reducer;
     const int W = 40, H = 40;
-    const int layers = 24;  // 12 x 12 = 144 cross pairs a pixel: two rounds of 128
+    const int layers = 46;  // 23 x 23 = 529 cross pairs a pixel: two rounds of 512
     std::vector<SurfaceVertex> vertices;
     for (int l = 0; l < layers; ++l) {
         const std::uint32_t id = static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u);
@@ -92,9 +93,10 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
     REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
     const auto reduced = reducer.reduce(abuffer, report.max_count, 1.0f, gpu);
+    CHECK(reduced.per_round == 512);
     CHECK(reduced.rounds == 2);
-    CHECK(reduced.regrows >= 1);  // 230,400 PCSs outgrow the first 65,536
-    CHECK(gpu.size() == static_cast<std::size_t>(W * H * 144));
+    CHECK(reduced.regrows >= 1);  // 846,400 PCSs outgrow the first 65,536
+    CHECK(gpu.size() == static_cast<std::size_t>(W * H * 529));
     auto cpu = cpu_reduce(abuffer.read_fragments(), 1.0f);
     sort_pairs(gpu);
     sort_pairs(cpu);

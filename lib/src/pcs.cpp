@@ -10,20 +10,29 @@ namespace abcd::detail {
 
 namespace {
 constexpr std::size_t kInitialCapacity = 1 << 16;
-}
+constexpr int kSmallRound = 128;
+constexpr int kLargeRound = 512;
+} // namespace
 
 PcsReducer::PcsReducer()
 {
     GLint max_vertices = 0, max_components = 0;
     glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
     glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
-    if (max_vertices < kPcsPerRound || max_components < 2 * kPcsPerRound)
-        throw Error("the PCS reduction needs " + std::to_string(kPcsPerRound) +
+    // Each PCS is one uvec2 point: two components.
+    const int most = std::min<int>(max_vertices, max_components / 2);
+    if (most < kSmallRound)
+        throw Error("the PCS reduction needs " + std::to_string(kSmallRound) +
                     " geometry-shader output vertices; GL_MAX_GEOMETRY_OUTPUT_VERTICES is " +
                     std::to_string(max_vertices));
-    const std::string defines = "#define PCS_PER_ROUND " + std::to_string(kPcsPerRound) +
-                                "\n#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n";
-    program_ = link_program("abcd PCS reduction", {"pcs_reduce.vert", "pcs_reduce.geom"}, defines);
+    auto build = [](int per_round) {
+        const std::string defines = "#define PCS_PER_ROUND " + std::to_string(per_round) +
+                                    "\n#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n";
+        return Variant{link_program("abcd PCS reduction", {"pcs_reduce.vert", "pcs_reduce.geom"}, defines),
+                       per_round};
+    };
+    small_ = build(kSmallRound);
+    large_ = build(std::min(most, kLargeRound));
     generated_ = make_query(GL_PRIMITIVES_GENERATED);
     written_ = make_query(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
     // The surfaceless default framebuffer is incomplete and draws into it
@@ -42,9 +51,11 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     const std::uint32_t n = std::min(max_count, abuffer.capacity());
     // Most cross-object pairs n fragments can form: floor(n/2) * ceil(n/2).
     const std::uint64_t most = static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
-    report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + kPcsPerRound - 1) / kPcsPerRound));
+    const Variant& variant = most > static_cast<std::uint64_t>(small_.per_round) ? large_ : small_;
+    report.per_round = variant.per_round;
+    report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + variant.per_round - 1) / variant.per_round));
 
-    const GLuint program = program_.id();
+    const GLuint program = variant.program.id();
     glProgramUniform1i(program, uniform(program, "u_width"), abuffer.width());
     glProgramUniform1i(program, uniform(program, "u_samples"), abuffer.samples());
     glProgramUniform1ui(program, uniform(program, "u_capacity"), abuffer.capacity());

@@ -21,6 +21,7 @@ public:
         std::uint64_t pcs = 0;   ///< PCSs written (duplicates included)
         int regrows = 0;         ///< times the feedback buffer was too small and the pass ran again
         int rounds = 0;          ///< instances drawn (see pcs_reduce.geom)
+        int per_round = 0;       ///< PCSs one invocation may emit in the program used
     };
 
     /// Appends to `out` one (triangle of object 0, triangle of object 1) per
@@ -29,7 +30,15 @@ public:
     Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out);
 
 private:
-    Program program_;
+    // The same shader built for two output limits: a large limit costs every
+    // invocation (llvmpipe: about 1.5x in the fast mode's shallow pixels),
+    // a small one costs deep pixels extra rounds (conservative mode: 1.6x).
+    // The deepest pixel picks the program.
+    struct Variant {
+        Program program;
+        int per_round = 0;
+    };
+    Variant small_, large_;
     Buffer feedback_;
     std::size_t capacity_ = 0;  ///< PCSs the feedback buffer holds
     Query generated_, written_;
@@ -37,7 +46,5 @@ private:
     VertexArray empty_array_;
 };
 
-/// PCSs one geometry-shader invocation may emit (GS output limit).
-constexpr int kPcsPerRound = 128;
 
 } // namespace abcd::detail
