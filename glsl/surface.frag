@@ -54,7 +54,10 @@ bool touches(vec2 c, float slack)
 void main()
 {
     const vec2 p = gl_FragCoord.xy;
-    const float slack = 1.0 / 4096.0;
+    // Conservative: a margin above the float rounding of window positions
+    // (2.4e-4 px at 4096 px) so that a true touch is never lost; it only adds
+    // candidates, which the exact narrow phase removes.
+    const float slack = u_conservative ? 1.0 / 256.0 : 1.0 / 4096.0;
     if (u_conservative) {
         if (!touches(p, slack)) discard;
     } else if (edge(g_p0, g_p1, p) < -slack || edge(g_p1, g_p2, p) < -slack || edge(g_p2, g_p0, p) < -slack) {
@@ -66,7 +69,8 @@ void main()
     float lo = g_range.x, hi = g_range.y;
     if (g_plane.w == 0.0) {
         const float depth = g_plane.z + dot(g_plane.xy, p - g_p0);
-        const float half_range = u_slope_aware || u_conservative ? 0.5 * (abs(g_plane.x) + abs(g_plane.y)) : 0.0;
+        const float reach = u_conservative ? 0.5 + slack : u_slope_aware ? 0.5 : 0.0;
+        const float half_range = reach * (abs(g_plane.x) + abs(g_plane.y));
         lo = clamp(depth - half_range, g_range.x, g_range.y);
         hi = clamp(depth + half_range, g_range.x, g_range.y);
     }

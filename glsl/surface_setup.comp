@@ -35,11 +35,12 @@ uniform bool u_conservative;    // every pixel the triangle touches, not only th
 
 // How far to push an edge along its unit normal: half a pixel square's
 // extent covers every pixel whose centre is inside, the full extent every
-// pixel the triangle touches (conservative); plus a little so that samples on
-// the enlarged edge are not lost to the rasteriser's tie rule.
+// pixel the triangle touches (conservative, and then a little more for the
+// fragment shader's slack); plus a little so that samples on the enlarged
+// edge are not lost to the rasteriser's tie rule.
 float push(vec2 n)
 {
-    return (u_conservative ? 1.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
+    return (u_conservative ? 1.0 + 1.0 / 64.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
 }
 
 vec2 outward(vec2 a, vec2 b)
@@ -62,12 +63,14 @@ void cull(uint t)
     triangles[t].corner[2] = vec2(0.0);
 }
 
-// A triangle around the bounding box [lo, hi] grown by a pixel (which holds
-// the square of every pixel the triangle touches), clamped to the cell.
+// A triangle around the bounding box [lo, hi] grown by a pixel and the
+// fragment shader's slack (which holds the square of every pixel the
+// triangle touches), clamped to the cell.
 void cover_box(uint t, vec2 lo, vec2 hi)
 {
-    const vec2 box_lo = max(lo - 1.0, vec2(-1.0));
-    const vec2 box_hi = min(hi + 1.0, u_cell + 1.0);
+    const float grow = 1.0 + 1.0 / 64.0;
+    const vec2 box_lo = max(lo - grow, vec2(-grow));
+    const vec2 box_hi = min(hi + grow, u_cell + grow);
     triangles[t].corner[0] = box_lo;
     triangles[t].corner[1] = vec2(2.0 * box_hi.x - box_lo.x, box_lo.y);
     triangles[t].corner[2] = vec2(box_lo.x, 2.0 * box_hi.y - box_lo.y);

@@ -60,7 +60,7 @@ Coverage cover(const SurfaceVertex* t, double px, double py, double depth_max)
 // the pixel (its whole range if edge-on) meets the ROI's.
 Coverage touch(const SurfaceVertex* t, double px, double py, double depth_max)
 {
-    const double tol = 2e-3;
+    const double tol = 6e-3;  // the shader grows the square by 1/256 px: up to 1/256 * sqrt(2) along a normal
     const glm::dvec3 p[3] = {{t[0].x, t[0].y, t[0].depth}, {t[1].x, t[1].y, t[1].depth}, {t[2].x, t[2].y, t[2].depth}};
     const glm::dvec2 c{px, py};
     glm::dvec2 lo(1e300), hi(-1e300);
@@ -85,18 +85,22 @@ Coverage touch(const SurfaceVertex* t, double px, double py, double depth_max)
     }
     const double zmin = std::min({p[0].z, p[1].z, p[2].z}), zmax = std::max({p[0].z, p[1].z, p[2].z});
     const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
-    double z0 = zmin, z1 = zmax;
-    if (std::abs(area) > 1e-6 * glm::dot(hi - lo, hi - lo)) {
-        const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
-        const glm::dvec2 g{-n.x / n.z, -n.y / n.z};
-        const double d = p[0].z + g.x * (px - p[0].x) + g.y * (py - p[0].y);
-        const double r = 0.5 * (std::abs(g.x) + std::abs(g.y));
-        z0 = std::clamp(d - r, zmin, zmax);
-        z1 = std::clamp(d + r, zmin, zmax);
-    }
-    const double depth_gap = std::max(z0 - depth_max, -z1);
+    // The depth interval over the pixel: the shader's (widened by its slack
+    // for "possible", not for "certain").
+    auto depth_gap = [&](double reach) {
+        double z0 = zmin, z1 = zmax;
+        if (std::abs(area) > 1e-6 * glm::dot(hi - lo, hi - lo)) {
+            const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+            const glm::dvec2 g{-n.x / n.z, -n.y / n.z};
+            const double d = p[0].z + g.x * (px - p[0].x) + g.y * (py - p[0].y);
+            const double r = reach * (std::abs(g.x) + std::abs(g.y));
+            z0 = std::clamp(d - r, zmin, zmax);
+            z1 = std::clamp(d + r, zmin, zmax);
+        }
+        return std::max(z0 - depth_max, -z1);
+    };
     const double depth_tol = tol * (1.0 + depth_max);
-    return {gap < -tol && depth_gap < -depth_tol, gap < tol && depth_gap < depth_tol};
+    return {gap < -tol && depth_gap(0.5) < -depth_tol, gap < tol && depth_gap(0.5 + 1.0 / 128.0) < depth_tol};
 }
 
 struct CpuCheck {
