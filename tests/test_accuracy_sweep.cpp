@@ -102,4 +102,21 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
                                 slope ? "yes" : "no", eps_px, 100.0 * acc.hit_ratio(),
                                 static_cast<unsigned long long>(r.stats.pcs_unique), r.stats.total_ms);
                 }
+
+    std::printf("\n| conservative, resolution | hit ratio | passes | fragments | PCSs distinct | total ms |\n"
+                "|---|---|---|---|---|---|\n");
+    for (int resolution : {32, 64, 128, 256}) {
+        Options options;
+        options.mode = Mode::Conservative;
+        options.resolution = resolution;
+        detector.collide(bunny, pose_a, wuson, pose_b, options);  // warm-up
+        const Result r = detector.collide(bunny, pose_a, wuson, pose_b, options);
+        const auto acc = test::accuracy(r.pairs, truth);
+        CHECK(acc.false_positives == 0);
+        CHECK((acc.found == acc.truth || !r.stats.complete()));
+        std::printf("| %d | %.1f%%%s | %d | %llu | %llu | %.1f |\n", resolution, 100.0 * acc.hit_ratio(),
+                    r.stats.complete() ? "" : " (incomplete)", r.stats.passes,
+                    static_cast<unsigned long long>(r.stats.fragments),
+                    static_cast<unsigned long long>(r.stats.pcs_unique), r.stats.total_ms);
+    }
 }
