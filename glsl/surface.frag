@@ -1,8 +1,9 @@
 // Surface buffering, per pixel: keep the fragment only if the pixel centre
 // lies in the original triangle (inclusive, with a little slack so that a
-// centre on a shared edge goes to both triangles, never to neither), and its
-// depth lies in the ROI. No early fragment tests and no sample shading: a
-// discarded fragment must leave every stencil as it was.
+// centre on a shared edge goes to both triangles, never to neither) or, in
+// conservative mode, if the triangle touches the pixel square; and if its
+// depth interval meets the ROI's. No early fragment tests and no sample
+// shading: a discarded fragment must leave every stencil as it was.
 flat in uint g_id;
 flat in vec2 g_p0;
 flat in vec2 g_p1;

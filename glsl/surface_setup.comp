@@ -3,8 +3,8 @@
 // samples or none: a pixel that a triangle covers only partly would decrement
 // only some stencils and break the routing. So each triangle is enlarged
 // until it covers whole pixels, and the fragment shader decides per whole
-// pixel (centre inside the original triangle) from flat copies of the
-// original. Exactly one triangle is drawn per input triangle: strips or fans
+// pixel (centre inside the original triangle, or in conservative mode the
+// triangle touching the pixel) from flat copies of the original. Exactly one triangle is drawn per input triangle: strips or fans
 // would split pixels along their inner edges. Done in a compute shader rather
 // than a geometry shader so that the work is not repeated in every pass
 // (llvmpipe spent about 1 us per triangle and pass in a geometry shader).
@@ -126,7 +126,7 @@ void main()
     triangles[t].p[2] = c.xy;
     triangles[t].plane = vec4(gradient, a.z, 0.0);
 
-    // Offset each edge line outwards by half a pixel's extent along its normal.
+    // Offset each edge line outwards (push()).
     const vec2 n0 = outward(a.xy, b.xy);
     const vec2 n1 = outward(b.xy, c.xy);
     const vec2 n2 = outward(c.xy, a.xy);
