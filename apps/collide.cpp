@@ -52,7 +52,7 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
 nlohmann::json stats_json(const abcd::Stats& s)
 {
     return {
-        {"views", s.views}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
+        {"views", s.views}, {"resolution", s.resolution}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
         {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
         {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
         {"overflowed_pixels", s.overflowed_pixels}, {"complete", s.complete()}, {"pcs", s.pcs},
@@ -102,8 +102,9 @@ int main(int argc, char** argv)
     int repeat = 1;
     app.add_option("A", path_a, "first mesh file (any format assimp reads)")->required();
     app.add_option("B", path_b, "second mesh file")->required();
-    app.add_option("--resolution", options.resolution, "A-buffer cell side in pixels")
-        ->capture_default_str()->check(CLI::Range(1, 4096));
+    app.add_option("--resolution", options.resolution,
+                   "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
+        ->capture_default_str()->check(CLI::Range(0, 4096));
     app.add_option("--eps", eps, "depth threshold in world units (default: one pixel)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--mode", mode, "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")

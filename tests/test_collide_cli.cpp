@@ -118,7 +118,7 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {"/no/such/file.obj " + bunny, "/no/such/file.obj"},
         {models + "/invalid/malformed.obj " + bunny, "malformed.obj"},
         {models + "/invalid/empty.obj " + bunny, "empty.obj"},
-        {bunny + " " + bunny + " --resolution 0", "resolution"},
+        {bunny + " " + bunny + " --resolution 5000", "resolution"},
         {bunny + " " + bunny + " --eps -1", "eps"},
         {bunny + " " + bunny + " --translate-b 1,2", "translate-b"},
         {bunny + " " + bunny + " --rotate-b 10,0,0,0", "axis"},

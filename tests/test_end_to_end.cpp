@@ -15,6 +15,7 @@
 #include "gl_fixture.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "shapes.hpp"
 
 using namespace abcd;
 using test::box;
@@ -193,6 +194,28 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
     CHECK(warnings.size() == 2);
 }
 
+TEST_CASE("resolution 0 follows the size of the ROI's triangles, within the pixel budget", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh coarse = test::sphere_mesh({0, 0, 0}, 1.0f, 12, 24);
+    const Mesh fine = test::sphere_mesh({0, 0, 0}, 1.0f, 48, 96);
+    const Pose moved = glm::translate(Pose(1.0), {1.2, 0.3, 0.1});
+    Options options;
+    options.resolution = 0;
+    const Result c = detector.collide(coarse, Pose(1.0), coarse, moved, options);
+    const Result f = detector.collide(fine, Pose(1.0), fine, moved, options);
+    INFO("coarse " << c.stats.resolution << ", fine " << f.stats.resolution);
+    CHECK(c.stats.resolution >= 16);
+    CHECK(f.stats.resolution > 3 * c.stats.resolution);  // four times the tessellation
+    CHECK(std::max(f.stats.width, f.stats.height) == f.stats.resolution);
+    options.pixel_budget = 64 * 64;
+    const Result capped = detector.collide(fine, Pose(1.0), fine, moved, options);
+    CHECK(capped.stats.resolution == 64);
+    const auto truth = test::exact_pairs(fine, Pose(1.0), fine, moved);
+    CHECK(test::accuracy(f.pairs, truth).false_positives == 0);
+    CHECK(test::accuracy(f.pairs, truth).found >= test::accuracy(capped.pairs, truth).found);
+}
+
 TEST_CASE("the same input gives the same sorted pairs", "[e2e]")
 {
     Detector detector(test::context());
@@ -233,8 +256,12 @@ TEST_CASE("bad poses and options are clear errors", "[e2e]")
     nan_pose[3][0] = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, nan_pose), Catch::Contains("not finite"));
     Options bad;
-    bad.resolution = 0;
+    bad.resolution = -1;
     CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), bad), Catch::Contains("resolution"));
+    bad = {};
+    bad.resolution = 0;
+    bad.pixel_budget = 10;
+    CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), bad), Catch::Contains("pixel_budget"));
     bad = {};
     bad.eps = -1.0;
     CHECK_THROWS_WITH(detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), bad), Catch::Contains("eps"));

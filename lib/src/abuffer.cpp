@@ -117,13 +117,18 @@ std::uint32_t ABuffer::capacity() const { return static_cast<std::uint32_t>(samp
 void ABuffer::reserve(int width, int height, int layers)
 {
     if (width <= capacity_width_ && height <= capacity_height_ && layers <= capacity_layers_) return;
-    capacity_width_ = std::max(width, capacity_width_);
-    capacity_height_ = std::max(height, capacity_height_);
-    capacity_layers_ = std::max(layers, capacity_layers_);
+    // Exactly what is asked: keeping the largest side and the most layers
+    // ever seen together could ask for gigabytes no query needed (a 1024
+    // cell with few passes, then a 32 cell with 55).
+    capacity_width_ = width;
+    capacity_height_ = height;
+    capacity_layers_ = layers;
 
     colour_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE_ARRAY, "abcd A-buffer fragments");
     glTextureStorage3DMultisample(colour_.id(), samples_, GL_RGBA32UI, capacity_width_,
                                   capacity_height_, capacity_layers_, GL_TRUE);
+    check_errors("allocating the A-buffer (" + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                 std::to_string(layers) + " layers of " + std::to_string(samples_) + " samples)");
     GLint allocated = 0;
     glGetTextureLevelParameteriv(colour_.id(), 0, GL_TEXTURE_SAMPLES, &allocated);
     if (allocated != samples_)
@@ -179,7 +184,9 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     width_ = view.width;
     height_ = view.height;
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
-    reserve(width_, height_, 1);
+    // As many layers as the last query needed: consecutive queries are alike,
+    // and a miss costs pass 0 once more.
+    reserve(width_, height_, std::clamp(passes_, 1, pass_limit));
 
     const std::size_t triangles = vertices.size() / 3;
     if (triangles > triangle_capacity_) {

@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <vector>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <string>
 
 #include "abcd/error.hpp"
@@ -20,8 +24,12 @@ namespace abcd {
 
 void Options::validate() const
 {
-    if (resolution < 1 || resolution > 4096)
-        throw Error("option resolution=" + std::to_string(resolution) + " is outside 1..4096");
+    if (resolution < 0 || resolution > 4096)
+        throw Error("option resolution=" + std::to_string(resolution) + " is outside 0..4096");
+    if (resolution == 0 && !(std::isfinite(edge_pixels) && edge_pixels > 0.0))
+        throw Error("option edge_pixels=" + std::to_string(edge_pixels) + " must be positive");
+    if (resolution == 0 && pixel_budget < 256)
+        throw Error("option pixel_budget=" + std::to_string(pixel_budget) + " must be at least 256 (16 x 16)");
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
         throw Error("option eps=" + std::to_string(*eps) + " must be finite and not negative");
     if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
@@ -58,6 +66,32 @@ int passes_within(const Options& options, const detail::View& view, int samples)
     const double layer = double(view.width) * view.height * samples * detail::kSampleBytes;
     const int fit = static_cast<int>(double(options.max_memory_mib) * 1024 * 1024 / layer);
     return std::max(1, std::min(options.max_passes, fit));
+}
+
+// Resolution 0: the cell side at which the median longest edge of the
+// triangles touching `roi` spans options.edge_pixels pixels, within the budget.
+int resolution_for(const Options& options, const detail::Aabb& roi, MeshView a,
+                   std::span<const glm::dvec3> world_a, MeshView b, std::span<const glm::dvec3> world_b)
+{
+    std::vector<double> edges;
+    auto collect = [&](MeshView mesh, std::span<const glm::dvec3> world) {
+        for (const auto& t : mesh.triangles) {
+            const glm::dvec3 &p = world[t[0]], &q = world[t[1]], &r = world[t[2]];
+            const glm::dvec3 lo = glm::min(p, glm::min(q, r)), hi = glm::max(p, glm::max(q, r));
+            if (detail::overlap(roi, {lo, hi}))
+                edges.push_back(std::max({glm::length(q - p), glm::length(r - q), glm::length(p - r)}));
+        }
+    };
+    collect(a, world_a);
+    collect(b, world_b);
+    const int most = static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget)));
+    if (edges.empty()) return most;
+    std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+    const double median = edges[edges.size() / 2];
+    const glm::dvec3 extent = roi.extent();
+    const double longest = std::max({extent.x, extent.y, extent.z});
+    if (median <= 0.0) return most;
+    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / median)), 16, std::min(most, 4096));
 }
 
 std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose)
@@ -116,10 +150,14 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     // Where two triangles meet lies in both boxes, so roi0 holds every
     // intersection; a pixel's margin keeps fragments whose interval reaches
     // just past its sides. Not eps: a large eps would coarsen the pixels.
+    const int resolution = options.resolution > 0
+                               ? options.resolution
+                               : resolution_for(options, *roi0, a, world_a, b, world_b);
+    stats.resolution = resolution;
     const glm::dvec3 extent0 = roi0->extent();
-    const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / options.resolution;
+    const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / resolution;
     const bool conservative = options.mode == Mode::Conservative;
-    const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * options.resolution : pixel0);
+    const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
     const detail::Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
 
@@ -130,7 +168,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     const std::span<const Axis> axes = options.views == 3 ? std::span<const Axis>(three) : std::span<const Axis>(one);
     for (const Axis axis : axes) {
         const auto view_start = Clock::now();
-        const detail::View view = detail::make_view(roi, options.resolution, axis);
+        const detail::View view = detail::make_view(roi, resolution, axis);
         auto& vertices = impl_->vertices;
         vertices.clear();
         const std::size_t in_a = detail::append_surface(world_a, a.triangles, roi, view, 0, vertices);

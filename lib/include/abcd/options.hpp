@@ -32,8 +32,20 @@ struct Options {
     /// A-buffer cell side in pixels: the ROI's longer side across the view
     /// maps to this many pixels, the other side keeps square pixels. 128 is
     /// the paper's main setting (under 30% missed on a deep interpenetration);
-    /// accuracy grows and speed falls with it. Range 1 to 4096.
+    /// accuracy grows and speed falls with it. Range 1 to 4096, or 0: chosen
+    /// per ROI so that the median triangle in it spans `edge_pixels` pixels,
+    /// within `pixel_budget`.
     int resolution = 128;
+
+    /// With resolution 0: pixels the median longest triangle edge in the ROI
+    /// should span. 6: on the deep interpenetration of docs/fig16.png it picks
+    /// about 135, near the conservative mode's fastest side (128).
+    double edge_pixels = 6.0;
+
+    /// With resolution 0: most pixels a cell may have (side at most its
+    /// square root, and at least 16). 512 x 512: on llvmpipe a pass costs
+    /// mostly per triangle, little per pixel, up to about that size.
+    int pixel_budget = 512 * 512;
 
     /// Depth threshold in world units: two fragments of one pixel form a PCS
     /// when their depth intervals come closer than this. Unset: in fast mode

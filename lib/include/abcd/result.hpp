@@ -29,6 +29,7 @@ struct Stats {
     // With several views, sizes and times add up over them and width,
     // height and axis are the first view's.
     int views = 0;                    ///< A-buffers rendered (0: no ROI, no GPU work)
+    int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it)
     int width = 0, height = 0;        ///< A-buffer cell in pixels
     int axis = -1;                    ///< view axis 0/1/2 (x/y/z), -1 without a ROI
     int samples = 0;                  ///< K, fragments per pixel per pass
