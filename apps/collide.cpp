@@ -1,5 +1,6 @@
 // collide: which triangles of two meshes intersect (design.md's contract).
 //   collide A B [--resolution N] [--eps E] [--mode fast|conservative] [--json]
+//   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
@@ -100,8 +101,10 @@ int main(int argc, char** argv)
     double eps = -1.0;
     bool json = false;
     int repeat = 1;
+    bool self = false;
     app.add_option("A", path_a, "first mesh file (any format assimp reads)")->required();
-    app.add_option("B", path_b, "second mesh file")->required();
+    app.add_option("B", path_b, "second mesh file (not with --self)");
+    app.add_flag("--self", self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
     app.add_option("--resolution", options.resolution,
                    "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
         ->capture_default_str()->check(CLI::Range(0, 4096));
@@ -132,6 +135,18 @@ int main(int argc, char** argv)
     }
 
     options.mode = mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
+    if (self && !path_b.empty()) {
+        std::fprintf(stderr, "collide: --self takes one mesh, not two\n");
+        return kUsage;
+    }
+    if (!self && path_b.empty()) {
+        std::fprintf(stderr, "collide: B is required (or --self for one mesh)\n");
+        return kUsage;
+    }
+    if (self && (!translate.empty() || !rotate.empty())) {
+        std::fprintf(stderr, "collide: --translate-b and --rotate-b need a mesh B, not --self\n");
+        return kUsage;
+    }
     if (eps >= 0.0) options.eps = eps;
     options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
                                                                                           : abcd::Axis::Auto;
@@ -156,7 +171,7 @@ int main(int argc, char** argv)
     try {
         options.validate();
         a = abcd::load_mesh(path_a);
-        b = abcd::load_mesh(path_b);
+        if (!self) b = abcd::load_mesh(path_b);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return kUsage;
@@ -166,7 +181,9 @@ int main(int argc, char** argv)
         abcd::Context context = abcd::Context::create();
         abcd::Detector detector(context);
         abcd::Result result;
-        for (int run = 0; run < repeat; ++run) result = detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
+        for (int run = 0; run < repeat; ++run)
+            result = self ? detector.collide_self(a, abcd::Pose(1.0), options)
+                          : detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
         if (json) {
             nlohmann::json out;
             out["pairs"] = nlohmann::json::array();
@@ -181,7 +198,7 @@ int main(int argc, char** argv)
             out["stats"]["platform"] = context.platform();
             std::cout << out.dump() << '\n';
         } else {
-            print_summary(path_a, a, path_b, b, result, context);
+            print_summary(path_a, a, self ? path_a + " (itself)" : path_b, self ? a : b, result, context);
         }
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());

@@ -4,7 +4,8 @@
 // point into the transform-feedback buffer, so only PCSs are read back.
 // A pixel can hold more PCSs than one invocation may emit (PCS_PER_ROUND,
 // bounded by GL_MAX_GEOMETRY_OUTPUT_VERTICES): round r, the instance, emits
-// the r-th PCS_PER_ROUND of them.
+// the r-th PCS_PER_ROUND of them. For self-collision (u_self) the pairs are
+// of one object instead, from triangles that share no vertex index.
 layout(points) in;
 layout(points, max_vertices = PCS_PER_ROUND) out;
 
@@ -16,8 +17,19 @@ layout(binding = 1) uniform usampler2D u_counts;
 uniform int u_samples;
 uniform uint u_capacity;        // fragments a pixel holds: K * passes
 uniform float u_eps;            // world units
+uniform bool u_self;            // pairs within the object, not across objects
 
-layout(xfb_buffer = 0, xfb_offset = 0) out uvec2 o_pcs; // (triangle of object 0, triangle of object 1)
+layout(std430, binding = 5) readonly buffer Indices { uint indices[]; }; // u_self: 3 a triangle
+
+bool adjacent(uint s, uint t)
+{
+    for (uint i = 0u; i < 3u; ++i)
+        for (uint j = 0u; j < 3u; ++j)
+            if (indices[3u * s + i] == indices[3u * t + j]) return true;
+    return false;
+}
+
+layout(xfb_buffer = 0, xfb_offset = 0) out uvec2 o_pcs; // (triangle of object 0, of object 1), or (lower, higher)
 
 uvec4 fragment(ivec2 p, uint f)
 {
@@ -31,7 +43,8 @@ void main()
     if (n < 2u) return;
     const int skip = v_round[0] * PCS_PER_ROUND;
     // Pixels too shallow for this round's share of PCSs end at once.
-    if ((n / 2u) * ((n + 1u) / 2u) <= uint(skip)) return;
+    const uint most = u_self ? n * (n - 1u) / 2u : (n / 2u) * ((n + 1u) / 2u);
+    if (most <= uint(skip)) return;
     int seen = 0;
     int emitted = 0;
     for (uint i = 0u; i + 1u < n; ++i) {
@@ -40,11 +53,14 @@ void main()
         const float a_hi = uintBitsToFloat(a.z) + u_eps;
         for (uint j = i + 1u; j < n; ++j) {
             const uvec4 b = fragment(p, j);
-            if (((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
+            if (u_self ? a.x == b.x : ((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
             if (uintBitsToFloat(b.y) > a_hi || uintBitsToFloat(b.z) < a_lo) continue;
+            if (u_self && adjacent(a.x, b.x)) continue;
             if (seen++ < skip) continue;
-            o_pcs = (a.x & OBJECT_BIT) == 0u ? uvec2(a.x, b.x & ~OBJECT_BIT)
-                                             : uvec2(b.x, a.x & ~OBJECT_BIT);
+            if (u_self)
+                o_pcs = uvec2(min(a.x, b.x), max(a.x, b.x));
+            else
+                o_pcs = (a.x & OBJECT_BIT) == 0u ? uvec2(a.x, b.x & ~OBJECT_BIT) : uvec2(b.x, a.x & ~OBJECT_BIT);
             EmitVertex();
             if (++emitted == PCS_PER_ROUND) return;
         }

@@ -95,6 +95,41 @@ inline std::vector<TrianglePair> exact_pairs(MeshView a, const Pose& pose_a, Mes
     return pairs;
 }
 
+/// All intersecting pairs (a < b) of triangles of one mesh that share no
+/// vertex index, sorted.
+inline std::vector<TrianglePair> exact_self_pairs(MeshView mesh, const Pose& pose)
+{
+    const auto w = world_positions(mesh, pose);
+    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+    std::vector<Box> boxes;
+    for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min({w[mesh.triangles[t][0]][k], w[mesh.triangles[t][1]][k], w[mesh.triangles[t][2]][k]});
+            hi[k] = std::max({w[mesh.triangles[t][0]][k], w[mesh.triangles[t][1]][k], w[mesh.triangles[t][2]][k]});
+        }
+        boxes.emplace_back(lo, hi, t);
+    }
+    std::vector<TrianglePair> pairs;
+    CGAL::box_self_intersection_d(
+        boxes.begin(), boxes.end(),
+        [&](const Box& x, const Box& y) {
+            const auto& s = mesh.triangles[x.info()];
+            const auto& t = mesh.triangles[y.info()];
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j)
+                    if (s[i] == t[j]) return;  // adjacent: left out by definition
+            const glm::dvec3 p[3] = {w[s[0]], w[s[1]], w[s[2]]};
+            const glm::dvec3 q[3] = {w[t[0]], w[t[1]], w[t[2]]};
+            if (cgal_intersect(p, q))
+                pairs.push_back({std::min(x.info(), y.info()), std::max(x.info(), y.info())});
+        },
+        std::ptrdiff_t(10), CGAL::Box_intersection_d::CLOSED);
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    return pairs;
+}
+
 struct Accuracy {
     std::size_t found = 0;            ///< reported pairs that truly collide
     std::size_t truth = 0;            ///< truly colliding pairs

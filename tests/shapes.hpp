@@ -62,4 +62,26 @@ inline Mesh sheets_mesh(float x, float y, float size, float z0, float gap, unsig
     return m;
 }
 
+/// An n x n-vertex cloth folded back through itself: the first half flat at
+/// z = 0, the second half turned back over it and falling through it along a
+/// line (the paper's self-colliding cloth, kinematically).
+inline Mesh folded_cloth(unsigned n)
+{
+    Mesh m;
+    for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j < n; ++j) {
+            const float u = static_cast<float>(i) / static_cast<float>(n - 1);
+            const float v = static_cast<float>(j) / static_cast<float>(n - 1);
+            if (u < 0.5f) m.positions.push_back({u, v + 0.1f * u, 0.0f});
+            else m.positions.push_back({1.05f - u, v + 0.1f * u, 0.4f * (0.75f - u)});
+        }
+    for (unsigned i = 0; i + 1 < n; ++i)
+        for (unsigned j = 0; j + 1 < n; ++j) {
+            const unsigned a = i * n + j, b = (i + 1) * n + j, c = (i + 1) * n + j + 1, d = i * n + j + 1;
+            m.triangles.push_back({a, b, c});
+            m.triangles.push_back({a, c, d});
+        }
+    return m;
+}
+
 } // namespace abcd::test

@@ -14,6 +14,7 @@
 
 #include "abcd/detector.hpp"
 #include "gl_fixture.hpp"
+#include "shapes.hpp"
 
 namespace {
 
@@ -107,6 +108,24 @@ TEST_CASE("collide --mode conservative finds at least what fast mode finds", "[c
     for (const auto& pair : f) CHECK(std::find(c.begin(), c.end(), pair) != c.end());
 }
 
+TEST_CASE("collide --self lists pairs ia < ib of one mesh", "[cli]")
+{
+    // A cloth folded through itself, written as an OBJ file.
+    const abcd::Mesh cloth = abcd::test::folded_cloth(22);
+    const std::string path = "abcd-cli-test-cloth-" + std::to_string(getpid()) + ".obj";
+    {
+        std::ofstream obj(path);
+        for (const auto& p : cloth.positions) obj << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+        for (const auto& t : cloth.triangles) obj << "f " << t.x + 1 << ' ' << t.y + 1 << ' ' << t.z + 1 << '\n';
+    }
+    const Run run = collide("--self " + path + " --mode conservative --json");
+    std::remove(path.c_str());
+    REQUIRE(run.status == 0);
+    const auto pairs = nlohmann::json::parse(run.out).at("pairs");
+    REQUIRE(pairs.size() > 20);
+    for (const auto& pair : pairs) CHECK(pair.at(0).get<unsigned>() < pair.at(1).get<unsigned>());
+}
+
 TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
 {
     const std::string models = ABCD_TESTMODELS_DIR;
@@ -115,6 +134,8 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
     } cases[] = {
         {"", "A is required"},
         {bunny, "B is required"},
+        {"--self " + bunny + " " + bunny, "--self takes one mesh"},
+        {"--self " + bunny + " --translate-b 1,0,0", "--self"},
         {"/no/such/file.obj " + bunny, "/no/such/file.obj"},
         {models + "/invalid/malformed.obj " + bunny, "malformed.obj"},
         {models + "/invalid/empty.obj " + bunny, "empty.obj"},

@@ -216,6 +216,43 @@ TEST_CASE("resolution 0 follows the size of the ROI's triangles, within the pixe
     CHECK(test::accuracy(f.pairs, truth).found >= test::accuracy(capped.pairs, truth).found);
 }
 
+TEST_CASE("self-collision: a folded cloth against the exact reference, adjacent triangles left out", "[e2e]")
+{
+    Detector detector(test::context());
+    const Mesh cloth = test::folded_cloth(22);
+    REQUIRE(cloth.triangles.size() == 882);
+    const Pose tilt = glm::rotate(Pose(1.0), 0.3, glm::dvec3(1, 2, 0.5));
+    const auto truth = test::exact_self_pairs(cloth, tilt);
+    REQUIRE(truth.size() > 20);
+    for (int resolution : {64, 128}) {
+        for (Mode mode : {Mode::Fast, Mode::Conservative}) {
+            Options options;
+            options.mode = mode;
+            options.resolution = resolution;
+            const Result r = detector.collide_self(cloth, tilt, options);
+            const auto acc = test::accuracy(r.pairs, truth);
+            print_accuracy(mode == Mode::Fast ? "self: folded cloth 22x22, fast" : "self: folded cloth 22x22, conservative",
+                           resolution, acc, r.stats);
+            CHECK(acc.false_positives == 0);
+            for (const auto& pair : r.pairs) CHECK(pair.a < pair.b);
+            CHECK(std::is_sorted(r.pairs.begin(), r.pairs.end()));
+            if (mode == Mode::Conservative) {
+                CHECK(r.stats.complete());
+                CHECK(acc.found == acc.truth);
+            }
+        }
+    }
+    // A closed mesh that does not pass through itself: what the exact test
+    // says, and in conservative mode exactly that.
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const auto bunny_truth = test::exact_self_pairs(bunny, Pose(1.0));
+    Options options;
+    options.mode = Mode::Conservative;
+    const Result r = detector.collide_self(bunny, Pose(1.0), options);
+    CHECK(r.pairs == bunny_truth);
+    std::printf("[accuracy] self: bunny, conservative: %zu pairs (exact: %zu)\n", r.pairs.size(), bunny_truth.size());
+}
+
 TEST_CASE("the same input gives the same sorted pairs", "[e2e]")
 {
     Detector detector(test::context());

@@ -224,3 +224,32 @@ TEST_CASE("conservative mode on 1,000 random poses of real mesh pairs: every col
     CHECK(found_total == truth_total);
     CHECK(false_positives == 0);
 }
+
+TEST_CASE("conservative self-collision of a folded cloth in 100 random orientations: every colliding pair",
+          "[stability]")
+{
+    static Detector detector(test::context());
+    const Mesh cloth = test::folded_cloth(22);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), angle(0.0, 360.0);
+    std::size_t truth_total = 0, found_total = 0, fast_found = 0;
+    for (int pose = 0; pose < 100; ++pose) {
+        const Pose p = turn(angle(rng), {unit(rng), unit(rng), unit(rng) + 1.5}, {unit(rng), unit(rng), unit(rng)});
+        const auto truth = test::exact_self_pairs(cloth, p);
+        Options options;
+        options.mode = Mode::Conservative;
+        const Result r = detector.collide_self(cloth, p, options);
+        const auto acc = test::accuracy(r.pairs, truth);
+        REQUIRE(r.stats.complete());
+        REQUIRE(acc.false_positives == 0);
+        if (acc.found != acc.truth) FAIL("orientation " << pose << ": " << acc.found << " of " << acc.truth);
+        truth_total += acc.truth;
+        found_total += acc.found;
+        options.mode = Mode::Fast;
+        fast_found += test::accuracy(detector.collide_self(cloth, p, options).pairs, truth).found;
+    }
+    std::printf("[stability] folded cloth self-collision, 100 orientations at 128 px: %zu true pairs, conservative "
+                "found %zu, fast %zu (%.1f%%)\n",
+                truth_total, found_total, fast_found, 100.0 * fast_found / double(truth_total));
+    CHECK(found_total == truth_total);
+}

@@ -115,6 +115,10 @@ struct Detector::Impl {
     {
         for (auto& query : timestamps) query = detail::make_query(GL_TIMESTAMP);
     }
+
+    /// The pipeline for a against b, or for a against itself when `self`.
+    Result run(MeshView a, std::span<const glm::dvec3> world_a, MeshView b, std::span<const glm::dvec3> world_b,
+               bool self, const Options& options, Clock::time_point start);
 };
 
 Detector::Detector(const Context&) : impl_(std::make_unique<Impl>()) {}
@@ -133,14 +137,31 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     validate(b, "b");
     check_pose(pose_a, "a");
     check_pose(pose_b, "b");
-
-    Result result;
-    Stats& stats = result.stats;
-    stats.samples = impl_->abuffer.samples();
-
-    // Broad phase: the ROI is where the world boxes overlap.
     const auto world_a = to_world(a, pose_a);
     const auto world_b = to_world(b, pose_b);
+    return impl_->run(a, world_a, b, world_b, false, options, start);
+}
+
+Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& options)
+{
+    const auto start = Clock::now();
+    options.validate();
+    validate(mesh, "mesh");
+    check_pose(pose, "mesh");
+    const auto world = to_world(mesh, pose);
+    return impl_->run(mesh, world, mesh, world, true, options, start);
+}
+
+Result Detector::Impl::run(MeshView a, std::span<const glm::dvec3> world_a, MeshView b,
+                           std::span<const glm::dvec3> world_b, bool self, const Options& options,
+                           Clock::time_point start)
+{
+    Result result;
+    Stats& stats = result.stats;
+    stats.samples = abuffer.samples();
+
+    // Broad phase: the ROI is where the world boxes overlap (for
+    // self-collision, the object's own box).
     const auto roi0 = detail::overlap(detail::bounds(world_a), detail::bounds(world_b));
     stats.broadphase_ms = ms_since(start);
     if (!roi0) {
@@ -161,7 +182,6 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     const detail::Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
 
-    auto& pcs = impl_->pcs;
     pcs.clear();
     const Axis one[] = {options.axis};
     const Axis three[] = {Axis::X, Axis::Y, Axis::Z};
@@ -169,15 +189,15 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     for (const Axis axis : axes) {
         const auto view_start = Clock::now();
         const detail::View view = detail::make_view(roi, resolution, axis);
-        auto& vertices = impl_->vertices;
         vertices.clear();
         const std::size_t in_a = detail::append_surface(world_a, a.triangles, roi, view, 0, vertices);
-        const std::size_t in_b = detail::append_surface(world_b, b.triangles, roi, view, detail::kObjectBit, vertices);
+        const std::size_t in_b =
+            self ? in_a : detail::append_surface(world_b, b.triangles, roi, view, detail::kObjectBit, vertices);
         stats.broadphase_ms += ms_since(view_start);
         // No triangle of one mesh reaches into the ROI: nothing can collide.
-        if (in_a == 0 || in_b == 0) break;
+        if (in_a == 0 || in_b == 0 || (self && in_a < 2)) break;
         if (stats.views++ == 0) {
-            stats.triangles_rendered = in_a + in_b;
+            stats.triangles_rendered = self ? in_a : in_a + in_b;
             stats.width = view.width;
             stats.height = view.height;
             stats.axis = view.axis;
@@ -186,10 +206,11 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
 
         // Surface buffering and PCS reduction on the GPU, timed by timestamps.
         const auto gpu_start = Clock::now();
-        glQueryCounter(impl_->timestamps[0].id(), GL_TIMESTAMP);
+        glQueryCounter(timestamps[0].id(), GL_TIMESTAMP);
         const auto surface =
-            impl_->abuffer.render(view, vertices, options.slope_aware, passes_within(options, view, impl_->abuffer.samples()), conservative);
-        glQueryCounter(impl_->timestamps[1].id(), GL_TIMESTAMP);
+            abuffer.render(view, vertices, options.slope_aware, passes_within(options, view, abuffer.samples()),
+                           conservative);
+        glQueryCounter(timestamps[1].id(), GL_TIMESTAMP);
         stats.passes += surface.passes;
         stats.fragments += surface.fragments;
         stats.fragments_captured += surface.captured;
@@ -197,16 +218,16 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
         stats.overflowed_pixels += surface.overflowed_pixels;
         if (surface.overflowed_pixels > 0)
             log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) + " pixels hold more than " +
-                                       std::to_string(impl_->abuffer.capacity()) +
+                                       std::to_string(abuffer.capacity()) +
                                        " fragments (max_passes or max_memory_mib reached): some PCSs may be missed");
 
-        const auto reduction =
-            impl_->reducer.reduce(impl_->abuffer, surface.max_count, static_cast<float>(eps), pcs);
-        glQueryCounter(impl_->timestamps[2].id(), GL_TIMESTAMP);
+        const auto reduction = reducer.reduce(abuffer, surface.max_count, static_cast<float>(eps), pcs,
+                                              self ? a.triangles : std::span<const glm::uvec3>{});
+        glQueryCounter(timestamps[2].id(), GL_TIMESTAMP);
         stats.pcs += reduction.pcs;
         stats.feedback_regrows += reduction.regrows;
         GLuint64 t[3] = {0, 0, 0};
-        for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(impl_->timestamps[i].id(), GL_QUERY_RESULT, &t[i]);
+        for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timestamps[i].id(), GL_QUERY_RESULT, &t[i]);
         stats.gpu_surface_ms += static_cast<double>(t[1] - t[0]) * 1e-6;
         stats.gpu_pcs_ms += static_cast<double>(t[2] - t[1]) * 1e-6;
         stats.gpu_wall_ms += ms_since(gpu_start);

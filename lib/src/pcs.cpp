@@ -9,6 +9,8 @@
 namespace abcd::detail {
 
 namespace {
+// The index buffer is read as uint[3 * triangles] (pcs_reduce.geom).
+static_assert(sizeof(glm::uvec3) == 3 * sizeof(std::uint32_t));
 constexpr std::size_t kInitialCapacity = 1 << 16;
 constexpr int kSmallRound = 128;
 constexpr int kLargeRound = 512;
@@ -45,12 +47,26 @@ PcsReducer::PcsReducer()
 }
 
 PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps,
-                                      std::vector<glm::uvec2>& out)
+                                      std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles)
 {
     Report report;
+    const bool self = !self_triangles.empty();
     const std::uint32_t n = std::min(max_count, abuffer.capacity());
-    // Most cross-object pairs n fragments can form: floor(n/2) * ceil(n/2).
-    const std::uint64_t most = static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
+    // Most pairs n fragments can form: floor(n/2) * ceil(n/2) across two
+    // objects, n(n-1)/2 within one.
+    const std::uint64_t most = self ? static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2
+                                    : static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
+    if (self) {
+        if (self_triangles.size() > index_capacity_) {
+            index_capacity_ = std::max(self_triangles.size(), 2 * index_capacity_);
+            indices_ = make_buffer("abcd self-collision indices");
+            glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(index_capacity_ * sizeof(glm::uvec3)),
+                                 nullptr, GL_DYNAMIC_STORAGE_BIT);
+        }
+        glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(self_triangles.size_bytes()),
+                             self_triangles.data());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, indices_.id());
+    }
     const Variant& variant = most > static_cast<std::uint64_t>(small_.per_round) ? large_ : small_;
     report.per_round = variant.per_round;
     report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + variant.per_round - 1) / variant.per_round));
@@ -60,6 +76,7 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     glProgramUniform1i(program, uniform(program, "u_samples"), abuffer.samples());
     glProgramUniform1ui(program, uniform(program, "u_capacity"), abuffer.capacity());
     glProgramUniform1f(program, uniform(program, "u_eps"), eps);
+    glProgramUniform1i(program, uniform(program, "u_self"), self ? 1 : 0);
     glBindTextureUnit(0, abuffer.fragments_texture());
     glBindTextureUnit(1, abuffer.counts_texture());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "abuffer.hpp"
 #include "gl.hpp"
@@ -27,7 +29,10 @@ public:
     /// Appends to `out` one (triangle of object 0, triangle of object 1) per
     /// PCS of the A-buffer's last render, in GPU order (not de-duplicated).
     /// `max_count` is the deepest pixel's fragment count from the render.
-    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out);
+    /// With `self_triangles` (the one object's triangles), the PCSs are pairs
+    /// (lower, higher) of its triangles that share no vertex index instead.
+    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out,
+                  std::span<const glm::uvec3> self_triangles = {});
 
 private:
     // The same shader built for two output limits: a large limit costs every
@@ -39,7 +44,8 @@ private:
         int per_round = 0;
     };
     Variant small_, large_;
-    Buffer feedback_;
+    Buffer feedback_, indices_;
+    std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
     std::size_t capacity_ = 0;  ///< PCSs the feedback buffer holds
     Query generated_, written_;
     Framebuffer framebuffer_;

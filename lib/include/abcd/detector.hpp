@@ -37,6 +37,13 @@ public:
     Result collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
                    const Options& options = {});
 
+    /// Self-collision: the intersecting pairs (a < b) of triangles of `mesh`
+    /// that share no vertex index. Triangles that share a vertex (or an edge)
+    /// touch by construction and are left out, as every self-collision method
+    /// must: weld the mesh (load_mesh does) so that neighbours share indices.
+    /// The ROI is the mesh's whole box; the same options and stats apply.
+    Result collide_self(MeshView mesh, const Pose& pose, const Options& options = {});
+
     /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
     int samples() const;
 
