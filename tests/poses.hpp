@@ -50,4 +50,20 @@ inline Pose fit(const Mesh& m, double size, glm::dvec3 centre, double degrees = 
     return glm::translate(pose, -b.centre());
 }
 
+/// The deep interpenetration of the accuracy figures: the bunny and the
+/// Wuson at the same size (box diagonal 2), nearly concentric, the Wuson
+/// turned 90 degrees, so that the ROI is about the whole objects.
+struct MeshPair {
+    const Mesh& a;
+    const Mesh& b;
+    Pose pose_a, pose_b;
+};
+
+inline MeshPair deep_interpenetration()
+{
+    const Mesh& bunny = mesh(data("bunny.obj"));
+    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
+    return {bunny, wuson, fit(bunny, 2.0, {0, 0, 0}), fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0)};
+}
+
 } // namespace abcd::test

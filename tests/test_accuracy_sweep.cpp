@@ -60,10 +60,11 @@ std::size_t seen_by_centres(const std::vector<TrianglePair>& truth, MeshView a, 
 TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][sweep]")
 {
     Detector detector(test::context());
-    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Mesh& wuson = test::mesh(test::model("OFF/Wuson.off"));
-    const Pose pose_a = test::fit(bunny, 2.0, {0, 0, 0});
-    const Pose pose_b = test::fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0);
+    const auto deep = test::deep_interpenetration();
+    const Mesh& bunny = deep.a;
+    const Mesh& wuson = deep.b;
+    const Pose& pose_a = deep.pose_a;
+    const Pose& pose_b = deep.pose_b;
     const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
     std::printf("%zu x %zu triangles, %zu colliding pairs (CGAL)\n", bunny.triangles.size(),
                 wuson.triangles.size(), truth.size());

@@ -105,10 +105,11 @@ TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find
           "[e2e]")
 {
     Detector detector(test::context());
-    const Mesh& bunny = mesh(data("bunny.obj"));
-    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
-    const Pose pose_a = fit(bunny, 2.0, {0, 0, 0});
-    const Pose pose_b = fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0);
+    const auto deep = test::deep_interpenetration();
+    const Mesh& bunny = deep.a;
+    const Mesh& wuson = deep.b;
+    const Pose& pose_a = deep.pose_a;
+    const Pose& pose_b = deep.pose_b;
     const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
     REQUIRE(truth.size() > 200);
     Options options;
@@ -135,10 +136,8 @@ TEST_CASE("conservative mode finds every colliding pair of real meshes, deep int
 {
     Detector detector(test::context());
     std::vector<Case> all = cases();
-    const Mesh& bunny = mesh(data("bunny.obj"));
-    const Mesh& wuson = mesh(model("OFF/Wuson.off"));
-    all.push_back({"deep: bunny x Wuson", data("bunny.obj"), model("OFF/Wuson.off"), fit(bunny, 2.0, {0, 0, 0}),
-                   fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0)});
+    const auto deep = test::deep_interpenetration();
+    all.push_back({"deep: bunny x Wuson", data("bunny.obj"), model("OFF/Wuson.off"), deep.pose_a, deep.pose_b});
     for (const Case& c : all) {
         const Mesh& a = mesh(c.a);
         const Mesh& b = mesh(c.b);

@@ -22,10 +22,11 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
     std::ofstream csv(path);
     REQUIRE(csv);
     Detector detector(test::context());
-    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Mesh& wuson = test::mesh(test::model("OFF/Wuson.off"));
-    const Pose pose_a = test::fit(bunny, 2.0, {0, 0, 0});
-    const Pose pose_b = test::fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0);
+    const auto deep = test::deep_interpenetration();
+    const Mesh& bunny = deep.a;
+    const Mesh& wuson = deep.b;
+    const Pose& pose_a = deep.pose_a;
+    const Pose& pose_b = deep.pose_b;
     const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
     csv << "# " << test::context().renderer() << "; bunny (" << bunny.triangles.size() << ") x Wuson ("
         << wuson.triangles.size() << "), " << truth.size() << " colliding pairs; median of 5 runs\n";

@@ -112,10 +112,8 @@ TEST_CASE("stability: depth complexity above three times K", "[stability]")
 
 TEST_CASE("stability: deep interpenetration", "[stability]")
 {
-    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Mesh& wuson = test::mesh(test::model("OFF/Wuson.off"));
-    run("deep interpenetration (bunny x Wuson)", bunny, test::fit(bunny, 2.0, {0, 0, 0}), wuson,
-        test::fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0));
+    const auto deep = test::deep_interpenetration();
+    run("deep interpenetration (bunny x Wuson)", deep.a, deep.pose_a, deep.b, deep.pose_b);
 }
 
 TEST_CASE("stability: degenerate triangles among good ones", "[stability]")
