@@ -1,16 +1,16 @@
-// The pipeline for one pair of posed meshes: broad phase, surface buffering,
-// PCS reduction, narrow phase, each stage in its own file.
+// The pipeline for two posed meshes, or one against itself: broad phase,
+// surface buffering, PCS reduction, narrow phase, each stage in its own file.
 #include "abcd/detector.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
-#include <string>
 
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
