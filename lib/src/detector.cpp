@@ -168,9 +168,6 @@ Result Detector::Impl::run(MeshView a, std::span<const glm::dvec3> world_a, Mesh
         stats.total_ms = ms_since(start);
         return result;
     }
-    // Where two triangles meet lies in both boxes, so roi0 holds every
-    // intersection; a pixel's margin keeps fragments whose interval reaches
-    // just past its sides. Not eps: a large eps would coarsen the pixels.
     const int resolution = options.resolution > 0
                                ? options.resolution
                                : resolution_for(options, *roi0, a, world_a, b, world_b);
@@ -179,6 +176,9 @@ Result Detector::Impl::run(MeshView a, std::span<const glm::dvec3> world_a, Mesh
     const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / resolution;
     const bool conservative = options.mode == Mode::Conservative;
     const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
+    // Where two triangles meet lies in both boxes, so roi0 holds every
+    // intersection; a pixel's margin keeps fragments whose interval reaches
+    // just past its sides. Not eps: a large eps would coarsen the pixels.
     const detail::Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
 
