@@ -2,9 +2,12 @@
 // where two of them overlap (the paper's section 4.1).
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -25,5 +28,10 @@ Aabb bounds(std::span<const glm::dvec3> points);
 /// The closed intersection of two boxes (touching boxes give a flat ROI);
 /// nullopt when they are apart.
 std::optional<Aabb> overlap(const Aabb& a, const Aabb& b);
+
+/// Every pair (i, j), i < j, of `boxes` whose closed boxes overlap, sorted:
+/// sort and sweep along the axis of largest spread (O(n log n + k) for
+/// scenes that are not all stacked along one line). Empty boxes never pair.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes);
 
 } // namespace abcd::detail
