@@ -1,0 +1,106 @@
+// The world API: many objects, poses, deformation and fracture between frames.
+#include <catch2/catch.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "abcd/error.hpp"
+#include "abcd/world.hpp"
+#include "gl_fixture.hpp"
+#include "poses.hpp"
+#include "reference.hpp"
+#include "shapes.hpp"
+
+using namespace abcd;
+
+TEST_CASE("a world collides every overlapping object pair, as the pair API does", "[world]")
+{
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const test::Box box = test::box(bunny);
+    const Pose near = test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
+    const Pose far = glm::translate(Pose(1.0), {100.0, 0.0, 0.0});
+
+    World world(test::context());
+    const ObjectId a = world.add(bunny);
+    const ObjectId b = world.add(bunny, near);
+    const ObjectId c = world.add(bunny, far);
+    REQUIRE(world.size() == 3);
+    Frame frame = world.collide();
+    CHECK(frame.box_pairs == 1);
+    REQUIRE(frame.collisions.size() == 1);
+    CHECK(frame.collisions[0].a == a);
+    CHECK(frame.collisions[0].b == b);
+    Detector detector(test::context());
+    CHECK(frame.collisions[0].result.pairs == detector.collide(bunny, Pose(1.0), bunny, near).pairs);
+
+    // A new pose takes effect in the next frame.
+    world.set_pose(c, near);
+    frame = world.collide();
+    CHECK(frame.box_pairs == 3);
+    CHECK(frame.collisions.size() == 3);  // a-b, a-c, and b-c (the same place)
+    world.remove(c);
+    CHECK(world.collide().collisions.size() == 1);
+    CHECK_THROWS_AS(world.set_pose(c, Pose(1.0)), abcd::Error);
+}
+
+TEST_CASE("a world follows deforming vertices and changing triangles with no rebuild", "[world]")
+{
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const test::Box box = test::box(bunny);
+    const Pose near = test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
+    World world(test::context());
+    const ObjectId a = world.add(bunny);
+    const ObjectId b = world.add(bunny, near);
+    Options options;
+    options.mode = Mode::Conservative;
+    const auto truth = test::exact_pairs(bunny, Pose(1.0), bunny, near);
+    REQUIRE(world.collide(options).collisions.at(0).result.pairs == truth);
+
+    // Deformation: pull every vertex of b away, then put it back.
+    std::vector<glm::vec3> moved = bunny.positions;
+    for (auto& p : moved) p.x += 50.0f;
+    world.set_positions(b, moved);
+    CHECK(world.collide(options).collisions.empty());
+    world.set_positions(b, bunny.positions);
+    CHECK(world.collide(options).collisions.at(0).result.pairs == truth);
+
+    // Deformation in place: squash a toward its centre; the result is the exact one.
+    std::vector<glm::vec3> squashed = bunny.positions;
+    for (auto& p : squashed) p = glm::vec3(box.centre()) + (p - glm::vec3(box.centre())) * glm::vec3(1.0f, 0.6f, 1.0f);
+    world.set_positions(a, squashed);
+    const Mesh squashed_mesh{squashed, bunny.triangles};
+    const auto squashed_truth = test::exact_pairs(squashed_mesh, Pose(1.0), bunny, near);
+    REQUIRE(squashed_truth != truth);
+    CHECK(world.collide(options).collisions.at(0).result.pairs == squashed_truth);
+    world.set_positions(a, bunny.positions);
+
+    // Fracture: drop the first half of b's triangles; indices are the new list's.
+    const std::vector<glm::uvec3> kept(bunny.triangles.begin() + bunny.triangles.size() / 2, bunny.triangles.end());
+    world.set_triangles(b, kept);
+    const Mesh fractured{bunny.positions, kept};
+    const auto fractured_truth = test::exact_pairs(bunny, Pose(1.0), fractured, near);
+    REQUIRE(fractured_truth.size() < truth.size());
+    CHECK(world.collide(options).collisions.at(0).result.pairs == fractured_truth);
+
+    // Bad changes are refused and leave the object as it was.
+    std::vector<glm::uvec3> broken = kept;
+    broken[0].x = 1u << 30;
+    CHECK_THROWS_AS(world.set_triangles(b, broken), abcd::Error);
+    CHECK(world.mesh(b).triangles.size() == kept.size());
+    CHECK(world.collide(options).collisions.at(0).result.pairs == fractured_truth);
+}
+
+TEST_CASE("a world reports self-collision for the objects marked for it", "[world]")
+{
+    const Mesh cloth = test::folded_cloth(22);
+    World world(test::context());
+    const ObjectId id = world.add(cloth);
+    CHECK(world.collide().collisions.empty());  // not marked
+    world.set_self_collision(id, true);
+    Options options;
+    options.mode = Mode::Conservative;
+    const Frame frame = world.collide(options);
+    REQUIRE(frame.collisions.size() == 1);
+    CHECK(frame.collisions[0].a == id);
+    CHECK(frame.collisions[0].b == id);
+    CHECK(frame.collisions[0].result.pairs == test::exact_self_pairs(cloth, Pose(1.0)));
+}
