@@ -21,7 +21,7 @@ enum class Mode {
     /// A fragment at every pixel the triangle touches, with its depth range
     /// over the pixel: every intersecting pair becomes a PCS (docs/conservative.md
     /// has the argument), for more fragments and PCSs. Misses nothing unless
-    /// Stats::complete() is false (the pass limit was reached).
+    /// Stats::complete() is false (a pass or memory bound was reached).
     Conservative,
 };
 
