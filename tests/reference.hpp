@@ -60,29 +60,33 @@ inline bool cgal_intersect(const glm::dvec3 p[3], const glm::dvec3 q[3])
     return s.kind >= t.kind ? meet(s, t) : meet(t, s);
 }
 
+using TriangleBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+
+/// Each triangle's bounding box, tagged with its index.
+inline std::vector<TriangleBox> triangle_boxes(const std::vector<glm::dvec3>& w, MeshView m)
+{
+    std::vector<TriangleBox> out;
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min({w[m.triangles[t][0]][k], w[m.triangles[t][1]][k], w[m.triangles[t][2]][k]});
+            hi[k] = std::max({w[m.triangles[t][0]][k], w[m.triangles[t][1]][k], w[m.triangles[t][2]][k]});
+        }
+        out.emplace_back(lo, hi, t);
+    }
+    return out;
+}
+
 /// All intersecting pairs (triangle of a, triangle of b), sorted.
 inline std::vector<TrianglePair> exact_pairs(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b)
 {
     const auto wa = world_positions(a, pose_a);
     const auto wb = world_positions(b, pose_b);
-    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
-    auto boxes = [](const std::vector<glm::dvec3>& w, MeshView m) {
-        std::vector<Box> out;
-        for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
-            double lo[3], hi[3];
-            for (int k = 0; k < 3; ++k) {
-                lo[k] = std::min({w[m.triangles[t][0]][k], w[m.triangles[t][1]][k], w[m.triangles[t][2]][k]});
-                hi[k] = std::max({w[m.triangles[t][0]][k], w[m.triangles[t][1]][k], w[m.triangles[t][2]][k]});
-            }
-            out.emplace_back(lo, hi, t);
-        }
-        return out;
-    };
-    auto ba = boxes(wa, a), bb = boxes(wb, b);
+    auto ba = triangle_boxes(wa, a), bb = triangle_boxes(wb, b);
     std::vector<TrianglePair> pairs;
     CGAL::box_intersection_d(
         ba.begin(), ba.end(), bb.begin(), bb.end(),
-        [&](const Box& x, const Box& y) {
+        [&](const TriangleBox& x, const TriangleBox& y) {
             const auto& ta = a.triangles[x.info()];
             const auto& tb = b.triangles[y.info()];
             const glm::dvec3 p[3] = {wa[ta[0]], wa[ta[1]], wa[ta[2]]};
@@ -100,20 +104,11 @@ inline std::vector<TrianglePair> exact_pairs(MeshView a, const Pose& pose_a, Mes
 inline std::vector<TrianglePair> exact_self_pairs(MeshView mesh, const Pose& pose)
 {
     const auto w = world_positions(mesh, pose);
-    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
-    std::vector<Box> boxes;
-    for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
-        double lo[3], hi[3];
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min({w[mesh.triangles[t][0]][k], w[mesh.triangles[t][1]][k], w[mesh.triangles[t][2]][k]});
-            hi[k] = std::max({w[mesh.triangles[t][0]][k], w[mesh.triangles[t][1]][k], w[mesh.triangles[t][2]][k]});
-        }
-        boxes.emplace_back(lo, hi, t);
-    }
+    auto boxes = triangle_boxes(w, mesh);
     std::vector<TrianglePair> pairs;
     CGAL::box_self_intersection_d(
         boxes.begin(), boxes.end(),
-        [&](const Box& x, const Box& y) {
+        [&](const TriangleBox& x, const TriangleBox& y) {
             const auto& s = mesh.triangles[x.info()];
             const auto& t = mesh.triangles[y.info()];
             for (int i = 0; i < 3; ++i)
