@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "abcd/detector.hpp"
+#include "poses.hpp"
 
 namespace abcd::test {
 
@@ -123,6 +124,11 @@ inline std::vector<TrianglePair> exact_self_pairs(MeshView mesh, const Pose& pos
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     return pairs;
+}
+
+inline std::vector<TrianglePair> exact_pairs(const MeshPair& pair)
+{
+    return exact_pairs(pair.a, pair.pose_a, pair.b, pair.pose_b);
 }
 
 struct Accuracy {

@@ -61,23 +61,19 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
 {
     Detector detector(test::context());
     const auto deep = test::deep_interpenetration();
-    const Mesh& bunny = deep.a;
-    const Mesh& wuson = deep.b;
-    const Pose& pose_a = deep.pose_a;
-    const Pose& pose_b = deep.pose_b;
-    const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
-    std::printf("%zu x %zu triangles, %zu colliding pairs (CGAL)\n", bunny.triangles.size(),
-                wuson.triangles.size(), truth.size());
+    const auto truth = test::exact_pairs(deep);
+    std::printf("%zu x %zu triangles, %zu colliding pairs (CGAL)\n", deep.a.triangles.size(),
+                deep.b.triangles.size(), truth.size());
 
-    const auto wa = test::world_positions(bunny, pose_a);
-    const auto wb = test::world_positions(wuson, pose_b);
+    const auto wa = test::world_positions(deep.a, deep.pose_a);
+    const auto wb = test::world_positions(deep.b, deep.pose_b);
     const auto roi = *detail::overlap(detail::bounds(wa), detail::bounds(wb));
     std::printf("\n| resolution | pairs some pixel centre sees, view along x | y | z |\n|---|---|---|---|\n");
     for (int resolution : {64, 128, 256}) {
         std::printf("| %d |", resolution);
         for (Axis axis : {Axis::X, Axis::Y, Axis::Z}) {
             const auto view = detail::make_view(roi, resolution, axis);
-            const std::size_t seen = seen_by_centres(truth, bunny, wa, wuson, wb, view);
+            const std::size_t seen = seen_by_centres(truth, deep.a, wa, deep.b, wb, view);
             std::printf(" %.1f%% |", 100.0 * double(seen) / double(truth.size()));
         }
         std::printf("\n");
@@ -95,8 +91,8 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
                     options.slope_aware = slope;
                     const glm::dvec3 extent = roi.extent();
                     options.eps = eps_px * std::max({extent.x, extent.y, extent.z}) / resolution;
-                    detector.collide(bunny, pose_a, wuson, pose_b, options);  // warm-up
-                    const Result r = detector.collide(bunny, pose_a, wuson, pose_b, options);
+                    detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);  // warm-up
+                    const Result r = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
                     const auto acc = test::accuracy(r.pairs, truth);
                     CHECK(acc.false_positives == 0);
                     std::printf("| %d | %d | %s | %.1f | %.1f%% | %llu | %.1f |\n", resolution, views,
@@ -110,8 +106,8 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
         Options options;
         options.mode = Mode::Conservative;
         options.resolution = resolution;
-        detector.collide(bunny, pose_a, wuson, pose_b, options);  // warm-up
-        const Result r = detector.collide(bunny, pose_a, wuson, pose_b, options);
+        detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);  // warm-up
+        const Result r = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
         const auto acc = test::accuracy(r.pairs, truth);
         CHECK(acc.false_positives == 0);
         CHECK((acc.found == acc.truth || !r.stats.complete()));

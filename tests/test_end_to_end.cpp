@@ -106,15 +106,11 @@ TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find
 {
     Detector detector(test::context());
     const auto deep = test::deep_interpenetration();
-    const Mesh& bunny = deep.a;
-    const Mesh& wuson = deep.b;
-    const Pose& pose_a = deep.pose_a;
-    const Pose& pose_b = deep.pose_b;
-    const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
+    const auto truth = test::exact_pairs(deep);
     REQUIRE(truth.size() > 200);
     Options options;
     options.resolution = 128;
-    const Result one = detector.collide(bunny, pose_a, wuson, pose_b, options);
+    const Result one = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
     const auto acc_one = test::accuracy(one.pairs, truth);
     print_accuracy("deep: bunny x Wuson, 1 view", 128, acc_one, one.stats);
     // One point-sampled view cannot see a pair unless some pixel centre lies
@@ -123,7 +119,7 @@ TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find
     CHECK(acc_one.hit_ratio() >= 0.50);
 
     options.views = 3;
-    const Result three = detector.collide(bunny, pose_a, wuson, pose_b, options);
+    const Result three = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
     const auto acc_three = test::accuracy(three.pairs, truth);
     print_accuracy("deep: bunny x Wuson, 3 views", 128, acc_three, three.stats);
     CHECK(three.stats.views == 3);

@@ -23,13 +23,9 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
     REQUIRE(csv);
     Detector detector(test::context());
     const auto deep = test::deep_interpenetration();
-    const Mesh& bunny = deep.a;
-    const Mesh& wuson = deep.b;
-    const Pose& pose_a = deep.pose_a;
-    const Pose& pose_b = deep.pose_b;
-    const auto truth = test::exact_pairs(bunny, pose_a, wuson, pose_b);
-    csv << "# " << test::context().renderer() << "; bunny (" << bunny.triangles.size() << ") x Wuson ("
-        << wuson.triangles.size() << "), " << truth.size() << " colliding pairs; median of 5 runs\n";
+    const auto truth = test::exact_pairs(deep);
+    csv << "# " << test::context().renderer() << "; bunny (" << deep.a.triangles.size() << ") x Wuson ("
+        << deep.b.triangles.size() << "), " << truth.size() << " colliding pairs; median of 5 runs\n";
     csv << "method,side,miss_ratio,hit_ratio,total_ms,gpu_surface_ms,gpu_pcs_ms,pcs_unique,passes,complete\n";
 
     struct Method {
@@ -45,9 +41,10 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
             options.mode = m.mode;
             options.views = m.views;
             options.resolution = side;
-            detector.collide(bunny, pose_a, wuson, pose_b, options);  // warm-up
+            detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);  // warm-up
             std::vector<Result> runs;
-            for (int run = 0; run < 5; ++run) runs.push_back(detector.collide(bunny, pose_a, wuson, pose_b, options));
+            for (int run = 0; run < 5; ++run)
+                runs.push_back(detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options));
             std::sort(runs.begin(), runs.end(),
                       [](const Result& l, const Result& r) { return l.stats.total_ms < r.stats.total_ms; });
             const Result& r = runs[2];
