@@ -2,6 +2,7 @@
 // overlapping pair and the self pipeline per self-colliding object.
 #include "abcd/world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -104,21 +105,45 @@ Frame World::collide(const Options& options)
     frame.broadphase_ms = ms_since(start);
 
     // Self-collision of object i sorts before its pairs (i, j > i).
+    auto add_up = [&frame](const Stats& s) {
+        Stats& f = frame.stats;
+        f.views += s.views;
+        f.passes += s.passes;
+        f.samples = std::max(f.samples, s.samples);
+        f.triangles_rendered += s.triangles_rendered;
+        f.fragments += s.fragments;
+        f.fragments_captured += s.fragments_captured;
+        f.max_depth_complexity = std::max(f.max_depth_complexity, s.max_depth_complexity);
+        f.overflowed_pixels += s.overflowed_pixels;
+        f.pcs += s.pcs;
+        f.pcs_unique += s.pcs_unique;
+        f.collisions += s.collisions;
+        f.feedback_regrows += s.feedback_regrows;
+        f.broadphase_ms += s.broadphase_ms;
+        f.gpu_surface_ms += s.gpu_surface_ms;
+        f.gpu_pcs_ms += s.gpu_pcs_ms;
+        f.gpu_wall_ms += s.gpu_wall_ms;
+        f.narrowphase_ms += s.narrowphase_ms;
+    };
     std::size_t next_pair = 0;
     for (std::uint32_t i = 0; i < ids.size(); ++i) {
         const Object& a = impl_->objects.at(ids[i]);
         if (a.self_collision) {
             Result r = impl_->detector.collide_self(a.mesh, a.pose, options);
+            add_up(r.stats);
             if (!r.pairs.empty()) frame.collisions.push_back({ids[i], ids[i], std::move(r)});
         }
         for (; next_pair < overlapping.size() && overlapping[next_pair].first == i; ++next_pair) {
             const std::uint32_t j = overlapping[next_pair].second;
             const Object& b = impl_->objects.at(ids[j]);
             Result r = impl_->detector.collide(a.mesh, a.pose, b.mesh, b.pose, options);
+            add_up(r.stats);
             if (!r.pairs.empty()) frame.collisions.push_back({ids[i], ids[j], std::move(r)});
         }
     }
     frame.total_ms = ms_since(start);
+    frame.stats.broadphase_ms += frame.broadphase_ms;
+    frame.stats.total_ms = frame.total_ms;
     return frame;
 }
 

@@ -26,6 +26,9 @@ struct Frame {
     std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap (queried)
     double broadphase_ms = 0.0;    ///< world boxes and sort and sweep over them
     double total_ms = 0.0;
+    /// The whole frame's work: sizes and times added up over every query
+    /// (colliding or not); total_ms includes the world broad phase.
+    Stats stats;
 };
 
 /// Objects for simulation code. Meshes are copied in; nothing is
