@@ -1,29 +1,38 @@
-// Surface buffering, per pixel: keep the fragment only if the pixel centre
+// Surface buffering, per pixel: keep the fragment only if the pixel lies in
+// the triangle's own cell (so that nothing bleeds into a neighbouring ROI's
+// cell: the paper's scissor test, per triangle), if the pixel centre
 // lies in the original triangle (inclusive, with a little slack so that a
 // centre on a shared edge goes to both triangles, never to neither) or, in
 // conservative mode, if the triangle touches the pixel square; and if its
 // depth interval meets the ROI's. No early fragment tests and no sample
 // shading: a discarded fragment must leave every stencil as it was.
 flat in uint g_id;
+flat in uint g_cell;
 flat in vec2 g_p0;
 flat in vec2 g_p1;
 flat in vec2 g_p2;
 flat in vec4 g_plane;            // depth gradient (xy), depth at g_p0 (z), edge-on (w)
 flat in vec2 g_range;
 
-uniform float u_depth;
 uniform bool u_slope_aware;
 uniform bool u_conservative;    // every pixel the triangle touches (implies slope-aware)
 uniform bool u_count;           // pass 0 counts every pixel's fragments
 
 layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
-layout(std430, binding = 0) buffer Totals
-{
+struct Cell {
+    int x, y;
+    int width, height;
+    float depth;
+    float pad;
+};
+layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
+struct Totals {
     uint max_count;
     uint fragments;
 };
+layout(std430, binding = 0) buffer CellTotals { Totals totals[]; }; // per cell
 
-layout(location = 0) out uvec4 o_fragment; // triangle ID, depth interval [lo, hi] as float bits
+layout(location = 0) out uvec4 o_fragment; // triangle ID, depth interval [lo, hi] as float bits, cell
 
 // Signed distance in pixels of p from the edge a->b (positive inside a
 // counter-clockwise triangle), computed relative to a for precision.
@@ -54,7 +63,10 @@ bool touches(vec2 c, float slack)
 
 void main()
 {
-    const vec2 p = gl_FragCoord.xy;
+    const Cell cell = cells[g_cell];
+    // Cell pixels, exactly: the corner is whole pixels.
+    const vec2 p = gl_FragCoord.xy - vec2(cell.x, cell.y);
+    if (any(lessThan(p, vec2(0.0))) || any(greaterThan(p, vec2(cell.width, cell.height)))) discard;
     // Conservative: a margin above the float rounding of window positions
     // (2.4e-4 px at 4096 px) so that a true touch is never lost; it only adds
     // candidates, which the exact narrow phase removes.
@@ -75,12 +87,12 @@ void main()
         lo = clamp(depth - half_range, g_range.x, g_range.y);
         hi = clamp(depth + half_range, g_range.x, g_range.y);
     }
-    if (hi < 0.0 || lo > u_depth) discard;
+    if (hi < 0.0 || lo > cell.depth) discard;
 
     if (u_count) {
-        const uint n = imageAtomicAdd(u_counts, ivec2(p), 1u) + 1u;
-        atomicMax(max_count, n);
-        atomicAdd(fragments, 1u);
+        const uint n = imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u) + 1u;
+        atomicMax(totals[g_cell].max_count, n);
+        atomicAdd(totals[g_cell].fragments, 1u);
     }
-    o_fragment = uvec4(g_id, floatBitsToUint(lo), floatBitsToUint(hi), 0u);
+    o_fragment = uvec4(g_id, floatBitsToUint(lo), floatBitsToUint(hi), g_cell);
 }

@@ -12,27 +12,35 @@ struct Triangle {
     vec4 plane;
     vec2 range;
     uint id;
-    uint pad;
+    uint cell;
+};
+struct Cell {
+    int x, y;
+    int width, height;
+    float depth;
+    float pad;
 };
 layout(std430, binding = 3) readonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = 4) writeonly buffer Drawn { vec2 drawn[]; };
 layout(binding = 1) uniform usampler2D u_counts;
 
 uniform uint u_count;           // triangles
 uniform uint u_threshold;       // K * p: pixels with more fragments still receive some
-uniform ivec2 u_cell;
 
 void main()
 {
     const uint t = gl_GlobalInvocationID.x;
     if (t >= u_count) return;
     const vec2 q0 = triangles[t].corner[0], q1 = triangles[t].corner[1], q2 = triangles[t].corner[2];
+    const Cell cell = cells[triangles[t].cell];
+    const ivec2 corner = ivec2(cell.x, cell.y);
     const ivec2 lo = max(ivec2(floor(min(q0, min(q1, q2)))), ivec2(0));
-    const ivec2 hi = min(ivec2(ceil(max(q0, max(q1, q2)))), u_cell - 1);
+    const ivec2 hi = min(ivec2(ceil(max(q0, max(q1, q2)))), ivec2(cell.width, cell.height) - 1);
     bool deep = false;
     for (int y = lo.y; y <= hi.y && !deep; ++y)
         for (int x = lo.x; x <= hi.x && !deep; ++x)
-            deep = texelFetch(u_counts, ivec2(x, y), 0).r > u_threshold;
+            deep = texelFetch(u_counts, corner + ivec2(x, y), 0).r > u_threshold;
     drawn[3u * t] = deep ? q0 : vec2(0.0);
     drawn[3u * t + 1u] = deep ? q1 : vec2(0.0);
     drawn[3u * t + 2u] = deep ? q2 : vec2(0.0);

@@ -11,8 +11,9 @@
 layout(local_size_x = 64) in;
 
 struct Vertex {
-    float x, y, depth;   // window pixels, world depth from the ROI's near side
+    float x, y, depth;   // pixels from the cell's corner, world depth from the ROI's near side
     uint id;             // triangle ID with the object bit
+    uint cell;           // index into cells[]
 };
 struct Triangle {
     vec2 corner[3];      // the enlarged triangle, window pixels (all zero: culled)
@@ -20,17 +21,22 @@ struct Triangle {
     vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z), 1 if edge-on (w)
     vec2 range;          // the triangle's own depth range
     uint id;
-    uint pad;
+    uint cell;
+};
+struct Cell {
+    int x, y;            // corner pixel in the A-buffer
+    int width, height;
+    float depth;         // ROI depth extent, world units
+    float pad;
 };
 
 layout(std430, binding = 2) readonly buffer Vertices { Vertex vertices[]; };
 layout(std430, binding = 3) writeonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
 
 uniform uint u_count;           // triangles
-uniform vec2 u_band_lo;         // the guard band: where the viewport ends
+uniform vec2 u_band_lo;         // the guard band: where the viewport ends (A-buffer pixels)
 uniform vec2 u_band_hi;
-uniform vec2 u_cell;            // cell size in pixels
-uniform float u_depth;          // ROI depth extent, world units
 uniform bool u_conservative;    // every pixel the triangle touches, not only those whose centre it holds
 
 // How far to push an edge along its unit normal: half a pixel square's
@@ -66,11 +72,11 @@ void cull(uint t)
 // A triangle around the bounding box [lo, hi] grown by a pixel and the
 // fragment shader's slack (which holds the square of every pixel the
 // triangle touches), clamped to the cell.
-void cover_box(uint t, vec2 lo, vec2 hi)
+void cover_box(uint t, vec2 lo, vec2 hi, vec2 cell)
 {
     const float grow = 1.0 + 1.0 / 64.0;
     const vec2 box_lo = max(lo - grow, vec2(-grow));
-    const vec2 box_hi = min(hi + grow, u_cell + grow);
+    const vec2 box_hi = min(hi + grow, cell + grow);
     triangles[t].corner[0] = box_lo;
     triangles[t].corner[1] = vec2(2.0 * box_hi.x - box_lo.x, box_lo.y);
     triangles[t].corner[2] = vec2(box_lo.x, 2.0 * box_hi.y - box_lo.y);
@@ -81,6 +87,9 @@ void main()
     const uint t = gl_GlobalInvocationID.x;
     if (t >= u_count) return;
     const Vertex va = vertices[3u * t], vb = vertices[3u * t + 1u], vc = vertices[3u * t + 2u];
+    const Cell cell = cells[va.cell];
+    const vec2 size = vec2(cell.width, cell.height);
+    const vec2 corner = vec2(cell.x, cell.y);
     vec3 a = vec3(va.x, va.y, va.depth);
     vec3 b = vec3(vb.x, vb.y, vb.depth);
     vec3 c = vec3(vc.x, vc.y, vc.depth);
@@ -91,16 +100,17 @@ void main()
     float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     // Edge-on to the view (or so nearly that the depth plane is meaningless
     // in floats): no pixel centre can be inside it, but it touches pixels.
-    const vec2 size = hi - lo;
-    const bool edge_on = abs(area) <= 1e-6 * dot(size, size);
+    const vec2 extent = hi - lo;
+    const bool edge_on = abs(area) <= 1e-6 * dot(extent, extent);
     // Wholly in front of, behind or beside the cell.
-    if (zmax < 0.0 || zmin > u_depth || any(greaterThan(lo, u_cell)) || any(lessThan(hi, vec2(0.0))) ||
+    if (zmax < 0.0 || zmin > cell.depth || any(greaterThan(lo, size)) || any(lessThan(hi, vec2(0.0))) ||
         (edge_on && !u_conservative)) {
         cull(t);
         return;
     }
     triangles[t].range = vec2(zmin, zmax);
     triangles[t].id = va.id;
+    triangles[t].cell = va.cell;
     if (edge_on) {
         // Its whole depth range at every pixel it touches; orientation and
         // plane are undefined, and the bounding box stands in for enlarging.
@@ -108,7 +118,7 @@ void main()
         triangles[t].p[1] = b.xy;
         triangles[t].p[2] = c.xy;
         triangles[t].plane = vec4(0.0, 0.0, zmin, 1.0);
-        cover_box(t, lo, hi);
+        cover_box(t, lo, hi, size);
         return;
     }
     if (area < 0.0) {
@@ -145,9 +155,9 @@ void main()
     const vec2 qlo = min(qa, min(qb, qc));
     const vec2 qhi = max(qa, max(qb, qc));
     const bool sharp = distance(qa, a.xy) > limit || distance(qb, b.xy) > limit || distance(qc, c.xy) > limit;
-    const bool outside = any(lessThan(qlo, u_band_lo)) || any(greaterThan(qhi, u_band_hi));
+    const bool outside = any(lessThan(qlo + corner, u_band_lo)) || any(greaterThan(qhi + corner, u_band_hi));
     if (sharp || outside || any(isnan(qlo)) || any(isnan(qhi))) {
-        cover_box(t, lo, hi);
+        cover_box(t, lo, hi, size);
     } else {
         triangles[t].corner[0] = qa;
         triangles[t].corner[1] = qb;

@@ -80,7 +80,7 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
     ABuffer abuffer;
     PcsReducer reducer;
     const int W = 40, H = 40;
-    const int layers = 46;  // 23 x 23 = 529 cross pairs a pixel: two rounds of 512
+    const int layers = 46;  // 23 x 23 = 529 cross pairs a pixel: more than one round
     std::vector<SurfaceVertex> vertices;
     for (int l = 0; l < layers; ++l) {
         const std::uint32_t id = static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u);
@@ -93,8 +93,14 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
     REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
     const auto reduced = reducer.reduce(abuffer, report.max_count, 1.0f, gpu);
-    CHECK(reduced.per_round == 512);
-    CHECK(reduced.rounds == 2);
+    // The large variant: 512, or fewer where the GS output limits allow
+    // fewer uvec3 points (llvmpipe: 1024 components / 3 = 341).
+    GLint max_vertices = 0, max_components = 0;
+    glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
+    glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
+    const int per_round = std::min({512, max_vertices, max_components / 3});
+    CHECK(reduced.per_round == per_round);
+    CHECK(reduced.rounds == (529 + per_round - 1) / per_round);
     CHECK(reduced.regrows >= 1);  // 846,400 PCSs outgrow the first 65,536
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 529));
     auto cpu = cpu_reduce(abuffer.read_fragments(), 1.0f);

@@ -60,7 +60,7 @@ View make_view(const Aabb& roi, int resolution, Axis axis)
 
 std::size_t append_surface(std::span<const glm::dvec3> positions,
                            std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
-                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out)
+                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out, std::uint32_t cell)
 {
     std::size_t appended = 0;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -79,7 +79,7 @@ std::size_t append_surface(std::span<const glm::dvec3> positions,
             const glm::dvec3 local = *p - view.origin;
             out.push_back({static_cast<float>(local[view.u] / view.pixel),
                            static_cast<float>(local[view.v] / view.pixel),
-                           static_cast<float>(local[view.axis]), id});
+                           static_cast<float>(local[view.axis]), id, cell});
         }
         ++appended;
     }
@@ -106,8 +106,6 @@ ABuffer::ABuffer()
     stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
 
     framebuffer_ = make_framebuffer("abcd A-buffer");
-    totals_ = make_buffer("abcd fragment totals");
-    glNamedBufferStorage(totals_.id(), 2 * sizeof(std::uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     empty_array_ = make_vertex_array("abcd attribute-less draws");
     check_errors("A-buffer set-up");
 }
@@ -172,17 +170,41 @@ void ABuffer::init_stencil(int pass)
     glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
-ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices,
-                                 bool slope_aware, int max_passes, bool conservative)
+namespace {
+
+// std430 Cell of the surface shaders: int x, y, width, height; float depth, pad.
+struct GpuCell {
+    std::int32_t x, y, width, height;
+    float depth, pad;
+};
+static_assert(sizeof(GpuCell) == 24);
+// std430 Totals of surface.frag: per cell, deepest count and fragments.
+struct GpuTotals {
+    std::uint32_t max_count, fragments;
+};
+
+} // namespace
+
+ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
+                                int max_passes, bool conservative)
+{
+    const Cell cell{0, 0, view};
+    return render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
+}
+
+ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int height,
+                                std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                                bool conservative)
 {
     assert(vertices.size() % 3 == 0);
+    assert(!cells.empty());
     const int guard_limit = (max_viewport_ - 6) / 3;
-    if (view.width > guard_limit || view.height > guard_limit)
-        throw Error("A-buffer cell of " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+    if (width > guard_limit || height > guard_limit)
+        throw Error("A-buffer of " + std::to_string(width) + "x" + std::to_string(height) +
                     " exceeds this GPU's guard band (GL_MAX_VIEWPORT_DIMS " +
                     std::to_string(max_viewport_) + " allows " + std::to_string(guard_limit) + ")");
-    width_ = view.width;
-    height_ = view.height;
+    width_ = width;
+    height_ = height;
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
     // As many layers as the last query needed: consecutive queries are alike,
     // and a miss costs pass 0 once more.
@@ -200,14 +222,36 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
         drawn_ = make_buffer("abcd triangles drawn in a pass");
         glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(glm::vec2)), nullptr, 0);
     }
+    if (cells.size() > cell_capacity_) {
+        cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
+        cells_ = make_buffer("abcd A-buffer cells");
+        glNamedBufferStorage(cells_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(GpuCell)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+        totals_ = make_buffer("abcd fragment totals per cell");
+        glNamedBufferStorage(totals_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(GpuTotals)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+    }
+    std::vector<GpuCell> gpu_cells;
+    gpu_cells.reserve(cells.size());
+    for (const Cell& c : cells) {
+        assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
+        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth), 0.0f});
+    }
+    glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(GpuCell)),
+                         gpu_cells.data());
     glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
     const GLuint zero = 0;
-    glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-    glClearNamedBufferData(totals_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    const GLsizeiptr totals_bytes = static_cast<GLsizeiptr>(cells.size() * sizeof(GpuTotals));
+    auto clear_counts = [&] {
+        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, totals_bytes, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    };
+    clear_counts();
 
     // GL's clipper splits triangles that cross the view volume into fans whose
-    // inner edges split pixels; a viewport far larger than the cell keeps the
-    // x/y clip planes away (the guard band), the scissor cuts at the cell.
+    // inner edges split pixels; a viewport far larger than the A-buffer keeps
+    // the x/y clip planes away (the guard band), the scissor cuts at its
+    // edge and the fragment shader at each cell's.
     const int guard = (max_viewport_ - std::max(width_, height_)) / 2;
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
     glViewport(-guard, -guard, width_ + 2 * guard, height_ + 2 * guard);
@@ -227,12 +271,11 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles));
     glProgramUniform2f(setup, uniform(setup, "u_band_lo"), band_lo.x, band_lo.y);
     glProgramUniform2f(setup, uniform(setup, "u_band_hi"), band_hi.x, band_hi.y);
-    glProgramUniform2f(setup, uniform(setup, "u_cell"), static_cast<float>(width_), static_cast<float>(height_));
-    glProgramUniform1f(setup, uniform(setup, "u_depth"), static_cast<float>(view.depth));
     glProgramUniform1i(setup, uniform(setup, "u_conservative"), conservative ? 1 : 0);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vertices_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangles_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, drawn_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, cells_.id());
     glUseProgram(setup);
     glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -242,7 +285,6 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
                        static_cast<float>(-guard));
     glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard),
                        static_cast<float>(height_ + 2 * guard));
-    glProgramUniform1f(program, uniform(program, "u_depth"), static_cast<float>(view.depth));
     glProgramUniform1i(program, uniform(program, "u_slope_aware"), slope_aware ? 1 : 0);
     glProgramUniform1i(program, uniform(program, "u_conservative"), conservative ? 1 : 0);
     glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
@@ -250,7 +292,6 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
 
     const GLuint cull = cull_program_.id();
     glProgramUniform1ui(cull, uniform(cull, "u_count"), static_cast<GLuint>(triangles));
-    glProgramUniform2i(cull, uniform(cull, "u_cell"), width_, height_);
 
     const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
     auto draw_pass = [&](int pass) {
@@ -277,19 +318,23 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
     draw_pass(0);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    std::uint32_t totals[2] = {0, 0};
-    glGetNamedBufferSubData(totals_.id(), 0, sizeof totals, totals);
-    report.max_count = totals[0];
-    report.fragments = totals[1];
+    std::vector<GpuTotals> totals(cells.size());
+    glGetNamedBufferSubData(totals_.id(), 0, totals_bytes, totals.data());
+    report.cells.resize(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        report.cells[c].max_count = totals[c].max_count;
+        report.cells[c].fragments = report.cells[c].captured = totals[c].fragments;
+        report.max_count = std::max(report.max_count, totals[c].max_count);
+        report.fragments += totals[c].fragments;
+    }
 
-    const int needed = std::max(1, static_cast<int>((report.max_count + samples_ - 1) / samples_));
-    passes_ = std::min(needed, pass_limit);
+    report.needed_passes = std::max(1, static_cast<int>((report.max_count + samples_ - 1) / samples_));
+    passes_ = std::min(report.needed_passes, pass_limit);
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again.
         reserve(width_, height_, passes_);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-        glClearNamedBufferData(totals_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        clear_counts();
         glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
         draw_pass(0);
     }
@@ -304,11 +349,21 @@ ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex>
 
     report.captured = report.fragments;
     if (report.max_count > capacity()) {
-        // Rare path (the pass limit was reached): count what was lost.
+        // Rare path (the pass limit was reached): count what was lost, per cell.
         report.captured = 0;
-        for (std::uint32_t n : read_counts()) {
-            report.captured += std::min(n, capacity());
-            report.overflowed_pixels += n > capacity() ? 1 : 0;
+        for (auto& cell : report.cells) cell.captured = 0;
+        const auto counts = read_counts();
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+            CellReport& out = report.cells[c];
+            const Cell& cell = cells[c];
+            for (int y = cell.y; y < cell.y + cell.view.height; ++y)
+                for (int x = cell.x; x < cell.x + cell.view.width; ++x) {
+                    const std::uint32_t n = counts[static_cast<std::size_t>(y) * width_ + x];
+                    out.captured += std::min(n, capacity());
+                    out.overflowed_pixels += n > capacity() ? 1 : 0;
+                }
+            report.captured += out.captured;
+            report.overflowed_pixels += out.overflowed_pixels;
         }
     }
     return report;
@@ -361,7 +416,7 @@ std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
         const std::size_t n = std::min<std::size_t>(counts[p], per_pixel);
         for (std::size_t f = 0; f < n; ++f) {
             const glm::uvec4& s = raw[p * per_pixel + f];
-            pixels_out[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z)});
+            pixels_out[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
         }
     }
     return pixels_out;

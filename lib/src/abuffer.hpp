@@ -1,7 +1,8 @@
 // Surface buffering (the paper's section 4.2): both objects' triangles in the
 // ROI rendered orthographically into a stencil-routed multisample A-buffer,
 // so that the n-th fragment of a pixel lands in sample (n-1) mod K of layer
-// (n-1) / K, one layer per pass.
+// (n-1) / K, one layer per pass. Many ROIs share one A-buffer, each in its
+// own cell (section 6.1), all drawn by one draw call a pass.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,7 @@ namespace abcd::detail {
 /// Bit 31 of a fragment's triangle ID tells the object (0: first, 1: second).
 constexpr std::uint32_t kObjectBit = 1u << 31;
 
-/// Bytes of one sample of the A-buffer (RGBA32UI: ID, depth lo, depth hi, unused).
+/// Bytes of one sample of the A-buffer (RGBA32UI: ID, depth lo, depth hi, cell).
 constexpr std::size_t kSampleBytes = 16;
 
 /// The orthographic view of one ROI: world point p maps to window pixel
@@ -50,25 +51,36 @@ struct View {
 /// pixels (Axis::Auto: look along the ROI's shortest extent).
 View make_view(const Aabb& roi, int resolution, Axis axis);
 
-/// One vertex of a triangle prepared for the A-buffer: window position in
-/// pixels, depth in world units, and the triangle ID with the object bit.
+/// One vertex of a triangle prepared for the A-buffer: position in pixels of
+/// its cell, depth in world units, the triangle ID with the object bit, and
+/// the cell (an index into the cells of ABuffer::render).
 struct SurfaceVertex {
     float x, y, depth;
     std::uint32_t id;
+    std::uint32_t cell = 0;
 };
+static_assert(sizeof(SurfaceVertex) == 20, "std430 Vertex of surface_setup.comp");
 
 /// Appends the triangles of `triangles` (over world-space `positions`) whose
-/// bounding box touches `roi`, three vertices each, tagged `object_bit | i`.
-/// Only these reach the GPU. Returns how many were appended.
+/// bounding box touches `roi`, three vertices each, tagged `object_bit | i`,
+/// for `cell`. Only these reach the GPU. Returns how many were appended.
 std::size_t append_surface(std::span<const glm::dvec3> positions,
                            std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
-                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out);
+                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out, std::uint32_t cell = 0);
 
-/// One captured fragment: triangle ID (with object bit) and its depth
-/// interval [lo, hi] (lo == hi without the slope-aware widening).
+/// Where one view lies in the A-buffer: its corner pixel; its size and
+/// depth are the view's.
+struct Cell {
+    int x = 0, y = 0;
+    View view;
+};
+
+/// One captured fragment: triangle ID (with object bit), its depth interval
+/// [lo, hi] (lo == hi without the slope-aware widening) and its cell.
 struct Fragment {
     std::uint32_t id;
     float lo, hi;
+    std::uint32_t cell;
 };
 
 /// The multisample A-buffer with its stencil, per-pixel fragment counter and
@@ -78,28 +90,45 @@ class ABuffer {
 public:
     ABuffer();
 
-    struct Report {
-        int passes = 0;
+    /// What one cell received.
+    struct CellReport {
         std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
-        std::uint64_t fragments = 0;      ///< all fragments in the cell
-        std::uint64_t captured = 0;       ///< fragments held in the layers
+        std::uint64_t fragments = 0;
+        std::uint64_t captured = 0;       ///< of those, held in the layers
         std::uint64_t overflowed_pixels = 0;
     };
+    struct Report {
+        int passes = 0;
+        int needed_passes = 0;            ///< what the deepest pixel needed (> passes: overflow)
+        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
+        std::uint64_t fragments = 0;      ///< all fragments in the A-buffer
+        std::uint64_t captured = 0;       ///< fragments held in the layers
+        std::uint64_t overflowed_pixels = 0;
+        std::vector<CellReport> cells;    ///< per cell, in the order given
+    };
 
-    /// Renders `vertices` (triangles) into a width x height cell: one
+    /// Renders `vertices` (triangles, each in its vertices' cell) into a
+    /// width x height A-buffer holding `cells`, which must not overlap: one
     /// compute dispatch prepares the triangles (surface_setup.comp), pass 0
     /// counts every pixel's fragments, then as many passes as the deepest
     /// pixel needs, up to `max_passes`, each drawing only the triangles that
     /// reach a pixel still deeper than the passes so far (surface_cull.comp).
-    /// Needs one read-back (the deepest count) after pass 0, and one more
-    /// only when pixels overflowed. A fragment is kept where the triangle
-    /// holds the pixel centre, or (`conservative`) wherever it touches the
-    /// pixel; its depth interval is the plane's range over the pixel with
-    /// `slope_aware` or `conservative`, else the depth at the centre.
+    /// Needs one read-back (the cells' deepest counts) after pass 0, and one
+    /// more only when pixels overflowed. A fragment is kept where the
+    /// triangle holds the pixel centre, or (`conservative`) wherever it
+    /// touches the pixel, and only inside the triangle's cell; its depth
+    /// interval is the plane's range over the pixel with `slope_aware` or
+    /// `conservative`, else the depth at the centre.
+    Report render(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
+                  bool slope_aware, int max_passes, bool conservative = false);
+
+    /// One view alone, in a cell at the A-buffer's corner.
     Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
                   int max_passes, bool conservative = false);
 
     int samples() const { return samples_; }
+    /// Most passes the 8-bit routing stencil allows: 254 / K.
+    int max_passes() const { return max_passes_hw_; }
     /// Fragments a pixel can hold after the last render: K * passes.
     std::uint32_t capacity() const;
     int width() const { return width_; }
@@ -107,7 +136,8 @@ public:
     GLuint fragments_texture() const { return colour_.id(); }  ///< RGBA32UI 2D multisample array
     GLuint counts_texture() const { return counts_.id(); }     ///< R32UI: fragments per pixel
 
-    /// Every pixel's captured fragments, row-major, in arrival order (for
+    /// Every pixel's captured fragments, row-major over the whole A-buffer,
+    /// in arrival order (for
     /// tests and the CPU reference reduction: it stalls the pipeline).
     std::vector<std::vector<Fragment>> read_fragments() const;
     /// Every pixel's fragment count, row-major, from the counter.
@@ -129,8 +159,9 @@ private:
     Program stencil_program_, setup_program_, cull_program_, surface_program_, dump_program_, stencil_dump_program_;
     Texture colour_, counts_, stencil_;
     Framebuffer framebuffer_;
-    Buffer vertices_, triangles_, drawn_, totals_;
+    Buffer vertices_, triangles_, drawn_, cells_, totals_;
     std::size_t triangle_capacity_ = 0;
+    std::size_t cell_capacity_ = 0;
     VertexArray empty_array_;
 };
 

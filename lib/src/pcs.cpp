@@ -9,7 +9,8 @@
 namespace abcd::detail {
 
 namespace {
-// The index buffer is read as uint[3 * triangles] (pcs_reduce.geom).
+// The index buffer is read as uint[3 * triangles], the feedback as uvec3
+// (pcs_reduce.geom).
 static_assert(sizeof(glm::uvec3) == 3 * sizeof(std::uint32_t));
 constexpr std::size_t kInitialCapacity = 1 << 16;
 constexpr int kSmallRound = 128;
@@ -21,8 +22,8 @@ PcsReducer::PcsReducer()
     GLint max_vertices = 0, max_components = 0;
     glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
     glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
-    // Each PCS is one uvec2 point: two components.
-    const int most = std::min<int>(max_vertices, max_components / 2);
+    // Each PCS is one uvec3 point: three components.
+    const int most = std::min<int>(max_vertices, max_components / 3);
     if (most < kSmallRound)
         throw Error("the PCS reduction needs " + std::to_string(kSmallRound) +
                     " geometry-shader output vertices; GL_MAX_GEOMETRY_OUTPUT_VERTICES is " +
@@ -46,27 +47,78 @@ PcsReducer::PcsReducer()
     check_errors("PCS reduction set-up");
 }
 
+namespace {
+
+// std430 Pairing of pcs_reduce.geom.
+struct GpuPairing {
+    float eps;
+    std::int32_t self_offset;
+};
+
+} // namespace
+
 PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps,
                                       std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles)
 {
+    const CellPairing cell{eps, self_triangles};
+    one_cell_.clear();
+    const Report report = reduce(abuffer, max_count, {&cell, 1}, one_cell_);
+    for (const glm::uvec3& pcs : one_cell_) out.emplace_back(pcs.y, pcs.z);
+    return report;
+}
+
+PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count,
+                                      std::span<const CellPairing> cells, std::vector<glm::uvec3>& out)
+{
     Report report;
-    const bool self = !self_triangles.empty();
+    // Self-collision cells index their object's triangles in one buffer; the
+    // views of one object share its copy.
+    std::vector<GpuPairing> pairings;
+    std::vector<glm::uvec3> indices;
+    std::vector<std::pair<const glm::uvec3*, std::int32_t>> copied;
+    bool self = false;
+    for (const CellPairing& cell : cells) {
+        std::int32_t offset = -1;
+        if (!cell.self_triangles.empty()) {
+            self = true;
+            const auto it = std::find_if(copied.begin(), copied.end(),
+                                         [&](const auto& c) { return c.first == cell.self_triangles.data(); });
+            if (it != copied.end()) {
+                offset = it->second;
+            } else {
+                offset = static_cast<std::int32_t>(indices.size());
+                indices.insert(indices.end(), cell.self_triangles.begin(), cell.self_triangles.end());
+                copied.emplace_back(cell.self_triangles.data(), offset);
+            }
+        }
+        pairings.push_back({cell.eps, offset});
+    }
     const std::uint32_t n = std::min(max_count, abuffer.capacity());
     // Most pairs n fragments can form: floor(n/2) * ceil(n/2) across two
     // objects, n(n-1)/2 within one.
     const std::uint64_t most = self ? static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2
                                     : static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
-    if (self) {
-        if (self_triangles.size() > index_capacity_) {
-            index_capacity_ = std::max(self_triangles.size(), 2 * index_capacity_);
-            indices_ = make_buffer("abcd self-collision indices");
-            glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(index_capacity_ * sizeof(glm::uvec3)),
-                                 nullptr, GL_DYNAMIC_STORAGE_BIT);
-        }
-        glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(self_triangles.size_bytes()),
-                             self_triangles.data());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, indices_.id());
+    // At least one: the shader declares the buffer even when no cell reads it.
+    const std::size_t index_need = std::max<std::size_t>(indices.size(), 1);
+    if (index_need > index_capacity_) {
+        index_capacity_ = std::max(index_need, 2 * index_capacity_);
+        indices_ = make_buffer("abcd self-collision indices");
+        glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(index_capacity_ * sizeof(glm::uvec3)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
+    if (!indices.empty())
+        glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(indices.size() * sizeof(glm::uvec3)),
+                             indices.data());
+    if (pairings.size() > pairing_capacity_) {
+        pairing_capacity_ = std::max(pairings.size(), 2 * pairing_capacity_);
+        pairings_ = make_buffer("abcd cell pairings");
+        glNamedBufferStorage(pairings_.id(), static_cast<GLsizeiptr>(pairing_capacity_ * sizeof(GpuPairing)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
+    glNamedBufferSubData(pairings_.id(), 0, static_cast<GLsizeiptr>(pairings.size() * sizeof(GpuPairing)),
+                         pairings.data());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, indices_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, pairings_.id());
     const Variant& variant = most > static_cast<std::uint64_t>(small_.per_round) ? large_ : small_;
     report.per_round = variant.per_round;
     report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + variant.per_round - 1) / variant.per_round));
@@ -75,8 +127,6 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     glProgramUniform1i(program, uniform(program, "u_width"), abuffer.width());
     glProgramUniform1i(program, uniform(program, "u_samples"), abuffer.samples());
     glProgramUniform1ui(program, uniform(program, "u_capacity"), abuffer.capacity());
-    glProgramUniform1f(program, uniform(program, "u_eps"), eps);
-    glProgramUniform1i(program, uniform(program, "u_self"), self ? 1 : 0);
     glBindTextureUnit(0, abuffer.fragments_texture());
     glBindTextureUnit(1, abuffer.counts_texture());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
@@ -90,7 +140,7 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
         if (capacity_ == 0) {
             capacity_ = kInitialCapacity;
             feedback_ = make_buffer("abcd PCS feedback");
-            glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec2)),
+            glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec3)),
                                  nullptr, 0);
         }
         glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_.id());
@@ -108,7 +158,7 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
         ++report.regrows;
         capacity_ = std::bit_ceil(static_cast<std::size_t>(generated));
         feedback_ = make_buffer("abcd PCS feedback");
-        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec2)),
+        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec3)),
                              nullptr, 0);
     }
     glDisable(GL_RASTERIZER_DISCARD);
@@ -122,7 +172,7 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     const std::size_t start = out.size();
     out.resize(start + written);
     if (written > 0)
-        glGetNamedBufferSubData(feedback_.id(), 0, static_cast<GLsizeiptr>(written * sizeof(glm::uvec2)),
+        glGetNamedBufferSubData(feedback_.id(), 0, static_cast<GLsizeiptr>(written * sizeof(glm::uvec3)),
                                 out.data() + start);
     check_errors("PCS reduction");
     return report;

@@ -15,6 +15,13 @@
 
 namespace abcd::detail {
 
+/// How the fragments of one cell pair up: the depth threshold, and for
+/// self-collision the object's triangles (empty: two objects).
+struct CellPairing {
+    float eps = 0.0f;
+    std::span<const glm::uvec3> self_triangles;
+};
+
 class PcsReducer {
 public:
     PcsReducer();
@@ -26,11 +33,16 @@ public:
         int per_round = 0;       ///< PCSs one invocation may emit in the program used
     };
 
-    /// Appends to `out` one (triangle of object 0, triangle of object 1) per
-    /// PCS of the A-buffer's last render, in GPU order (not de-duplicated).
+    /// Appends to `out` one (cell, triangle of object 0, triangle of object
+    /// 1) per PCS of the A-buffer's last render, in GPU order (not
+    /// de-duplicated), pairing each cell's fragments as `cells` (one per
+    /// cell of the render) says; in a self-collision cell the PCSs are pairs
+    /// (cell, lower, higher) of triangles that share no vertex index.
     /// `max_count` is the deepest pixel's fragment count from the render.
-    /// With `self_triangles` (the one object's triangles), the PCSs are pairs
-    /// (lower, higher) of its triangles that share no vertex index instead.
+    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, std::span<const CellPairing> cells,
+                  std::vector<glm::uvec3>& out);
+
+    /// The same for a render of one cell, without the cell index.
     Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out,
                   std::span<const glm::uvec3> self_triangles = {});
 
@@ -44,8 +56,10 @@ private:
         int per_round = 0;
     };
     Variant small_, large_;
-    Buffer feedback_, indices_;
+    Buffer feedback_, indices_, pairings_;
     std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
+    std::size_t pairing_capacity_ = 0;
+    std::vector<glm::uvec3> one_cell_;
     std::size_t capacity_ = 0;  ///< PCSs the feedback buffer holds
     Query generated_, written_;
     Framebuffer framebuffer_;

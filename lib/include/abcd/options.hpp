@@ -37,6 +37,20 @@ struct Options {
     /// within `pixel_budget`.
     int resolution = 128;
 
+    /// Cell side from the ROI's extent instead: world units per pixel, the
+    /// cell's longest side then ceil(ROI's longest side / pixel_size),
+    /// within 1 to 4096. Unset by default (resolution decides); set, it
+    /// overrides resolution, so that pixels are the same size in every ROI.
+    std::optional<double> pixel_size;
+
+    /// The shared A-buffer's largest side in pixels: the cells of all ROIs
+    /// of a query or World frame (each view of each ROI is one cell) are
+    /// packed side by side into A-buffers this big, rendered and reduced
+    /// once each; a larger cell gets one of its own. 1024: 64 cells of 128
+    /// pixels in one render, 64 MiB a pass at K = 4, so that max_memory_mib
+    /// still holds 16 passes. Range 16 to 4096.
+    int abuffer_side = 1024;
+
     /// With resolution 0: pixels the median longest triangle edge in the ROI
     /// should span. 6: on the deep interpenetration of docs/fig16.png it picks
     /// about 135, near the conservative mode's fastest side (128).

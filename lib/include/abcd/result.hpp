@@ -27,10 +27,13 @@ struct Segment {
 struct Stats {
     // Sizes: every buffer that could fill up says how full it was.
     // With several views, sizes and times add up over them and width,
-    // height and axis are the first view's.
-    int views = 0;                    ///< A-buffers rendered (0: no ROI, no GPU work)
+    // height and axis are the first view's. Queries of one World frame share
+    // A-buffers: a query's passes and GPU times are those of the A-buffers
+    // its cells were in; Frame::stats counts each A-buffer once.
+    int views = 0;                    ///< cells rendered, one per view of the ROI (0: no ROI, no GPU work)
+    int abuffers = 0;                 ///< A-buffer renders those cells were packed into
     int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it)
-    int width = 0, height = 0;        ///< A-buffer cell in pixels
+    int width = 0, height = 0;        ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
     int axis = -1;                    ///< view axis 0/1/2 (x/y/z), -1 without a ROI
     int samples = 0;                  ///< K, fragments per pixel per pass
     int passes = 0;                   ///< stencil-routing passes run

@@ -34,9 +34,10 @@ struct Frame {
 /// Objects for simulation code. Meshes are copied in; nothing is
 /// precomputed, so a new pose, new vertex positions (deformation) or new
 /// triangles (fracture) take effect at the next collide() with no rebuild.
-/// Every object pair whose world boxes overlap is queried with the same
-/// options (one A-buffer per pair for now: partitioning one A-buffer into
-/// cells is still to come). The context must be current, as for Detector.
+/// Every object pair whose world boxes overlap, and every self-colliding
+/// object, is queried with the same options; their cells share A-buffers
+/// (Options::abuffer_side), so a frame costs a few renders, not one per
+/// pair. The context must be current, as for Detector.
 class World {
 public:
     explicit World(const Context& context);
@@ -44,7 +45,8 @@ public:
     World& operator=(World&&) noexcept;
     ~World();
 
-    /// Adds an object; throws abcd::Error for an invalid mesh or pose.
+    /// Adds an object; throws abcd::Error for an invalid mesh or pose (as
+    /// set_pose, set_positions and set_triangles do, leaving it unchanged).
     ObjectId add(Mesh mesh, const Pose& pose = Pose(1.0), bool self_collision = false);
     /// Removes it; its id is not reused. Throws abcd::Error for an unknown id.
     void remove(ObjectId id);
@@ -60,7 +62,7 @@ public:
     std::size_t size() const;
 
     /// One frame: the broad phase over all objects, then a query per
-    /// overlapping pair and per self-colliding object.
+    /// overlapping pair and per self-colliding object, in shared A-buffers.
     Frame collide(const Options& options = {});
 
 private:

@@ -1,0 +1,279 @@
+#include "pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "abcd/error.hpp"
+#include "abcd/log.hpp"
+#include "broadphase.hpp"
+#include "narrowphase.hpp"
+#include "partition.hpp"
+
+namespace abcd::detail {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Resolution 0: the cell side at which the median longest edge of the
+// triangles touching `roi` spans options.edge_pixels pixels, within the budget.
+int resolution_for(const Options& options, const Aabb& roi, const Task& task)
+{
+    std::vector<double> edges;
+    auto collect = [&](MeshView mesh, std::span<const glm::dvec3> world) {
+        for (const auto& t : mesh.triangles) {
+            const glm::dvec3 &p = world[t[0]], &q = world[t[1]], &r = world[t[2]];
+            const glm::dvec3 lo = glm::min(p, glm::min(q, r)), hi = glm::max(p, glm::max(q, r));
+            if (overlap(roi, {lo, hi}))
+                edges.push_back(std::max({glm::length(q - p), glm::length(r - q), glm::length(p - r)}));
+        }
+    };
+    collect(task.a, task.world_a);
+    if (!task.self) collect(task.b, task.world_b);
+    const int most = static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget)));
+    if (edges.empty()) return most;
+    std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+    const double median = edges[edges.size() / 2];
+    const glm::dvec3 extent = roi.extent();
+    const double longest = std::max({extent.x, extent.y, extent.z});
+    if (median <= 0.0) return most;
+    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / median)), 16, std::min(most, 4096));
+}
+
+int cell_side(const Options& options, const Aabb& roi, const Task& task)
+{
+    if (options.pixel_size) {
+        const glm::dvec3 extent = roi.extent();
+        const double cells = std::ceil(std::max({extent.x, extent.y, extent.z}) / *options.pixel_size);
+        return static_cast<int>(std::clamp(cells, 1.0, 4096.0));
+    }
+    return options.resolution > 0 ? options.resolution : resolution_for(options, roi, task);
+}
+
+} // namespace
+
+void check_pose(const Pose& pose, const std::string& name)
+{
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(pose[c][r])) throw Error("pose of " + name + " is not finite");
+    if (pose[0][3] != 0.0 || pose[1][3] != 0.0 || pose[2][3] != 0.0 || pose[3][3] != 1.0)
+        throw Error("pose of " + name + " is not affine (projective last row)");
+}
+
+std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose)
+{
+    std::vector<glm::dvec3> world(mesh.positions.size());
+    for (std::size_t i = 0; i < world.size(); ++i)
+        world[i] = glm::dvec3(pose * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+    return world;
+}
+
+/// One view of one task's ROI, with its triangles ready for the GPU.
+struct Pipeline::CellJob {
+    std::size_t task;
+    View view;
+    float eps;
+    std::span<const glm::uvec3> self_triangles;  ///< self-collision: the object's triangles
+    std::vector<SurfaceVertex> vertices;
+};
+
+Pipeline::Pipeline()
+{
+    for (auto& timer : timers_) timer = make_query(GL_TIMESTAMP);
+}
+
+Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
+{
+    const auto start = Clock::now();
+    Run run;
+    run.results.resize(tasks.size());
+    run.totals.samples = samples();
+    const bool conservative = options.mode == Mode::Conservative;
+    const Axis one[] = {options.axis};
+    const Axis three[] = {Axis::X, Axis::Y, Axis::Z};
+    const std::span<const Axis> axes = options.views == 3 ? std::span<const Axis>(three) : std::span<const Axis>(one);
+
+    // Broad phase per task: the ROI is where the world boxes overlap (for
+    // self-collision, the object's own box), then a cell per view.
+    std::vector<CellJob> jobs;
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+        const auto task_start = Clock::now();
+        const Task& task = tasks[i];
+        Stats& stats = run.results[i].stats;
+        stats.samples = samples();
+        const auto roi0 = overlap(bounds(task.world_a), bounds(task.world_b));
+        if (!roi0) {
+            stats.broadphase_ms = ms_since(task_start);
+            continue;
+        }
+        const int resolution = cell_side(options, *roi0, task);
+        stats.resolution = resolution;
+        const glm::dvec3 extent0 = roi0->extent();
+        const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / resolution;
+        const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
+        // Where two triangles meet lies in both boxes, so roi0 holds every
+        // intersection; a pixel's margin keeps fragments whose interval reaches
+        // just past its sides. Not eps: a large eps would coarsen the pixels.
+        const Aabb roi = roi0->grown(pixel0);
+        stats.eps = eps;
+        for (const Axis axis : axes) {
+            CellJob job{i, make_view(roi, resolution, axis), static_cast<float>(eps),
+                        task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {}};
+            const std::size_t in_a = append_surface(task.world_a, task.a.triangles, roi, job.view, 0, job.vertices);
+            const std::size_t in_b =
+                task.self ? in_a
+                          : append_surface(task.world_b, task.b.triangles, roi, job.view, kObjectBit, job.vertices);
+            // No triangle of one mesh reaches into the ROI: nothing can collide.
+            if (in_a == 0 || in_b == 0 || (task.self && in_a < 2)) break;
+            if (stats.views++ == 0) {
+                stats.triangles_rendered = task.self ? in_a : in_a + in_b;
+                stats.width = job.view.width;
+                stats.height = job.view.height;
+                stats.axis = job.view.axis;
+                stats.pixel_size = job.view.pixel;
+            }
+            jobs.push_back(std::move(job));
+        }
+        stats.broadphase_ms = ms_since(task_start);
+    }
+
+    // Surface buffering and PCS reduction, one A-buffer per sheet of cells.
+    std::vector<glm::ivec2> sizes;
+    for (const CellJob& job : jobs) sizes.emplace_back(job.view.width, job.view.height);
+    std::vector<std::vector<glm::uvec2>> found(tasks.size());
+    for (const Sheet& sheet : partition(sizes, options.abuffer_side))
+        render(sheet.cells, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
+
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+        const Task& task = tasks[i];
+        Result& result = run.results[i];
+        Stats& stats = result.stats;
+        const auto narrow_start = Clock::now();
+        stats.pcs_unique = narrow_phase(found[i], task.world_a, task.a.triangles, task.world_b, task.b.triangles, result);
+        stats.collisions = result.pairs.size();
+        stats.narrowphase_ms = ms_since(narrow_start);
+
+        Stats& totals = run.totals;
+        totals.views += stats.views;
+        totals.triangles_rendered += stats.triangles_rendered;
+        totals.pcs_unique += stats.pcs_unique;
+        totals.collisions += stats.collisions;
+        totals.broadphase_ms += stats.broadphase_ms;
+        totals.narrowphase_ms += stats.narrowphase_ms;
+    }
+    run.totals.total_ms = ms_since(start);
+    for (Result& result : run.results) result.stats.total_ms = run.totals.total_ms;
+    return run;
+}
+
+void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::ivec2> corners, int width, int height,
+                      std::vector<CellJob>& jobs, const Options& options, Run& run,
+                      std::vector<std::vector<glm::uvec2>>& found)
+{
+    const bool conservative = options.mode == Mode::Conservative;
+    std::vector<Cell> placed;
+    std::vector<CellPairing> pairings;
+    vertices_.clear();
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        CellJob& job = jobs[cells[k]];
+        placed.push_back({corners[k].x, corners[k].y, job.view});
+        pairings.push_back({job.eps, job.self_triangles});
+        for (SurfaceVertex v : job.vertices) {
+            v.cell = static_cast<std::uint32_t>(k);
+            vertices_.push_back(v);
+        }
+    }
+
+    // The pass bound, lowered so that the layers fit max_memory_mib.
+    const double layer = double(width) * height * samples() * kSampleBytes;
+    const int fit = static_cast<int>(double(options.max_memory_mib) * 1024 * 1024 / layer);
+    const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
+    const int passes = std::max(1, std::min(pass_bound, fit));
+
+    const auto gpu_start = Clock::now();
+    glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
+    const auto surface = abuffer_.render(placed, width, height, vertices_, options.slope_aware, passes, conservative);
+    glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
+
+    if (surface.needed_passes > passes && passes < pass_bound && cells.size() > 1) {
+        // Memory, not the pass bound, ran out for this many cells: half of
+        // them at a time fit more layers.
+        const std::size_t half = cells.size() / 2;
+        for (const auto part : {cells.first(half), cells.subspan(half)}) {
+            std::vector<glm::ivec2> sizes;
+            for (const std::size_t c : part) sizes.emplace_back(jobs[c].view.width, jobs[c].view.height);
+            for (const Sheet& sheet : partition(sizes, std::max(width, height))) {
+                std::vector<std::size_t> ids;
+                for (const std::size_t s : sheet.cells) ids.push_back(part[s]);
+                render(ids, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
+            }
+        }
+        return;
+    }
+    if (surface.overflowed_pixels > 0)
+        log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) + " pixels hold more than " +
+                                   std::to_string(abuffer_.capacity()) +
+                                   " fragments (max_passes or max_memory_mib reached): some PCSs may be missed");
+
+    pcs_.clear();
+    const auto reduction = reducer_.reduce(abuffer_, surface.max_count, pairings, pcs_);
+    glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
+    GLuint64 t[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
+    const double surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
+    const double pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
+    const double wall_ms = ms_since(gpu_start);
+
+    for (const glm::uvec3& pcs : pcs_) found[jobs[cells[pcs.x]].task].emplace_back(pcs.y, pcs.z);
+
+    // Per task: its cells' sizes, and the sheet's passes and times once.
+    std::vector<std::size_t> seen;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        const std::size_t task = jobs[cells[k]].task;
+        Stats& stats = run.results[task].stats;
+        const ABuffer::CellReport& cell = surface.cells[k];
+        stats.fragments += cell.fragments;
+        stats.fragments_captured += cell.captured;
+        stats.max_depth_complexity = std::max(stats.max_depth_complexity, cell.max_count);
+        stats.overflowed_pixels += cell.overflowed_pixels;
+        if (std::find(seen.begin(), seen.end(), task) != seen.end()) continue;
+        seen.push_back(task);
+        stats.abuffers += 1;
+        stats.passes += surface.passes;
+        stats.feedback_regrows += reduction.regrows;
+        stats.gpu_surface_ms += surface_ms;
+        stats.gpu_pcs_ms += pcs_ms;
+        stats.gpu_wall_ms += wall_ms;
+    }
+    for (const glm::uvec3& pcs : pcs_) run.results[jobs[cells[pcs.x]].task].stats.pcs += 1;
+
+    Stats& totals = run.totals;
+    totals.abuffers += 1;
+    totals.passes += surface.passes;
+    totals.fragments += surface.fragments;
+    totals.fragments_captured += surface.captured;
+    totals.max_depth_complexity = std::max(totals.max_depth_complexity, surface.max_count);
+    totals.overflowed_pixels += surface.overflowed_pixels;
+    totals.pcs += reduction.pcs;
+    totals.feedback_regrows += reduction.regrows;
+    totals.gpu_surface_ms += surface_ms;
+    totals.gpu_pcs_ms += pcs_ms;
+    totals.gpu_wall_ms += wall_ms;
+    if (totals.width == 0) {
+        totals.width = width;
+        totals.height = height;
+    }
+}
+
+} // namespace abcd::detail

@@ -1,0 +1,64 @@
+// The pipeline behind Detector and World: each query's broad phase and
+// views, their cells packed into shared A-buffers (partition), surface
+// buffering and PCS reduction per A-buffer, the narrow phase per query.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "abcd/detector.hpp"
+#include "abuffer.hpp"
+#include "gl.hpp"
+#include "pcs.hpp"
+
+namespace abcd::detail {
+
+/// One collision query: two meshes with their world-space positions, or
+/// (self) one mesh against itself, given as both.
+struct Task {
+    MeshView a;
+    std::span<const glm::dvec3> world_a;
+    MeshView b;
+    std::span<const glm::dvec3> world_b;
+    bool self = false;
+};
+
+/// Throws abcd::Error unless `pose` is finite and affine.
+void check_pose(const Pose& pose, const std::string& name);
+/// The mesh's positions posed, in doubles.
+std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose);
+
+class Pipeline {
+public:
+    Pipeline();
+
+    struct Run {
+        std::vector<Result> results;  ///< results[i] answers tasks[i]
+        Stats totals;                 ///< all the work, shared A-buffers counted once
+    };
+
+    /// Runs every task with the same options. Every view of every task's ROI
+    /// becomes a cell; the cells are packed into A-buffers of at most
+    /// options.abuffer_side pixels a side, each rendered and reduced once.
+    /// A task's stats hold its own sizes and the passes and GPU times of the
+    /// A-buffers its cells were in (shared with the other tasks there).
+    Run run(std::span<const Task> tasks, const Options& options);
+
+    int samples() const { return abuffer_.samples(); }
+
+private:
+    struct CellJob;
+    void render(std::span<const std::size_t> cells, std::span<const glm::ivec2> corners, int width, int height,
+                std::vector<CellJob>& jobs, const Options& options, Run& run,
+                std::vector<std::vector<glm::uvec2>>& found);
+
+    ABuffer abuffer_;
+    PcsReducer reducer_;
+    Query timers_[3];
+    std::vector<SurfaceVertex> vertices_;
+    std::vector<glm::uvec3> pcs_;
+};
+
+} // namespace abcd::detail
