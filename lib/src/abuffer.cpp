@@ -112,15 +112,29 @@ ABuffer::ABuffer()
 
 std::uint32_t ABuffer::capacity() const { return static_cast<std::uint32_t>(samples_ * passes_); }
 
-void ABuffer::reserve(int width, int height, int layers)
+void ABuffer::reserve(int width, int height, int layers, int most_layers)
 {
     if (width <= capacity_width_ && height <= capacity_height_ && layers <= capacity_layers_) return;
-    // Exactly what is asked: keeping the largest side and the most layers
-    // ever seen together could ask for gigabytes no query needed (a 1024
-    // cell with few passes, then a 32 cell with 55).
-    capacity_width_ = width;
-    capacity_height_ = height;
-    capacity_layers_ = layers;
+    // Frames alike need alike A-buffers: growing to what this and the last
+    // allocation need together stops a reallocation every other frame, and
+    // a re-render of pass 0 with it. But no larger than what this request
+    // may take at most (`most_layers` layers of width x height): the union
+    // of a 1024-pixel side with few passes and a 32-pixel one with 55 would
+    // ask for gigabytes no query needed.
+    // Sides rounded up to 64 pixels: a frame's packed cells vary by a few.
+    const auto round_up = [](int side) { return (side + 63) / 64 * 64; };
+    const int w = round_up(std::max(width, capacity_width_)), h = round_up(std::max(height, capacity_height_));
+    const double budget = double(width) * height * std::max(layers, most_layers);
+    const int fit = static_cast<int>(budget / (double(w) * h));
+    if (fit >= layers) {
+        capacity_width_ = w;
+        capacity_height_ = h;
+        capacity_layers_ = std::clamp(std::max(layers, capacity_layers_), layers, fit);
+    } else {
+        capacity_width_ = width;
+        capacity_height_ = height;
+        capacity_layers_ = layers;
+    }
 
     colour_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE_ARRAY, "abcd A-buffer fragments");
     glTextureStorage3DMultisample(colour_.id(), samples_, GL_RGBA32UI, capacity_width_,
@@ -208,7 +222,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
     // As many layers as the last query needed: consecutive queries are alike,
     // and a miss costs pass 0 once more.
-    reserve(width_, height_, std::clamp(passes_, 1, pass_limit));
+    reserve(width_, height_, std::clamp(passes_, 1, pass_limit), pass_limit);
 
     const std::size_t triangles = vertices.size() / 3;
     if (triangles > triangle_capacity_) {
@@ -332,7 +346,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     passes_ = std::min(report.needed_passes, pass_limit);
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again.
-        reserve(width_, height_, passes_);
+        reserve(width_, height_, passes_, pass_limit);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
         clear_counts();
         glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);

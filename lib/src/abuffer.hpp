@@ -147,7 +147,7 @@ public:
     std::vector<std::uint8_t> read_stencil() const;
 
 private:
-    void reserve(int width, int height, int layers);
+    void reserve(int width, int height, int layers, int most_layers);
     void init_stencil(int pass);
 
     int samples_ = 0;
