@@ -28,6 +28,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 find_package(glm REQUIRED)
 find_package(assimp REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+find_package(nlohmann_json 3 REQUIRED)   # scene files
 
 # --- shaders, embedded as string literals so an installed program needs no files
 file(GLOB ABCD_SHADERS CONFIGURE_DEPENDS
@@ -49,7 +50,8 @@ add_library(abcd::abcd ALIAS abcd)
 target_include_directories(abcd
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
-target_link_libraries(abcd PUBLIC glm::glm PRIVATE PkgConfig::EPOXY assimp::assimp PkgConfig::GMP)
+target_link_libraries(abcd PUBLIC glm::glm PRIVATE PkgConfig::EPOXY assimp::assimp PkgConfig::GMP
+                      nlohmann_json::nlohmann_json)
 target_compile_options(abcd PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # KHR_debug output reaches the log in debug builds only.
 target_compile_definitions(abcd PRIVATE $<$<CONFIG:Debug,Asan>:ABCD_GL_DEBUG=1>)

@@ -1,14 +1,19 @@
 // collide: which triangles of two meshes intersect (design.md's contract).
 //   collide A B [--resolution N] [--eps E] [--mode fast|conservative] [--json]
 //   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
+//   collide --scene FILE [--frames N] [...]: a scene (docs/scenes.md) frame by
+//     frame, as a table like the paper's Table 1 or one JSON object a frame
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +24,8 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/scene.hpp"
+#include "abcd/world.hpp"
 
 namespace {
 
@@ -53,7 +60,7 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
 nlohmann::json stats_json(const abcd::Stats& s)
 {
     return {
-        {"views", s.views}, {"resolution", s.resolution}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
+        {"views", s.views}, {"abuffers", s.abuffers}, {"resolution", s.resolution}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
         {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
         {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
         {"overflowed_pixels", s.overflowed_pixels}, {"complete", s.complete()}, {"pcs", s.pcs},
@@ -91,18 +98,145 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     if (shown < result.pairs.size()) std::printf("  ... and %zu more (--json lists all)\n", result.pairs.size() - shown);
 }
 
+std::string describe(const abcd::Options& o)
+{
+    char eps[64];
+    if (o.eps) std::snprintf(eps, sizeof eps, "%g", *o.eps);
+    else std::snprintf(eps, sizeof eps, "%s", o.mode == abcd::Mode::Conservative ? "1e-4 of the ROI" : "one pixel");
+    static const char* axes[] = {"auto", "x", "y", "z"};
+    return std::string("mode ") + (o.mode == abcd::Mode::Conservative ? "conservative" : "fast") + ", resolution " +
+           (o.resolution == 0 ? "chosen per ROI" : std::to_string(o.resolution)) + ", eps " + eps + ", " +
+           (o.views == 3 ? "3 views" : std::string("1 view along ") + axes[static_cast<int>(o.axis)]) +
+           ", at most " + std::to_string(o.max_passes) + " passes";
+}
+
+// --scene: the scene's frames one after another in one World, timed as the
+// paper's Table 1 (GPU: surface buffering and PCS reduction; CPU: broad and
+// narrow phase). Scene errors are bad input (2); GL failures cannot run (1).
+int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json)
+{
+    using Clock = std::chrono::steady_clock;
+    std::optional<abcd::Scene> scene;
+    try {
+        scene = abcd::Scene::load(path);
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return kUsage;
+    }
+    const int count = frames > 0 ? frames : scene->frames();
+    std::optional<abcd::Context> context;
+    std::optional<abcd::World> world;
+    try {
+        context = abcd::Context::create();
+        world.emplace(*context);
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return kCannotRun;
+    }
+    const std::string renderer = context->renderer();
+    std::vector<std::string> names;
+    std::size_t triangles = 0;
+    for (const auto& object : scene->frame(0)) {
+        names.push_back(object.name);
+        triangles += object.mesh.triangles.size();
+    }
+    if (!json) {
+        std::printf("scene %s (%s): %zu objects, %zu triangles at frame 0, %d frames of %.2f ms\n",
+                    scene->name().c_str(), path.c_str(), scene->size(), triangles, count, scene->dt() * 1000.0);
+        if (!scene->description().empty()) std::printf("%s\n", scene->description().c_str());
+        std::printf("renderer: %s (%s)\n", renderer.c_str(), context->platform().c_str());
+        std::printf("options: %s\n\n", describe(options).c_str());
+        std::printf("| frame |   PCSs | collisions |  GPU ms | CPU ms | total ms | box pairs | colliding objects |\n");
+        std::printf("|------:|-------:|-----------:|--------:|-------:|---------:|----------:|------------------:|\n");
+    }
+    struct Range {
+        double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+        void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v), sum += v; }
+    } total, pcs, collisions;
+    int measured = 0, incomplete = 0, first_gpu = -1;
+    for (int f = 0; f < count; ++f) {
+        abcd::Frame frame;
+        double scene_ms = 0.0;
+        try {
+            const auto start = Clock::now();
+            scene->apply(f, *world);
+            scene_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        } catch (const abcd::Error& e) {
+            std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", path.c_str(), f, e.what());
+            return kUsage;
+        }
+        try {
+            frame = world->collide(options);
+        } catch (const abcd::Error& e) {
+            std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", path.c_str(), f, e.what());
+            return kCannotRun;
+        }
+        const abcd::Stats& s = frame.stats;
+        const double gpu = s.gpu_surface_ms + s.gpu_pcs_ms, cpu = s.broadphase_ms + s.narrowphase_ms;
+        if (!s.complete()) ++incomplete;
+        // The first frame with GPU work also pays for the driver compiling
+        // its shaders (llvmpipe does so at the first draw): the summary's
+        // times leave it out.
+        const bool compiles = first_gpu < 0 && s.views > 0;
+        if (compiles) first_gpu = f;
+        if (!compiles || count == 1) {
+            ++measured;
+            total.add(s.total_ms);
+        }
+        pcs.add(static_cast<double>(s.pcs));
+        collisions.add(static_cast<double>(s.collisions));
+        if (json) {
+            nlohmann::json out;
+            out["frame"] = f;
+            out["time"] = f * scene->dt();
+            out["box_pairs"] = frame.box_pairs;
+            out["pcs"] = s.pcs;
+            out["collisions"] = s.collisions;
+            out["object_pairs"] = nlohmann::json::array();
+            for (const auto& c : frame.collisions)
+                out["object_pairs"].push_back({{"a", c.a}, {"b", c.b}, {"names", {names[c.a], names[c.b]}},
+                                               {"collisions", c.result.pairs.size()}});
+            out["gpu_ms"] = gpu;
+            out["cpu_ms"] = cpu;
+            out["total_ms"] = s.total_ms;
+            out["scene_ms"] = scene_ms;
+            out["stats"] = stats_json(s);
+            out["stats"]["renderer"] = renderer;
+            out["stats"]["platform"] = context->platform();
+            std::cout << out.dump() << std::endl;
+        } else {
+            std::printf("| %5d | %6llu | %10llu | %7.2f | %6.2f | %8.2f | %9zu | %17zu |\n", f,
+                        static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.collisions), gpu,
+                        cpu, s.total_ms, frame.box_pairs, frame.collisions.size());
+        }
+    }
+    if (!json) {
+        const std::string left_out =
+            first_gpu < 0 || count == 1 ? std::string()
+                                        : " over all frames but " + std::to_string(first_gpu) + ", the first to use the GPU (it compiles shaders)";
+        std::printf("\n%d frame%s: %.0f to %.0f PCSs, %.0f to %.0f colliding triangle pairs; total %.2f to %.2f ms "
+                    "(mean %.2f)%s\n",
+                    count, count == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi, total.sum / measured,
+                    left_out.c_str());
+        if (incomplete > 0)
+            std::printf("%d frames lost fragments (a pass or memory bound was reached): pairs may be missed there\n",
+                        incomplete);
+    }
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     CLI::App app{"collide: the colliding triangle pairs of two meshes, by A-buffer collision detection"};
-    std::string path_a, path_b, mode = "fast", translate, rotate, axis = "auto";
+    std::string path_a, path_b, mode = "fast", translate, rotate, axis = "auto", scene;
     abcd::Options options;
     double eps = -1.0;
     bool json = false;
-    int repeat = 1;
+    int repeat = 1, frames = 0;
     bool self = false;
-    app.add_option("A", path_a, "first mesh file (any format assimp reads)")->required();
+    app.add_option("A", path_a, "first mesh file (any format assimp reads)");
     app.add_option("B", path_b, "second mesh file (not with --self)");
     app.add_flag("--self", self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
     app.add_option("--resolution", options.resolution,
@@ -124,7 +258,10 @@ int main(int argc, char** argv)
     app.add_option("--repeat", repeat,
                    "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
         ->capture_default_str()->check(CLI::Range(1, 100000));
-    app.add_flag("--json", json, "print one JSON object: pairs, segments, stats");
+    app.add_option("--scene", scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
+    app.add_option("--frames", frames, "with --scene: how many frames to run (default: the file's count)")
+        ->check(CLI::PositiveNumber);
+    app.add_flag("--json", json, "print one JSON object: pairs, segments, stats (--scene: one a frame, a line each)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -135,6 +272,32 @@ int main(int argc, char** argv)
     }
 
     options.mode = mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
+    if (eps >= 0.0) options.eps = eps;
+    options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
+                                                                                          : abcd::Axis::Auto;
+    if (!scene.empty()) {
+        const char* other = !path_a.empty() ? "mesh files" : self ? "--self" : !translate.empty() ? "--translate-b"
+                            : !rotate.empty() ? "--rotate-b" : app.count("--repeat") ? "--repeat" : nullptr;
+        if (other) {
+            std::fprintf(stderr, "collide: --scene takes no %s (the scene file says what there is)\n", other);
+            return kUsage;
+        }
+        try {
+            options.validate();
+        } catch (const abcd::Error& e) {
+            std::fprintf(stderr, "collide: %s\n", e.what());
+            return kUsage;
+        }
+        return run_scene(scene, frames, options, json);
+    }
+    if (frames > 0) {
+        std::fprintf(stderr, "collide: --frames needs --scene\n");
+        return kUsage;
+    }
+    if (path_a.empty()) {
+        std::fprintf(stderr, "collide: A is required (or --scene FILE)\n");
+        return kUsage;
+    }
     if (self && !path_b.empty()) {
         std::fprintf(stderr, "collide: --self takes one mesh, not two\n");
         return kUsage;
@@ -147,9 +310,6 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "collide: --translate-b and --rotate-b need a mesh B, not --self\n");
         return kUsage;
     }
-    if (eps >= 0.0) options.eps = eps;
-    options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
-                                                                                          : abcd::Axis::Auto;
     abcd::Pose pose_b(1.0);
     try {
         if (!translate.empty()) {

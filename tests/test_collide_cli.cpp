@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -168,4 +169,70 @@ TEST_CASE("collide: a machine without OpenGL 4.5 gets a clear error naming what 
     const Run wrong = collide(bunny + " " + bunny, "ABCD_PLATFORM=sideways");
     CHECK(wrong.status == 1);
     CHECK_THAT(wrong.err, Catch::Contains("ABCD_PLATFORM"));
+}
+
+TEST_CASE("collide --scene prints a table of the scene's frames, or one JSON object a frame", "[cli][scene]")
+{
+    const std::string scenes = std::string(ABCD_DATA_DIR) + "/scenes/";
+    const Run table = collide("--scene " + scenes + "d_cloth_self.json --frames 4");
+    REQUIRE(table.status == 0);
+    CHECK_THAT(table.out, Catch::Contains("renderer: ") && Catch::Contains("| frame |   PCSs | collisions |"));
+    std::istringstream lines(table.out);
+    std::vector<int> rows;
+    const std::regex row(R"(^\| +([0-9]+) \|.*)");
+    std::smatch match;
+    for (std::string line; std::getline(lines, line);)
+        if (std::regex_match(line, match, row)) rows.push_back(std::stoi(match[1]));
+    CHECK(rows == std::vector<int>{0, 1, 2, 3});
+
+    // Scene e collides from its first frame: one object pair, its triangle pairs counted.
+    const Run json = collide("--scene " + scenes + "e_deep.json --frames 3 --json --mode conservative");
+    REQUIRE(json.status == 0);
+    std::istringstream objects(json.out);
+    int frame = 0;
+    for (std::string line; std::getline(objects, line); ++frame) {
+        INFO(line);
+        const auto j = nlohmann::json::parse(line);
+        CHECK(j.at("frame") == frame);
+        CHECK(j.at("time").get<double>() == Approx(frame / 30.0));
+        CHECK(j.at("pcs").get<std::uint64_t>() >= j.at("collisions").get<std::uint64_t>());
+        CHECK(j.at("collisions").get<std::uint64_t>() > 400);
+        REQUIRE(j.at("object_pairs").size() == 1);
+        CHECK(j.at("object_pairs")[0].at("names") == nlohmann::json({"bunny", "wuson"}));
+        CHECK(j.at("object_pairs")[0].at("collisions") == j.at("collisions"));
+        CHECK(j.at("gpu_ms").get<double>() ==
+              Approx(j.at("stats").at("gpu_surface_ms").get<double>() + j.at("stats").at("gpu_pcs_ms").get<double>()));
+        CHECK(j.at("stats").at("complete") == true);
+        CHECK_FALSE(j.at("stats").at("renderer").get<std::string>().empty());
+    }
+    CHECK(frame == 3);
+}
+
+TEST_CASE("collide --scene: bad scene files and usage exit 2 with a one-line reason", "[cli][scene]")
+{
+    const std::string scenes = std::string(ABCD_DATA_DIR) + "/scenes/";
+    const std::string bad = "abcd-cli-test-scene-" + std::to_string(getpid()) + ".json";
+    std::ofstream(bad) << "{\"objects\": [{\"shape\": {\"type\": \"cube\"}}]}";
+    const struct {
+        std::string arguments, reason;
+    } cases[] = {
+        {"--scene /no/such/scene.json", "/no/such/scene.json"},
+        {"--scene " + bad, "unknown shape 'cube'"},
+        {"--scene " + scenes + "d_cloth_self.json --frames 0", "frames"},
+        {"--scene " + scenes + "d_cloth_self.json " + bunny, "--scene takes no mesh files"},
+        {"--scene " + scenes + "d_cloth_self.json --self", "--self"},
+        {"--scene " + scenes + "d_cloth_self.json --translate-b 1,0,0", "--translate-b"},
+        {"--scene " + scenes + "d_cloth_self.json --repeat 3", "--repeat"},
+        {"--scene " + scenes + "d_cloth_self.json --resolution 5000", "resolution"},
+        {bunny + " " + bunny + " --frames 3", "--frames needs --scene"},
+    };
+    for (const auto& c : cases) {
+        INFO("collide " << c.arguments);
+        const Run run = collide(c.arguments);
+        CHECK(run.status == 2);
+        CHECK(one_line(run.err));
+        CHECK_THAT(run.err, Catch::Contains(c.reason));
+        CHECK(run.out.empty());
+    }
+    std::remove(bad.c_str());
 }
