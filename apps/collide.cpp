@@ -242,6 +242,13 @@ int main(int argc, char** argv)
     app.add_option("--resolution", options.resolution,
                    "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
         ->capture_default_str()->check(CLI::Range(0, 4096));
+    double pixel_size = 0.0;
+    app.add_option("--pixel-size", pixel_size,
+                   "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--abuffer-side", options.abuffer_side,
+                   "largest side of the A-buffers that the cells of all ROIs are packed into")
+        ->capture_default_str()->check(CLI::Range(16, 4096));
     app.add_option("--eps", eps, "depth threshold in world units (default: one pixel)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--mode", mode, "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
@@ -273,6 +280,7 @@ int main(int argc, char** argv)
 
     options.mode = mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
     if (eps >= 0.0) options.eps = eps;
+    if (pixel_size > 0.0) options.pixel_size = pixel_size;
     options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
                                                                                           : abcd::Axis::Auto;
     if (!scene.empty()) {

@@ -6,7 +6,8 @@ include(Catch)
 file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 target_link_libraries(abcd-tests PRIVATE abcd::abcd Catch2::Catch2 CGAL::CGAL PkgConfig::GMP
-                      PkgConfig::EPOXY nlohmann_json::nlohmann_json)
+                      PkgConfig::EPOXY nlohmann_json::nlohmann_json
+                      abcd-bench-peers)  # test_peers.cpp: FCL, Bullet and the exact peer of apps/bench
 # Tests reach internal stages (the A-buffer, the reduction) through lib/src headers.
 target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(abcd-tests PRIVATE -Wall -Wextra)

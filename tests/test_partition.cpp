@@ -3,11 +3,13 @@
 // what the pair queries give one by one.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 #include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "abcd/error.hpp"
 #include "abcd/world.hpp"
 #include "abuffer.hpp"
 #include "gl_fixture.hpp"
@@ -192,4 +194,33 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
             CHECK(frame->collisions[k].result.pairs == one.collisions[k].result.pairs);
         }
     }
+}
+
+TEST_CASE("cells sized from the ROI's extent get pixels of one size", "[partition]")
+{
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const auto poses = bunny_row(bunny);
+    Detector detector(test::context());
+    Options options;
+    options.pixel_size = 0.02;
+    for (int i = 0; i + 1 < 3; ++i) {
+        const Result r = detector.collide(bunny, poses[i], bunny, poses[i + 1], options);
+        // The ROI is the boxes' overlap; its longest side over the pixel size.
+        auto world_box = [&](const Pose& pose) {
+            glm::dvec3 lo(1e300), hi(-1e300);
+            for (const auto& p : bunny.positions) {
+                const glm::dvec3 q(pose * glm::dvec4(glm::dvec3(p), 1.0));
+                lo = glm::min(lo, q);
+                hi = glm::max(hi, q);
+            }
+            return std::pair{lo, hi};
+        };
+        const auto [lo_a, hi_a] = world_box(poses[i]);
+        const auto [lo_b, hi_b] = world_box(poses[i + 1]);
+        const glm::dvec3 extent = glm::min(hi_a, hi_b) - glm::max(lo_a, lo_b);
+        CHECK(r.stats.resolution == static_cast<int>(std::ceil(std::max({extent.x, extent.y, extent.z}) / 0.02)));
+        CHECK(r.stats.pixel_size == Approx(0.02).epsilon(0.05));  // the grown ROI's pixels: a little larger
+    }
+    options.pixel_size = -1.0;
+    CHECK_THROWS_AS(detector.collide(bunny, poses[0], bunny, poses[1], options), abcd::Error);
 }

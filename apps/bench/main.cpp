@@ -1,0 +1,571 @@
+// abcd-bench: the bundled scenes frame by frame with abcd (each mode, several
+// resolutions, one or three views), FCL, Bullet and the exact CGAL
+// reference, interleaved, on the same machine in one run; then time against
+// triangle count. Writes CSV and JSON under docs/results/<machine>-<renderer>/
+// and the charts (gnuplot) beside them.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cctype>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "abcd/context.hpp"
+#include "abcd/error.hpp"
+#include "abcd/scene.hpp"
+#include "abcd/shapes.hpp"
+#include "abcd/world.hpp"
+#include "peer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// abcd as a peer: a World brought up to date from the frame's objects.
+class AbcdPeer final : public bench::Peer {
+public:
+    AbcdPeer(const abcd::Context& context, std::string label, const abcd::Options& options)
+        : context_(context), label_(std::move(label)), options_(options)
+    {
+    }
+    std::string name() const override { return label_; }
+
+    bench::FrameResult frame(std::span<const bench::Object> objects) override
+    {
+        const auto start = Clock::now();
+        if (!world_) {
+            world_ = std::make_unique<abcd::World>(context_);
+            for (const auto& o : objects)
+                ids_.push_back(world_->add(abcd::Mesh{{o.mesh.positions.begin(), o.mesh.positions.end()},
+                                                      {o.mesh.triangles.begin(), o.mesh.triangles.end()}},
+                                           o.pose, o.self_collision));
+        } else {
+            for (std::size_t i = 0; i < objects.size(); ++i) {
+                const auto& o = objects[i];
+                world_->set_pose(ids_[i], o.pose);
+                // Each change is checked against the mesh as it stands: a tear
+                // that adds vertices needs them before its triangles.
+                const bool grows = o.mesh.positions.size() >= world_->mesh(ids_[i]).positions.size();
+                if (o.deformed && grows) world_->set_positions(ids_[i], o.mesh.positions);
+                if (o.retopologized) world_->set_triangles(ids_[i], o.mesh.triangles);
+                if (o.deformed && !grows) world_->set_positions(ids_[i], o.mesh.positions);
+            }
+        }
+        const auto update_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        abcd::Frame frame = world_->collide(options_);
+        bench::FrameResult out;
+        for (auto& hit : frame.collisions) out.collisions.push_back({hit.a, hit.b, std::move(hit.result.pairs)});
+        out.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        out.update_ms = update_ms;
+        out.broad_ms = frame.stats.broadphase_ms;
+        out.narrow_ms = frame.stats.narrowphase_ms;
+        stats_ = frame.stats;
+        return out;
+    }
+
+    const abcd::Stats& stats() const { return stats_; }
+
+private:
+    const abcd::Context& context_;
+    std::string label_;
+    abcd::Options options_;
+    std::unique_ptr<abcd::World> world_;
+    std::vector<abcd::ObjectId> ids_;
+    abcd::Stats stats_;
+};
+
+struct Method {
+    std::string label;   // e.g. "abcd fast 128"
+    std::string family;  // "abcd fast", "abcd fast 3 views", "abcd conservative", "FCL", "Bullet", "CGAL exact"
+    std::function<std::unique_ptr<bench::Peer>()> make;
+    bool abcd = false;
+};
+
+std::vector<Method> methods(const abcd::Context& context, bool quick)
+{
+    std::vector<Method> list;
+    auto abcd_method = [&](abcd::Mode mode, int resolution, int views) {
+        abcd::Options options;
+        options.mode = mode;
+        options.resolution = resolution;
+        options.views = views;
+        const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
+                                   (views == 3 ? " 3 views" : "");
+        const std::string label = family + " " + std::to_string(resolution);
+        list.push_back({label, family, [&context, label, options] {
+                            return std::make_unique<AbcdPeer>(context, label, options);
+                        },
+                        true});
+    };
+    for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 256})
+        abcd_method(abcd::Mode::Fast, r, 1);
+    if (!quick) abcd_method(abcd::Mode::Fast, 128, 3);
+    for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128})
+        abcd_method(abcd::Mode::Conservative, r, 1);
+    list.push_back({"FCL", "FCL", [] { return bench::make_fcl(); }, false});
+    list.push_back({"Bullet", "Bullet", [] { return bench::make_bullet(); }, false});
+    return list;
+}
+
+std::vector<bench::Object> objects_of(std::span<const abcd::SceneObject> scene)
+{
+    std::vector<bench::Object> objects;
+    for (const auto& o : scene) objects.push_back({o.mesh, o.pose, o.deformed, o.retopologized, o.self_collision});
+    return objects;
+}
+
+struct Score {
+    std::size_t truth = 0, found = 0, false_positives = 0;
+};
+
+Score score(const bench::FrameResult& got, const bench::FrameResult& reference)
+{
+    std::map<std::pair<std::uint32_t, std::uint32_t>, const std::vector<abcd::TrianglePair>*> truth;
+    Score s;
+    for (const auto& c : reference.collisions) {
+        truth[{c.a, c.b}] = &c.pairs;
+        s.truth += c.pairs.size();
+    }
+    for (const auto& c : got.collisions) {
+        const auto it = truth.find({c.a, c.b});
+        std::size_t hit = 0;
+        if (it != truth.end()) {
+            std::vector<abcd::TrianglePair> both;
+            std::set_intersection(c.pairs.begin(), c.pairs.end(), it->second->begin(), it->second->end(),
+                                  std::back_inserter(both));
+            hit = both.size();
+        }
+        s.found += hit;
+        s.false_positives += c.pairs.size() - hit;
+    }
+    return s;
+}
+
+double median(std::vector<double> v)
+{
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// A progress bar on a terminal, nothing otherwise (CI logs stay clean).
+class Progress {
+public:
+    explicit Progress(std::size_t total) : total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
+    void step(const std::string& what)
+    {
+        ++done_;
+        if (!tty_) return;
+        const int width = 30;
+        const int filled = static_cast<int>(width * done_ / std::max<std::size_t>(total_, 1));
+        std::fprintf(stderr, "\r[%s%s] %3zu%% %-40.40s", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), 100 * done_ / std::max<std::size_t>(total_, 1),
+                     what.c_str());
+        std::fflush(stderr);
+    }
+    ~Progress()
+    {
+        if (tty_) std::fprintf(stderr, "\n");
+    }
+
+private:
+    std::size_t total_, done_ = 0;
+    bool tty_;
+};
+
+std::string slug(std::string text)
+{
+    std::string out;
+    for (const char c : text) {
+        if (std::isalnum(static_cast<unsigned char>(c)))
+            out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        else if (!out.empty() && out.back() != '-')
+            out += '-';
+    }
+    while (!out.empty() && out.back() == '-') out.pop_back();
+    return out;
+}
+
+std::string cpu_model()
+{
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown CPU";
+}
+
+struct Row {
+    std::string scene, method, family;
+    int frame = 0;
+    double ms = 0, update_ms = 0, broad_ms = 0, narrow_ms = 0;
+    double gpu_surface_ms = 0, gpu_pcs_ms = 0, gpu_wall_ms = 0;  // abcd only
+    std::uint64_t pcs = 0, triangles = 0;
+    int passes = 0;
+    bool complete = true;
+    Score score;
+};
+
+void write_rows(const fs::path& file, const std::vector<Row>& rows, bool with_triangles)
+{
+    std::ofstream out(file);
+    out << (with_triangles ? "triangles," : "scene,") << "frame,method,family,ms,update_ms,broad_ms,narrow_ms,"
+        << "gpu_surface_ms,gpu_pcs_ms,gpu_wall_ms,pcs,passes,complete,true_pairs,found,false_positives\n";
+    for (const Row& r : rows) {
+        if (with_triangles)
+            out << r.triangles;
+        else
+            out << r.scene;
+        out << ',' << r.frame << ',' << r.method << ',' << r.family << ',' << r.ms << ',' << r.update_ms << ','
+            << r.broad_ms << ',' << r.narrow_ms << ',' << r.gpu_surface_ms << ',' << r.gpu_pcs_ms << ','
+            << r.gpu_wall_ms << ',' << r.pcs << ',' << r.passes << ',' << (r.complete ? 1 : 0) << ','
+            << r.score.truth << ',' << r.score.found << ',' << r.score.false_positives << '\n';
+    }
+}
+
+// One run of `frames` frames of a source of objects through every method,
+// interleaved: at each frame the methods take turns, starting one further
+// each frame, after the exact reference. A warm-up frame 0 first (llvmpipe
+// compiles its pipelines at their first draw).
+template <class Objects>
+std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& objects_at,
+                            const std::vector<Method>& list, Progress& progress, std::uint64_t triangles = 0)
+{
+    std::vector<std::unique_ptr<bench::Peer>> peers;
+    for (const Method& m : list) peers.push_back(m.make());
+    auto exact = bench::make_exact();
+    {
+        const auto warm = objects_at(0);
+        for (auto& peer : peers) (void)peer->frame(warm);
+        (void)exact->frame(warm);
+        // Fresh peers for the timed frames: the warm-up must leave nothing built.
+        peers.clear();
+        for (const Method& m : list) peers.push_back(m.make());
+        exact = bench::make_exact();
+    }
+    std::vector<Row> rows;
+    for (int f = 0; f < frames; ++f) {
+        const std::vector<bench::Object> objects = objects_at(f);
+        const bench::FrameResult reference = exact->frame(objects);
+        Row ref;
+        ref.scene = scene;
+        ref.method = ref.family = "CGAL exact";
+        ref.frame = f;
+        ref.ms = reference.ms;
+        ref.update_ms = reference.update_ms;
+        ref.broad_ms = reference.broad_ms;
+        ref.narrow_ms = reference.narrow_ms;
+        ref.triangles = triangles;
+        ref.score = score(reference, reference);
+        rows.push_back(ref);
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            const std::size_t m = (k + static_cast<std::size_t>(f)) % list.size();
+            const bench::FrameResult got = peers[m]->frame(objects);
+            Row row;
+            row.scene = scene;
+            row.method = list[m].label;
+            row.family = list[m].family;
+            row.frame = f;
+            row.ms = got.ms;
+            row.update_ms = got.update_ms;
+            row.broad_ms = got.broad_ms;
+            row.narrow_ms = got.narrow_ms;
+            row.triangles = triangles;
+            row.score = score(got, reference);
+            if (list[m].abcd) {
+                const abcd::Stats& s = static_cast<const AbcdPeer&>(*peers[m]).stats();
+                row.gpu_surface_ms = s.gpu_surface_ms;
+                row.gpu_pcs_ms = s.gpu_pcs_ms;
+                row.gpu_wall_ms = s.gpu_wall_ms;
+                row.pcs = s.pcs;
+                row.passes = s.passes;
+                row.complete = s.complete();
+            }
+            rows.push_back(row);
+        }
+        progress.step(scene + " frame " + std::to_string(f + 1) + "/" + std::to_string(frames));
+    }
+    return rows;
+}
+
+struct Summary {
+    std::string scene, method, family;
+    double median_ms = 0, median_gpu_ms = 0;
+    std::size_t truth = 0, found = 0, false_positives = 0;
+    int frames = 0;
+    bool complete = true;
+    double hit() const { return truth ? double(found) / double(truth) : 1.0; }
+};
+
+std::vector<Summary> summarise(const std::vector<Row>& rows)
+{
+    std::vector<Summary> out;
+    std::map<std::pair<std::string, std::string>, std::size_t> index;
+    std::vector<std::vector<double>> ms, gpu;
+    for (const Row& r : rows) {
+        const auto key = std::make_pair(r.scene, r.method);
+        auto it = index.find(key);
+        if (it == index.end()) {
+            it = index.emplace(key, out.size()).first;
+            out.push_back({r.scene, r.method, r.family});
+            ms.emplace_back();
+            gpu.emplace_back();
+        }
+        Summary& s = out[it->second];
+        ms[it->second].push_back(r.ms);
+        gpu[it->second].push_back(r.gpu_surface_ms + r.gpu_pcs_ms);
+        s.truth += r.score.truth;
+        s.found += r.score.found;
+        s.false_positives += r.score.false_positives;
+        s.complete = s.complete && r.complete;
+        ++s.frames;
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].median_ms = median(ms[i]);
+        out[i].median_gpu_ms = median(gpu[i]);
+    }
+    return out;
+}
+
+// Two UV spheres of about `triangles` triangles each, the second offset by
+// 0.6 radius and turning a little each frame: rigid motion, so FCL and
+// Bullet build once and then only move.
+struct SpherePair {
+    abcd::Mesh a, b;
+    explicit SpherePair(std::uint64_t triangles)
+    {
+        const int rings = std::max(3, static_cast<int>(std::round(std::sqrt(double(triangles) / 4.0))));
+        const int segments = static_cast<int>(std::round(double(triangles) / (2.0 * (rings - 1))));
+        a = abcd::uv_sphere({0.5, rings, std::max(3, segments)});
+        b = a;
+    }
+    std::vector<bench::Object> at(int f) const
+    {
+        const abcd::Pose turn = glm::rotate(glm::translate(abcd::Pose(1.0), {0.3, 0.02, 0.01}),
+                                            glm::radians(7.0 + 3.0 * f), glm::dvec3(0.3, 1.0, 0.2));
+        return {{a, abcd::Pose(1.0), f == 0, f == 0, false}, {b, turn, f == 0, f == 0, false}};
+    }
+};
+
+void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, const std::vector<std::string>& labels,
+                  const std::string& machine)
+{
+    std::ofstream g(dir / "charts.gnuplot");
+    g << "# Written by abcd-bench; run in this folder: gnuplot charts.gnuplot\n"
+      << "set datafile separator ','\nset terminal pngcairo size 1500,950 font ',10'\nset grid\n";
+    g << "array M[" << labels.size() << "]\n";
+    for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
+    const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());
+    // (i) Pareto: median ms per frame against hit ratio, one panel per scene.
+    g << "set output 'pareto.png'\nset multiplot layout " << layout << " title 'median time per frame against hit ratio ("
+      << machine << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
+      << "set yrange [0:105]\nset key off\n";
+    for (const auto& s : scenes)
+        g << "set title '" << s << "'\nplot 'summary.csv' using (strcol(1) eq '" << s
+          << "' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq '" << s
+          << "' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'\n";
+    g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
+    // (ii) time per frame through each scene (the paper's Fig. 11).
+    g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
+      << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
+    for (std::size_t k = 0; k < scenes.size(); ++k)
+        g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
+          << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
+          << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lw 1.5 title M[i]\n";
+    g << "unset multiplot\nset key outside right\n";
+    // (iii) time against triangle count.
+    g << "set output 'scaling.png'\nset title 'two overlapping spheres in rigid motion: median ms per frame after "
+         "the first (" << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
+      << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints lw 1.5 "
+         "title M[i]\n";
+    // (iv) abcd's stages.
+    g << "set output 'stages.png'\nunset logscale\nset title 'abcd per stage, median frame (" << machine
+      << ")'\nset style data histograms\nset style histogram rowstacked\nset style fill solid 0.8\n"
+      << "set boxwidth 0.8\nset xtics rotate by -35 font ',8'\nset ylabel 'ms'\n"
+      << "plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, cells', "
+         "'' using 4 title 'GPU: surface passes', '' using 5 title 'GPU: PCS reduction', '' using 6 title 'CPU: "
+         "narrow phase', '' using 7 title 'read-backs, waits, rest'\n";
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"abcd-bench: abcd against FCL, Bullet and the exact CGAL reference, frame by frame"};
+    std::vector<std::string> scene_files;
+    std::string out_dir;
+    bool quick = false, charts = true, scaling = true;
+    int frames = 0;
+    app.add_option("scenes", scene_files, "scene files (default: data/scenes/*.json)");
+    app.add_flag("--quick", quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");
+    app.add_option("--frames", frames, "frames per scene (default: the scene's own count)")->check(CLI::PositiveNumber);
+    app.add_option("--out", out_dir, "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
+    app.add_flag("!--no-charts", charts, "skip running gnuplot");
+    app.add_flag("!--no-scaling", scaling, "skip the triangle-count sweep");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "abcd-bench: %s\n", e.what());
+        return 2;
+    }
+    try {
+        if (scene_files.empty()) {
+            for (const auto& entry : fs::directory_iterator(fs::path(ABCD_DATA_DIR) / "scenes"))
+                if (entry.path().extension() == ".json") scene_files.push_back(entry.path().string());
+            std::sort(scene_files.begin(), scene_files.end());
+        }
+        if (quick && frames == 0) frames = 2;
+        abcd::Context context = abcd::Context::create();
+        const std::string renderer = context.renderer();
+        const std::string machine = slug(cpu_model()) + "-" + std::to_string(std::thread::hardware_concurrency()) +
+                                    "c-" + slug(renderer.substr(0, renderer.find(' ')));
+        const fs::path dir = !out_dir.empty() ? fs::path(out_dir)
+                             : quick         ? fs::path("build/bench-quick")
+                                             : fs::path("docs/results") / machine;
+        fs::create_directories(dir);
+        const auto list = methods(context, quick);
+
+        std::vector<abcd::Scene> scenes;
+        std::size_t steps = 0;
+        for (const auto& file : scene_files) {
+            scenes.push_back(abcd::Scene::load(file));
+            steps += static_cast<std::size_t>(frames > 0 ? frames : scenes.back().frames());
+        }
+        const std::vector<std::uint64_t> sizes =
+            quick ? std::vector<std::uint64_t>{1000, 4000}
+                  : std::vector<std::uint64_t>{1000, 4000, 16000, 64000, 200000};
+        const int scaling_frames = 3;
+        if (scaling) steps += sizes.size() * scaling_frames;
+        Progress progress(steps);
+
+        std::vector<Row> rows;
+        std::vector<std::string> names;
+        for (abcd::Scene& scene : scenes) {
+            const int n = frames > 0 ? frames : scene.frames();
+            names.push_back(scene.name());
+            auto more = run_frames(scene.name(), n, [&](int f) { return objects_of(scene.frame(f)); }, list, progress);
+            rows.insert(rows.end(), more.begin(), more.end());
+        }
+        write_rows(dir / "frames.csv", rows, false);
+        const auto summary = summarise(rows);
+
+        std::vector<Row> scale_rows;
+        if (scaling)
+            for (const std::uint64_t n : sizes) {
+                const SpherePair pair(n);
+                auto more = run_frames("spheres", scaling_frames, [&](int f) { return pair.at(f); }, list, progress,
+                                       pair.a.triangles.size());
+                scale_rows.insert(scale_rows.end(), more.begin(), more.end());
+            }
+
+        // summary.csv: scene, method, family index, median ms, median GPU ms, frames, hit %, false positives.
+        std::vector<std::string> families;
+        for (const Method& m : list) families.push_back(m.label);
+        families.push_back("CGAL exact");
+        auto family_index = [&](const std::string& label) {
+            return static_cast<int>(std::find(families.begin(), families.end(), label) - families.begin()) + 1;
+        };
+        {
+            std::ofstream out(dir / "summary.csv");
+            out << "scene,method,colour,median_ms,median_gpu_ms,frames,hit_percent,false_positives,true_pairs,complete,"
+                   "ratio_to_fcl\n";
+            for (const Summary& s : summary) {
+                double fcl = 0;
+                for (const Summary& t : summary)
+                    if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
+                out << s.scene << ',' << s.method << ',' << family_index(s.method) << ',' << s.median_ms << ','
+                    << s.median_gpu_ms << ',' << s.frames << ',' << 100.0 * s.hit() << ',' << s.false_positives << ','
+                    << s.truth << ',' << (s.complete ? 1 : 0) << ',' << (fcl > 0 ? s.median_ms / fcl : 0.0) << '\n';
+            }
+        }
+        // stages.csv: abcd's median frame per scene split into stages.
+        {
+            std::ofstream out(dir / "stages.csv");
+            out << "scene,method,cpu_broad_ms,gpu_surface_ms,gpu_pcs_ms,cpu_narrow_ms,other_ms\n";
+            for (const Summary& s : summary) {
+                if (s.method.rfind("abcd", 0) != 0 || (s.method.find(" 128") == std::string::npos)) continue;
+                std::vector<const Row*> mine;
+                for (const Row& r : rows)
+                    if (r.scene == s.scene && r.method == s.method) mine.push_back(&r);
+                std::sort(mine.begin(), mine.end(), [](const Row* l, const Row* r) { return l->ms < r->ms; });
+                const Row& m = *mine[mine.size() / 2];
+                const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_surface_ms - m.gpu_pcs_ms - m.narrow_ms);
+                out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ','
+                    << m.gpu_pcs_ms << ',' << m.narrow_ms << ',' << other << '\n';
+            }
+        }
+        if (scaling) {
+            write_rows(dir / "scaling.csv", scale_rows, true);
+            std::ofstream out(dir / "scaling-summary.csv");
+            out << "triangles,method,median_ms_after_first,first_frame_ms,hit_percent,false_positives\n";
+            std::map<std::pair<std::uint64_t, std::string>, std::vector<const Row*>> groups;
+            for (const Row& r : scale_rows) groups[{r.triangles, r.method}].push_back(&r);
+            for (const auto& [key, group] : groups) {
+                std::vector<double> later;
+                Score total;
+                for (const Row* r : group) {
+                    if (r->frame > 0) later.push_back(r->ms);
+                    total.truth += r->score.truth;
+                    total.found += r->score.found;
+                    total.false_positives += r->score.false_positives;
+                }
+                out << key.first << ',' << key.second << ',' << median(later) << ',' << group.front()->ms << ','
+                    << (total.truth ? 100.0 * double(total.found) / double(total.truth) : 100.0) << ','
+                    << total.false_positives << '\n';
+            }
+        }
+        nlohmann::json meta = {{"machine", machine}, {"cpu", cpu_model()},
+                               {"cores", std::thread::hardware_concurrency()}, {"renderer", renderer},
+                               {"gl", context.version()}, {"platform", context.platform()},
+                               {"quick", quick}, {"scenes", scene_files}};
+        std::vector<std::string> peer_names;
+        for (const Method& m : list) peer_names.push_back(m.make()->name());
+        meta["methods"] = peer_names;
+        std::ofstream(dir / "run.json") << meta.dump(2) << '\n';
+
+        // The table a reader wants first: median ms per frame and hit ratio per scene and method.
+        std::printf("%-16s %-26s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
+        for (const Summary& s : summary) {
+            double fcl = 0;
+            for (const Summary& t : summary)
+                if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
+            std::printf("%-16s %-26s %10.2f %8.1f %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
+                        100.0 * s.hit(), s.false_positives, fcl > 0 ? s.median_ms / fcl : 0.0,
+                        s.complete ? "" : "  (fragments lost)");
+        }
+        std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(),
+                    cpu_model().c_str());
+
+        if (charts) {
+            write_charts(dir, names, families, machine);
+            const std::string command = "cd '" + dir.string() + "' && gnuplot charts.gnuplot";
+            if (std::system(command.c_str()) != 0)
+                std::fprintf(stderr, "abcd-bench: gnuplot failed: charts not drawn (the CSV files are there)\n");
+        }
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "abcd-bench: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "abcd-bench: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
