@@ -106,7 +106,7 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
         options.views = views;
         const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
                                    (views == 3 ? " 3 views" : "");
-        const std::string label = family + " " + std::to_string(resolution);
+        const std::string label = family + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
         list.push_back({label, family, [&context, label, options] {
                             return std::make_unique<AbcdPeer>(context, label, options);
                         },
@@ -115,7 +115,9 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 256})
         abcd_method(abcd::Mode::Fast, r, 1);
     if (!quick) abcd_method(abcd::Mode::Fast, 128, 3);
-    for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128})
+    // "auto": resolution 0, the cell side chosen per ROI from its triangles.
+    if (!quick) abcd_method(abcd::Mode::Fast, 0, 1);
+    for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 0})
         abcd_method(abcd::Mode::Conservative, r, 1);
     list.push_back({"FCL", "FCL", [] { return bench::make_fcl(); }, false});
     list.push_back({"Bullet", "Bullet", [] { return bench::make_bullet(); }, false});
@@ -222,8 +224,24 @@ struct Row {
     Score score;
 };
 
-void write_rows(const fs::path& file, const std::vector<Row>& rows, bool with_triangles)
+// Rows of one scene and method together, in frame order: gnuplot draws a
+// method's line from consecutive rows only.
+void write_rows(const fs::path& file, std::vector<Row> rows, bool with_triangles)
 {
+    std::vector<std::string> scenes, methods;
+    for (const Row& r : rows) {
+        if (std::find(scenes.begin(), scenes.end(), r.scene) == scenes.end()) scenes.push_back(r.scene);
+        if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    }
+    auto rank = [](const std::vector<std::string>& v, const std::string& x) {
+        return std::find(v.begin(), v.end(), x) - v.begin();
+    };
+    std::stable_sort(rows.begin(), rows.end(), [&](const Row& l, const Row& r) {
+        const auto ls = rank(scenes, l.scene), rs = rank(scenes, r.scene);
+        if (ls != rs) return ls < rs;
+        if (l.triangles != r.triangles) return l.triangles < r.triangles;
+        return rank(methods, l.method) < rank(methods, r.method);
+    });
     std::ofstream out(file);
     out << (with_triangles ? "triangles," : "scene,") << "frame,method,family,ms,update_ms,broad_ms,narrow_ms,"
         << "gpu_surface_ms,gpu_pcs_ms,gpu_wall_ms,pcs,passes,complete,true_pairs,found,false_positives\n";
@@ -368,7 +386,11 @@ void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, c
 {
     std::ofstream g(dir / "charts.gnuplot");
     g << "# Written by abcd-bench; run in this folder: gnuplot charts.gnuplot\n"
-      << "set datafile separator ','\nset terminal pngcairo size 1500,950 font ',10'\nset grid\n";
+      << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,950 font ',10'\nset grid\n";
+    // A colour per method (gnuplot's default cycle repeats after 8).
+    const char* colours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2", "#e51e10",
+                             "#000000", "#8b4513", "#ff69b4", "#708090", "#2e8b57"};
+    for (int i = 0; i < 12; ++i) g << "set linetype " << i + 1 << " lc rgb '" << colours[i] << "' lw 1.5\n";
     g << "array M[" << labels.size() << "]\n";
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
     const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());
@@ -387,15 +409,15 @@ void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, c
     for (std::size_t k = 0; k < scenes.size(); ++k)
         g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
           << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
-          << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lw 1.5 title M[i]\n";
+          << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
     g << "unset multiplot\nset key outside right\n";
     // (iii) time against triangle count.
     g << "set output 'scaling.png'\nset title 'two overlapping spheres in rigid motion: median ms per frame after "
          "the first (" << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
-      << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints lw 1.5 "
-         "title M[i]\n";
+      << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints "
+         "lt i title M[i]\n";
     // (iv) abcd's stages.
-    g << "set output 'stages.png'\nunset logscale\nset title 'abcd per stage, median frame (" << machine
+    g << "set output 'stages.png'\nunset logscale\nunset xlabel\nset title 'abcd per stage, median frame (" << machine
       << ")'\nset style data histograms\nset style histogram rowstacked\nset style fill solid 0.8\n"
       << "set boxwidth 0.8\nset xtics rotate by -35 font ',8'\nset ylabel 'ms'\n"
       << "plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, cells', "
@@ -468,10 +490,17 @@ int main(int argc, char** argv)
         const auto summary = summarise(rows);
 
         std::vector<Row> scale_rows;
+        // Fewer settings for the sweep: at 200K triangles a fixed side of 64
+        // or 128 buries each pixel under hundreds of fragments, past the
+        // pass bound, for minutes a frame; one fixed side shows that, and
+        // the per-ROI side is what a user would take there.
+        std::vector<Method> sweep;
+        for (const Method& m : list)
+            if (quick || !m.abcd || m.label == "abcd fast 128" || m.label.ends_with(" auto")) sweep.push_back(m);
         if (scaling)
             for (const std::uint64_t n : sizes) {
                 const SpherePair pair(n);
-                auto more = run_frames("spheres", scaling_frames, [&](int f) { return pair.at(f); }, list, progress,
+                auto more = run_frames("spheres", scaling_frames, [&](int f) { return pair.at(f); }, sweep, progress,
                                        pair.a.triangles.size());
                 scale_rows.insert(scale_rows.end(), more.begin(), more.end());
             }
@@ -515,21 +544,24 @@ int main(int argc, char** argv)
         if (scaling) {
             write_rows(dir / "scaling.csv", scale_rows, true);
             std::ofstream out(dir / "scaling-summary.csv");
-            out << "triangles,method,median_ms_after_first,first_frame_ms,hit_percent,false_positives\n";
-            std::map<std::pair<std::uint64_t, std::string>, std::vector<const Row*>> groups;
-            for (const Row& r : scale_rows) groups[{r.triangles, r.method}].push_back(&r);
+            out << "triangles,method,median_ms_after_first,first_frame_ms,hit_percent,false_positives,complete\n";
+            // By method, then size: a method's points on consecutive rows make its line.
+            std::map<std::pair<std::string, std::uint64_t>, std::vector<const Row*>> groups;
+            for (const Row& r : scale_rows) groups[{r.method, r.triangles}].push_back(&r);
             for (const auto& [key, group] : groups) {
                 std::vector<double> later;
                 Score total;
+                bool complete = true;
                 for (const Row* r : group) {
+                    complete = complete && r->complete;
                     if (r->frame > 0) later.push_back(r->ms);
                     total.truth += r->score.truth;
                     total.found += r->score.found;
                     total.false_positives += r->score.false_positives;
                 }
-                out << key.first << ',' << key.second << ',' << median(later) << ',' << group.front()->ms << ','
+                out << key.second << ',' << key.first << ',' << median(later) << ',' << group.front()->ms << ','
                     << (total.truth ? 100.0 * double(total.found) / double(total.truth) : 100.0) << ','
-                    << total.false_positives << '\n';
+                    << total.false_positives << ',' << (complete ? 1 : 0) << '\n';
             }
         }
         nlohmann::json meta = {{"machine", machine}, {"cpu", cpu_model()},

@@ -1,0 +1,88 @@
+# Written by abcd-bench; run in this folder: gnuplot charts.gnuplot
+set datafile separator ','
+set terminal pngcairo noenhanced size 1500,950 font ',10'
+set grid
+set linetype 1 lc rgb '#9400d3' lw 1.5
+set linetype 2 lc rgb '#009e73' lw 1.5
+set linetype 3 lc rgb '#56b4e9' lw 1.5
+set linetype 4 lc rgb '#e69f00' lw 1.5
+set linetype 5 lc rgb '#f0e442' lw 1.5
+set linetype 6 lc rgb '#0072b2' lw 1.5
+set linetype 7 lc rgb '#e51e10' lw 1.5
+set linetype 8 lc rgb '#000000' lw 1.5
+set linetype 9 lc rgb '#8b4513' lw 1.5
+set linetype 10 lc rgb '#ff69b4' lw 1.5
+set linetype 11 lc rgb '#708090' lw 1.5
+set linetype 12 lc rgb '#2e8b57' lw 1.5
+array M[11]
+M[1] = 'abcd fast 64'
+M[2] = 'abcd fast 128'
+M[3] = 'abcd fast 256'
+M[4] = 'abcd fast 3 views 128'
+M[5] = 'abcd fast auto'
+M[6] = 'abcd conservative 64'
+M[7] = 'abcd conservative 128'
+M[8] = 'abcd conservative auto'
+M[9] = 'FCL'
+M[10] = 'Bullet'
+M[11] = 'CGAL exact'
+set output 'pareto.png'
+set multiplot layout 2,3 title 'median time per frame against hit ratio (amd-epyc-2c-llvmpipe)'
+set logscale x
+set xlabel 'median ms per frame'
+set ylabel 'hit ratio %'
+set yrange [0:105]
+set key off
+set title 'a_bunnies'
+plot 'summary.csv' using (strcol(1) eq 'a_bunnies' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'a_bunnies' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+set title 'b_deforming'
+plot 'summary.csv' using (strcol(1) eq 'b_deforming' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'b_deforming' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+set title 'c_torn_cloth'
+plot 'summary.csv' using (strcol(1) eq 'c_torn_cloth' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'c_torn_cloth' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+set title 'd_cloth_self'
+plot 'summary.csv' using (strcol(1) eq 'd_cloth_self' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'd_cloth_self' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+set title 'e_deep'
+plot 'summary.csv' using (strcol(1) eq 'e_deep' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'e_deep' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+unset multiplot
+unset logscale
+set yrange [*:*]
+set key outside right font ',8'
+set output 'frames.png'
+set multiplot layout 2,3 title 'time per frame (amd-epyc-2c-llvmpipe)'
+set logscale y
+set xlabel 'frame'
+set ylabel 'ms'
+set title 'a_bunnies'
+unset key
+plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq 'a_bunnies' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]
+set title 'b_deforming'
+unset key
+plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq 'b_deforming' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]
+set title 'c_torn_cloth'
+unset key
+plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq 'c_torn_cloth' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]
+set title 'd_cloth_self'
+unset key
+plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq 'd_cloth_self' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]
+set title 'e_deep'
+set key outside right
+plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq 'e_deep' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]
+unset multiplot
+set key outside right
+set output 'scaling.png'
+set title 'two overlapping spheres in rigid motion: median ms per frame after the first (amd-epyc-2c-llvmpipe)'
+set logscale xy
+set xlabel 'triangles per object'
+set ylabel 'ms'
+plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints lt i title M[i]
+set output 'stages.png'
+unset logscale
+unset xlabel
+set title 'abcd per stage, median frame (amd-epyc-2c-llvmpipe)'
+set style data histograms
+set style histogram rowstacked
+set style fill solid 0.8
+set boxwidth 0.8
+set xtics rotate by -35 font ',8'
+set ylabel 'ms'
+plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, cells', '' using 4 title 'GPU: surface passes', '' using 5 title 'GPU: PCS reduction', '' using 6 title 'CPU: narrow phase', '' using 7 title 'read-backs, waits, rest'
