@@ -31,6 +31,16 @@ RigidPose split_pose(const abcd::Pose& pose, std::size_t object)
     return out;
 }
 
+std::vector<RigidPose> split_poses(const char* peer, std::span<const Object> objects, std::size_t previous)
+{
+    if (previous != 0 && objects.size() != previous)
+        throw std::invalid_argument(std::string(peer) + " peer: " + std::to_string(objects.size()) + " objects, " +
+                                    std::to_string(previous) + " in the previous frame");
+    std::vector<RigidPose> poses;
+    for (std::size_t i = 0; i < objects.size(); ++i) poses.push_back(split_pose(objects[i].pose, i));
+    return poses;
+}
+
 void PairCollector::add(std::uint32_t a, std::uint32_t ta, std::uint32_t b, std::uint32_t tb)
 {
     if (a > b || (a == b && ta > tb)) {

@@ -29,6 +29,12 @@ struct RigidPose {
 /// other pose (shear, non-uniform or negative scale, projection).
 RigidPose split_pose(const abcd::Pose& pose, std::size_t object);
 
+/// The checks a frame of a stateful peer starts with: the object count is
+/// the previous frame's (unless `previous` is 0, the first frame), and every
+/// pose splits; all before anything changes, so that a frame that throws
+/// (std::invalid_argument, naming `peer`) leaves the peer as it was.
+std::vector<RigidPose> split_poses(const char* peer, std::span<const Object> objects, std::size_t previous);
+
 /// Whether the scale of a pose differs from the one baked into a peer's
 /// vertices. cbrt(det) of a turning pose moves in its last bits from frame to
 /// frame; below 1e-9 that is rounding (the positions are floats, good to

@@ -281,24 +281,11 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
     for (int f = 0; f < frames; ++f) {
         const std::vector<bench::Object> objects = objects_at(f);
         const bench::FrameResult reference = exact->frame(objects);
-        Row ref;
-        ref.scene = scene;
-        ref.method = ref.family = "CGAL exact";
-        ref.frame = f;
-        ref.ms = reference.ms;
-        ref.update_ms = reference.update_ms;
-        ref.broad_ms = reference.broad_ms;
-        ref.narrow_ms = reference.narrow_ms;
-        ref.triangles = triangles;
-        ref.score = score(reference, reference);
-        rows.push_back(ref);
-        for (std::size_t k = 0; k < list.size(); ++k) {
-            const std::size_t m = (k + static_cast<std::size_t>(f)) % list.size();
-            const bench::FrameResult got = peers[m]->frame(objects);
+        auto row_of = [&](const std::string& label, const std::string& family, const bench::FrameResult& got) {
             Row row;
             row.scene = scene;
-            row.method = list[m].label;
-            row.family = list[m].family;
+            row.method = label;
+            row.family = family;
             row.frame = f;
             row.ms = got.ms;
             row.update_ms = got.update_ms;
@@ -306,6 +293,12 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
             row.narrow_ms = got.narrow_ms;
             row.triangles = triangles;
             row.score = score(got, reference);
+            return row;
+        };
+        rows.push_back(row_of("CGAL exact", "CGAL exact", reference));
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            const std::size_t m = (k + static_cast<std::size_t>(f)) % list.size();
+            Row row = row_of(list[m].label, list[m].family, peers[m]->frame(objects));
             if (list[m].abcd) {
                 const abcd::Stats& s = static_cast<const AbcdPeer&>(*peers[m]).stats();
                 row.gpu_surface_ms = s.gpu_surface_ms;

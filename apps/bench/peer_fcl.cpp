@@ -102,12 +102,7 @@ public:
     {
         const auto start = Clock::now();
         const bool first = bodies_.empty();
-        if (!first && objects.size() != bodies_.size())
-            throw std::invalid_argument("FCL peer: " + std::to_string(objects.size()) + " objects, " +
-                                        std::to_string(bodies_.size()) + " in the previous frame");
-        // Every pose is checked before anything changes: a frame that throws leaves the peer as it was.
-        std::vector<RigidPose> poses;
-        for (std::size_t i = 0; i < objects.size(); ++i) poses.push_back(split_pose(objects[i].pose, i));
+        const std::vector<RigidPose> poses = split_poses("FCL", objects, bodies_.size());
         FrameResult out;
         if (first) bodies_.resize(objects.size());
         for (std::size_t i = 0; i < objects.size(); ++i) {
