@@ -94,10 +94,11 @@ struct Options {
     /// View direction of the A-buffer (with views == 1).
     Axis axis = Axis::Auto;
 
-    /// 1: one A-buffer along `axis`, the paper's method. 3: one along each of
-    /// x, y and z, PCSs united: a pair whose intersection no pixel centre
-    /// sees in one view is often seen in another, for three times the GPU
-    /// work. (Measured on a deep interpenetration at 128: docs/accuracy.md.)
+    /// 1: one view (a cell of the A-buffer) along `axis`, the paper's
+    /// method. 3: one along each of x, y and z, PCSs united: a pair whose
+    /// intersection no pixel centre sees in one view is often seen in
+    /// another, for two to four times the GPU work. (Measured on a deep
+    /// interpenetration at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
     int views = 1;
 
     /// Throws abcd::Error naming the first option out of range.
