@@ -127,12 +127,33 @@ TEST_CASE("collide --self lists pairs ia < ib of one mesh", "[cli]")
     for (const auto& pair : pairs) CHECK(pair.at(0).get<unsigned>() < pair.at(1).get<unsigned>());
 }
 
+namespace {
+
+struct Refusal {
+    std::string arguments, reason;
+};
+
+// Each run must exit 2 with one line on stderr naming `reason`, and print
+// nothing on stdout.
+template <std::size_t N>
+void check_refused(const Refusal (&cases)[N])
+{
+    for (const Refusal& c : cases) {
+        INFO("collide " << c.arguments);
+        const Run run = collide(c.arguments);
+        CHECK(run.status == 2);
+        CHECK(one_line(run.err));
+        CHECK_THAT(run.err, Catch::Contains(c.reason));
+        CHECK(run.out.empty());
+    }
+}
+
+} // namespace
+
 TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
 {
     const std::string models = ABCD_TESTMODELS_DIR;
-    const struct {
-        std::string arguments, reason;
-    } cases[] = {
+    const Refusal cases[] = {
         {"", "A is required"},
         {bunny, "B is required"},
         {"--self " + bunny + " " + bunny, "--self takes one mesh"},
@@ -149,14 +170,7 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --views 2", "views"},
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},
     };
-    for (const auto& c : cases) {
-        INFO("collide " << c.arguments);
-        const Run run = collide(c.arguments);
-        CHECK(run.status == 2);
-        CHECK(one_line(run.err));
-        CHECK_THAT(run.err, Catch::Contains(c.reason));
-        CHECK(run.out.empty());
-    }
+    check_refused(cases);
 }
 
 TEST_CASE("collide: a machine without OpenGL 4.5 gets a clear error naming what it found", "[cli]")
@@ -213,9 +227,7 @@ TEST_CASE("collide --scene: bad scene files and usage exit 2 with a one-line rea
     const std::string scenes = std::string(ABCD_DATA_DIR) + "/scenes/";
     const std::string bad = "abcd-cli-test-scene-" + std::to_string(getpid()) + ".json";
     std::ofstream(bad) << "{\"objects\": [{\"shape\": {\"type\": \"cube\"}}]}";
-    const struct {
-        std::string arguments, reason;
-    } cases[] = {
+    const Refusal cases[] = {
         {"--scene /no/such/scene.json", "/no/such/scene.json"},
         {"--scene " + bad, "unknown shape 'cube'"},
         {"--scene " + scenes + "d_cloth_self.json --frames 0", "frames"},
@@ -226,13 +238,6 @@ TEST_CASE("collide --scene: bad scene files and usage exit 2 with a one-line rea
         {"--scene " + scenes + "d_cloth_self.json --resolution 5000", "resolution"},
         {bunny + " " + bunny + " --frames 3", "--frames needs --scene"},
     };
-    for (const auto& c : cases) {
-        INFO("collide " << c.arguments);
-        const Run run = collide(c.arguments);
-        CHECK(run.status == 2);
-        CHECK(one_line(run.err));
-        CHECK_THAT(run.err, Catch::Contains(c.reason));
-        CHECK(run.out.empty());
-    }
+    check_refused(cases);
     std::remove(bad.c_str());
 }

@@ -235,7 +235,11 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     const double pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
     const double wall_ms = ms_since(gpu_start);
 
-    for (const glm::uvec3& pcs : pcs_) found[jobs[cells[pcs.x]].task].emplace_back(pcs.y, pcs.z);
+    for (const glm::uvec3& pcs : pcs_) {
+        const std::size_t task = jobs[cells[pcs.x]].task;
+        found[task].emplace_back(pcs.y, pcs.z);
+        run.results[task].stats.pcs += 1;
+    }
 
     // Per task: its cells' sizes, and the sheet's passes and times once.
     std::vector<std::size_t> seen;
@@ -256,7 +260,6 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         stats.gpu_pcs_ms += pcs_ms;
         stats.gpu_wall_ms += wall_ms;
     }
-    for (const glm::uvec3& pcs : pcs_) run.results[jobs[cells[pcs.x]].task].stats.pcs += 1;
 
     Stats& totals = run.totals;
     totals.abuffers += 1;
