@@ -89,13 +89,28 @@ std::vector<bench::Object> as_new(std::vector<bench::Object> objects)
     return objects;
 }
 
+// The quick start's second bunny: turned 40 degrees about y and moved.
+Pose turned_pose()
+{
+    return glm::rotate(glm::translate(Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
+}
+
+// The folded 22 x 22 cloth (about 0.55 x 1.1) scaled up 12 times, through
+// both bunnies (about 10 units): a uniform scale in the pose, which FCL and
+// Bullet take into their vertices.
+Pose cloth_through_bunnies()
+{
+    return glm::scale(glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}), glm::radians(30.0), glm::dvec3(1, 0, 0)),
+                      glm::dvec3(12.0));
+}
+
 } // namespace
 
 TEST_CASE("peers on the bunny pair: the exact peer is the reference, FCL and Bullet are measured against it", "[peers]")
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     // collide's --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1: turned about y, then moved.
-    const Pose turned = glm::rotate(glm::translate(Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
+    const Pose turned = turned_pose();
     const auto truth = test::exact_pairs(bunny, Pose(1.0), bunny, turned);
     REQUIRE(truth.size() > 300);
     const std::vector<bench::Object> first{{bunny, Pose(1.0)}, {bunny, turned}};
@@ -146,14 +161,9 @@ TEST_CASE("peers over three objects: after deformation and tearing, refit and re
           "[peers]")
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Pose turned = glm::rotate(glm::translate(Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
+    const Pose turned = turned_pose();
     const Mesh cloth = test::folded_cloth(22);
-    // The cloth (about 0.55 x 1.1) scaled up 12 times, through both bunnies
-    // (about 10 units): a uniform scale in the pose, which FCL and Bullet take
-    // into their vertices.
-    const Pose cloth_pose = glm::scale(glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}), glm::radians(30.0),
-                                                   glm::dvec3(1, 0, 0)),
-                                       glm::dvec3(12.0));
+    const Pose cloth_pose = cloth_through_bunnies();
 
     // Frame 1 deforms the second bunny (a wave along x) and the cloth (its
     // fold pushed half as deep again, which keeps it inside the bounds of
@@ -222,11 +232,9 @@ TEST_CASE("Bullet's refit keeps the quantization of its build: a deformation bey
     // fold spans z in [-1.2, 1.2] once scaled (grid to +-2.2); pushed twice
     // as deep it reaches +-2.4.
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Pose turned = glm::rotate(glm::translate(Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
+    const Pose turned = turned_pose();
     const Mesh cloth = test::folded_cloth(22);
-    const Pose cloth_pose = glm::scale(glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}), glm::radians(30.0),
-                                                   glm::dvec3(1, 0, 0)),
-                                       glm::dvec3(12.0));
+    const Pose cloth_pose = cloth_through_bunnies();
     Mesh deeper = cloth;
     for (auto& p : deeper.positions) p.z *= 2.0f;
     // The turned bunny of the other tests meets the cloth where it left the grid.
