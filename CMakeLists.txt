@@ -33,7 +33,8 @@ find_package(nlohmann_json 3 REQUIRED)   # scene files
 # --- shaders, embedded as string literals so an installed program needs no files
 file(GLOB ABCD_SHADERS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/glsl/*.vert ${PROJECT_SOURCE_DIR}/glsl/*.geom
-     ${PROJECT_SOURCE_DIR}/glsl/*.frag ${PROJECT_SOURCE_DIR}/glsl/*.comp)
+     ${PROJECT_SOURCE_DIR}/glsl/*.frag ${PROJECT_SOURCE_DIR}/glsl/*.comp
+     ${PROJECT_SOURCE_DIR}/glsl/*.glsl)  # .glsl: shared declarations, #include-d
 set(ABCD_SHADER_CPP ${PROJECT_BINARY_DIR}/generated/shaders.cpp)
 string(REPLACE ";" "|" ABCD_SHADER_LIST "${ABCD_SHADERS}")
 add_custom_command(

@@ -71,8 +71,12 @@ nlohmann::json stats_json(const abcd::Stats& s)
     };
 }
 
+const char* abuffer_name(abcd::ABufferKind kind) { return kind == abcd::ABufferKind::Lists ? "lists" : "stencil"; }
+const char* reduction_name(abcd::Reduction r) { return r == abcd::Reduction::Compute ? "compute" : "feedback"; }
+
 void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b,
-                   const abcd::Mesh& b, const abcd::Result& result, const abcd::Context& context)
+                   const abcd::Mesh& b, const abcd::Result& result, const abcd::Context& context,
+                   const abcd::Options& options)
 {
     const abcd::Stats& s = result.stats;
     std::printf("%s (%zu triangles) against %s (%zu triangles) on %s\n", name_a.c_str(), a.triangles.size(),
@@ -82,16 +86,23 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
         return;
     }
     static const char* axes[] = {"x", "y", "z"};
-    std::printf("%d view%s, A-buffer %dx%d along %s, %d pass%s of %d samples, %llu fragments (deepest pixel %u)%s\n",
-                s.views, s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], s.passes, s.passes == 1 ? "" : "es", s.samples,
+    char passes[96];
+    if (options.abuffer == abcd::ABufferKind::Lists)
+        std::snprintf(passes, sizeof passes, "fragment lists, %d passes", s.passes);
+    else
+        std::snprintf(passes, sizeof passes, "stencil routing, %d pass%s of %d samples", s.passes,
+                      s.passes == 1 ? "" : "es", s.samples);
+    std::printf("%d view%s, A-buffer %dx%d along %s, %s, %llu fragments (deepest pixel %u)%s\n", s.views,
+                s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], passes,
                 static_cast<unsigned long long>(s.fragments), s.max_depth_complexity,
                 s.complete() ? "" : ", SOME PIXELS OVERFLOWED");
     std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n",
                 static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.pcs_unique),
                 static_cast<unsigned long long>(s.collisions));
-    std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS %.2f ms, narrow phase %.2f ms, "
+    std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS (%s) %.2f ms, narrow phase %.2f ms, "
                 "total %.2f ms\n",
-                s.broadphase_ms, s.gpu_surface_ms, s.gpu_pcs_ms, s.narrowphase_ms, s.total_ms);
+                s.broadphase_ms, s.gpu_surface_ms, reduction_name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
+                s.total_ms);
     const std::size_t shown = std::min<std::size_t>(result.pairs.size(), 8);
     for (std::size_t k = 0; k < shown; ++k)
         std::printf("  triangle %u x triangle %u\n", result.pairs[k].a, result.pairs[k].b);
@@ -107,7 +118,8 @@ std::string describe(const abcd::Options& o)
     return std::string("mode ") + (o.mode == abcd::Mode::Conservative ? "conservative" : "fast") + ", resolution " +
            (o.resolution == 0 ? "chosen per ROI" : std::to_string(o.resolution)) + ", eps " + eps + ", " +
            (o.views == 3 ? "3 views" : std::string("1 view along ") + axes[static_cast<int>(o.axis)]) +
-           ", at most " + std::to_string(o.max_passes) + " passes";
+           ", A-buffer " + abuffer_name(o.abuffer) + ", reduction " + reduction_name(o.reduction) +
+           (o.abuffer == abcd::ABufferKind::Stencil ? ", at most " + std::to_string(o.max_passes) + " passes" : "");
 }
 
 // --scene: the scene's frames one after another in one World, timed as the
@@ -231,6 +243,7 @@ int main(int argc, char** argv)
 {
     CLI::App app{"collide: the colliding triangle pairs of two meshes, by A-buffer collision detection"};
     std::string path_a, path_b, mode = "fast", translate, rotate, axis = "auto", scene;
+    std::string abuffer = "lists", reduction = "compute";
     abcd::Options options;
     double eps = -1.0;
     bool json = false;
@@ -258,6 +271,16 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"auto", "x", "y", "z"}));
     app.add_option("--views", options.views, "1: one view (along --axis); 3: along x, y and z")
         ->capture_default_str()->check(CLI::IsMember({1, 3}));
+    app.add_option("--abuffer", abuffer,
+                   "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's "
+                   "stencil routing, K fragments a pixel a pass)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"lists", "stencil"}));
+    app.add_option("--reduction", reduction,
+                   "how PCSs are compacted on the GPU: compute (a compute shader) or feedback (the paper's "
+                   "transform-feedback geometry shader)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"compute", "feedback"}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--translate-b", translate, "move B by X,Y,Z (after --rotate-b)");
@@ -280,6 +303,8 @@ int main(int argc, char** argv)
 
     options.mode = mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
     if (eps >= 0.0) options.eps = eps;
+    options.abuffer = abuffer == "stencil" ? abcd::ABufferKind::Stencil : abcd::ABufferKind::Lists;
+    options.reduction = reduction == "feedback" ? abcd::Reduction::TransformFeedback : abcd::Reduction::Compute;
     if (pixel_size > 0.0) options.pixel_size = pixel_size;
     options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
                                                                                           : abcd::Axis::Auto;
@@ -366,7 +391,7 @@ int main(int argc, char** argv)
             out["stats"]["platform"] = context.platform();
             std::cout << out.dump() << '\n';
         } else {
-            print_summary(path_a, a, self ? path_a + " (itself)" : path_b, self ? a : b, result, context);
+            print_summary(path_a, a, self ? path_a + " (itself)" : path_b, self ? a : b, result, context, options);
         }
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());

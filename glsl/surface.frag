@@ -4,35 +4,46 @@
 // lies in the original triangle (inclusive, with a little slack so that a
 // centre on a shared edge goes to both triangles, never to neither) or, in
 // conservative mode, if the triangle touches the pixel square; and if its
-// depth interval meets the ROI's. No early fragment tests and no sample
-// shading: a discarded fragment must leave every stencil as it was.
-flat in uint g_id;
-flat in uint g_cell;
-flat in vec2 g_p0;
-flat in vec2 g_p1;
-flat in vec2 g_p2;
-flat in vec4 g_plane;            // depth gradient (xy), depth at g_p0 (z), edge-on (w)
-flat in vec2 g_range;
+// depth interval meets the ROI's. Both A-buffers take the same decision here,
+// so that they hold the same fragments.
+//
+// Link-time constants (a uniform branch cost 17-20% of a pass on llvmpipe):
+// CONSERVATIVE 0/1: every pixel the triangle touches (implies slope-aware);
+// SLOPE_AWARE 0/1; TARGET, where a kept fragment goes:
+//   TARGET_ROUTE: the stencil-routed sample (the colour output);
+//   TARGET_ROUTE_COUNT: that, and counted per pixel (stencil routing's pass 0);
+//   TARGET_LIST_COUNT: counted only (fragment lists' first pass);
+//   TARGET_LIST_SCATTER: written into its pixel's list (their second pass).
+// No early fragment tests and no sample shading: a discarded fragment must
+// leave every stencil as it was.
+#include "layout.glsl"
+#define TARGET_ROUTE 0
+#define TARGET_ROUTE_COUNT 1
+#define TARGET_LIST_COUNT 2
+#define TARGET_LIST_SCATTER 3
 
-uniform bool u_slope_aware;
-uniform bool u_conservative;    // every pixel the triangle touches (implies slope-aware)
-uniform bool u_count;           // pass 0 counts every pixel's fragments
+flat in uint v_id;
+flat in uint v_cell;
+flat in vec2 v_p0;
+flat in vec2 v_p1;
+flat in vec2 v_p2;
+flat in vec4 v_plane;            // depth gradient (xy), depth at v_p0 (z), edge-on (w)
+flat in vec2 v_range;
 
+layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
+layout(std430, binding = BINDING_TOTALS) buffer CellTotals { Totals totals[]; }; // per cell
+
+#if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
+layout(location = 0) out uvec4 o_fragment;
 layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
-struct Cell {
-    int x, y;
-    int width, height;
-    float depth;
-    float pad;
-};
-layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
-struct Totals {
-    uint max_count;
-    uint fragments;
-};
-layout(std430, binding = 0) buffer CellTotals { Totals totals[]; }; // per cell
-
-layout(location = 0) out uvec4 o_fragment; // triangle ID, depth interval [lo, hi] as float bits, cell
+#else
+uniform int u_width;             // A-buffer width: pixel index = y * u_width + x
+layout(std430, binding = BINDING_LIST_COUNTS) buffer ListCounts { uint list_counts[]; };
+layout(std430, binding = BINDING_LIST_HEADS) buffer ListHeads { uint list_heads[]; };
+layout(std430, binding = BINDING_LIST_ROWS) readonly buffer ListRows { uint list_rows[]; };
+layout(std430, binding = BINDING_LIST_FRAGMENTS) writeonly buffer ListFragments { uvec4 list_fragments[]; };
+uniform uint u_capacity;         // fragments the list buffer holds
+#endif
 
 // Signed distance in pixels of p from the edge a->b (positive inside a
 // counter-clockwise triangle), computed relative to a for precision.
@@ -48,7 +59,7 @@ float edge(vec2 a, vec2 b, vec2 p)
 // no orientation, so edge-on triangles (a segment) take it too.
 bool touches(vec2 c, float slack)
 {
-    const vec2 a = g_p0 - c, b = g_p1 - c, d = g_p2 - c;
+    const vec2 a = v_p0 - c, b = v_p1 - c, d = v_p2 - c;
     if (any(greaterThan(min(a, min(b, d)), vec2(0.5 + slack))) || any(lessThan(max(a, max(b, d)), vec2(-0.5 - slack))))
         return false;
     const vec2 edges[3] = vec2[3](b - a, d - b, a - d);
@@ -61,38 +72,55 @@ bool touches(vec2 c, float slack)
     return true;
 }
 
+void count(uint n)
+{
+    atomicMax(totals[v_cell].max_count, n);
+    atomicAdd(totals[v_cell].fragments, 1u);
+}
+
 void main()
 {
-    const Cell cell = cells[g_cell];
+    const Cell cell = cells[v_cell];
     // Cell pixels, exactly: the corner is whole pixels.
     const vec2 p = gl_FragCoord.xy - vec2(cell.x, cell.y);
     if (any(lessThan(p, vec2(0.0))) || any(greaterThan(p, vec2(cell.width, cell.height)))) discard;
-    // Conservative: a margin above the float rounding of window positions
-    // (2.4e-4 px at 4096 px) so that a true touch is never lost; it only adds
-    // candidates, which the exact narrow phase removes.
-    const float slack = u_conservative ? 1.0 / 256.0 : 1.0 / 4096.0;
-    if (u_conservative) {
-        if (!touches(p, slack)) discard;
-    } else if (edge(g_p0, g_p1, p) < -slack || edge(g_p1, g_p2, p) < -slack || edge(g_p2, g_p0, p) < -slack) {
-        discard;
-    }
+#if CONSERVATIVE
+    // A margin above the float rounding of window positions (2.4e-4 px at
+    // 4096 px) so that a true touch is never lost; it only adds candidates,
+    // which the exact narrow phase removes.
+    const float slack = 1.0 / 256.0;
+    if (!touches(p, slack)) discard;
+#else
+    const float slack = 1.0 / 4096.0;
+    if (edge(v_p0, v_p1, p) < -slack || edge(v_p1, v_p2, p) < -slack || edge(v_p2, v_p0, p) < -slack) discard;
+#endif
 
     // The plane's depth range over the pixel square holds the triangle's
     // depth wherever in the pixel it is; its own range bounds that too.
-    float lo = g_range.x, hi = g_range.y;
-    if (g_plane.w == 0.0) {
-        const float depth = g_plane.z + dot(g_plane.xy, p - g_p0);
-        const float reach = u_conservative ? 0.5 + slack : u_slope_aware ? 0.5 : 0.0;
-        const float half_range = reach * (abs(g_plane.x) + abs(g_plane.y));
-        lo = clamp(depth - half_range, g_range.x, g_range.y);
-        hi = clamp(depth + half_range, g_range.x, g_range.y);
+    float lo = v_range.x, hi = v_range.y;
+    if (v_plane.w == 0.0) {
+        const float depth = v_plane.z + dot(v_plane.xy, p - v_p0);
+        const float reach = CONSERVATIVE == 1 ? 0.5 + slack : SLOPE_AWARE == 1 ? 0.5 : 0.0;
+        const float half_range = reach * (abs(v_plane.x) + abs(v_plane.y));
+        lo = clamp(depth - half_range, v_range.x, v_range.y);
+        hi = clamp(depth + half_range, v_range.x, v_range.y);
     }
     if (hi < 0.0 || lo > cell.depth) discard;
+    const uvec4 fragment = uvec4(v_id, floatBitsToUint(lo), floatBitsToUint(hi), v_cell);
 
-    if (u_count) {
-        const uint n = imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u) + 1u;
-        atomicMax(totals[g_cell].max_count, n);
-        atomicAdd(totals[g_cell].fragments, 1u);
-    }
-    o_fragment = uvec4(g_id, floatBitsToUint(lo), floatBitsToUint(hi), g_cell);
+#if TARGET == TARGET_ROUTE_COUNT
+    count(imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u) + 1u);
+#endif
+#if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
+    o_fragment = fragment;
+#else
+    const ivec2 pixel = ivec2(gl_FragCoord.xy);
+    const uint i = uint(pixel.y) * uint(u_width) + uint(pixel.x);
+#if TARGET == TARGET_LIST_COUNT
+    count(atomicAdd(list_counts[i], 1u) + 1u);
+#else
+    const uint slot = list_rows[pixel.y] + atomicAdd(list_heads[i], 1u);
+    if (slot < u_capacity) list_fragments[slot] = fragment;
+#endif
+#endif
 }

@@ -6,23 +6,11 @@
 // rasterization (on llvmpipe the cost of a pass is mostly per triangle).
 layout(local_size_x = 64) in;
 
-struct Triangle {
-    vec2 corner[3];
-    vec2 p[3];
-    vec4 plane;
-    vec2 range;
-    uint id;
-    uint cell;
-};
-struct Cell {
-    int x, y;
-    int width, height;
-    float depth;
-    float pad;
-};
-layout(std430, binding = 3) readonly buffer Triangles { Triangle triangles[]; };
-layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
-layout(std430, binding = 4) writeonly buffer Drawn { vec2 drawn[]; };
+#include "layout.glsl"
+
+layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
+layout(std430, binding = BINDING_DRAWN) writeonly buffer Drawn { vec2 drawn[]; };
 layout(binding = 1) uniform usampler2D u_counts;
 
 uniform uint u_count;           // triangles

@@ -8,36 +8,19 @@
 // would split pixels along their inner edges. Done in a compute shader rather
 // than a geometry shader so that the work is not repeated in every pass
 // (llvmpipe spent about 1 us per triangle and pass in a geometry shader).
+// CONSERVATIVE (0 or 1, a link-time constant): every pixel the triangle
+// touches, not only those whose centre it holds.
 layout(local_size_x = 64) in;
 
-struct Vertex {
-    float x, y, depth;   // pixels from the cell's corner, world depth from the ROI's near side
-    uint id;             // triangle ID with the object bit
-    uint cell;           // index into cells[]
-};
-struct Triangle {
-    vec2 corner[3];      // the enlarged triangle, window pixels (all zero: culled)
-    vec2 p[3];           // the original, counter-clockwise
-    vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z), 1 if edge-on (w)
-    vec2 range;          // the triangle's own depth range
-    uint id;
-    uint cell;
-};
-struct Cell {
-    int x, y;            // corner pixel in the A-buffer
-    int width, height;
-    float depth;         // ROI depth extent, world units
-    float pad;
-};
+#include "layout.glsl"
 
-layout(std430, binding = 2) readonly buffer Vertices { Vertex vertices[]; };
-layout(std430, binding = 3) writeonly buffer Triangles { Triangle triangles[]; };
-layout(std430, binding = 6) readonly buffer Cells { Cell cells[]; };
+layout(std430, binding = BINDING_VERTICES) readonly buffer Vertices { Vertex vertices[]; };
+layout(std430, binding = BINDING_TRIANGLES) writeonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 
 uniform uint u_count;           // triangles
 uniform vec2 u_band_lo;         // the guard band: where the viewport ends (A-buffer pixels)
 uniform vec2 u_band_hi;
-uniform bool u_conservative;    // every pixel the triangle touches, not only those whose centre it holds
 
 // How far to push an edge along its unit normal: half a pixel square's
 // extent covers every pixel whose centre is inside, the full extent every
@@ -46,7 +29,7 @@ uniform bool u_conservative;    // every pixel the triangle touches, not only th
 // edge are not lost to the rasteriser's tie rule.
 float push(vec2 n)
 {
-    return (u_conservative ? 1.0 + 1.0 / 64.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
+    return (CONSERVATIVE == 1 ? 1.0 + 1.0 / 64.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
 }
 
 vec2 outward(vec2 a, vec2 b)
@@ -104,7 +87,7 @@ void main()
     const bool edge_on = abs(area) <= 1e-6 * dot(extent, extent);
     // Wholly in front of, behind or beside the cell.
     if (zmax < 0.0 || zmin > cell.depth || any(greaterThan(lo, size)) || any(lessThan(hi, vec2(0.0))) ||
-        (edge_on && !u_conservative)) {
+        (edge_on && CONSERVATIVE == 0)) {
         cull(t);
         return;
     }

@@ -17,3 +17,7 @@ target_compile_definitions(abcd-tests PRIVATE
   ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
 add_dependencies(abcd-tests collide)
 catch_discover_tests(abcd-tests)
+# The whole-pipeline cases once more on the paper's own pipeline (stencil
+# routing, transform-feedback reduction): both A-buffers answer every case.
+catch_discover_tests(abcd-tests TEST_SPEC "[e2e],[stability],[scene]~[cli],[world],[partition]" TEST_PREFIX "stencil: "
+                     PROPERTIES ENVIRONMENT ABCD_TEST_PIPELINE=stencil+feedback)

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -10,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "abuffer.hpp"
+#include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "pcs.hpp"
 #include "poses.hpp"
@@ -114,7 +117,7 @@ struct CpuCheck {
 // double-precision rasterization of pixel centres (no slope widening): each
 // triangle certainly over the centre is there, nothing that cannot be over it
 // is, in primitive (arrival) order, and the counter agrees with the layers.
-CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
+CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
                      bool conservative = false)
 {
     const auto report = abuffer.render(view, vertices, false, 63, conservative);
@@ -243,7 +246,9 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
           "[abuffer]")
 {
     test::context();
-    ABuffer abuffer;
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name());
     const int W = 64, H = 48;
     const double depth = 10.0;
     std::mt19937_64 rng(7);
@@ -286,7 +291,9 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
           "[abuffer]")
 {
     test::context();
-    ABuffer abuffer;
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name());
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
                                   test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
@@ -303,9 +310,78 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
             INFO(resolution << " px, " << (conservative ? "conservative" : "fast") << ": pixels with fragments "
                             << check.covered << ", with a centre on an edge " << check.ambiguous << ", passes "
                             << check.passes);
-            CHECK(check.passes >= 2);
+            CHECK(check.passes >= 2);  // stencil: the deepest pixel needs more than K; lists: always 2
             CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
             CHECK(check.mismatched == 0);
         }
     }
+}
+
+TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take two passes at any depth",
+          "[abuffer]")
+{
+    test::context();
+    test::AnyABuffer stencil(ABufferKind::Stencil), lists(ABufferKind::Lists);
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
+                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
+    const auto wa = test::world_positions(bunny, Pose(1.0));
+    const auto wb = test::world_positions(bunny, pose_b);
+    const Aabb roi = *overlap(bounds(wa), bounds(wb));
+    const auto order = [](const Fragment& l, const Fragment& r) {
+        return std::tie(l.id, l.lo, l.hi, l.cell) < std::tie(r.id, r.lo, r.hi, r.cell);
+    };
+    for (const bool conservative : {false, true}) {
+        const View view = make_view(roi, 96, Axis::Auto);
+        std::vector<SurfaceVertex> vertices;
+        append_surface(wa, bunny.triangles, roi, view, 0, vertices);
+        append_surface(wb, bunny.triangles, roi, view, kObjectBit, vertices);
+        const auto routed = stencil.render(view, vertices, true, 63, conservative);
+        const auto listed = lists.render(view, vertices, true, 63, conservative);
+        INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_count);
+        CHECK(routed.passes > 2);
+        CHECK(listed.passes == 2);
+        CHECK(listed.fragments == routed.fragments);
+        CHECK(listed.max_count == routed.max_count);
+        CHECK(listed.captured == listed.fragments);
+        auto a = stencil.read_fragments(), b = lists.read_fragments();
+        REQUIRE(a.size() == b.size());
+        std::size_t differ = 0;
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            std::sort(a[p].begin(), a[p].end(), order);
+            std::sort(b[p].begin(), b[p].end(), order);
+            const bool same = a[p].size() == b[p].size() &&
+                              std::equal(a[p].begin(), a[p].end(), b[p].begin(), [](const Fragment& l, const Fragment& r) {
+                                  return l.id == r.id && std::bit_cast<std::uint32_t>(l.lo) == std::bit_cast<std::uint32_t>(r.lo) &&
+                                         std::bit_cast<std::uint32_t>(l.hi) == std::bit_cast<std::uint32_t>(r.hi) &&
+                                         l.cell == r.cell;
+                              });
+            differ += same ? 0 : 1;
+        }
+        CHECK(differ == 0);
+    }
+}
+
+TEST_CASE("fragment lists under a memory bound keep a prefix and count every pixel that lost fragments", "[abuffer]")
+{
+    test::context();
+    test::AnyABuffer lists(ABufferKind::Lists);
+    const int W = 16, H = 16, layers = 9;
+    std::vector<SurfaceVertex> vertices;
+    for (int l = 0; l < layers; ++l)
+        add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
+                     static_cast<std::uint32_t>(l));
+    const Cell cell{0, 0, View::cell(W, H, layers + 1.0)};
+    // Room for the first 100 pixels (row-major) and 4 fragments of the next.
+    const std::uint64_t room = 100 * layers + 4;
+    const auto report = lists.render({&cell, 1}, W, H, vertices, true, 1, false, room);
+    CHECK(report.passes == 2);
+    CHECK(report.fragments == static_cast<std::uint64_t>(layers * W * H));
+    CHECK(report.captured == room);
+    CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H - 100));
+    REQUIRE(report.cells.size() == 1);
+    CHECK(report.cells[0].captured == room);
+    const auto pixels = lists.read_fragments();
+    for (std::size_t p = 0; p < pixels.size(); ++p)
+        REQUIRE(pixels[p].size() == (p < 100 ? layers : p == 100 ? 4u : 0u));
 }

@@ -11,6 +11,7 @@
 #include "abuffer.hpp"
 #include "broadphase.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 
@@ -85,7 +86,7 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
         for (int views : {1, 3})
             for (bool slope : {false, true})
                 for (double eps_px : {0.5, 1.0, 2.0, 4.0}) {
-                    Options options;
+                    Options options = test::options();
                     options.resolution = resolution;
                     options.views = views;
                     options.slope_aware = slope;
@@ -103,7 +104,7 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
     std::printf("\n| conservative, resolution | hit ratio | passes | fragments | PCSs distinct | total ms |\n"
                 "|---|---|---|---|---|---|\n");
     for (int resolution : {32, 64, 128, 256}) {
-        Options options;
+        Options options = test::options();
         options.mode = Mode::Conservative;
         options.resolution = resolution;
         detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);  // warm-up

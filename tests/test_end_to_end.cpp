@@ -13,6 +13,7 @@
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
@@ -72,7 +73,7 @@ TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, h
         REQUIRE(truth.size() > 50);
         double previous = 0.0, first = 0.0;
         for (int resolution : {64, 128, 256}) {
-            Options options;
+            Options options = test::options();
             options.resolution = resolution;
             const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
             const auto acc = test::accuracy(result.pairs, truth);
@@ -108,7 +109,7 @@ TEST_CASE("deep interpenetration of two real meshes at 128x128: three views find
     const auto deep = test::deep_interpenetration();
     const auto truth = test::exact_pairs(deep);
     REQUIRE(truth.size() > 200);
-    Options options;
+    Options options = test::options();
     options.resolution = 128;
     const Result one = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
     const auto acc_one = test::accuracy(one.pairs, truth);
@@ -139,7 +140,7 @@ TEST_CASE("conservative mode finds every colliding pair of real meshes, deep int
         const Mesh& b = mesh(c.b);
         const auto truth = test::exact_pairs(a, c.pose_a, b, c.pose_b);
         for (int resolution : {64, 128}) {
-            Options options;
+            Options options = test::options();
             options.mode = Mode::Conservative;
             options.resolution = resolution;
             const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
@@ -163,30 +164,43 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
     set_log_handler([&](LogLevel level, std::string_view text) {
         if (level == LogLevel::Warning) warnings.emplace_back(text);
     });
-    Options options;
-    options.mode = Mode::Conservative;
-    const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
-    REQUIRE(full.stats.complete());
-    REQUIRE(full.stats.passes > 2);
-    CHECK(warnings.empty());
+    for (const ABufferKind kind : {ABufferKind::Stencil, ABufferKind::Lists}) {
+        const bool lists = kind == ABufferKind::Lists;
+        INFO((lists ? "fragment lists" : "stencil routing"));
+        warnings.clear();
+        Options options = test::options();
+        options.abuffer = kind;
+        options.mode = Mode::Conservative;
+        const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
+        REQUIRE(full.stats.complete());
+        if (lists) REQUIRE(full.stats.passes == 2);
+        else REQUIRE(full.stats.passes > 2);
+        CHECK(warnings.empty());
 
-    for (int limit : {0, 1}) {
-        Options capped = options;
-        if (limit == 0) capped.max_passes = 2;
-        else capped.max_memory_mib = 1;  // 1 MiB: under two 128 x 128 layers of 4 samples
-        const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
-        INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 1"));
-        CHECK(result.stats.passes <= 2);
-        CHECK_FALSE(result.stats.complete());
-        CHECK(result.stats.overflowed_pixels > 0);
-        CHECK(result.stats.fragments_captured < result.stats.fragments);
-        CHECK(result.stats.fragments == full.stats.fragments);
-        // What it finds still collides.
-        CHECK(std::includes(full.pairs.begin(), full.pairs.end(), result.pairs.begin(), result.pairs.end()));
-        CHECK(result.pairs.size() < full.pairs.size());
+        for (int limit : {0, 1}) {
+            Options capped = options;
+            if (limit == 0) capped.max_passes = 2;
+            else capped.max_memory_mib = 1;  // 1 MiB: under two 128 x 128 layers of 4 samples, and 94K fragments
+            const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
+            INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 1"));
+            CHECK(result.stats.passes <= 2);
+            CHECK(result.stats.fragments == full.stats.fragments);
+            if (lists && limit == 0) {
+                // Two passes capture everything: the routing bound does not apply.
+                CHECK(result.stats.complete());
+                CHECK(result.pairs == full.pairs);
+                continue;
+            }
+            CHECK_FALSE(result.stats.complete());
+            CHECK(result.stats.overflowed_pixels > 0);
+            CHECK(result.stats.fragments_captured < result.stats.fragments);
+            // What it finds still collides.
+            CHECK(std::includes(full.pairs.begin(), full.pairs.end(), result.pairs.begin(), result.pairs.end()));
+            CHECK(result.pairs.size() < full.pairs.size());
+        }
+        CHECK(warnings.size() == (lists ? 1u : 2u));  // a warning for each bound that lost fragments
     }
     set_log_handler({});
-    CHECK(warnings.size() == 2);
 }
 
 TEST_CASE("resolution 0 follows the size of the ROI's triangles, within the pixel budget", "[e2e]")
@@ -195,7 +209,7 @@ TEST_CASE("resolution 0 follows the size of the ROI's triangles, within the pixe
     const Mesh coarse = test::sphere_mesh({0, 0, 0}, 1.0f, 12, 24);
     const Mesh fine = test::sphere_mesh({0, 0, 0}, 1.0f, 48, 96);
     const Pose moved = glm::translate(Pose(1.0), {1.2, 0.3, 0.1});
-    Options options;
+    Options options = test::options();
     options.resolution = 0;
     const Result c = detector.collide(coarse, Pose(1.0), coarse, moved, options);
     const Result f = detector.collide(fine, Pose(1.0), fine, moved, options);
@@ -221,7 +235,7 @@ TEST_CASE("self-collision: a folded cloth against the exact reference, adjacent 
     REQUIRE(truth.size() > 20);
     for (int resolution : {64, 128}) {
         for (Mode mode : {Mode::Fast, Mode::Conservative}) {
-            Options options;
+            Options options = test::options();
             options.mode = mode;
             options.resolution = resolution;
             const Result r = detector.collide_self(cloth, tilt, options);
@@ -241,7 +255,7 @@ TEST_CASE("self-collision: a folded cloth against the exact reference, adjacent 
     // says, and in conservative mode exactly that.
     const Mesh& bunny = mesh(data("bunny.obj"));
     const auto bunny_truth = test::exact_self_pairs(bunny, Pose(1.0));
-    Options options;
+    Options options = test::options();
     options.mode = Mode::Conservative;
     const Result r = detector.collide_self(bunny, Pose(1.0), options);
     CHECK(r.pairs == bunny_truth);
@@ -253,10 +267,10 @@ TEST_CASE("the same input gives the same sorted pairs", "[e2e]")
     Detector detector(test::context());
     const Mesh& bunny = mesh(data("bunny.obj"));
     const Pose pose_b = glm::rotate(glm::translate(Pose(1.0), {0.3, 0.1, 0.0}), 0.7, glm::dvec3(0, 1, 0));
-    const Result first = detector.collide(bunny, Pose(1.0), bunny, pose_b);
+    const Result first = detector.collide(bunny, Pose(1.0), bunny, pose_b, test::options());
     REQUIRE(!first.pairs.empty());
     for (int run = 0; run < 3; ++run) {
-        const Result again = detector.collide(bunny, Pose(1.0), bunny, pose_b);
+        const Result again = detector.collide(bunny, Pose(1.0), bunny, pose_b, test::options());
         CHECK(again.pairs == first.pairs);
         CHECK(again.stats.pcs == first.stats.pcs);
     }
@@ -266,7 +280,7 @@ TEST_CASE("boxes apart: no GPU work and no pairs; boxes overlapping but surfaces
 {
     Detector detector(test::context());
     const Mesh& bunny = mesh(data("bunny.obj"));
-    const Result apart = detector.collide(bunny, Pose(1.0), bunny, glm::translate(Pose(1.0), {100.0, 0, 0}));
+    const Result apart = detector.collide(bunny, Pose(1.0), bunny, glm::translate(Pose(1.0), {100.0, 0, 0}), test::options());
     CHECK(apart.pairs.empty());
     CHECK(apart.stats.views == 0);
     CHECK(apart.stats.width == 0);
@@ -275,7 +289,7 @@ TEST_CASE("boxes apart: no GPU work and no pairs; boxes overlapping but surfaces
     // reference decides whether any surface meets.
     const Pose inside = fit(bunny, 0.05, {0.0, 0.0, 0.0});
     const auto truth = test::exact_pairs(bunny, fit(bunny, 2.0, {0, 0, 0}), bunny, inside);
-    const Result near = detector.collide(bunny, fit(bunny, 2.0, {0, 0, 0}), bunny, inside);
+    const Result near = detector.collide(bunny, fit(bunny, 2.0, {0, 0, 0}), bunny, inside, test::options());
     CHECK(test::accuracy(near.pairs, truth).false_positives == 0);
     if (truth.empty()) CHECK(near.pairs.empty());
 }

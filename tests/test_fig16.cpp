@@ -10,6 +10,7 @@
 
 #include "abcd/detector.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 
@@ -37,7 +38,7 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
                               {"conservative", Mode::Conservative, 1}};
     for (const Method& m : methods)
         for (int side : {0, 32, 64, 128, 256, 512, 1024}) {
-            Options options;
+            Options options = test::options();
             options.mode = m.mode;
             options.views = m.views;
             options.resolution = side;

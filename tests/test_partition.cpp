@@ -12,7 +12,10 @@
 #include "abcd/error.hpp"
 #include "abcd/world.hpp"
 #include "abuffer.hpp"
+#include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
+#include "gpu_layout.hpp"
 #include "partition.hpp"
 #include "pcs.hpp"
 #include "poses.hpp"
@@ -62,7 +65,9 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
           "[partition]")
 {
     test::context();
-    ABuffer abuffer;
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name());
     PcsReducer reducer;
     // Two 32 x 32 cells side by side, two more above them. Every cell holds
     // one object's triangles only, at one depth, each far larger than its
@@ -100,7 +105,7 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         CHECK(foreign == 0);
         const CellPairing pairing[4] = {{1.0f, {}}, {1.0f, {}}, {1.0f, {}}, {1.0f, {}}};
         std::vector<glm::uvec3> pcs;
-        reducer.reduce(abuffer, report.max_count, pairing, pcs);
+        reducer.reduce(abuffer.bind_for_reading(), report.max_count, pairing, test::options().reduction, pcs);
         CHECK(pcs.empty());
     }
 }
@@ -133,7 +138,7 @@ TEST_CASE("a frame in shared A-buffers finds what each pair finds alone", "[part
 
     for (const Mode mode : {Mode::Fast, Mode::Conservative}) {
         for (const int views : {1, 3}) {
-            Options options;
+            Options options = test::options();
             options.mode = mode;
             options.views = views;
             options.resolution = 64;
@@ -166,7 +171,7 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
     for (const Pose& pose : poses) world.add(bunny, pose);
     world.set_self_collision(2, true);
 
-    Options options;
+    Options options = test::options();
     options.mode = Mode::Conservative;
     options.resolution = 64;
     const Frame one = world.collide(options);
@@ -179,10 +184,18 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
     options.abuffer_side = 64;
     const Frame apart = world.collide(options);
     CHECK(apart.stats.abuffers == cells);
-    // Memory for the layers of one 128 x 128 sheet but not of more: the
-    // first render of all cells (each 64 x 64 at most) must split.
     options.abuffer_side = 1024;
-    options.max_memory_mib = 1 + static_cast<int>(128 * 128 * 4 * kSampleBytes * 16 / (1024 * 1024));
+    const double mib = 1024.0 * 1024.0;
+    if (options.abuffer == ABufferKind::Lists) {
+        // Memory for at most three quarters of the frame's fragments: the first render
+        // of all cells must split.
+        options.max_memory_mib = std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kFragmentBytes / mib));
+        REQUIRE(options.max_memory_mib * mib < double(one.stats.fragments) * gpu::kFragmentBytes);
+    } else {
+        // Memory for the layers of one 128 x 128 sheet but not of more: the
+        // first render of all cells (each 64 x 64 at most) must split.
+        options.max_memory_mib = 1 + static_cast<int>(128 * 128 * 4 * gpu::kFragmentBytes * 16 / mib);
+    }
     const Frame split = world.collide(options);
     CHECK(split.stats.abuffers > 1);
     CHECK(split.stats.complete());
@@ -201,7 +214,7 @@ TEST_CASE("cells sized from the ROI's extent get pixels of one size", "[partitio
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const auto poses = bunny_row(bunny);
     Detector detector(test::context());
-    Options options;
+    Options options = test::options();
     options.pixel_size = 0.02;
     for (int i = 0; i + 1 < 3; ++i) {
         const Result r = detector.collide(bunny, poses[i], bunny, poses[i + 1], options);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "abuffer.hpp"
+#include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "pcs.hpp"
 
@@ -38,10 +39,13 @@ void sort_pairs(std::vector<glm::uvec2>& pairs)
 
 } // namespace
 
-TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs]")
+TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[pcs]")
 {
     test::context();
-    ABuffer abuffer;
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name() << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
     PcsReducer reducer;
     const int W = 48, H = 40;
     const double depth = 4.0;
@@ -60,11 +64,12 @@ TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs
             const auto report = abuffer.render(View::cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
-            const auto reduced = reducer.reduce(abuffer, report.max_count, eps, gpu);
+            const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_count, eps, reduction, gpu);
             auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
-            CHECK(reduced.per_round == 128);  // shallow pixels: the small program
+            if (reduction == Reduction::TransformFeedback)
+                CHECK(reduced.per_round == 128);  // shallow pixels: the small program
             sort_pairs(gpu);
             sort_pairs(cpu);
             if (slope || eps > 0.0f) CHECK(cpu.size() > 10);  // point depths never tie exactly
@@ -73,11 +78,14 @@ TEST_CASE("the transform-feedback reduction emits exactly the CPU's PCSs", "[pcs
     }
 }
 
-TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback buffer, lose nothing",
+TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output buffer, lose nothing",
           "[pcs]")
 {
     test::context();
-    ABuffer abuffer;
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name() << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
     PcsReducer reducer;
     const int W = 40, H = 40;
     const int layers = 46;  // 23 x 23 = 529 cross pairs a pixel: more than one round
@@ -92,15 +100,17 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full feedback
     const auto report = abuffer.render(View::cell(W, H, 1.0), vertices, false, 64);
     REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced = reducer.reduce(abuffer, report.max_count, 1.0f, gpu);
+    const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_count, 1.0f, reduction, gpu);
     // The large variant: 512, or fewer where the GS output limits allow
     // fewer uvec3 points (llvmpipe: 1024 components / 3 = 341).
     GLint max_vertices = 0, max_components = 0;
     glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
     glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
     const int per_round = std::min({512, max_vertices, max_components / 3});
-    CHECK(reduced.per_round == per_round);
-    CHECK(reduced.rounds == (529 + per_round - 1) / per_round);
+    if (reduction == Reduction::TransformFeedback) {
+        CHECK(reduced.per_round == per_round);
+        CHECK(reduced.rounds == (529 + per_round - 1) / per_round);
+    }
     CHECK(reduced.regrows >= 1);  // 846,400 PCSs outgrow the first 65,536
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 529));
     auto cpu = cpu_reduce(abuffer.read_fragments(), 1.0f);

@@ -21,6 +21,7 @@
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 
@@ -404,7 +405,7 @@ TEST_CASE("Scene::apply brings a World to the state of one built fresh at that f
             REQUIRE(a.positions == b.positions);
             REQUIRE(a.triangles == b.triangles);
         }
-        const Frame x = world.collide(), y = fresh.collide();
+        const Frame x = world.collide(test::options()), y = fresh.collide(test::options());
         CHECK(x.box_pairs == y.box_pairs);
         REQUIRE(x.collisions.size() == y.collisions.size());
         for (std::size_t k = 0; k < x.collisions.size(); ++k) {
@@ -461,7 +462,7 @@ TEST_CASE("every bundled scene loads with the paper's counts and runs its first 
         World world(test::context());
         for (int f = 0; f < 3; ++f) {
             scene.apply(f, world);
-            CHECK(world.collide().stats.complete());
+            CHECK(world.collide(test::options()).stats.complete());
         }
         CHECK(world.size() == e.objects);
     }
@@ -476,7 +477,7 @@ TEST_CASE("conservative mode on the bundled scenes: every colliding pair, no fal
         {"a_bunnies.json", {20, 45, 79}}, {"b_deforming.json", {10, 50, 89}}, {"c_torn_cloth.json", {15, 40, 70}},
         {"d_cloth_self.json", {20, 40, 59}}, {"e_deep.json", {0, 30, 59}},
     };
-    Options options;
+    Options options = test::options();
     options.mode = Mode::Conservative;
     for (const char* file : bundled) {
         Scene scene = Scene::load(scenes + file);

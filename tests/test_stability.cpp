@@ -11,6 +11,7 @@
 
 #include "abcd/detector.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
@@ -29,7 +30,7 @@ Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const 
     static Detector detector(test::context());
     const auto truth = test::exact_pairs(a, pose_a, b, pose_b);
     Outcome out;
-    Options options;
+    Options options = test::options();
     options.resolution = resolution;
     out.fast_result = detector.collide(a, pose_a, b, pose_b, options);
     out.fast = test::accuracy(out.fast_result.pairs, truth);
@@ -107,7 +108,9 @@ TEST_CASE("stability: depth complexity above three times K", "[stability]")
     const Pose tilt = turn(80.0, {1, 0, 0}, {0.0, 0.0, 0.5});
     const auto out = run("depth complexity > 3K (crossed sheet stacks)", a, Pose(1.0), b, tilt);
     CHECK(out.conservative_result.stats.max_depth_complexity > 3u * static_cast<unsigned>(out.conservative_result.stats.samples));
-    CHECK(out.conservative_result.stats.passes > 3);
+    // Stencil routing needs a pass per K fragments of the deepest pixel; lists two.
+    if (test::options().abuffer == ABufferKind::Stencil) CHECK(out.conservative_result.stats.passes > 3);
+    else CHECK(out.conservative_result.stats.passes == 2);
 }
 
 TEST_CASE("stability: deep interpenetration", "[stability]")
@@ -201,7 +204,7 @@ TEST_CASE("conservative mode on 1,000 random poses of real mesh pairs: every col
         const Pose pose_b = test::fit(b, 2.0, 0.7 * glm::dvec3(unit(rng), unit(rng), unit(rng)), angle(rng),
                                       {unit(rng), unit(rng) + 1.5, unit(rng)});
         const auto truth = test::exact_pairs(a, pose_a, b, pose_b);
-        Options options;
+        Options options = test::options();
         options.resolution = 64;
         options.mode = Mode::Conservative;
         const Result r = detector.collide(a, pose_a, b, pose_b, options);
@@ -234,7 +237,7 @@ TEST_CASE("conservative self-collision of a folded cloth in 100 random orientati
     for (int pose = 0; pose < 100; ++pose) {
         const Pose p = turn(angle(rng), {unit(rng), unit(rng), unit(rng) + 1.5}, {unit(rng), unit(rng), unit(rng)});
         const auto truth = test::exact_self_pairs(cloth, p);
-        Options options;
+        Options options = test::options();
         options.mode = Mode::Conservative;
         const Result r = detector.collide_self(cloth, p, options);
         const auto acc = test::accuracy(r.pairs, truth);

@@ -6,6 +6,7 @@
 #include "abcd/error.hpp"
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
@@ -24,21 +25,21 @@ TEST_CASE("a world collides every overlapping object pair, as the pair API does"
     const ObjectId b = world.add(bunny, near);
     const ObjectId c = world.add(bunny, far);
     REQUIRE(world.size() == 3);
-    Frame frame = world.collide();
+    Frame frame = world.collide(test::options());
     CHECK(frame.box_pairs == 1);
     REQUIRE(frame.collisions.size() == 1);
     CHECK(frame.collisions[0].a == a);
     CHECK(frame.collisions[0].b == b);
     Detector detector(test::context());
-    CHECK(frame.collisions[0].result.pairs == detector.collide(bunny, Pose(1.0), bunny, near).pairs);
+    CHECK(frame.collisions[0].result.pairs == detector.collide(bunny, Pose(1.0), bunny, near, test::options()).pairs);
 
     // A new pose takes effect in the next frame.
     world.set_pose(c, near);
-    frame = world.collide();
+    frame = world.collide(test::options());
     CHECK(frame.box_pairs == 3);
     CHECK(frame.collisions.size() == 3);  // a-b, a-c, and b-c (the same place)
     world.remove(c);
-    CHECK(world.collide().collisions.size() == 1);
+    CHECK(world.collide(test::options()).collisions.size() == 1);
     CHECK_THROWS_AS(world.set_pose(c, Pose(1.0)), abcd::Error);
 }
 
@@ -50,7 +51,7 @@ TEST_CASE("a world follows deforming vertices and changing triangles with no reb
     World world(test::context());
     const ObjectId a = world.add(bunny);
     const ObjectId b = world.add(bunny, near);
-    Options options;
+    Options options = test::options();
     options.mode = Mode::Conservative;
     const auto truth = test::exact_pairs(bunny, Pose(1.0), bunny, near);
     REQUIRE(world.collide(options).collisions.at(0).result.pairs == truth);
@@ -94,9 +95,9 @@ TEST_CASE("a world reports self-collision for the objects marked for it", "[worl
     const Mesh cloth = test::folded_cloth(22);
     World world(test::context());
     const ObjectId id = world.add(cloth);
-    CHECK(world.collide().collisions.empty());  // not marked
+    CHECK(world.collide(test::options()).collisions.empty());  // not marked
     world.set_self_collision(id, true);
-    Options options;
+    Options options = test::options();
     options.mode = Mode::Conservative;
     const Frame frame = world.collide(options);
     REQUIRE(frame.collisions.size() == 1);

@@ -99,13 +99,19 @@ struct Method {
 std::vector<Method> methods(const abcd::Context& context, bool quick)
 {
     std::vector<Method> list;
-    auto abcd_method = [&](abcd::Mode mode, int resolution, int views) {
+    // Fragment lists with the compute reduction (the defaults), and the
+    // paper's pipeline (stencil routing, transform feedback) beside them.
+    auto abcd_method = [&](abcd::Mode mode, int resolution, int views, bool paper = false) {
         abcd::Options options;
         options.mode = mode;
         options.resolution = resolution;
         options.views = views;
+        if (paper) {
+            options.abuffer = abcd::ABufferKind::Stencil;
+            options.reduction = abcd::Reduction::TransformFeedback;
+        }
         const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
-                                   (views == 3 ? " 3 views" : "");
+                                   (views == 3 ? " 3 views" : "") + (paper ? " stencil" : "");
         const std::string label = family + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
         list.push_back({label, family, [&context, label, options] {
                             return std::make_unique<AbcdPeer>(context, label, options);
@@ -114,11 +120,14 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
     };
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 256})
         abcd_method(abcd::Mode::Fast, r, 1);
+    abcd_method(abcd::Mode::Fast, 128, 1, true);
     if (!quick) abcd_method(abcd::Mode::Fast, 128, 3);
     // "auto": resolution 0, the cell side chosen per ROI from its triangles.
     if (!quick) abcd_method(abcd::Mode::Fast, 0, 1);
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 0})
         abcd_method(abcd::Mode::Conservative, r, 1);
+    abcd_method(abcd::Mode::Conservative, 128, 1, true);
+    if (!quick) abcd_method(abcd::Mode::Conservative, 0, 1, true);
     list.push_back({"FCL", "FCL", [] { return bench::make_fcl(); }, false});
     list.push_back({"Bullet", "Bullet", [] { return bench::make_bullet(); }, false});
     return list;
@@ -382,8 +391,10 @@ void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, c
       << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,950 font ',10'\nset grid\n";
     // A colour per method (gnuplot's default cycle repeats after 8).
     const char* colours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2", "#e51e10",
-                             "#000000", "#8b4513", "#ff69b4", "#708090", "#2e8b57"};
-    for (int i = 0; i < 12; ++i) g << "set linetype " << i + 1 << " lc rgb '" << colours[i] << "' lw 1.5\n";
+                             "#000000", "#8b4513", "#ff69b4", "#708090", "#2e8b57", "#4b0082", "#b8860b",
+                             "#00ced1", "#dc143c", "#556b2f", "#1e90ff"};
+    for (std::size_t i = 0; i < std::size(colours); ++i)
+        g << "set linetype " << i + 1 << " lc rgb '" << colours[i] << "' lw 1.5\n";
     g << "array M[" << labels.size() << "]\n";
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
     const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());

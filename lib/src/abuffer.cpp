@@ -16,8 +16,6 @@ namespace abcd::detail {
 
 namespace {
 
-// sizeof the std430 Triangle of surface_setup.comp: vec2[3], vec2[3], vec4, vec2, uint, uint.
-constexpr std::size_t kTriangleSetupBytes = 80;
 // Samples of one pixel: stencil routing needs a distinct stencil value per
 // sample and a sample-mask word to address them, so 8 at most.
 constexpr int kMaxSamples = 8;
@@ -42,14 +40,9 @@ ABuffer::ABuffer()
         throw Error("stencil routing needs a multisample integer texture; GL_MAX_INTEGER_SAMPLES is " +
                     std::to_string(samples_));
     max_passes_hw_ = (kStencilTop - 1) / samples_;
-    GLint dims[2] = {0, 0};
-    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
-    max_viewport_ = std::min(dims[0], dims[1]);
 
     stencil_program_ = link_program("abcd stencil init", {"fullscreen.vert", "stencil_init.frag"});
-    setup_program_ = link_program("abcd triangle setup", {"surface_setup.comp"});
     cull_program_ = link_program("abcd pass culling", {"surface_cull.comp"});
-    surface_program_ = link_program("abcd surface", {"surface.vert", "surface.frag"});
     dump_program_ = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
     stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
 
@@ -132,21 +125,6 @@ void ABuffer::init_stencil(int pass)
     glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
-namespace {
-
-// std430 Cell of the surface shaders: int x, y, width, height; float depth, pad.
-struct GpuCell {
-    std::int32_t x, y, width, height;
-    float depth, pad;
-};
-static_assert(sizeof(GpuCell) == 24);
-// std430 Totals of surface.frag: per cell, deepest count and fragments.
-struct GpuTotals {
-    std::uint32_t max_count, fragments;
-};
-
-} // namespace
-
 ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
                                 int max_passes, bool conservative)
 {
@@ -158,13 +136,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
                                 std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
                                 bool conservative)
 {
-    assert(vertices.size() % 3 == 0);
-    assert(!cells.empty());
-    const int guard_limit = (max_viewport_ - 6) / 3;
-    if (width > guard_limit || height > guard_limit)
-        throw Error("A-buffer of " + std::to_string(width) + "x" + std::to_string(height) +
-                    " exceeds this GPU's guard band (GL_MAX_VIEWPORT_DIMS " +
-                    std::to_string(max_viewport_) + " allows " + std::to_string(guard_limit) + ")");
+    raster_.prepare(cells, width, height, vertices, conservative);
     width_ = width;
     height_ = height;
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
@@ -172,88 +144,18 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     // and a miss costs pass 0 once more.
     reserve(width_, height_, std::clamp(passes_, 1, pass_limit), pass_limit);
 
-    const std::size_t triangles = vertices.size() / 3;
-    if (triangles > triangle_capacity_) {
-        triangle_capacity_ = std::max(triangles, 2 * triangle_capacity_);
-        vertices_ = make_buffer("abcd surface vertices");
-        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(SurfaceVertex)),
-                             nullptr, GL_DYNAMIC_STORAGE_BIT);
-        triangles_ = make_buffer("abcd triangle setup");
-        glNamedBufferStorage(triangles_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * kTriangleSetupBytes),
-                             nullptr, 0);
+    const std::size_t triangles = raster_.triangles();
+    if (triangles > drawn_capacity_) {
+        drawn_capacity_ = std::max(triangles, 2 * drawn_capacity_);
         drawn_ = make_buffer("abcd triangles drawn in a pass");
-        glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(glm::vec2)), nullptr, 0);
+        glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * drawn_capacity_ * sizeof(glm::vec2)), nullptr, 0);
     }
-    if (cells.size() > cell_capacity_) {
-        cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
-        cells_ = make_buffer("abcd A-buffer cells");
-        glNamedBufferStorage(cells_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(GpuCell)), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-        totals_ = make_buffer("abcd fragment totals per cell");
-        glNamedBufferStorage(totals_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(GpuTotals)), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-    }
-    std::vector<GpuCell> gpu_cells;
-    gpu_cells.reserve(cells.size());
-    for (const Cell& c : cells) {
-        assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
-        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth), 0.0f});
-    }
-    glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(GpuCell)),
-                         gpu_cells.data());
-    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
     const GLuint zero = 0;
-    const GLsizeiptr totals_bytes = static_cast<GLsizeiptr>(cells.size() * sizeof(GpuTotals));
-    auto clear_counts = [&] {
-        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-        glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, totals_bytes, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-    };
-    clear_counts();
-
-    // GL's clipper splits triangles that cross the view volume into fans whose
-    // inner edges split pixels; a viewport far larger than the A-buffer keeps
-    // the x/y clip planes away (the guard band), the scissor cuts at its
-    // edge and the fragment shader at each cell's.
-    const int guard = (max_viewport_ - std::max(width_, height_)) / 2;
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-    glViewport(-guard, -guard, width_ + 2 * guard, height_ + 2 * guard);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(0, 0, width_, height_);
-    // Multisampling must stay on: without it llvmpipe routes sample 0 only.
-    glEnable(GL_MULTISAMPLE);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
-    glEnable(GL_STENCIL_TEST);
-    glStencilMask(0xFF);
-
-    const GLuint setup = setup_program_.id();
-    const glm::vec2 band_lo(static_cast<float>(1 - guard));
-    const glm::vec2 band_hi(static_cast<float>(width_ + guard - 1), static_cast<float>(height_ + guard - 1));
-    glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles));
-    glProgramUniform2f(setup, uniform(setup, "u_band_lo"), band_lo.x, band_lo.y);
-    glProgramUniform2f(setup, uniform(setup, "u_band_hi"), band_hi.x, band_hi.y);
-    glProgramUniform1i(setup, uniform(setup, "u_conservative"), conservative ? 1 : 0);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vertices_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, triangles_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, drawn_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, cells_.id());
-    glUseProgram(setup);
-    glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-
-    const GLuint program = surface_program_.id();
-    glProgramUniform2f(program, uniform(program, "u_viewport_origin"), static_cast<float>(-guard),
-                       static_cast<float>(-guard));
-    glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard),
-                       static_cast<float>(height_ + 2 * guard));
-    glProgramUniform1i(program, uniform(program, "u_slope_aware"), slope_aware ? 1 : 0);
-    glProgramUniform1i(program, uniform(program, "u_conservative"), conservative ? 1 : 0);
-    glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, totals_.id());
+    glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 
     const GLuint cull = cull_program_.id();
     glProgramUniform1ui(cull, uniform(cull, "u_count"), static_cast<GLuint>(triangles));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawn, drawn_.id());
 
     const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
     auto draw_pass = [&](int pass) {
@@ -264,24 +166,28 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
             glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
             glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         }
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
         glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, pass);
         glClearNamedFramebufferuiv(framebuffer_.id(), GL_COLOR, 0, empty);
+        const GLuint program =
+            raster_.begin_pass(pass == 0 ? SurfaceTarget::RouteCount : SurfaceTarget::Route, slope_aware);
+        // Multisampling must stay on: without it llvmpipe routes sample 0 only.
+        glEnable(GL_MULTISAMPLE);
+        glEnable(GL_STENCIL_TEST);
+        glStencilMask(0xFF);
         init_stencil(pass);
         glUseProgram(program);
-        glProgramUniform1i(program, uniform(program, "u_count"), pass == 0 ? 1 : 0);
-        glProgramUniform1i(program, uniform(program, "u_culled"), pass == 0 ? 0 : 1);
-        glBindVertexArray(empty_array_.id());
+        if (pass == 0) glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
         glStencilFunc(GL_EQUAL, 2, 0xFF);
         glStencilOp(GL_DECR, GL_DECR, GL_DECR);
-        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+        raster_.draw();
     };
 
     Report report;
     draw_pass(0);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    std::vector<GpuTotals> totals(cells.size());
-    glGetNamedBufferSubData(totals_.id(), 0, totals_bytes, totals.data());
+    const std::vector<gpu::Totals> totals = raster_.read_totals();
     report.cells.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
         report.cells[c].max_count = totals[c].max_count;
@@ -295,16 +201,15 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again.
         reserve(width_, height_, passes_, pass_limit);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-        clear_counts();
-        glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+        raster_.prepare(cells, width, height, vertices, conservative);
+        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
         draw_pass(0);
     }
     for (int pass = 1; pass < passes_; ++pass) draw_pass(pass);
     report.passes = passes_;
 
     glDisable(GL_STENCIL_TEST);
-    glDisable(GL_SCISSOR_TEST);
+    raster_.end_passes();
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     check_errors("A-buffer surface passes");
@@ -316,7 +221,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
         for (auto& cell : report.cells) cell.captured = 0;
         const auto counts = read_counts();
         for (std::size_t c = 0; c < cells.size(); ++c) {
-            CellReport& out = report.cells[c];
+            SurfaceReport::CellReport& out = report.cells[c];
             const Cell& cell = cells[c];
             for (int y = cell.y; y < cell.y + cell.view.height; ++y)
                 for (int x = cell.x; x < cell.x + cell.view.width; ++x) {
@@ -329,6 +234,13 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
         }
     }
     return report;
+}
+
+FragmentSource ABuffer::bind_for_reading() const
+{
+    glBindTextureUnit(0, colour_.id());
+    glBindTextureUnit(1, counts_.id());
+    return {false, width_, height_, samples_, capacity()};
 }
 
 std::vector<std::uint32_t> ABuffer::read_counts() const

@@ -11,27 +11,9 @@
 
 #include "abcd/options.hpp"
 #include "gl.hpp"
-#include "view.hpp"
+#include "surface_raster.hpp"
 
 namespace abcd::detail {
-
-/// Bytes of one sample of the A-buffer (RGBA32UI: ID, depth lo, depth hi, cell).
-constexpr std::size_t kSampleBytes = 16;
-
-/// Where one view lies in the A-buffer: its corner pixel; its size and
-/// depth are the view's.
-struct Cell {
-    int x = 0, y = 0;
-    View view;
-};
-
-/// One captured fragment: triangle ID (with object bit), its depth interval
-/// [lo, hi] (lo == hi without the slope-aware widening) and its cell.
-struct Fragment {
-    std::uint32_t id;
-    float lo, hi;
-    std::uint32_t cell;
-};
 
 /// The multisample A-buffer with its stencil, per-pixel fragment counter and
 /// the programs that fill it. Grows on demand, keeps its storage between
@@ -40,22 +22,7 @@ class ABuffer {
 public:
     ABuffer();
 
-    /// What one cell received.
-    struct CellReport {
-        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
-        std::uint64_t fragments = 0;
-        std::uint64_t captured = 0;       ///< of those, held in the layers
-        std::uint64_t overflowed_pixels = 0;
-    };
-    struct Report {
-        int passes = 0;
-        int needed_passes = 0;            ///< what the deepest pixel needed (> passes: overflow)
-        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
-        std::uint64_t fragments = 0;      ///< all fragments in the A-buffer
-        std::uint64_t captured = 0;       ///< fragments held in the layers
-        std::uint64_t overflowed_pixels = 0;
-        std::vector<CellReport> cells;    ///< per cell, in the order given
-    };
+    using Report = SurfaceReport;
 
     /// Renders `vertices` (triangles, each in its vertices' cell) into a
     /// width x height A-buffer holding `cells`, which must not overlap: one
@@ -83,8 +50,9 @@ public:
     std::uint32_t capacity() const;
     int width() const { return width_; }
     int height() const { return height_; }
-    GLuint fragments_texture() const { return colour_.id(); }  ///< RGBA32UI 2D multisample array
-    GLuint counts_texture() const { return counts_.id(); }     ///< R32UI: fragments per pixel
+    /// Binds the last render's fragments and counts for a reduction
+    /// (abuffer_read.glsl) and says how to read them.
+    FragmentSource bind_for_reading() const;
 
     /// Every pixel's captured fragments, row-major over the whole A-buffer,
     /// in arrival order (for
@@ -102,16 +70,15 @@ private:
 
     int samples_ = 0;
     int max_passes_hw_ = 0;
-    int max_viewport_ = 0;
     int width_ = 0, height_ = 0, passes_ = 0;
     int capacity_width_ = 0, capacity_height_ = 0, capacity_layers_ = 0;
 
-    Program stencil_program_, setup_program_, cull_program_, surface_program_, dump_program_, stencil_dump_program_;
+    SurfaceRaster raster_;
+    Program stencil_program_, cull_program_, dump_program_, stencil_dump_program_;
     Texture colour_, counts_, stencil_;
     Framebuffer framebuffer_;
-    Buffer vertices_, triangles_, drawn_, cells_, totals_;
-    std::size_t triangle_capacity_ = 0;
-    std::size_t cell_capacity_ = 0;
+    Buffer drawn_;
+    std::size_t drawn_capacity_ = 0;
     VertexArray empty_array_;
 };
 

@@ -27,6 +27,10 @@ void Options::validate() const
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
         throw Error("option axis has an unknown value");
     if (mode != Mode::Fast && mode != Mode::Conservative) throw Error("option mode has an unknown value");
+    if (abuffer != ABufferKind::Stencil && abuffer != ABufferKind::Lists)
+        throw Error("option abuffer has an unknown value");
+    if (reduction != Reduction::TransformFeedback && reduction != Reduction::Compute)
+        throw Error("option reduction has an unknown value");
     if (views != 1 && views != 3) throw Error("option views=" + std::to_string(views) + " must be 1 or 3");
     if (pixel_size && !(std::isfinite(*pixel_size) && *pixel_size > 0.0))
         throw Error("option pixel_size=" + std::to_string(*pixel_size) + " must be finite and positive");

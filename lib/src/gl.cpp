@@ -1,5 +1,6 @@
 #include "gl.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <string>
 #include <vector>
@@ -30,6 +31,34 @@ std::string_view find_source(std::string_view file)
     for (const auto& source : shader_sources())
         if (source.name == file) return source.text;
     throw Error("shader '" + std::string(file) + "' is not embedded in the library");
+}
+
+// Replaces each line `#include "name"` of `text` with that embedded file,
+// followed by a #line that gives the rest its own line numbers again. GLSL has
+// no include of its own; this lets the shaders share one declaration of the
+// data they exchange.
+std::string expand_includes(std::string_view text, std::string_view file, int depth = 0)
+{
+    if (depth > 4) throw Error("shader '" + std::string(file) + "': includes nest too deep");
+    std::string out;
+    int line = 0;
+    std::size_t at = 0;
+    while (at < text.size()) {
+        const std::size_t end = std::min(text.find('\n', at), text.size());
+        const std::string_view row = text.substr(at, end - at);
+        ++line;
+        constexpr std::string_view directive = "#include \"";
+        if (row.starts_with(directive) && row.ends_with('"')) {
+            const std::string_view name = row.substr(directive.size(), row.size() - directive.size() - 1);
+            out += expand_includes(find_source(name), name, depth + 1);
+            out += "\n#line " + std::to_string(line + 1) + "\n";
+        } else {
+            out += row;
+            out += '\n';
+        }
+        at = end + 1;
+    }
+    return out;
 }
 
 GLenum stage_of(std::string_view file)
@@ -118,7 +147,7 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
         for (GLuint shader : shaders) glDeleteShader(shader);
     };
     for (std::string_view file : files) {
-        const std::string_view text = find_source(file);
+        const std::string text = expand_includes(find_source(file), file);
         const GLuint shader = glCreateShader(stage_of(file));
         shaders.push_back(shader);
         label(GL_SHADER, shader, file);
@@ -145,6 +174,16 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
         throw Error("program '" + std::string(name) + "' failed to link:\n" +
                     program_log(program.id()));
     return program;
+}
+
+const Program& ProgramCache::get(std::string_view label, std::initializer_list<std::string_view> files,
+                                 const std::string& defines)
+{
+    std::string key = defines;
+    for (const std::string_view file : files) (key += '|') += file;
+    auto it = programs_.find(key);
+    if (it == programs_.end()) it = programs_.emplace(key, link_program(label, files, defines)).first;
+    return it->second;
 }
 
 void check_framebuffer(GLuint framebuffer, std::string_view what)

@@ -1,10 +1,12 @@
 // Move-only RAII wrappers for GL objects, checked calls and program building.
-// Everything uses GL 4.5 direct state access, so no binding leaks between stages.
+// Objects are made and filled through GL 4.5 direct state access; the stages
+// still bind what they draw or dispatch with and set their own state first.
 #pragma once
 
 #include <epoxy/gl.h>
 
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -72,6 +74,18 @@ Query make_query(GLenum target);
 /// are the file's. Throws abcd::Error with the file name and the driver's log.
 Program link_program(std::string_view label, std::initializer_list<std::string_view> files,
                      std::string_view defines = {});
+
+/// Programs linked on first use, one per set of files and defines: the
+/// shaders are specialised by link-time constants, and a query links only
+/// the variants it uses.
+class ProgramCache {
+public:
+    const Program& get(std::string_view label, std::initializer_list<std::string_view> files,
+                       const std::string& defines);
+
+private:
+    std::map<std::string, Program> programs_;
+};
 
 /// Throws abcd::Error naming `what` if the framebuffer is not complete.
 void check_framebuffer(GLuint framebuffer, std::string_view what);

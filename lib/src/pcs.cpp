@@ -5,16 +5,34 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "gpu_layout.hpp"
 
 namespace abcd::detail {
 
 namespace {
-// The index buffer is read as uint[3 * triangles], the feedback as uvec3
-// (pcs_reduce.geom).
+// The index buffer is read as uint[3 * triangles], the output as uvec3s.
 static_assert(sizeof(glm::uvec3) == 3 * sizeof(std::uint32_t));
 constexpr std::size_t kInitialCapacity = 1 << 16;
+// The geometry shader is built for two output limits: a large limit costs
+// every invocation (llvmpipe: about 1.5x in the fast mode's shallow pixels),
+// a small one costs deep pixels extra rounds (conservative mode: 1.6x). The
+// deepest pixel picks the program.
 constexpr int kSmallRound = 128;
 constexpr int kLargeRound = 512;
+
+std::string source_defines(const FragmentSource& source)
+{
+    return "#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n#define ABUFFER_LISTS " +
+           std::to_string(source.lists ? 1 : 0) + "\n";
+}
+
+void set_source_uniforms(GLuint program, const FragmentSource& source)
+{
+    glProgramUniform1i(program, uniform(program, "u_width"), source.width);
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), source.capacity);
+    if (!source.lists) glProgramUniform1i(program, uniform(program, "u_samples"), source.samples);
+}
+
 } // namespace
 
 PcsReducer::PcsReducer()
@@ -23,19 +41,11 @@ PcsReducer::PcsReducer()
     glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &max_vertices);
     glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &max_components);
     // Each PCS is one uvec3 point: three components.
-    const int most = std::min<int>(max_vertices, max_components / 3);
-    if (most < kSmallRound)
+    most_per_round_ = std::min<int>(max_vertices, max_components / 3);
+    if (most_per_round_ < kSmallRound)
         throw Error("the PCS reduction needs " + std::to_string(kSmallRound) +
                     " geometry-shader output vertices; GL_MAX_GEOMETRY_OUTPUT_VERTICES is " +
                     std::to_string(max_vertices));
-    auto build = [](int per_round) {
-        const std::string defines = "#define PCS_PER_ROUND " + std::to_string(per_round) +
-                                    "\n#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n";
-        return Variant{link_program("abcd PCS reduction", {"pcs_reduce.vert", "pcs_reduce.geom"}, defines),
-                       per_round};
-    };
-    small_ = build(kSmallRound);
-    large_ = build(std::min(most, kLargeRound));
     generated_ = make_query(GL_PRIMITIVES_GENERATED);
     written_ = make_query(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
     // The surfaceless default framebuffer is incomplete and draws into it
@@ -47,33 +57,24 @@ PcsReducer::PcsReducer()
     check_errors("PCS reduction set-up");
 }
 
-namespace {
-
-// std430 Pairing of pcs_reduce.geom.
-struct GpuPairing {
-    float eps;
-    std::int32_t self_offset;
-};
-
-} // namespace
-
-PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps,
-                                      std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles)
+PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_count, float eps,
+                                      Reduction reduction, std::vector<glm::uvec2>& out,
+                                      std::span<const glm::uvec3> self_triangles)
 {
     const CellPairing cell{eps, self_triangles};
     one_cell_.clear();
-    const Report report = reduce(abuffer, max_count, {&cell, 1}, one_cell_);
+    const Report report = reduce(source, max_count, {&cell, 1}, reduction, one_cell_);
     for (const glm::uvec3& pcs : one_cell_) out.emplace_back(pcs.y, pcs.z);
     return report;
 }
 
-PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_count,
-                                      std::span<const CellPairing> cells, std::vector<glm::uvec3>& out)
+PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_count,
+                                      std::span<const CellPairing> cells, Reduction reduction,
+                                      std::vector<glm::uvec3>& out)
 {
-    Report report;
     // Self-collision cells index their object's triangles in one buffer; the
     // views of one object share its copy.
-    std::vector<GpuPairing> pairings;
+    std::vector<gpu::Pairing> pairings;
     std::vector<glm::uvec3> indices;
     std::vector<std::pair<const glm::uvec3*, std::int32_t>> copied;
     bool self = false;
@@ -93,11 +94,6 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
         }
         pairings.push_back({cell.eps, offset});
     }
-    const std::uint32_t n = std::min(max_count, abuffer.capacity());
-    // Most pairs n fragments can form: floor(n/2) * ceil(n/2) across two
-    // objects, n(n-1)/2 within one.
-    const std::uint64_t most = self ? static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2
-                                    : static_cast<std::uint64_t>(n / 2) * ((n + 1) / 2);
     // At least one: the shader declares the buffer even when no cell reads it.
     const std::size_t index_need = std::max<std::size_t>(indices.size(), 1);
     if (index_need > index_capacity_) {
@@ -112,35 +108,52 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     if (pairings.size() > pairing_capacity_) {
         pairing_capacity_ = std::max(pairings.size(), 2 * pairing_capacity_);
         pairings_ = make_buffer("abcd cell pairings");
-        glNamedBufferStorage(pairings_.id(), static_cast<GLsizeiptr>(pairing_capacity_ * sizeof(GpuPairing)),
+        glNamedBufferStorage(pairings_.id(), static_cast<GLsizeiptr>(pairing_capacity_ * sizeof(gpu::Pairing)),
                              nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
-    glNamedBufferSubData(pairings_.id(), 0, static_cast<GLsizeiptr>(pairings.size() * sizeof(GpuPairing)),
+    glNamedBufferSubData(pairings_.id(), 0, static_cast<GLsizeiptr>(pairings.size() * sizeof(gpu::Pairing)),
                          pairings.data());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, indices_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, pairings_.id());
-    const Variant& variant = most > static_cast<std::uint64_t>(small_.per_round) ? large_ : small_;
-    report.per_round = variant.per_round;
-    report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + variant.per_round - 1) / variant.per_round));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kIndices, indices_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPairings, pairings_.id());
 
-    const GLuint program = variant.program.id();
-    glProgramUniform1i(program, uniform(program, "u_width"), abuffer.width());
-    glProgramUniform1i(program, uniform(program, "u_samples"), abuffer.samples());
-    glProgramUniform1ui(program, uniform(program, "u_capacity"), abuffer.capacity());
-    glBindTextureUnit(0, abuffer.fragments_texture());
-    glBindTextureUnit(1, abuffer.counts_texture());
+    Report report;
+    if (reduction == Reduction::Compute) {
+        report = reduce_by_compute(source, out);
+    } else {
+        // Most pairs the deepest pixel can form (pcs_pairs.glsl's most_pairs).
+        const std::uint64_t n = source.lists ? max_count : std::min(max_count, source.capacity);
+        const std::uint64_t most = self ? n * (n > 0 ? n - 1 : 0) / 2 : (n / 2) * ((n + 1) / 2);
+        report = reduce_by_feedback(source, most, out);
+    }
+    check_errors("PCS reduction");
+    return report;
+}
+
+PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, std::uint64_t most,
+                                                  std::vector<glm::uvec3>& out)
+{
+    Report report;
+    report.per_round = most > static_cast<std::uint64_t>(kSmallRound) ? std::min(most_per_round_, kLargeRound)
+                                                                      : kSmallRound;
+    report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + report.per_round - 1) / report.per_round));
+    const GLuint program =
+        programs_
+            .get("abcd PCS reduction (transform feedback)", {"pcs_reduce.vert", "pcs_reduce.geom"},
+                 source_defines(source) + "#define PCS_PER_ROUND " + std::to_string(report.per_round) + "\n")
+            .id();
+    set_source_uniforms(program, source);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
     glBindVertexArray(empty_array_.id());
     glUseProgram(program);
     glEnable(GL_RASTERIZER_DISCARD);
 
-    const GLsizei points = abuffer.width() * abuffer.height();
+    const GLsizei points = source.width * source.height;
     GLuint64 generated = 0, written = 0;
     for (;;) {
-        if (capacity_ == 0) {
-            capacity_ = kInitialCapacity;
+        if (feedback_capacity_ == 0) {
+            feedback_capacity_ = kInitialCapacity;
             feedback_ = make_buffer("abcd PCS feedback");
-            glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec3)),
+            glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
                                  nullptr, 0);
         }
         glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_.id());
@@ -153,20 +166,20 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
         glEndQuery(GL_PRIMITIVES_GENERATED);
         glGetQueryObjectui64v(generated_.id(), GL_QUERY_RESULT, &generated);
         glGetQueryObjectui64v(written_.id(), GL_QUERY_RESULT, &written);
-        if (generated <= capacity_) break;
+        if (generated <= feedback_capacity_) break;
         // A full buffer drops the rest silently in GL: grow it and run again.
         ++report.regrows;
-        capacity_ = std::bit_ceil(static_cast<std::size_t>(generated));
+        feedback_capacity_ = std::bit_ceil(static_cast<std::size_t>(generated));
         feedback_ = make_buffer("abcd PCS feedback");
-        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(capacity_ * sizeof(glm::uvec3)),
+        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
                              nullptr, 0);
     }
     glDisable(GL_RASTERIZER_DISCARD);
     glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     if (written != generated)
-        throw Error("transform feedback wrote " + std::to_string(written) + " of " +
-                    std::to_string(generated) + " PCSs into a buffer that holds them all");
+        throw Error("transform feedback wrote " + std::to_string(written) + " of " + std::to_string(generated) +
+                    " PCSs into a buffer that holds them all");
 
     report.pcs = written;
     const std::size_t start = out.size();
@@ -174,7 +187,50 @@ PcsReducer::Report PcsReducer::reduce(const ABuffer& abuffer, std::uint32_t max_
     if (written > 0)
         glGetNamedBufferSubData(feedback_.id(), 0, static_cast<GLsizeiptr>(written * sizeof(glm::uvec3)),
                                 out.data() + start);
-    check_errors("PCS reduction");
+    return report;
+}
+
+PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::vector<glm::uvec3>& out)
+{
+    Report report;
+    report.rounds = 1;
+    const GLuint program =
+        programs_.get("abcd PCS reduction (compute)", {"pcs_reduce.comp"}, source_defines(source)).id();
+    set_source_uniforms(program, source);
+    glProgramUniform1i(program, uniform(program, "u_height"), source.height);
+    glUseProgram(program);
+    const GLuint zero = 0;
+    std::uint32_t written = 0;
+    for (;;) {
+        if (appended_capacity_ == 0) {
+            appended_capacity_ = kInitialCapacity;
+            appended_ = make_buffer("abcd PCS output");
+            glNamedBufferStorage(appended_.id(),
+                                 static_cast<GLsizeiptr>(sizeof(std::uint32_t) + appended_capacity_ * sizeof(glm::uvec3)),
+                                 nullptr, GL_DYNAMIC_STORAGE_BIT);
+        }
+        glClearNamedBufferSubData(appended_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER,
+                                  GL_UNSIGNED_INT, &zero);
+        glProgramUniform1ui(program, uniform(program, "u_pcs_capacity"), static_cast<GLuint>(appended_capacity_));
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPcs, appended_.id());
+        glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>((source.height + 7) / 8), 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        glGetNamedBufferSubData(appended_.id(), 0, sizeof(std::uint32_t), &written);
+        if (written <= appended_capacity_) break;
+        // The shader counted past the end without writing there: grow and run again.
+        ++report.regrows;
+        appended_capacity_ = std::bit_ceil(static_cast<std::size_t>(written));
+        appended_ = make_buffer("abcd PCS output");
+        glNamedBufferStorage(appended_.id(),
+                             static_cast<GLsizeiptr>(sizeof(std::uint32_t) + appended_capacity_ * sizeof(glm::uvec3)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
+    report.pcs = written;
+    const std::size_t start = out.size();
+    out.resize(start + written);
+    if (written > 0)
+        glGetNamedBufferSubData(appended_.id(), sizeof(std::uint32_t),
+                                static_cast<GLsizeiptr>(written * sizeof(glm::uvec3)), out.data() + start);
     return report;
 }
 

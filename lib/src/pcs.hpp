@@ -1,6 +1,7 @@
 // PCS generation (the paper's section 4.3): every pixel's fragment pairs of
-// different objects close in depth, compacted on the GPU by a
-// transform-feedback geometry shader so that only PCSs are read back.
+// different objects close in depth, compacted on the GPU so that only PCSs
+// are read back: by the paper's transform-feedback geometry shader, or by a
+// compute shader appending to a buffer. Both read either A-buffer.
 #pragma once
 
 #include <cstdint>
@@ -10,8 +11,9 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "abuffer.hpp"
+#include "abcd/options.hpp"
 #include "gl.hpp"
+#include "surface_raster.hpp"
 
 namespace abcd::detail {
 
@@ -28,43 +30,40 @@ public:
 
     struct Report {
         std::uint64_t pcs = 0;   ///< PCSs written (duplicates included)
-        int regrows = 0;         ///< times the feedback buffer was too small and the pass ran again
-        int rounds = 0;          ///< instances drawn (see pcs_reduce.geom)
-        int per_round = 0;       ///< PCSs one invocation may emit in the program used
+        int regrows = 0;         ///< times the output buffer was too small and the reduction ran again
+        int rounds = 0;          ///< geometry shader: instances drawn (see pcs_reduce.geom); compute: 1
+        int per_round = 0;       ///< geometry shader: PCSs one invocation may emit
     };
 
     /// Appends to `out` one (cell, triangle of object 0, triangle of object
-    /// 1) per PCS of the A-buffer's last render, in GPU order (not
-    /// de-duplicated), pairing each cell's fragments as `cells` (one per
-    /// cell of the render) says; in a self-collision cell the PCSs are pairs
-    /// (cell, lower, higher) of triangles that share no vertex index.
-    /// `max_count` is the deepest pixel's fragment count from the render.
-    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, std::span<const CellPairing> cells,
-                  std::vector<glm::uvec3>& out);
+    /// 1) per PCS of the A-buffer that `source` describes (its storage bound
+    /// by its bind_for_reading()), in GPU order (not de-duplicated), pairing
+    /// each cell's fragments as `cells` (one per cell of the render) says; in
+    /// a self-collision cell the PCSs are (cell, lower, higher) of triangles
+    /// that share no vertex index. `max_count` is the deepest pixel's
+    /// fragment count from the render.
+    Report reduce(const FragmentSource& source, std::uint32_t max_count, std::span<const CellPairing> cells,
+                  Reduction reduction, std::vector<glm::uvec3>& out);
 
     /// The same for a render of one cell, without the cell index.
-    Report reduce(const ABuffer& abuffer, std::uint32_t max_count, float eps, std::vector<glm::uvec2>& out,
-                  std::span<const glm::uvec3> self_triangles = {});
+    Report reduce(const FragmentSource& source, std::uint32_t max_count, float eps, Reduction reduction,
+                  std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
 
 private:
-    // The same shader built for two output limits: a large limit costs every
-    // invocation (llvmpipe: about 1.5x in the fast mode's shallow pixels),
-    // a small one costs deep pixels extra rounds (conservative mode: 1.6x).
-    // The deepest pixel picks the program.
-    struct Variant {
-        Program program;
-        int per_round = 0;
-    };
-    Variant small_, large_;
-    Buffer feedback_, indices_, pairings_;
+    Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out);
+    Report reduce_by_compute(const FragmentSource& source, std::vector<glm::uvec3>& out);
+
+    ProgramCache programs_;
+    int most_per_round_ = 0;          ///< geometry-shader output limit, in PCSs
+    Buffer feedback_, appended_, indices_, pairings_;
     std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
     std::size_t pairing_capacity_ = 0;
     std::vector<glm::uvec3> one_cell_;
-    std::size_t capacity_ = 0;  ///< PCSs the feedback buffer holds
+    std::size_t feedback_capacity_ = 0;  ///< PCSs the feedback buffer holds
+    std::size_t appended_capacity_ = 0;  ///< PCSs the compute output holds
     Query generated_, written_;
     Framebuffer framebuffer_;
     VertexArray empty_array_;
 };
-
 
 } // namespace abcd::detail

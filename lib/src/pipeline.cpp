@@ -11,6 +11,7 @@
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
 #include "broadphase.hpp"
+#include "gpu_layout.hpp"
 #include "narrowphase.hpp"
 #include "partition.hpp"
 
@@ -195,20 +196,34 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         }
     }
 
-    // The pass bound, lowered so that the layers fit max_memory_mib.
-    const double layer = double(width) * height * samples() * kSampleBytes;
-    const int fit = static_cast<int>(double(options.max_memory_mib) * 1024 * 1024 / layer);
-    const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
-    const int passes = std::max(1, std::min(pass_bound, fit));
-
     const auto gpu_start = Clock::now();
+    const bool lists = options.abuffer == ABufferKind::Lists;
+    const double memory = double(options.max_memory_mib) * 1024 * 1024;
     glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
-    const auto surface = abuffer_.render(placed, width, height, vertices_, options.slope_aware, passes, conservative);
+    ABuffer::Report surface;
+    bool short_of_memory = false;
+    if (lists) {
+        // The memory bound holds the per-pixel heads and counts and the fragments.
+        const double per_pixel = 2.0 * sizeof(std::uint32_t);
+        const double room = std::max(0.0, memory - double(width) * height * per_pixel);
+        const auto most = static_cast<std::uint64_t>(room / gpu::kFragmentBytes);
+        surface = lists_.render(placed, width, height, vertices_, options.slope_aware, conservative, most,
+                                cells.size() > 1);
+        short_of_memory = surface.fragments > most && cells.size() > 1;
+    } else {
+        // The pass bound, lowered so that the layers fit max_memory_mib.
+        const double layer = double(width) * height * samples() * gpu::kFragmentBytes;
+        const int fit = static_cast<int>(memory / layer);
+        const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
+        const int passes = std::max(1, std::min(pass_bound, fit));
+        surface = abuffer_.render(placed, width, height, vertices_, options.slope_aware, passes, conservative);
+        short_of_memory = surface.needed_passes > passes && passes < pass_bound && cells.size() > 1;
+    }
     glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
 
-    if (surface.needed_passes > passes && passes < pass_bound && cells.size() > 1) {
+    if (short_of_memory) {
         // Memory, not the pass bound, ran out for this many cells: half of
-        // them at a time fit more layers.
+        // them at a time fit more.
         const std::size_t half = cells.size() / 2;
         for (const auto part : {cells.first(half), cells.subspan(half)}) {
             std::vector<glm::ivec2> sizes;
@@ -222,12 +237,13 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         return;
     }
     if (surface.overflowed_pixels > 0)
-        log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) + " pixels hold more than " +
-                                   std::to_string(abuffer_.capacity()) +
-                                   " fragments (max_passes or max_memory_mib reached): some PCSs may be missed");
+        log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) +
+                                   " pixels lost fragments (max_passes or max_memory_mib reached): some PCSs may "
+                                   "be missed");
 
     pcs_.clear();
-    const auto reduction = reducer_.reduce(abuffer_, surface.max_count, pairings, pcs_);
+    const FragmentSource source = lists ? lists_.bind_for_reading() : abuffer_.bind_for_reading();
+    const auto reduction = reducer_.reduce(source, surface.max_count, pairings, options.reduction, pcs_);
     glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
     GLuint64 t[3] = {0, 0, 0};
     for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
@@ -246,7 +262,7 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     for (std::size_t k = 0; k < cells.size(); ++k) {
         const std::size_t task = jobs[cells[k]].task;
         Stats& stats = run.results[task].stats;
-        const ABuffer::CellReport& cell = surface.cells[k];
+        const SurfaceReport::CellReport& cell = surface.cells[k];
         stats.fragments += cell.fragments;
         stats.fragments_captured += cell.captured;
         stats.max_depth_complexity = std::max(stats.max_depth_complexity, cell.max_count);

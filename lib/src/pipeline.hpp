@@ -10,6 +10,7 @@
 
 #include "abcd/detector.hpp"
 #include "abuffer.hpp"
+#include "fragment_lists.hpp"
 #include "gl.hpp"
 #include "pcs.hpp"
 
@@ -55,6 +56,7 @@ private:
                 std::vector<std::vector<glm::uvec2>>& found);
 
     ABuffer abuffer_;
+    FragmentLists lists_;
     PcsReducer reducer_;
     Query timers_[3];
     std::vector<SurfaceVertex> vertices_;

@@ -25,6 +25,27 @@ enum class Mode {
     Conservative,
 };
 
+/// How the A-buffer holds a pixel's fragments.
+enum class ABufferKind {
+    /// The paper's: a multisample target with stencil routing, K fragments a
+    /// pixel per pass (K = GL_MAX_INTEGER_SAMPLES, 4 on llvmpipe), as many
+    /// passes as the deepest pixel needs.
+    Stencil,
+    /// Fragment lists: a counting pass, a prefix sum and a scatter pass
+    /// into per-pixel runs of one buffer; every fragment in two passes,
+    /// whatever the depth complexity. The same fragments as Stencil.
+    Lists,
+};
+
+/// How the PCSs are compacted on the GPU before read-back.
+enum class Reduction {
+    /// The paper's: a geometry shader per pixel writing PCSs by transform
+    /// feedback.
+    TransformFeedback,
+    /// A compute shader per pixel appending PCSs to a buffer. The same PCSs.
+    Compute,
+};
+
 struct Options {
     /// Mode::Fast by default, as in the paper.
     Mode mode = Mode::Fast;
@@ -90,6 +111,17 @@ struct Options {
     /// capped pixel is reported like one past max_passes. 1024 holds 64
     /// passes of a 512 x 512 cell at K = 4.
     int max_memory_mib = 1024;
+
+    /// Fragment lists by default: on llvmpipe they cost 0.2x to 0.5x of
+    /// stencil routing for the same fragments (docs/bench.md), most in
+    /// conservative mode, whose deep pixels need tens of routing passes.
+    /// Stencil routing stays for the paper's method and for GPUs where its
+    /// fixed-function routing may win; both are tested alike.
+    ABufferKind abuffer = ABufferKind::Lists;
+
+    /// The compute reduction by default: llvmpipe runs geometry shaders on
+    /// one thread, compute shaders on all (docs/bench.md has the figures).
+    Reduction reduction = Reduction::Compute;
 
     /// View direction of the A-buffer (with views == 1).
     Axis axis = Axis::Auto;

@@ -1,0 +1,194 @@
+#include "fragment_lists.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <limits>
+#include <string>
+
+#include <glm/vec4.hpp>
+
+#include "abcd/error.hpp"
+
+namespace abcd::detail {
+
+namespace {
+
+Buffer storage(std::string_view label, std::size_t bytes)
+{
+    Buffer buffer = make_buffer(label);
+    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr, 0);
+    return buffer;
+}
+
+} // namespace
+
+FragmentLists::FragmentLists()
+{
+    offsets_program_ = link_program("abcd fragment list offsets", {"list_offsets.comp"});
+    // No attachment: the passes write storage buffers only. The largest
+    // A-buffer side is bounded by the guard band, far below this size.
+    framebuffer_ = make_framebuffer("abcd fragment lists");
+    GLint most = 0;
+    glGetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &most);
+    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, most);
+    glGetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &most);
+    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, most);
+    check_framebuffer(framebuffer_.id(), "abcd fragment lists");
+    check_errors("fragment lists set-up");
+}
+
+SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int height,
+                                    std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
+                                    std::uint64_t max_fragments, bool stop_if_short)
+{
+    raster_.prepare(cells, width, height, vertices, conservative);
+    width_ = width;
+    height_ = height;
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    if (pixels > pixel_capacity_) {
+        pixel_capacity_ = std::max(pixels, 2 * pixel_capacity_);
+        counts_ = storage("abcd fragment list counts", pixel_capacity_ * sizeof(std::uint32_t));
+        heads_ = storage("abcd fragment list heads", pixel_capacity_ * sizeof(std::uint32_t));
+    }
+    if (static_cast<std::size_t>(height) + 1 > row_capacity_) {
+        row_capacity_ = std::max<std::size_t>(height + 1, 2 * row_capacity_);
+        rows_ = storage("abcd fragment list rows", row_capacity_ * sizeof(std::uint32_t));
+    }
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
+                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+
+    // Pass one: count.
+    GLuint program = raster_.begin_pass(SurfaceTarget::ListCount, slope_aware);
+    glProgramUniform1i(program, uniform(program, "u_width"), width);
+    raster_.draw();
+
+    // The prefix sum, while the CPU reads the totals.
+    const GLuint offsets = offsets_program_.id();
+    glProgramUniform1i(offsets, uniform(offsets, "u_width"), width);
+    glProgramUniform1i(offsets, uniform(offsets, "u_height"), height);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glUseProgram(offsets);
+    glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
+    glDispatchCompute(static_cast<GLuint>((height + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+
+    SurfaceReport report;
+    report.passes = 1;
+    report.needed_passes = 2;
+    const std::vector<gpu::Totals> totals = raster_.read_totals();
+    report.cells.resize(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        report.cells[c].max_count = totals[c].max_count;
+        report.cells[c].fragments = totals[c].fragments;
+        report.max_count = std::max(report.max_count, totals[c].max_count);
+        report.fragments += totals[c].fragments;
+    }
+    // The list index is a 32-bit uint on the GPU.
+    const std::uint64_t most = std::min<std::uint64_t>(max_fragments, std::numeric_limits<std::uint32_t>::max());
+    const bool short_of_memory = report.fragments > most;
+    if (short_of_memory && stop_if_short) {
+        raster_.end_passes();
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        check_errors("fragment list count pass");
+        return report;
+    }
+    held_ = std::min(report.fragments, most);
+    if (held_ > fragment_capacity_) {
+        fragment_capacity_ = std::min<std::uint64_t>(std::bit_ceil(held_), most);
+        fragments_ = storage("abcd fragment lists", fragment_capacity_ * gpu::kFragmentBytes);
+    }
+
+    // Pass two: scatter.
+    program = raster_.begin_pass(SurfaceTarget::ListScatter, slope_aware);
+    glProgramUniform1i(program, uniform(program, "u_width"), width);
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(held_));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
+    raster_.draw();
+    raster_.end_passes();
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    check_errors("fragment list passes");
+    report.passes = 2;
+
+    report.captured = report.fragments;
+    for (auto& cell : report.cells) cell.captured = cell.fragments;
+    if (short_of_memory) {
+        // Rare path (a memory bound was reached): count what was lost, per cell.
+        const auto counts = read_counts();
+        report.captured = 0;
+        std::uint64_t first = 0;
+        for (std::size_t c = 0; c < cells.size(); ++c) report.cells[c].captured = 0;
+        // Pixels of a cell are contiguous within rows only: walk the A-buffer
+        // in list order and attribute each pixel to the cell holding it.
+        std::vector<int> owner(pixels, -1);
+        for (std::size_t c = 0; c < cells.size(); ++c)
+            for (int y = cells[c].y; y < cells[c].y + cells[c].view.height; ++y)
+                for (int x = cells[c].x; x < cells[c].x + cells[c].view.width; ++x)
+                    owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(c);
+        for (std::size_t p = 0; p < pixels; ++p) {
+            const std::uint64_t n = counts[p];
+            const std::uint64_t kept = first >= held_ ? 0 : std::min(n, held_ - first);
+            first += n;
+            if (owner[p] < 0 || n == 0) continue;
+            SurfaceReport::CellReport& out = report.cells[static_cast<std::size_t>(owner[p])];
+            out.captured += kept;
+            out.overflowed_pixels += kept < n ? 1 : 0;
+        }
+        for (const auto& cell : report.cells) {
+            report.captured += cell.captured;
+            report.overflowed_pixels += cell.overflowed_pixels;
+        }
+    }
+    return report;
+}
+
+FragmentSource FragmentLists::bind_for_reading() const
+{
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
+    return {true, width_, height_, 1, static_cast<std::uint32_t>(held_)};
+}
+
+std::vector<std::uint32_t> FragmentLists::read_counts() const
+{
+    std::vector<std::uint32_t> counts(static_cast<std::size_t>(width_) * height_);
+    glGetNamedBufferSubData(counts_.id(), 0, static_cast<GLsizeiptr>(counts.size() * sizeof(std::uint32_t)),
+                            counts.data());
+    check_errors("reading fragment list counts");
+    return counts;
+}
+
+std::vector<std::vector<Fragment>> FragmentLists::read_fragments() const
+{
+    const auto counts = read_counts();
+    std::vector<std::uint32_t> heads(counts.size()), rows(static_cast<std::size_t>(height_) + 1);
+    glGetNamedBufferSubData(heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
+                            heads.data());
+    glGetNamedBufferSubData(rows_.id(), 0, static_cast<GLsizeiptr>(rows.size() * sizeof(std::uint32_t)), rows.data());
+    std::vector<glm::uvec4> raw(held_);
+    if (held_ > 0)
+        glGetNamedBufferSubData(fragments_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
+    check_errors("reading fragment lists");
+    std::vector<std::vector<Fragment>> pixels(counts.size());
+    for (std::size_t p = 0; p < counts.size(); ++p) {
+        const std::size_t y = p / static_cast<std::size_t>(width_);
+        // After the scatter pass a head is its pixel's end within the row.
+        const std::uint64_t first = std::uint64_t(rows[y]) + heads[p] - counts[p];
+        for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f)
+            pixels[p].push_back({raw[f].x, std::bit_cast<float>(raw[f].y), std::bit_cast<float>(raw[f].z), raw[f].w});
+    }
+    return pixels;
+}
+
+} // namespace abcd::detail

@@ -1,0 +1,51 @@
+// The C++ side of glsl/layout.glsl: the std430 structs and binding points the
+// library shares with its shaders. Change both together; the asserts catch a
+// size or offset that drifted.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace abcd::detail::gpu {
+
+// Shader storage binding points (layout.glsl's BINDING_*).
+enum Binding : unsigned {
+    kTotals = 0,
+    kVertices = 2,
+    kTriangles = 3,
+    kDrawn = 4,
+    kIndices = 5,
+    kCells = 6,
+    kPairings = 7,
+    kListCounts = 8,
+    kListHeads = 9,
+    kListRows = 10,
+    kListFragments = 11,
+    kPcs = 12,
+};
+
+struct Cell {
+    std::int32_t x, y, width, height;
+    float depth, pad;
+};
+static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
+
+struct Totals {
+    std::uint32_t max_count, fragments;
+};
+static_assert(sizeof(Totals) == 8);
+
+struct Pairing {
+    float eps;
+    std::int32_t self_offset;
+};
+static_assert(sizeof(Pairing) == 8);
+
+// std430 Triangle: vec2 corner[3], vec2 p[3], vec4 plane (16-aligned, at 48),
+// vec2 range, uint id, uint cell; written and read by shaders only.
+constexpr std::size_t kTriangleBytes = 80;
+
+// One fragment: ID, depth lo and hi bits, cell (a uvec4).
+constexpr std::size_t kFragmentBytes = 16;
+
+} // namespace abcd::detail::gpu

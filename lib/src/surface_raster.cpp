@@ -1,0 +1,128 @@
+#include "surface_raster.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <string>
+
+#include "abcd/error.hpp"
+
+namespace abcd::detail {
+
+SurfaceRaster::SurfaceRaster()
+{
+    GLint dims[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+    max_viewport_ = std::min(dims[0], dims[1]);
+    empty_array_ = make_vertex_array("abcd attribute-less draws");
+    check_errors("surface raster set-up");
+}
+
+void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
+                            std::span<const SurfaceVertex> vertices, bool conservative)
+{
+    assert(vertices.size() % 3 == 0);
+    assert(!cells.empty());
+    const int guard_limit = (max_viewport_ - 6) / 3;
+    if (width > guard_limit || height > guard_limit)
+        throw Error("A-buffer of " + std::to_string(width) + "x" + std::to_string(height) +
+                    " exceeds this GPU's guard band (GL_MAX_VIEWPORT_DIMS " + std::to_string(max_viewport_) +
+                    " allows " + std::to_string(guard_limit) + ")");
+    width_ = width;
+    height_ = height;
+    guard_ = (max_viewport_ - std::max(width_, height_)) / 2;
+    conservative_ = conservative;
+    triangles_ = vertices.size() / 3;
+    cells_in_use_ = cells.size();
+
+    if (triangles_ > triangle_capacity_) {
+        triangle_capacity_ = std::max(triangles_, 2 * triangle_capacity_);
+        vertices_ = make_buffer("abcd surface vertices");
+        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(SurfaceVertex)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+        triangles_buffer_ = make_buffer("abcd triangle setup");
+        glNamedBufferStorage(triangles_buffer_.id(),
+                             static_cast<GLsizeiptr>(triangle_capacity_ * gpu::kTriangleBytes), nullptr, 0);
+    }
+    if (cells.size() > cell_capacity_) {
+        cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
+        cells_ = make_buffer("abcd A-buffer cells");
+        glNamedBufferStorage(cells_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(gpu::Cell)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+        totals_ = make_buffer("abcd fragment totals per cell");
+        glNamedBufferStorage(totals_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(gpu::Totals)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+    }
+    std::vector<gpu::Cell> gpu_cells;
+    gpu_cells.reserve(cells.size());
+    for (const Cell& c : cells) {
+        assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
+        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth), 0.0f});
+    }
+    glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
+                         gpu_cells.data());
+    if (!vertices.empty())
+        glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(cells.size() * sizeof(gpu::Totals)),
+                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+
+    const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"},
+                                       "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0)).id();
+    // The guard band: where the viewport ends, in A-buffer pixels.
+    const float band_lo = static_cast<float>(1 - guard_);
+    glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles_));
+    glProgramUniform2f(setup, uniform(setup, "u_band_lo"), band_lo, band_lo);
+    glProgramUniform2f(setup, uniform(setup, "u_band_hi"), static_cast<float>(width_ + guard_ - 1),
+                       static_cast<float>(height_ + guard_ - 1));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVertices, vertices_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
+    glUseProgram(setup);
+    glDispatchCompute(static_cast<GLuint>((triangles_ + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
+{
+    const std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) +
+                                "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) +
+                                "\n#define TARGET " + std::to_string(static_cast<int>(target)) +
+                                "\n#define CULLED " + std::to_string(target == SurfaceTarget::Route ? 1 : 0);
+    const GLuint program = programs_.get("abcd surface", {"surface.vert", "surface.frag"}, defines).id();
+    // GL's clipper splits triangles that cross the view volume into fans whose
+    // inner edges split pixels; a viewport far larger than the A-buffer keeps
+    // the x/y clip planes away, the scissor cuts at its edge and the fragment
+    // shader at each cell's.
+    glViewport(-guard_, -guard_, width_ + 2 * guard_, height_ + 2 * guard_);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, 0, width_, height_);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glProgramUniform2f(program, uniform(program, "u_viewport_origin"), static_cast<float>(-guard_),
+                       static_cast<float>(-guard_));
+    glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard_),
+                       static_cast<float>(height_ + 2 * guard_));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
+    glBindVertexArray(empty_array_.id());
+    glUseProgram(program);
+    return program;
+}
+
+void SurfaceRaster::draw() const { glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(3 * triangles_)); }
+
+void SurfaceRaster::end_passes() const { glDisable(GL_SCISSOR_TEST); }
+
+std::vector<gpu::Totals> SurfaceRaster::read_totals() const
+{
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<gpu::Totals> totals(cells_in_use_);
+    glGetNamedBufferSubData(totals_.id(), 0, static_cast<GLsizeiptr>(totals.size() * sizeof(gpu::Totals)),
+                            totals.data());
+    return totals;
+}
+
+} // namespace abcd::detail

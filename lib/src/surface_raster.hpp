@@ -1,0 +1,107 @@
+// Surface buffering's shared half (the paper's section 4.2): what both
+// A-buffers do the same way, so that they capture the same fragments. The
+// cells and triangles are uploaded and every triangle prepared once a render
+// (surface_setup.comp: enlarged to whole pixels, with its plane and range);
+// each pass then draws them all with one program specialised at link time,
+// under a viewport far larger than the A-buffer (the guard band), so that
+// GL's clipper never splits a triangle.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gl.hpp"
+#include "gpu_layout.hpp"
+#include "view.hpp"
+
+namespace abcd::detail {
+
+/// Where one view lies in the A-buffer: its corner pixel; its size and
+/// depth are the view's.
+struct Cell {
+    int x = 0, y = 0;
+    View view;
+};
+
+/// One captured fragment: triangle ID (with object bit), its depth interval
+/// [lo, hi] (lo == hi without the slope-aware widening) and its cell.
+struct Fragment {
+    std::uint32_t id;
+    float lo, hi;
+    std::uint32_t cell;
+};
+
+/// What one render of either A-buffer received.
+struct SurfaceReport {
+    struct CellReport {
+        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
+        std::uint64_t fragments = 0;
+        std::uint64_t captured = 0;       ///< of those, held in the A-buffer
+        std::uint64_t overflowed_pixels = 0;
+    };
+    int passes = 0;                       ///< geometry passes drawn (fragment lists: 2)
+    int needed_passes = 0;                ///< what capturing every fragment needed (> passes: overflow)
+    std::uint32_t max_count = 0;          ///< deepest pixel's fragment count
+    std::uint64_t fragments = 0;          ///< all fragments in the A-buffer
+    std::uint64_t captured = 0;           ///< fragments held
+    std::uint64_t overflowed_pixels = 0;  ///< pixels that lost fragments
+    std::vector<CellReport> cells;        ///< per cell, in the order given
+};
+
+/// What a PCS reduction needs to read an A-buffer's fragments
+/// (abuffer_read.glsl), once the A-buffer has bound its storage.
+struct FragmentSource {
+    bool lists = false;           ///< fragment lists, else stencil-routed layers
+    int width = 0, height = 0;
+    int samples = 1;              ///< stencil routing's K
+    std::uint32_t capacity = 0;   ///< stencil: fragments a pixel holds; lists: fragments the buffer holds
+};
+
+/// Where a pass sends the fragments it keeps (surface.frag's TARGET).
+enum class SurfaceTarget {
+    Route = 0,        ///< stencil routing: the routed sample
+    RouteCount = 1,   ///< stencil routing's pass 0: that, and counted per pixel
+    ListCount = 2,    ///< fragment lists: counted per pixel only
+    ListScatter = 3,  ///< fragment lists: into the pixel's list
+};
+
+class SurfaceRaster {
+public:
+    SurfaceRaster();
+
+    /// Uploads `cells` (non-overlapping, inside width x height) and
+    /// `vertices` (three a triangle, each tagged with its cell), clears the
+    /// per-cell totals and prepares every triangle. Throws abcd::Error if the
+    /// A-buffer is too large for the guard band.
+    void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
+                 bool conservative);
+
+    /// The pass state on the bound draw framebuffer (guard-band viewport,
+    /// scissor to the A-buffer, no depth test, culling or blending) and the
+    /// pass program for `target`, left in use for the caller's uniforms.
+    GLuint begin_pass(SurfaceTarget target, bool slope_aware);
+    /// Draws every prepared triangle.
+    void draw() const;
+    /// Undoes begin_pass's scissor.
+    void end_passes() const;
+
+    /// Per cell: deepest count and fragments, as the counting pass left them.
+    std::vector<gpu::Totals> read_totals() const;
+
+    std::size_t triangles() const { return triangles_; }
+    GLuint triangle_buffer() const { return triangles_buffer_.id(); }
+    GLuint cell_buffer() const { return cells_.id(); }
+
+private:
+    ProgramCache programs_;
+    int max_viewport_ = 0;
+    int width_ = 0, height_ = 0, guard_ = 0;
+    bool conservative_ = false;
+    std::size_t triangles_ = 0, cells_in_use_ = 0;
+    std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
+    Buffer vertices_, triangles_buffer_, cells_, totals_;
+    VertexArray empty_array_;
+};
+
+} // namespace abcd::detail
