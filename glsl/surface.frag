@@ -12,7 +12,8 @@
 // SLOPE_AWARE 0/1; TARGET, where a kept fragment goes:
 //   TARGET_ROUTE: the stencil-routed sample (the colour output);
 //   TARGET_ROUTE_COUNT: that, and counted per pixel (stencil routing's pass 0);
-//   TARGET_LIST_COUNT: counted only (fragment lists' first pass);
+//   TARGET_LIST_COUNT: counted per pixel only (fragment lists' first pass);
+// (cell_totals.comp then sums the counts per cell);
 //   TARGET_LIST_SCATTER: written into its pixel's list (their second pass).
 // No early fragment tests and no sample shading: a discarded fragment must
 // leave every stencil as it was.
@@ -31,7 +32,6 @@ flat in vec4 v_plane;            // depth gradient (xy), depth at v_p0 (z), edge
 flat in vec2 v_range;
 
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
-layout(std430, binding = BINDING_TOTALS) buffer CellTotals { Totals totals[]; }; // per cell
 
 #if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
 layout(location = 0) out uvec4 o_fragment;
@@ -72,12 +72,6 @@ bool touches(vec2 c, float slack)
     return true;
 }
 
-void count(uint n)
-{
-    atomicMax(totals[v_cell].max_count, n);
-    atomicAdd(totals[v_cell].fragments, 1u);
-}
-
 void main()
 {
     const Cell cell = cells[v_cell];
@@ -109,7 +103,7 @@ void main()
     const uvec4 fragment = uvec4(v_id, floatBitsToUint(lo), floatBitsToUint(hi), v_cell);
 
 #if TARGET == TARGET_ROUTE_COUNT
-    count(imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u) + 1u);
+    imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u);
 #endif
 #if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
     o_fragment = fragment;
@@ -117,7 +111,7 @@ void main()
     const ivec2 pixel = ivec2(gl_FragCoord.xy);
     const uint i = uint(pixel.y) * uint(u_width) + uint(pixel.x);
 #if TARGET == TARGET_LIST_COUNT
-    count(atomicAdd(list_counts[i], 1u) + 1u);
+    atomicAdd(list_counts[i], 1u);
 #else
     const uint slot = list_rows[pixel.y] + atomicAdd(list_heads[i], 1u);
     if (slot < u_capacity) list_fragments[slot] = fragment;

@@ -187,7 +187,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     draw_pass(0);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    const std::vector<gpu::Totals> totals = raster_.read_totals();
+    const std::vector<gpu::Totals> totals = raster_.total_cells(false, counts_.id());
     report.cells.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
         report.cells[c].max_count = totals[c].max_count;

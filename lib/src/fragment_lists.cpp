@@ -26,15 +26,8 @@ Buffer storage(std::string_view label, std::size_t bytes)
 FragmentLists::FragmentLists()
 {
     offsets_program_ = link_program("abcd fragment list offsets", {"list_offsets.comp"});
-    // No attachment: the passes write storage buffers only. The largest
-    // A-buffer side is bounded by the guard band, far below this size.
+    // No attachment: the passes write storage buffers only; render() sizes it.
     framebuffer_ = make_framebuffer("abcd fragment lists");
-    GLint most = 0;
-    glGetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &most);
-    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, most);
-    glGetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &most);
-    glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, most);
-    check_framebuffer(framebuffer_.id(), "abcd fragment lists");
     check_errors("fragment lists set-up");
 }
 
@@ -61,6 +54,15 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
+    // Exactly the A-buffer's size: llvmpipe bins and clears per tile of the
+    // framebuffer, scissor or not.
+    if (width != framebuffer_width_ || height != framebuffer_height_) {
+        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, width);
+        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, height);
+        check_framebuffer(framebuffer_.id(), "abcd fragment lists");
+        framebuffer_width_ = width;
+        framebuffer_height_ = height;
+    }
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
 
     // Pass one: count.
@@ -84,7 +86,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     SurfaceReport report;
     report.passes = 1;
     report.needed_passes = 2;
-    const std::vector<gpu::Totals> totals = raster_.read_totals();
+    const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
     report.cells.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
         report.cells[c].max_count = totals[c].max_count;

@@ -49,6 +49,7 @@ private:
     Buffer counts_, heads_, rows_, fragments_;
     std::size_t pixel_capacity_ = 0, row_capacity_ = 0, fragment_capacity_ = 0;
     int width_ = 0, height_ = 0;
+    int framebuffer_width_ = 0, framebuffer_height_ = 0;
     std::uint64_t held_ = 0;   ///< fragments the last render's buffer holds
 };
 

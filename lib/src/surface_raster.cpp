@@ -106,7 +106,6 @@ GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
                        static_cast<float>(height_ + 2 * guard_));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glBindVertexArray(empty_array_.id());
     glUseProgram(program);
     return program;
@@ -116,8 +115,21 @@ void SurfaceRaster::draw() const { glDrawArrays(GL_TRIANGLES, 0, static_cast<GLs
 
 void SurfaceRaster::end_passes() const { glDisable(GL_SCISSOR_TEST); }
 
-std::vector<gpu::Totals> SurfaceRaster::read_totals() const
+std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
 {
+    const GLuint program = programs_.get("abcd cell totals", {"cell_totals.comp"},
+                                         std::string("#define ABUFFER_LISTS ") + (lists ? "1" : "0")).id();
+    if (lists) {
+        glProgramUniform1i(program, uniform(program, "u_width"), width_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts);
+    } else {
+        glBindTextureUnit(1, counts);
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
+    glUseProgram(program);
+    glDispatchCompute(static_cast<GLuint>(cells_in_use_), 1, 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     std::vector<gpu::Totals> totals(cells_in_use_);
     glGetNamedBufferSubData(totals_.id(), 0, static_cast<GLsizeiptr>(totals.size() * sizeof(gpu::Totals)),

@@ -86,8 +86,10 @@ public:
     /// Undoes begin_pass's scissor.
     void end_passes() const;
 
-    /// Per cell: deepest count and fragments, as the counting pass left them.
-    std::vector<gpu::Totals> read_totals() const;
+    /// Per cell: deepest count and fragments, summed from the per-pixel
+    /// counts of the counting pass (the lists' buffer with `lists`, else
+    /// stencil routing's image, bound to texture unit 1 by this call).
+    std::vector<gpu::Totals> total_cells(bool lists, GLuint counts);
 
     std::size_t triangles() const { return triangles_; }
     GLuint triangle_buffer() const { return triangles_buffer_.id(); }
