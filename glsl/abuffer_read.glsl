@@ -4,13 +4,14 @@
 // ABUFFER_LISTS 1: the fragment lists (fragment_lists.cpp); 0: the
 // stencil-routed multisample layers (abuffer.cpp).
 uniform int u_width;            // A-buffer width in pixels
-uniform uint u_capacity;        // stencil: K * passes a pixel; lists: fragments the list buffer holds
+uniform uint u_capacity;        // stencil: K * passes a pixel; lists: fragments the lists hold
 
 #if ABUFFER_LISTS
 layout(std430, binding = BINDING_LIST_COUNTS) readonly buffer ListCounts { uint list_counts[]; };
 layout(std430, binding = BINDING_LIST_HEADS) readonly buffer ListHeads { uint list_heads[]; };
 layout(std430, binding = BINDING_LIST_ROWS) readonly buffer ListRows { uint list_rows[]; };
 layout(std430, binding = BINDING_LIST_FRAGMENTS) readonly buffer ListFragments { uvec4 list_fragments[]; };
+layout(std430, binding = BINDING_LIST_INDEX) readonly buffer ListIndex { uint list_index[]; };
 
 uint g_first;
 
@@ -18,13 +19,12 @@ uint open_pixel(ivec2 p)
 {
     const uint i = uint(p.y) * uint(u_width) + uint(p.x);
     const uint n = list_counts[i];
-    // After the scatter pass a pixel's head is the end of its run in the row.
-    g_first = list_rows[p.y] + list_heads[i] - n;
+    g_first = list_rows[p.y] + list_heads[i];
     // Past the buffer's end (a memory bound reached): only what fits.
     return g_first >= u_capacity ? 0u : min(n, u_capacity - g_first);
 }
 
-uvec4 fragment(uint f) { return list_fragments[g_first + f]; }
+uvec4 fragment(uint f) { return list_fragments[list_index[g_first + f]]; }
 #else
 layout(binding = 0) uniform usampler2DMSArray u_fragments;
 layout(binding = 1) uniform usampler2D u_counts;

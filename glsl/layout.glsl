@@ -11,10 +11,13 @@
 #define BINDING_CELLS 6         // Cell
 #define BINDING_PAIRINGS 7      // Pairing per cell
 #define BINDING_LIST_COUNTS 8   // fragment lists: fragments per pixel
-#define BINDING_LIST_HEADS 9    // fragment lists: per pixel, its start within the row, then its end
+#define BINDING_LIST_HEADS 9    // fragment lists: per pixel, its run's start within the row
 #define BINDING_LIST_ROWS 10    // fragment lists: each row's first slot; [height] is the total
-#define BINDING_LIST_FRAGMENTS 11 // fragment lists: the fragments, uvec4 each
+#define BINDING_LIST_FRAGMENTS 11 // fragment lists: the fragments as recorded, uvec4 each
 #define BINDING_PCS 12          // compute reduction: the PCS count, then uvec3 PCSs
+#define BINDING_LIST_PIXELS 13  // fragment lists: each recorded fragment's pixel and rank there (uvec2)
+#define BINDING_LIST_INDEX 14   // fragment lists: per slot of a pixel's run, the recorded fragment there
+#define BINDING_LIST_RECORDED 15 // fragment lists: fragments recorded (may pass the capacity)
 
 struct Vertex {
     float x, y, depth;   // pixels from the cell's corner, world depth from the ROI's near side

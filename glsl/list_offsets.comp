@@ -1,9 +1,8 @@
-// Fragment lists, between the count and scatter passes: the prefix sum that
-// turns every pixel's fragment count into where its fragments go. Step 1 (one
+// Fragment lists, after the recording pass: the prefix sum that turns every
+// pixel's fragment count into where its run of fragments goes. Step 1 (one
 // invocation a row): each pixel's start within its row, and each row's total.
 // Step 2 (one invocation): each row's first slot, and the total at [height].
-// A pixel's place is then list_rows[y] + list_heads[pixel], the scatter pass
-// advancing the head by one a fragment.
+// A pixel's run then starts at list_rows[y] + list_heads[pixel].
 #include "layout.glsl"
 
 layout(local_size_x = 64) in;

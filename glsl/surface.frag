@@ -12,15 +12,21 @@
 // SLOPE_AWARE 0/1; TARGET, where a kept fragment goes:
 //   TARGET_ROUTE: the stencil-routed sample (the colour output);
 //   TARGET_ROUTE_COUNT: that, and counted per pixel (stencil routing's pass 0);
-//   TARGET_LIST_COUNT: counted per pixel only (fragment lists' first pass);
-// (cell_totals.comp then sums the counts per cell);
-//   TARGET_LIST_SCATTER: written into its pixel's list (their second pass).
+//   TARGET_LIST_RECORD: counted per pixel and recorded in arrival order with
+//     its pixel and its rank there (fragment lists' one pass;
+//     list_bucket.comp then files each record at its rank in its pixel's run);
+//   TARGET_LIST_SCATTER: counted and written straight into its pixel's run
+//     (a second pass, only where the records did not all fit: the kept
+//     prefix is then that of the runs' order, the same on every run).
+// A pixel's rank is its counter before the fragment: on llvmpipe, where one
+// raster thread owns a pixel, that is primitive order, as in stencil routing.
+// cell_totals.comp sums the per-pixel counts per cell.
 // No early fragment tests and no sample shading: a discarded fragment must
 // leave every stencil as it was.
 #include "layout.glsl"
 #define TARGET_ROUTE 0
 #define TARGET_ROUTE_COUNT 1
-#define TARGET_LIST_COUNT 2
+#define TARGET_LIST_RECORD 2
 #define TARGET_LIST_SCATTER 3
 
 flat in uint v_id;
@@ -38,11 +44,14 @@ layout(location = 0) out uvec4 o_fragment;
 layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
 #else
 uniform int u_width;             // A-buffer width: pixel index = y * u_width + x
+uniform uint u_capacity;         // fragments the lists hold
 layout(std430, binding = BINDING_LIST_COUNTS) buffer ListCounts { uint list_counts[]; };
-layout(std430, binding = BINDING_LIST_HEADS) buffer ListHeads { uint list_heads[]; };
+layout(std430, binding = BINDING_LIST_HEADS) readonly buffer ListHeads { uint list_heads[]; };
 layout(std430, binding = BINDING_LIST_ROWS) readonly buffer ListRows { uint list_rows[]; };
 layout(std430, binding = BINDING_LIST_FRAGMENTS) writeonly buffer ListFragments { uvec4 list_fragments[]; };
-uniform uint u_capacity;         // fragments the list buffer holds
+layout(std430, binding = BINDING_LIST_PIXELS) writeonly buffer ListPixels { uvec2 list_pixels[]; };
+layout(std430, binding = BINDING_LIST_INDEX) writeonly buffer ListIndex { uint list_index[]; };
+layout(std430, binding = BINDING_LIST_RECORDED) buffer ListRecorded { uint list_recorded; };
 #endif
 
 // Signed distance in pixels of p from the edge a->b (positive inside a
@@ -110,11 +119,19 @@ void main()
 #else
     const ivec2 pixel = ivec2(gl_FragCoord.xy);
     const uint i = uint(pixel.y) * uint(u_width) + uint(pixel.x);
-#if TARGET == TARGET_LIST_COUNT
-    atomicAdd(list_counts[i], 1u);
+    const uint rank = atomicAdd(list_counts[i], 1u);
+#if TARGET == TARGET_LIST_RECORD
+    const uint k = atomicAdd(list_recorded, 1u);
+    if (k < u_capacity) {
+        list_fragments[k] = fragment;
+        list_pixels[k] = uvec2(i, rank);
+    }
 #else
-    const uint slot = list_rows[pixel.y] + atomicAdd(list_heads[i], 1u);
-    if (slot < u_capacity) list_fragments[slot] = fragment;
+    const uint slot = list_rows[pixel.y] + list_heads[i] + rank;
+    if (slot < u_capacity) {
+        list_fragments[slot] = fragment;
+        list_index[slot] = slot;
+    }
 #endif
 #endif
 }

@@ -310,14 +310,17 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
             INFO(resolution << " px, " << (conservative ? "conservative" : "fast") << ": pixels with fragments "
                             << check.covered << ", with a centre on an edge " << check.ambiguous << ", passes "
                             << check.passes);
-            CHECK(check.passes >= 2);  // stencil: the deepest pixel needs more than K; lists: always 2
+            // Stencil routing: the deepest pixel needs more than K; lists: one
+            // pass, or two where the first render outgrew the record buffer.
+            if (kind == ABufferKind::Stencil) CHECK(check.passes >= 2);
+            else CHECK(check.passes <= 2);
             CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
             CHECK(check.mismatched == 0);
         }
     }
 }
 
-TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take two passes at any depth",
+TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take one pass at any depth",
           "[abuffer]")
 {
     test::context();
@@ -340,7 +343,8 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
         const auto listed = lists.render(view, vertices, true, 63, conservative);
         INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_count);
         CHECK(routed.passes > 2);
-        CHECK(listed.passes == 2);
+        CHECK(listed.passes <= 2);  // one, and one more if the record buffer had to grow
+        CHECK(lists.render(view, vertices, true, 63, conservative).passes == 1);  // it has grown now
         CHECK(listed.fragments == routed.fragments);
         CHECK(listed.max_count == routed.max_count);
         CHECK(listed.captured == listed.fragments);

@@ -173,7 +173,7 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
         options.mode = Mode::Conservative;
         const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
         REQUIRE(full.stats.complete());
-        if (lists) REQUIRE(full.stats.passes == 2);
+        if (lists) REQUIRE(full.stats.passes <= 2);
         else REQUIRE(full.stats.passes > 2);
         CHECK(warnings.empty());
 
@@ -186,7 +186,7 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
             CHECK(result.stats.passes <= 2);
             CHECK(result.stats.fragments == full.stats.fragments);
             if (lists && limit == 0) {
-                // Two passes capture everything: the routing bound does not apply.
+                // The lists capture every fragment: the routing bound does not apply.
                 CHECK(result.stats.complete());
                 CHECK(result.pairs == full.pairs);
                 continue;

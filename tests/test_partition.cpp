@@ -189,8 +189,8 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
     if (options.abuffer == ABufferKind::Lists) {
         // Memory for at most three quarters of the frame's fragments: the first render
         // of all cells must split.
-        options.max_memory_mib = std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kFragmentBytes / mib));
-        REQUIRE(options.max_memory_mib * mib < double(one.stats.fragments) * gpu::kFragmentBytes);
+        options.max_memory_mib = std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kListFragmentBytes / mib));
+        REQUIRE(options.max_memory_mib * mib < double(one.stats.fragments) * gpu::kListFragmentBytes);
     } else {
         // Memory for the layers of one 128 x 128 sheet but not of more: the
         // first render of all cells (each 64 x 64 at most) must split.

@@ -108,9 +108,10 @@ TEST_CASE("stability: depth complexity above three times K", "[stability]")
     const Pose tilt = turn(80.0, {1, 0, 0}, {0.0, 0.0, 0.5});
     const auto out = run("depth complexity > 3K (crossed sheet stacks)", a, Pose(1.0), b, tilt);
     CHECK(out.conservative_result.stats.max_depth_complexity > 3u * static_cast<unsigned>(out.conservative_result.stats.samples));
-    // Stencil routing needs a pass per K fragments of the deepest pixel; lists two.
+    // Stencil routing needs a pass per K fragments of the deepest pixel;
+    // lists one, and one more where the record buffer had to grow.
     if (test::options().abuffer == ABufferKind::Stencil) CHECK(out.conservative_result.stats.passes > 3);
-    else CHECK(out.conservative_result.stats.passes == 2);
+    else CHECK(out.conservative_result.stats.passes <= 2);
 }
 
 TEST_CASE("stability: deep interpenetration", "[stability]")

@@ -21,14 +21,30 @@ Buffer storage(std::string_view label, std::size_t bytes)
     return buffer;
 }
 
+// Records the first render makes room for: what a query of this many
+// triangles usually needs (the bunny pair: 5 to 14 fragments a triangle),
+// so that few first renders draw twice.
+constexpr std::uint64_t kFragmentsPerTriangle = 16;
+
 } // namespace
 
 FragmentLists::FragmentLists()
 {
     offsets_program_ = link_program("abcd fragment list offsets", {"list_offsets.comp"});
+    bucket_program_ = link_program("abcd fragment list buckets", {"list_bucket.comp"});
     // No attachment: the passes write storage buffers only; render() sizes it.
     framebuffer_ = make_framebuffer("abcd fragment lists");
+    recorded_ = storage("abcd fragments recorded", sizeof(std::uint32_t));
     check_errors("fragment lists set-up");
+}
+
+void FragmentLists::reserve(std::uint64_t fragments)
+{
+    if (fragments <= capacity_) return;
+    capacity_ = fragments;
+    fragments_ = storage("abcd fragment list records", capacity_ * gpu::kFragmentBytes);
+    pixels_of_ = storage("abcd fragment list record pixels", capacity_ * 2 * sizeof(std::uint32_t));
+    index_ = storage("abcd fragment list runs", capacity_ * sizeof(std::uint32_t));
 }
 
 SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int height,
@@ -48,12 +64,12 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         row_capacity_ = std::max<std::size_t>(height + 1, 2 * row_capacity_);
         rows_ = storage("abcd fragment list rows", row_capacity_ * sizeof(std::uint32_t));
     }
-    const GLuint zero = 0;
-    glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
-                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
+    // The list index is a 32-bit uint on the GPU.
+    const std::uint64_t most = std::min<std::uint64_t>(max_fragments, std::numeric_limits<std::uint32_t>::max());
+    // Storage a larger bound of an earlier query left is given back first.
+    if (capacity_ > most) capacity_ = 0;
+    reserve(std::min(most, std::max<std::uint64_t>(kFragmentsPerTriangle * raster_.triangles(), 1024)));
+
     // Exactly the A-buffer's size: llvmpipe bins and clears per tile of the
     // framebuffer, scissor or not.
     if (width != framebuffer_width_ || height != framebuffer_height_) {
@@ -63,79 +79,106 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         framebuffer_width_ = width;
         framebuffer_height_ = height;
     }
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-
-    // Pass one: count.
-    GLuint program = raster_.begin_pass(SurfaceTarget::ListCount, slope_aware);
-    glProgramUniform1i(program, uniform(program, "u_width"), width);
-    raster_.draw();
-
-    // The prefix sum, while the CPU reads the totals.
-    const GLuint offsets = offsets_program_.id();
-    glProgramUniform1i(offsets, uniform(offsets, "u_width"), width);
-    glProgramUniform1i(offsets, uniform(offsets, "u_height"), height);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    glUseProgram(offsets);
-    glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
-    glDispatchCompute(static_cast<GLuint>((height + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
-    glDispatchCompute(1, 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 
     SurfaceReport report;
-    report.passes = 1;
-    report.needed_passes = 2;
-    const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
-    report.cells.resize(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-        report.cells[c].max_count = totals[c].max_count;
-        report.cells[c].fragments = totals[c].fragments;
-        report.max_count = std::max(report.max_count, totals[c].max_count);
-        report.fragments += totals[c].fragments;
-    }
-    // The list index is a 32-bit uint on the GPU.
-    const std::uint64_t most = std::min<std::uint64_t>(max_fragments, std::numeric_limits<std::uint32_t>::max());
-    const bool short_of_memory = report.fragments > most;
-    if (short_of_memory && stop_if_short) {
+    const GLuint zero = 0;
+    auto bind = [&] {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListPixels, pixels_of_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRecorded, recorded_.id());
+    };
+    auto draw = [&](SurfaceTarget target) {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+        const GLuint program = raster_.begin_pass(target, slope_aware);
+        glProgramUniform1i(program, uniform(program, "u_width"), width);
+        glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(capacity_));
+        raster_.draw();
         raster_.end_passes();
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-        check_errors("fragment list count pass");
+        ++report.passes;
+    };
+    // The recording pass: every fragment counted in its pixel and recorded
+    // in arrival order; then each cell's totals and the prefix sum of the
+    // counts. Drawn again only when the records did not fit and more memory
+    // may be had.
+    for (;;) {
+        glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
+                                  GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER,
+                                  GL_UNSIGNED_INT, &zero);
+        bind();
+        draw(SurfaceTarget::ListRecord);
+
+        const GLuint offsets = offsets_program_.id();
+        glProgramUniform1i(offsets, uniform(offsets, "u_width"), width);
+        glProgramUniform1i(offsets, uniform(offsets, "u_height"), height);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glUseProgram(offsets);
+        glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
+        glDispatchCompute(static_cast<GLuint>((height + 63) / 64), 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
+        glDispatchCompute(1, 1, 1);
+
+        const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
+        report.cells.assign(cells.size(), {});
+        report.max_count = 0;
+        report.fragments = 0;
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+            report.cells[c].max_count = totals[c].max_count;
+            report.cells[c].fragments = totals[c].fragments;
+            report.max_count = std::max(report.max_count, totals[c].max_count);
+            report.fragments += totals[c].fragments;
+        }
+        if (report.fragments <= capacity_ || capacity_ >= most) break;
+        reserve(std::min<std::uint64_t>(std::bit_ceil(report.fragments), most));
+    }
+    report.needed_passes = report.passes;
+    const bool short_of_memory = report.fragments > capacity_;
+    if (short_of_memory && stop_if_short) {
+        check_errors("fragment list recording pass");
         return report;
     }
-    held_ = std::min(report.fragments, most);
-    if (held_ > fragment_capacity_) {
-        fragment_capacity_ = std::min<std::uint64_t>(std::bit_ceil(held_), most);
-        fragments_ = storage("abcd fragment lists", fragment_capacity_ * gpu::kFragmentBytes);
+    bind();
+    if (!short_of_memory) {
+        // Every record into its pixel's run.
+        const GLuint bucket = bucket_program_.id();
+        glProgramUniform1i(bucket, uniform(bucket, "u_width"), width);
+        glProgramUniform1ui(bucket, uniform(bucket, "u_records"), static_cast<GLuint>(report.fragments));
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glUseProgram(bucket);
+        glDispatchCompute(static_cast<GLuint>(std::clamp<std::uint64_t>((report.fragments + 63) / 64, 1, 4096)), 1, 1);
+    } else {
+        // The records hold an arbitrary subset (the GPU's arrival order):
+        // count and draw again, straight into the runs, so that the kept
+        // prefix is the runs' own, the same on every run.
+        glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
+                                  GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        draw(SurfaceTarget::ListScatter);
+        report.needed_passes = report.passes + 1;
     }
-
-    // Pass two: scatter.
-    program = raster_.begin_pass(SurfaceTarget::ListScatter, slope_aware);
-    glProgramUniform1i(program, uniform(program, "u_width"), width);
-    glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(held_));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
-    raster_.draw();
-    raster_.end_passes();
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     check_errors("fragment list passes");
-    report.passes = 2;
+    held_ = std::min<std::uint64_t>(report.fragments, capacity_);
 
     report.captured = report.fragments;
     for (auto& cell : report.cells) cell.captured = cell.fragments;
     if (short_of_memory) {
-        // Rare path (a memory bound was reached): count what was lost, per cell.
+        // Rare path (a memory bound was reached): count what was lost, per
+        // cell, walking the pixels in the runs' order (row-major).
         const auto counts = read_counts();
-        report.captured = 0;
-        std::uint64_t first = 0;
-        for (std::size_t c = 0; c < cells.size(); ++c) report.cells[c].captured = 0;
-        // Pixels of a cell are contiguous within rows only: walk the A-buffer
-        // in list order and attribute each pixel to the cell holding it.
         std::vector<int> owner(pixels, -1);
         for (std::size_t c = 0; c < cells.size(); ++c)
             for (int y = cells[c].y; y < cells[c].y + cells[c].view.height; ++y)
                 for (int x = cells[c].x; x < cells[c].x + cells[c].view.width; ++x)
                     owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(c);
+        for (auto& cell : report.cells) cell.captured = 0;
+        std::uint64_t first = 0;
         for (std::size_t p = 0; p < pixels; ++p) {
             const std::uint64_t n = counts[p];
             const std::uint64_t kept = first >= held_ ? 0 : std::min(n, held_ - first);
@@ -145,6 +188,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
             out.captured += kept;
             out.overflowed_pixels += kept < n ? 1 : 0;
         }
+        report.captured = 0;
         for (const auto& cell : report.cells) {
             report.captured += cell.captured;
             report.overflowed_pixels += cell.overflowed_pixels;
@@ -159,6 +203,7 @@ FragmentSource FragmentLists::bind_for_reading() const
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
     return {true, width_, height_, 1, static_cast<std::uint32_t>(held_)};
 }
 
@@ -174,21 +219,24 @@ std::vector<std::uint32_t> FragmentLists::read_counts() const
 std::vector<std::vector<Fragment>> FragmentLists::read_fragments() const
 {
     const auto counts = read_counts();
-    std::vector<std::uint32_t> heads(counts.size()), rows(static_cast<std::size_t>(height_) + 1);
+    std::vector<std::uint32_t> heads(counts.size()), rows(static_cast<std::size_t>(height_) + 1), index(held_);
     glGetNamedBufferSubData(heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
                             heads.data());
     glGetNamedBufferSubData(rows_.id(), 0, static_cast<GLsizeiptr>(rows.size() * sizeof(std::uint32_t)), rows.data());
     std::vector<glm::uvec4> raw(held_);
-    if (held_ > 0)
+    if (held_ > 0) {
         glGetNamedBufferSubData(fragments_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
+        glGetNamedBufferSubData(index_.id(), 0, static_cast<GLsizeiptr>(held_ * sizeof(std::uint32_t)), index.data());
+    }
     check_errors("reading fragment lists");
     std::vector<std::vector<Fragment>> pixels(counts.size());
     for (std::size_t p = 0; p < counts.size(); ++p) {
         const std::size_t y = p / static_cast<std::size_t>(width_);
-        // After the scatter pass a head is its pixel's end within the row.
-        const std::uint64_t first = std::uint64_t(rows[y]) + heads[p] - counts[p];
-        for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f)
-            pixels[p].push_back({raw[f].x, std::bit_cast<float>(raw[f].y), std::bit_cast<float>(raw[f].z), raw[f].w});
+        const std::uint64_t first = std::uint64_t(rows[y]) + heads[p];
+        for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f) {
+            const glm::uvec4& s = raw[index[f]];
+            pixels[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
+        }
     }
     return pixels;
 }

@@ -1,11 +1,12 @@
 // Surface buffering into fragment lists, the second A-buffer beside stencil
-// routing: pass one counts every pixel's fragments, a prefix sum
-// (list_offsets.comp) turns the counts into where each pixel's run begins,
-// and pass two writes each fragment into its pixel's run. Every fragment is
-// captured in two passes, whatever the depth complexity, where stencil
-// routing needs one pass per K fragments of the deepest pixel. The passes
-// keep and shape fragments exactly as stencil routing's do (surface.frag), so
-// both hold the same fragments; only their order within a pixel may differ.
+// routing: one pass counts every pixel's fragments and records each with its
+// pixel and its rank there, a prefix sum (list_offsets.comp) turns the
+// counts into where each pixel's run begins, and a compute pass
+// (list_bucket.comp) files each record at its rank in its pixel's run. Every fragment is captured in one
+// pass, whatever the depth complexity, where stencil routing needs one pass
+// per K fragments of the deepest pixel. The pass keeps and shapes fragments
+// exactly as stencil routing's do (surface.frag), and each pixel's run is
+// in primitive order, so both hold the same fragments in the same order.
 #pragma once
 
 #include <cstdint>
@@ -24,10 +25,12 @@ public:
     /// Renders `vertices` (triangles, each in its vertices' cell) into a
     /// width x height A-buffer holding `cells` (non-overlapping). At most
     /// `max_fragments` are kept (the memory bound): with `stop_if_short`
-    /// the render ends after the count pass when they do not all fit
-    /// (report.captured 0, report.passes 1), so that the caller can split
-    /// the cells; otherwise the first max_fragments in list order are kept
-    /// and every pixel that lost some is counted in overflowed_pixels.
+    /// the render ends after the recording pass when they do not all fit
+    /// (report.captured 0), so that the caller can split the cells;
+    /// otherwise a second pass keeps the first max_fragments in the runs'
+    /// order (row-major pixels) and every pixel that lost some is counted
+    /// in overflowed_pixels. The record buffer keeps its size between
+    /// renders; a render that outgrows it draws again into a larger one.
     SurfaceReport render(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                          bool slope_aware, bool conservative, std::uint64_t max_fragments, bool stop_if_short);
 
@@ -43,11 +46,15 @@ public:
     std::vector<std::uint32_t> read_counts() const;
 
 private:
+    void reserve(std::uint64_t fragments);
+
     SurfaceRaster raster_;
-    Program offsets_program_;
+    Program offsets_program_, bucket_program_;
     Framebuffer framebuffer_;
-    Buffer counts_, heads_, rows_, fragments_;
-    std::size_t pixel_capacity_ = 0, row_capacity_ = 0, fragment_capacity_ = 0;
+    Buffer counts_, heads_, rows_, recorded_;
+    Buffer fragments_, pixels_of_, index_;  ///< per record: fragment, (pixel, rank); per run slot: the record
+    std::size_t pixel_capacity_ = 0, row_capacity_ = 0;
+    std::uint64_t capacity_ = 0;            ///< records the buffers hold
     int width_ = 0, height_ = 0;
     int framebuffer_width_ = 0, framebuffer_height_ = 0;
     std::uint64_t held_ = 0;   ///< fragments the last render's buffer holds

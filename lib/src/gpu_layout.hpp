@@ -22,6 +22,9 @@ enum Binding : unsigned {
     kListRows = 10,
     kListFragments = 11,
     kPcs = 12,
+    kListPixels = 13,
+    kListIndex = 14,
+    kListRecorded = 15,
 };
 
 struct Cell {
@@ -47,5 +50,8 @@ constexpr std::size_t kTriangleBytes = 80;
 
 // One fragment: ID, depth lo and hi bits, cell (a uvec4).
 constexpr std::size_t kFragmentBytes = 16;
+// What fragment lists hold per fragment: the fragment, its pixel and rank
+// there, and its place in the pixel's run.
+constexpr std::size_t kListFragmentBytes = kFragmentBytes + 3 * sizeof(std::uint32_t);
 
 } // namespace abcd::detail::gpu

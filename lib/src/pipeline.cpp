@@ -206,7 +206,7 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         // The memory bound holds the per-pixel heads and counts and the fragments.
         const double per_pixel = 2.0 * sizeof(std::uint32_t);
         const double room = std::max(0.0, memory - double(width) * height * per_pixel);
-        const auto most = static_cast<std::uint64_t>(room / gpu::kFragmentBytes);
+        const auto most = static_cast<std::uint64_t>(room / gpu::kListFragmentBytes);
         surface = lists_.render(placed, width, height, vertices_, options.slope_aware, conservative, most,
                                 cells.size() > 1);
         short_of_memory = surface.fragments > most && cells.size() > 1;

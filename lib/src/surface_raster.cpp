@@ -62,9 +62,6 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
                          gpu_cells.data());
     if (!vertices.empty())
         glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
-    const GLuint zero = 0;
-    glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(cells.size() * sizeof(gpu::Totals)),
-                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 
     const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"},
                                        "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0)).id();
@@ -77,7 +74,6 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVertices, vertices_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glUseProgram(setup);
     glDispatchCompute(static_cast<GLuint>((triangles_ + 63) / 64), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -125,6 +121,10 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
     } else {
         glBindTextureUnit(1, counts);
     }
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0,
+                              static_cast<GLsizeiptr>(cells_in_use_ * sizeof(gpu::Totals)), GL_RED_INTEGER,
+                              GL_UNSIGNED_INT, &zero);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);

@@ -62,8 +62,8 @@ struct FragmentSource {
 enum class SurfaceTarget {
     Route = 0,        ///< stencil routing: the routed sample
     RouteCount = 1,   ///< stencil routing's pass 0: that, and counted per pixel
-    ListCount = 2,    ///< fragment lists: counted per pixel only
-    ListScatter = 3,  ///< fragment lists: into the pixel's list
+    ListRecord = 2,   ///< fragment lists: counted per pixel and recorded in arrival order
+    ListScatter = 3,  ///< fragment lists: straight into the pixel's run
 };
 
 class SurfaceRaster {
@@ -71,8 +71,8 @@ public:
     SurfaceRaster();
 
     /// Uploads `cells` (non-overlapping, inside width x height) and
-    /// `vertices` (three a triangle, each tagged with its cell), clears the
-    /// per-cell totals and prepares every triangle. Throws abcd::Error if the
+    /// `vertices` (three a triangle, each tagged with its cell) and prepares
+    /// every triangle. Throws abcd::Error if the
     /// A-buffer is too large for the guard band.
     void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                  bool conservative);
