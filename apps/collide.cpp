@@ -81,7 +81,8 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
         std::printf("the bounding boxes do not overlap, or no triangle reaches into their overlap: no collision\n");
         return;
     }
-    static const char* axes[] = {"x", "y", "z"};
+    // Stats::axis: 0, 1, 2 along x, y, z; 3 a skew view.
+    static const char* axes[] = {"x", "y", "z", "skew"};
     std::printf("%d view%s, A-buffer %dx%d along %s, %d pass%s of %d samples, %llu fragments (deepest pixel %u)%s\n",
                 s.views, s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], s.passes, s.passes == 1 ? "" : "es", s.samples,
                 static_cast<unsigned long long>(s.fragments), s.max_depth_complexity,
@@ -103,10 +104,11 @@ std::string describe(const abcd::Options& o)
     char eps[64];
     if (o.eps) std::snprintf(eps, sizeof eps, "%g", *o.eps);
     else std::snprintf(eps, sizeof eps, "%s", o.mode == abcd::Mode::Conservative ? "1e-4 of the ROI" : "one pixel");
-    static const char* axes[] = {"auto", "x", "y", "z"};
+    static const char* axes[] = {"auto", "x", "y", "z", "skew"};  // in the order of abcd::Axis
+    const std::string views = o.views == 3 ? (o.axis == abcd::Axis::Skew ? "3 skew views" : "3 views")
+                                           : std::string("1 view along ") + axes[static_cast<int>(o.axis)];
     return std::string("mode ") + (o.mode == abcd::Mode::Conservative ? "conservative" : "fast") + ", resolution " +
-           (o.resolution == 0 ? "chosen per ROI" : std::to_string(o.resolution)) + ", eps " + eps + ", " +
-           (o.views == 3 ? "3 views" : std::string("1 view along ") + axes[static_cast<int>(o.axis)]) +
+           (o.resolution == 0 ? "chosen per ROI" : std::to_string(o.resolution)) + ", eps " + eps + ", " + views +
            ", at most " + std::to_string(o.max_passes) + " passes";
 }
 
@@ -254,9 +256,11 @@ int main(int argc, char** argv)
     app.add_option("--mode", mode, "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
         ->capture_default_str()
         ->check(CLI::IsMember({"fast", "conservative"}));
-    app.add_option("--axis", axis, "view axis: auto, x, y or z")->capture_default_str()
-        ->check(CLI::IsMember({"auto", "x", "y", "z"}));
-    app.add_option("--views", options.views, "1: one view (along --axis); 3: along x, y and z")
+    app.add_option("--axis", axis,
+                   "view axis: auto, x, y, z or skew (an oblique one that sees no axis-aligned face edge-on)")
+        ->capture_default_str()->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
+    app.add_option("--views", options.views,
+                   "1: one view (along --axis); 3: along x, y and z (--axis skew: a skew orthogonal triple)")
         ->capture_default_str()->check(CLI::IsMember({1, 3}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
         ->capture_default_str()->check(CLI::PositiveNumber);
@@ -282,7 +286,7 @@ int main(int argc, char** argv)
     if (eps >= 0.0) options.eps = eps;
     if (pixel_size > 0.0) options.pixel_size = pixel_size;
     options.axis = axis == "x" ? abcd::Axis::X : axis == "y" ? abcd::Axis::Y : axis == "z" ? abcd::Axis::Z
-                                                                                          : abcd::Axis::Auto;
+                   : axis == "skew" ? abcd::Axis::Skew : abcd::Axis::Auto;
     if (!scene.empty()) {
         const char* other = !path_a.empty() ? "mesh files" : self ? "--self" : !translate.empty() ? "--translate-b"
                             : !rotate.empty() ? "--rotate-b" : app.count("--repeat") ? "--repeat" : nullptr;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <glm/geometric.hpp>
+
 #include "abcd/detector.hpp"
 #include "abuffer.hpp"
 #include "broadphase.hpp"
@@ -41,8 +43,8 @@ std::size_t seen_by_centres(const std::vector<TrianglePair>& truth, MeshView a, 
         for (int k = 0; k < 3; ++k) {
             const glm::dvec3 pa = wa[a.triangles[pair.a][k]] - view.origin;
             const glm::dvec3 pb = wb[b.triangles[pair.b][k]] - view.origin;
-            p[k] = {pa[view.u] / view.pixel, pa[view.v] / view.pixel};
-            q[k] = {pb[view.u] / view.pixel, pb[view.v] / view.pixel};
+            p[k] = {glm::dot(pa, view.basis.u) / view.pixel, glm::dot(pa, view.basis.v) / view.pixel};
+            q[k] = {glm::dot(pb, view.basis.u) / view.pixel, glm::dot(pb, view.basis.v) / view.pixel};
             lo = glm::min(lo, glm::min(p[k], q[k]));
             hi = glm::max(hi, glm::max(p[k], q[k]));
         }
@@ -68,10 +70,10 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
     const auto wa = test::world_positions(deep.a, deep.pose_a);
     const auto wb = test::world_positions(deep.b, deep.pose_b);
     const auto roi = *detail::overlap(detail::bounds(wa), detail::bounds(wb));
-    std::printf("\n| resolution | pairs some pixel centre sees, view along x | y | z |\n|---|---|---|---|\n");
+    std::printf("\n| resolution | pairs some pixel centre sees, view along x | y | z | skew |\n|---|---|---|---|---|\n");
     for (int resolution : {64, 128, 256}) {
         std::printf("| %d |", resolution);
-        for (Axis axis : {Axis::X, Axis::Y, Axis::Z}) {
+        for (Axis axis : {Axis::X, Axis::Y, Axis::Z, Axis::Skew}) {
             const auto view = detail::make_view(roi, resolution, axis);
             const std::size_t seen = seen_by_centres(truth, deep.a, wa, deep.b, wb, view);
             std::printf(" %.1f%% |", 100.0 * double(seen) / double(truth.size()));

@@ -24,7 +24,7 @@ void Options::validate() const
     if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
     if (max_memory_mib < 1)
         throw Error("option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
-    if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z)
+    if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z && axis != Axis::Skew)
         throw Error("option axis has an unknown value");
     if (mode != Mode::Fast && mode != Mode::Conservative) throw Error("option mode has an unknown value");
     if (views != 1 && views != 3) throw Error("option views=" + std::to_string(views) + " must be 1 or 3");

@@ -100,9 +100,6 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
     run.results.resize(tasks.size());
     run.totals.samples = samples();
     const bool conservative = options.mode == Mode::Conservative;
-    const Axis one[] = {options.axis};
-    const Axis three[] = {Axis::X, Axis::Y, Axis::Z};
-    const std::span<const Axis> axes = options.views == 3 ? std::span<const Axis>(three) : std::span<const Axis>(one);
 
     // Broad phase per task: the ROI is where the world boxes overlap (for
     // self-collision, the object's own box), then a cell per view.
@@ -127,8 +124,8 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
         // just past its sides. Not eps: a large eps would coarsen the pixels.
         const Aabb roi = roi0->grown(pixel0);
         stats.eps = eps;
-        for (const Axis axis : axes) {
-            CellJob job{i, make_view(roi, resolution, axis), static_cast<float>(eps),
+        for (const View& view : make_views(roi, resolution, options.axis, options.views)) {
+            CellJob job{i, view, static_cast<float>(eps),
                         task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {}};
             const std::size_t in_a = append_surface(task.world_a, task.a.triangles, roi, job.view, 0, job.vertices);
             const std::size_t in_b =
@@ -140,7 +137,7 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
                 stats.triangles_rendered = task.self ? in_a : in_a + in_b;
                 stats.width = job.view.width;
                 stats.height = job.view.height;
-                stats.axis = job.view.axis;
+                stats.axis = job.view.axis();
                 stats.pixel_size = job.view.pixel;
             }
             jobs.push_back(std::move(job));

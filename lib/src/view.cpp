@@ -4,32 +4,107 @@
 #include <cmath>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 namespace abcd::detail {
 
-View make_view(const Aabb& roi, int resolution, Axis axis)
+Basis axis_basis(int axis)
 {
+    Basis basis;
+    basis.w = glm::dvec3(0.0);
+    basis.w[axis] = 1.0;
+    basis.u = glm::dvec3(0.0);
+    basis.u[(axis + 1) % 3] = 1.0;
+    basis.v = glm::dvec3(0.0);
+    basis.v[(axis + 2) % 3] = 1.0;
+    return basis;
+}
+
+const Basis& skew_basis()
+{
+    static const Basis basis = [] {
+        const double r = std::sqrt(2.0);
+        Basis b;
+        b.w = glm::normalize(glm::dvec3(1.0, 1.0 + r, 1.0 + 2.0 * r));
+        // u horizontal in the xy plane, v = w x u: any completion does, this
+        // one is fixed and right-handed.
+        b.u = glm::normalize(glm::cross(glm::dvec3(0.0, 0.0, 1.0), b.w));
+        b.v = glm::cross(b.w, b.u);
+        return b;
+    }();
+    return basis;
+}
+
+const std::array<Basis, 3>& skew_triple()
+{
+    // The rotation about (1,1,1) by acos(c) has the entries c, (1 + 2c)/3
+    // and (2 + c)/3 up to sign in every column; c = (3 sqrt 2 - 2)/7 spaces
+    // their magnitudes evenly, which is what the 45-degree faces need.
+    static const std::array<Basis, 3> triple = [] {
+        const double c = (3.0 * std::sqrt(2.0) - 2.0) / 7.0;
+        const double a = (1.0 + 2.0 * c) / 3.0, b = (2.0 + c) / 3.0;
+        const glm::dvec3 x(a, b, -c), y(-c, a, b), z(b, -c, a);
+        return std::array<Basis, 3>{Basis{y, z, x}, Basis{z, x, y}, Basis{x, y, z}};
+    }();
+    return triple;
+}
+
+int View::axis() const
+{
+    for (int i = 0; i < 3; ++i)
+        if (basis.w[i] == 1.0) return i;
+    return 3;
+}
+
+View make_view(const Aabb& roi, int resolution, const Basis& basis)
+{
+    // The ROI's corners in the view's frame, relative to roi.lo so that far
+    // from the world origin the frame keeps the precision of the ROI's
+    // extent. For an axis basis the products are exact: lo is 0, hi the
+    // ROI's extent, and origin roi.lo, as when views were picked by index.
     const glm::dvec3 extent = roi.extent();
-    View view;
-    if (axis == Axis::Auto) {
-        view.axis = 0;
-        for (int i = 1; i < 3; ++i)
-            if (extent[i] < extent[view.axis]) view.axis = i;
-    } else {
-        view.axis = static_cast<int>(axis) - static_cast<int>(Axis::X);
+    glm::dvec3 lo(0.0), hi(0.0);
+    for (int i = 1; i < 8; ++i) {
+        const glm::dvec3 corner((i & 1) ? extent.x : 0.0, (i & 2) ? extent.y : 0.0, (i & 4) ? extent.z : 0.0);
+        const glm::dvec3 in_view(glm::dot(corner, basis.u), glm::dot(corner, basis.v), glm::dot(corner, basis.w));
+        lo = glm::min(lo, in_view);
+        hi = glm::max(hi, in_view);
     }
-    view.u = (view.axis + 1) % 3;
-    view.v = (view.axis + 2) % 3;
-    view.origin = roi.lo;
-    view.depth = extent[view.axis];
-    const double across = std::max(extent[view.u], extent[view.v]);
+    View view;
+    view.basis = basis;
+    view.origin = roi.lo + (lo.x * basis.u + lo.y * basis.v + lo.z * basis.w);
+    const glm::dvec3 size = hi - lo;
+    view.depth = size.z;
+    const double across = std::max(size.x, size.y);
     // A ROI that is a point or a segment across the view (touching corners
     // or edges) still gets one pixel of a size that the coordinates resolve.
     const double floor_size = 1e-9 * std::max({1.0, std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z)});
     view.pixel = std::max(across / resolution, floor_size);
-    view.width = std::clamp(static_cast<int>(std::ceil(extent[view.u] / view.pixel)), 1, resolution);
-    view.height = std::clamp(static_cast<int>(std::ceil(extent[view.v] / view.pixel)), 1, resolution);
+    view.width = std::clamp(static_cast<int>(std::ceil(size.x / view.pixel)), 1, resolution);
+    view.height = std::clamp(static_cast<int>(std::ceil(size.y / view.pixel)), 1, resolution);
     return view;
+}
+
+View make_view(const Aabb& roi, int resolution, Axis axis)
+{
+    if (axis == Axis::Skew) return make_view(roi, resolution, skew_basis());
+    int index = static_cast<int>(axis) - static_cast<int>(Axis::X);
+    if (axis == Axis::Auto) {
+        const glm::dvec3 extent = roi.extent();
+        index = 0;
+        for (int i = 1; i < 3; ++i)
+            if (extent[i] < extent[index]) index = i;
+    }
+    return make_view(roi, resolution, axis_basis(index));
+}
+
+std::vector<View> make_views(const Aabb& roi, int resolution, Axis axis, int views)
+{
+    if (views == 1) return {make_view(roi, resolution, axis)};
+    std::vector<View> out;
+    for (int i = 0; i < 3; ++i)
+        out.push_back(make_view(roi, resolution, axis == Axis::Skew ? skew_triple()[i] : axis_basis(i)));
+    return out;
 }
 
 std::size_t append_surface(std::span<const glm::dvec3> positions,
@@ -51,9 +126,9 @@ std::size_t append_surface(std::span<const glm::dvec3> positions,
             // Subtracting the ROI origin in doubles first keeps float precision
             // for scenes far from the world origin.
             const glm::dvec3 local = *p - view.origin;
-            out.push_back({static_cast<float>(local[view.u] / view.pixel),
-                           static_cast<float>(local[view.v] / view.pixel),
-                           static_cast<float>(local[view.axis]), id, cell});
+            out.push_back({static_cast<float>(glm::dot(local, view.basis.u) / view.pixel),
+                           static_cast<float>(glm::dot(local, view.basis.v) / view.pixel),
+                           static_cast<float>(glm::dot(local, view.basis.w)), id, cell});
         }
         ++appended;
     }

@@ -3,6 +3,7 @@
 // in that view's coordinates.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -17,15 +18,42 @@ namespace abcd::detail {
 /// Bit 31 of a fragment's triangle ID tells the object (0: first, 1: second).
 constexpr std::uint32_t kObjectBit = 1u << 31;
 
+/// A right-handed orthonormal frame (u x v = w): a view looks along w, and u
+/// and v span its pixels.
+struct Basis {
+    glm::dvec3 u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, w{0.0, 0.0, 1.0};
+};
+
+/// Looking along coordinate axis 0, 1 or 2, u and v the next two in cyclic
+/// order: unit vectors, so that every projection on them is exact.
+Basis axis_basis(int axis);
+
+/// Axis::Skew with views == 1: the direction that keeps every face with an
+/// axis-aligned or 45-degree normal (the normals (1,0,0) and (1,1,0)/sqrt 2
+/// up to permutation and sign) at least asin(0.2157) = 12.5 degrees from
+/// edge-on, the most any one direction can:
+/// (1, 1 + sqrt 2, 1 + 2 sqrt 2) normalised.
+const Basis& skew_basis();
+
+/// Axis::Skew with views == 3: x, y and z turned by acos((3 sqrt 2 - 2) / 7)
+/// = 71.3 degrees about (1,1,1), which keeps those faces at least
+/// asin(0.1602) = 9.2 degrees from edge-on in each of the three views, the
+/// most any orthonormal triple can (a numerical search over all rotations
+/// found no better).
+const std::array<Basis, 3>& skew_triple();
+
 /// The orthographic view of one ROI: world point p maps to window pixel
-/// ((p[u] - origin[u]) / pixel, (p[v] - origin[v]) / pixel) at depth
-/// p[axis] - origin[axis] (world units, 0 at the ROI's near side).
+/// (dot(p - origin, u) / pixel, dot(p - origin, v) / pixel) at depth
+/// dot(p - origin, w) (world units, 0 at the ROI's near side).
 struct View {
-    int axis = 2, u = 0, v = 1;
+    Basis basis;
     glm::dvec3 origin{0.0};
     double pixel = 1.0;   ///< world units per pixel (square pixels)
     int width = 1, height = 1;
-    double depth = 0.0;   ///< ROI extent along the view axis
+    double depth = 0.0;   ///< the view volume's extent along w
+
+    /// Stats::axis: 0, 1 or 2 looking along that coordinate axis, else 3.
+    int axis() const;
 
     /// A width x height cell whose window coordinates are the world's own
     /// (origin 0, one unit a pixel, depth along z): for geometry that is
@@ -40,9 +68,19 @@ struct View {
     }
 };
 
-/// The view of `roi` whose longer side across `axis` spans `resolution`
-/// pixels (Axis::Auto: look along the ROI's shortest extent).
+/// The view along `basis` of the box around `roi` that is aligned with the
+/// basis (for an axis basis, `roi` itself): its longer side across the view
+/// spans `resolution` pixels. The box holds `roi`, so every point of `roi`
+/// is inside the view volume.
+View make_view(const Aabb& roi, int resolution, const Basis& basis);
+
+/// The view of `roi` along `axis` (Axis::Auto: the ROI's shortest extent;
+/// Axis::Skew: skew_basis()).
 View make_view(const Aabb& roi, int resolution, Axis axis);
+
+/// The views of `roi` that Options::axis and Options::views ask for: one
+/// along `axis`, or three along x, y and z (the skew triple for Axis::Skew).
+std::vector<View> make_views(const Aabb& roi, int resolution, Axis axis, int views);
 
 /// One vertex of a triangle prepared for the A-buffer: position in pixels of
 /// its cell, depth in world units, the triangle ID with the object bit, and

@@ -5,12 +5,20 @@
 
 namespace abcd {
 
-/// The axis the ROI is viewed along (the A-buffer's depth axis).
+/// The direction the ROI is viewed along (the A-buffer's depth axis).
 enum class Axis {
     Auto, ///< the ROI's shortest extent: the two longer ones get the pixels
     X,
     Y,
     Z,
+    /// A fixed oblique direction, (1, 1 + sqrt 2, 1 + 2 sqrt 2) normalised:
+    /// an axis view sees the faces of axis-aligned geometry edge-on, where
+    /// the fast mode's pixel centres find none of their pairs; this one keeps
+    /// every face with an axis-aligned or 45-degree normal at least 12.5
+    /// degrees from edge-on, the most one direction can. The view volume is
+    /// then the box around the ROI aligned with the view, so its pixels are
+    /// coarser than an axis view's (up to sqrt 3 times in width).
+    Skew,
 };
 
 /// What the A-buffer holds.
@@ -91,14 +99,21 @@ struct Options {
     /// passes of a 512 x 512 cell at K = 4.
     int max_memory_mib = 1024;
 
-    /// View direction of the A-buffer (with views == 1).
+    /// View direction of the A-buffer. With views == 3 only Axis::Skew
+    /// matters (it turns the three views; any other value gives x, y, z).
+    /// Auto by default, the paper's choice: the most pixels across the ROI;
+    /// Skew trades them for no blind spot on axis-aligned faces
+    /// (docs/accuracy.md has both measured).
     Axis axis = Axis::Auto;
 
     /// 1: one view (a cell of the A-buffer) along `axis`, the paper's
-    /// method. 3: one along each of x, y and z, PCSs united: a pair whose
-    /// intersection no pixel centre sees in one view is often seen in
-    /// another, for two to four times the GPU work. (Measured on a deep
-    /// interpenetration at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
+    /// method. 3: three orthogonal views, PCSs united: along x, y and z, or
+    /// with Axis::Skew along x, y and z turned by 71.3 degrees about (1,1,1),
+    /// which keeps axis-aligned and 45-degree faces at least 9.2 degrees from
+    /// edge-on in every view. A pair whose intersection no pixel centre sees
+    /// in one view is often seen in another, for two to four times the GPU
+    /// work; 1 by default for that cost. (Measured on a deep interpenetration
+    /// at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
     int views = 1;
 
     /// Throws abcd::Error naming the first option out of range.

@@ -34,7 +34,7 @@ struct Stats {
     int abuffers = 0;                 ///< A-buffer renders those cells were packed into
     int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it)
     int width = 0, height = 0;        ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
-    int axis = -1;                    ///< view axis 0/1/2 (x/y/z), -1 without a ROI
+    int axis = -1;                    ///< view axis 0/1/2 (x/y/z), 3 for a skew view (Axis::Skew), -1 without a ROI
     int samples = 0;                  ///< K, fragments per pixel per pass
     int passes = 0;                   ///< stencil-routing passes run
     std::uint64_t triangles_rendered = 0;  ///< triangles of both meshes that touch the ROI
