@@ -96,6 +96,30 @@ TEST_CASE("collide without --json prints a readable summary", "[cli]")
     CHECK_THAT(apart.out, Catch::Contains("no collision"));
 }
 
+TEST_CASE("collide --axis skew: the summary says skew, --json gives axis 3 and the library's pairs", "[cli]")
+{
+    const std::string args = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --axis skew";
+    const Run summary = collide(args);
+    REQUIRE(summary.status == 0);
+    CHECK_THAT(summary.out, Catch::Contains("along skew"));
+    const Run three = collide(args + " --views 3");
+    REQUIRE(three.status == 0);
+    CHECK_THAT(three.out, Catch::Contains("3 views") && Catch::Contains("along skew"));
+    const Run run = collide(args + " --json");
+    REQUIRE(run.status == 0);
+    const auto json = nlohmann::json::parse(run.out);
+    CHECK(json.at("stats").at("axis") == 3);
+    std::vector<abcd::TrianglePair> listed;
+    for (const auto& pair : json.at("pairs")) listed.push_back({pair.at(0).get<std::uint32_t>(), pair.at(1).get<std::uint32_t>()});
+    const abcd::Mesh mesh = abcd::load_mesh(bunny);
+    const abcd::Pose pose_b = glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0),
+                                          glm::dvec3(0, 1, 0));
+    abcd::Detector detector(abcd::test::context());
+    abcd::Options options;
+    options.axis = abcd::Axis::Skew;
+    CHECK(detector.collide(mesh, abcd::Pose(1.0), mesh, pose_b, options).pairs == listed);
+}
+
 TEST_CASE("collide --mode conservative finds at least what fast mode finds", "[cli]")
 {
     const std::string args = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --json --mode ";
@@ -168,6 +192,7 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --mode sideways", "mode"},
         {bunny + " " + bunny + " --repeat 0", "repeat"},
         {bunny + " " + bunny + " --views 2", "views"},
+        {bunny + " " + bunny + " --axis diagonal", "axis"},
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},
     };
     check_refused(cases);

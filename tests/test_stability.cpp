@@ -1,6 +1,8 @@
 // Where image-space methods fail: for each case, what the fast mode finds is
-// measured (and printed), and the conservative mode must find every
-// colliding pair the exact reference finds, with no false positive.
+// measured (and printed) with one and three views, along the ROI's shortest
+// axis (x, y, z) and skew (Axis::Skew), and the conservative mode must find
+// every colliding pair the exact reference finds, with no false positive,
+// with the default view and the skew ones.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -19,32 +21,60 @@ using namespace abcd;
 
 namespace {
 
+/// Fast and conservative mode with the default view (Axis::Auto, one view);
+/// the fast mode also with three views and with the skew view(s).
 struct Outcome {
     test::Accuracy fast, conservative;
+    test::Accuracy fast_three, fast_skew, fast_skew_three;
     Result fast_result, conservative_result;
 };
 
-Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b, int resolution = 64)
+/// Whether the conservative skew views must capture every fragment, or may
+/// reach the pass bound (and must then say so): a skew view's box around the
+/// ROI is larger, so at one resolution its pixels are larger and deeper.
+enum class SkewBound { Fits, MayOverflow };
+
+Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b, int resolution = 64,
+            SkewBound skew_bound = SkewBound::Fits)
 {
     static Detector detector(test::context());
     const auto truth = test::exact_pairs(a, pose_a, b, pose_b);
-    Outcome out;
-    Options options;
-    options.resolution = resolution;
-    out.fast_result = detector.collide(a, pose_a, b, pose_b, options);
-    out.fast = test::accuracy(out.fast_result.pairs, truth);
-    options.mode = Mode::Conservative;
-    out.conservative_result = detector.collide(a, pose_a, b, pose_b, options);
-    out.conservative = test::accuracy(out.conservative_result.pairs, truth);
-    std::printf("[stability] %-44s %4d px: %4zu true pairs, fast %5.1f%%, conservative %5.1f%% (%d passes, %.1f ms)\n",
-                name, resolution, truth.size(), 100.0 * out.fast.hit_ratio(), 100.0 * out.conservative.hit_ratio(),
-                out.conservative_result.stats.passes, out.conservative_result.stats.total_ms);
     INFO(name);
     REQUIRE(!truth.empty());
-    CHECK(out.fast.false_positives == 0);
-    CHECK(out.conservative.false_positives == 0);
-    CHECK(out.conservative_result.stats.complete());
-    CHECK(out.conservative.found == out.conservative.truth);
+    Outcome out;
+    auto query = [&](Mode mode, Axis axis, int views) {
+        Options options;
+        options.resolution = resolution;
+        options.mode = mode;
+        options.axis = axis;
+        options.views = views;
+        Result r = detector.collide(a, pose_a, b, pose_b, options);
+        INFO((mode == Mode::Fast ? "fast" : "conservative") << ", " << views << " view(s), axis "
+                                                            << static_cast<int>(axis));
+        CHECK(test::accuracy(r.pairs, truth).false_positives == 0);
+        if (mode == Mode::Conservative) {
+            const bool may_overflow = axis == Axis::Skew && skew_bound == SkewBound::MayOverflow;
+            CHECK((r.stats.complete() || may_overflow));
+            if (r.stats.complete()) CHECK(test::accuracy(r.pairs, truth).found == truth.size());
+        }
+        return r;
+    };
+    out.fast_result = query(Mode::Fast, Axis::Auto, 1);
+    out.fast = test::accuracy(out.fast_result.pairs, truth);
+    out.fast_three = test::accuracy(query(Mode::Fast, Axis::Auto, 3).pairs, truth);
+    out.fast_skew = test::accuracy(query(Mode::Fast, Axis::Skew, 1).pairs, truth);
+    out.fast_skew_three = test::accuracy(query(Mode::Fast, Axis::Skew, 3).pairs, truth);
+    out.conservative_result = query(Mode::Conservative, Axis::Auto, 1);
+    out.conservative = test::accuracy(out.conservative_result.pairs, truth);
+    const Result skew = query(Mode::Conservative, Axis::Skew, 1);
+    const Result skew_three = query(Mode::Conservative, Axis::Skew, 3);
+    std::printf("[stability] %-44s %4d px: %4zu true pairs, fast %5.1f%% (3 views %5.1f%%, skew %5.1f%%, 3 skew "
+                "%5.1f%%), conservative %5.1f%% (%d passes, %.1f ms; skew %d, %.1f ms; 3 skew %d, %.1f ms)\n",
+                name, resolution, truth.size(), 100.0 * out.fast.hit_ratio(), 100.0 * out.fast_three.hit_ratio(),
+                100.0 * out.fast_skew.hit_ratio(), 100.0 * out.fast_skew_three.hit_ratio(),
+                100.0 * out.conservative.hit_ratio(), out.conservative_result.stats.passes,
+                out.conservative_result.stats.total_ms, skew.stats.passes, skew.stats.total_ms,
+                skew_three.stats.passes, skew_three.stats.total_ms);
     return out;
 }
 
@@ -63,6 +93,20 @@ TEST_CASE("stability: triangles edge-on to the view axis", "[stability]")
     const Mesh b = test::box_mesh({0.3f, 0.2f, 0.6f}, {1.4f, 1.3f, 1.5f});
     const auto out = run("edge-on side faces (two boxes)", a, Pose(1.0), b, Pose(1.0));
     CHECK(out.fast.hit_ratio() < 1.0);  // the point-sampled view cannot see edge-on faces
+    CHECK(out.fast_skew.hit_ratio() > out.fast.hit_ratio());  // a skew view sees no face edge-on
+}
+
+TEST_CASE("stability: two crossing axis-aligned bars", "[stability]")
+{
+    // Every true pair is two perpendicular faces, and every axis view has one
+    // of them edge-on: no x, y or z view sees a pair, a skew view sees most.
+    const Mesh a = test::box_mesh({-1.0f, -0.2f, -0.2f}, {1.0f, 0.2f, 0.2f});
+    const Mesh b = test::box_mesh({-0.3f, -1.0f, -0.1f}, {0.3f, 1.0f, 0.1f});
+    const auto out = run("two crossing axis-aligned bars", a, Pose(1.0), b, Pose(1.0));
+    CHECK(out.fast.found == 0);
+    CHECK(out.fast_three.found == 0);
+    CHECK(out.fast_skew.hit_ratio() >= 0.75);  // 100% at this commit
+    CHECK(out.fast_skew_three.hit_ratio() >= 0.75);
 }
 
 TEST_CASE("stability: coplanar contact", "[stability]")
@@ -95,7 +139,8 @@ TEST_CASE("stability: sub-pixel triangles", "[stability]")
 {
     const Mesh a = test::sphere_mesh({0, 0, 0}, 1.0f, 100, 200);  // 39,800 triangles
     const Mesh b = test::sphere_mesh({1.5f, 0.2f, 0.1f}, 1.0f, 100, 200);
-    const auto out = run("sub-pixel triangles (two fine spheres)", a, Pose(1.0), b, Pose(1.0), 32);
+    // The skew views' coarser pixels hold more than 63 passes of fragments here.
+    const auto out = run("sub-pixel triangles (two fine spheres)", a, Pose(1.0), b, Pose(1.0), 32, SkewBound::MayOverflow);
     CHECK(out.fast.hit_ratio() < 0.5);
 }
 

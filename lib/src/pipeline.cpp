@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <glm/common.hpp>
@@ -25,9 +26,9 @@ double ms_since(Clock::time_point start)
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// Resolution 0: the cell side at which the median longest edge of the
-// triangles touching `roi` spans options.edge_pixels pixels, within the budget.
-int resolution_for(const Options& options, const Aabb& roi, const Task& task)
+// Resolution 0: the median longest edge of the triangles touching `roi`
+// (none: no triangle there, or only points).
+std::optional<double> median_edge(const Aabb& roi, const Task& task)
 {
     std::vector<double> edges;
     auto collect = [&](MeshView mesh, std::span<const glm::dvec3> world) {
@@ -40,24 +41,26 @@ int resolution_for(const Options& options, const Aabb& roi, const Task& task)
     };
     collect(task.a, task.world_a);
     if (!task.self) collect(task.b, task.world_b);
-    const int most = static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget)));
-    if (edges.empty()) return most;
+    if (edges.empty()) return std::nullopt;
     std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
     const double median = edges[edges.size() / 2];
-    const glm::dvec3 extent = roi.extent();
-    const double longest = std::max({extent.x, extent.y, extent.z});
-    if (median <= 0.0) return most;
-    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / median)), 16, std::min(most, 4096));
+    if (median <= 0.0) return std::nullopt;
+    return median;
 }
 
-int cell_side(const Options& options, const Aabb& roi, const Task& task)
+double longest_side(const glm::dvec3& extent) { return std::max({extent.x, extent.y, extent.z}); }
+
+// The cell side of a view whose box around the ROI has `longest` as its
+// longest side. pixel_size and resolution 0 ask for a size of pixel, not of
+// cell: a skew view's box is larger than the ROI and gets more pixels.
+int cell_side(const Options& options, double longest, std::optional<double> median)
 {
-    if (options.pixel_size) {
-        const glm::dvec3 extent = roi.extent();
-        const double cells = std::ceil(std::max({extent.x, extent.y, extent.z}) / *options.pixel_size);
-        return static_cast<int>(std::clamp(cells, 1.0, 4096.0));
-    }
-    return options.resolution > 0 ? options.resolution : resolution_for(options, roi, task);
+    if (options.pixel_size) return static_cast<int>(std::clamp(std::ceil(longest / *options.pixel_size), 1.0, 4096.0));
+    if (options.resolution > 0) return options.resolution;
+    // Resolution 0: the median edge spans edge_pixels pixels, within the budget.
+    const int most = static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget)));
+    if (!median) return most;
+    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)), 16, std::min(most, 4096));
 }
 
 } // namespace
@@ -114,18 +117,21 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
             stats.broadphase_ms = ms_since(task_start);
             continue;
         }
-        const int resolution = cell_side(options, *roi0, task);
+        const std::optional<double> median =
+            options.resolution == 0 && !options.pixel_size ? median_edge(*roi0, task) : std::nullopt;
+        const int resolution = cell_side(options, longest_side(roi0->extent()), median);
         stats.resolution = resolution;
-        const glm::dvec3 extent0 = roi0->extent();
-        const double pixel0 = std::max({extent0.x, extent0.y, extent0.z}) / resolution;
+        const double pixel0 = longest_side(roi0->extent()) / resolution;
         const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
         // Where two triangles meet lies in both boxes, so roi0 holds every
         // intersection; a pixel's margin keeps fragments whose interval reaches
         // just past its sides. Not eps: a large eps would coarsen the pixels.
         const Aabb roi = roi0->grown(pixel0);
         stats.eps = eps;
-        for (const View& view : make_views(roi, resolution, options.axis, options.views)) {
-            CellJob job{i, view, static_cast<float>(eps),
+        for (const Basis& basis : view_bases(roi, options.axis, options.views)) {
+            // For an axis view the box is roi0 itself, and the side `resolution`.
+            const int side = cell_side(options, longest_side(extent_in(*roi0, basis)), median);
+            CellJob job{i, make_view(roi, side, basis), static_cast<float>(eps),
                         task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {}};
             const std::size_t in_a = append_surface(task.world_a, task.a.triangles, roi, job.view, 0, job.vertices);
             const std::size_t in_b =

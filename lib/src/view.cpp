@@ -56,22 +56,54 @@ int View::axis() const
     return 3;
 }
 
-View make_view(const Aabb& roi, int resolution, const Basis& basis)
+namespace {
+
+// The box's corners in the frame, relative to box.lo: far from the world
+// origin the frame keeps the precision of the box's extent. For an axis basis
+// the products are exact: lo is 0 and hi the box's extent.
+void frame_bounds(const Aabb& box, const Basis& basis, glm::dvec3& lo, glm::dvec3& hi)
 {
-    // The ROI's corners in the view's frame, relative to roi.lo so that far
-    // from the world origin the frame keeps the precision of the ROI's
-    // extent. For an axis basis the products are exact: lo is 0, hi the
-    // ROI's extent, and origin roi.lo, as when views were picked by index.
-    const glm::dvec3 extent = roi.extent();
-    glm::dvec3 lo(0.0), hi(0.0);
+    const glm::dvec3 extent = box.extent();
+    lo = hi = glm::dvec3(0.0);
     for (int i = 1; i < 8; ++i) {
         const glm::dvec3 corner((i & 1) ? extent.x : 0.0, (i & 2) ? extent.y : 0.0, (i & 4) ? extent.z : 0.0);
-        const glm::dvec3 in_view(glm::dot(corner, basis.u), glm::dot(corner, basis.v), glm::dot(corner, basis.w));
-        lo = glm::min(lo, in_view);
-        hi = glm::max(hi, in_view);
+        const glm::dvec3 in_frame(glm::dot(corner, basis.u), glm::dot(corner, basis.v), glm::dot(corner, basis.w));
+        lo = glm::min(lo, in_frame);
+        hi = glm::max(hi, in_frame);
     }
+}
+
+} // namespace
+
+glm::dvec3 extent_in(const Aabb& box, const Basis& basis)
+{
+    glm::dvec3 lo, hi;
+    frame_bounds(box, basis, lo, hi);
+    return hi - lo;
+}
+
+std::vector<Basis> view_bases(const Aabb& roi, Axis axis, int views)
+{
+    if (views == 3) {
+        if (axis == Axis::Skew) return {skew_triple().begin(), skew_triple().end()};
+        return {axis_basis(0), axis_basis(1), axis_basis(2)};
+    }
+    if (axis == Axis::Skew) return {skew_basis()};
+    if (axis != Axis::Auto) return {axis_basis(static_cast<int>(axis) - static_cast<int>(Axis::X))};
+    const glm::dvec3 extent = roi.extent();
+    int shortest = 0;
+    for (int i = 1; i < 3; ++i)
+        if (extent[i] < extent[shortest]) shortest = i;
+    return {axis_basis(shortest)};
+}
+
+View make_view(const Aabb& roi, int resolution, const Basis& basis)
+{
+    glm::dvec3 lo, hi;
+    frame_bounds(roi, basis, lo, hi);
     View view;
     view.basis = basis;
+    // For an axis basis lo is 0: the origin is roi.lo, exactly.
     view.origin = roi.lo + (lo.x * basis.u + lo.y * basis.v + lo.z * basis.w);
     const glm::dvec3 size = hi - lo;
     view.depth = size.z;
@@ -87,24 +119,7 @@ View make_view(const Aabb& roi, int resolution, const Basis& basis)
 
 View make_view(const Aabb& roi, int resolution, Axis axis)
 {
-    if (axis == Axis::Skew) return make_view(roi, resolution, skew_basis());
-    int index = static_cast<int>(axis) - static_cast<int>(Axis::X);
-    if (axis == Axis::Auto) {
-        const glm::dvec3 extent = roi.extent();
-        index = 0;
-        for (int i = 1; i < 3; ++i)
-            if (extent[i] < extent[index]) index = i;
-    }
-    return make_view(roi, resolution, axis_basis(index));
-}
-
-std::vector<View> make_views(const Aabb& roi, int resolution, Axis axis, int views)
-{
-    if (views == 1) return {make_view(roi, resolution, axis)};
-    std::vector<View> out;
-    for (int i = 0; i < 3; ++i)
-        out.push_back(make_view(roi, resolution, axis == Axis::Skew ? skew_triple()[i] : axis_basis(i)));
-    return out;
+    return make_view(roi, resolution, view_bases(roi, axis, 1).front());
 }
 
 std::size_t append_surface(std::span<const glm::dvec3> positions,

@@ -74,13 +74,17 @@ struct View {
 /// is inside the view volume.
 View make_view(const Aabb& roi, int resolution, const Basis& basis);
 
-/// The view of `roi` along `axis` (Axis::Auto: the ROI's shortest extent;
-/// Axis::Skew: skew_basis()).
-View make_view(const Aabb& roi, int resolution, Axis axis);
+/// The extent along u, v and w of the box around `box` aligned with
+/// `basis` (for an axis basis, box's own extent, permuted).
+glm::dvec3 extent_in(const Aabb& box, const Basis& basis);
 
-/// The views of `roi` that Options::axis and Options::views ask for: one
-/// along `axis`, or three along x, y and z (the skew triple for Axis::Skew).
-std::vector<View> make_views(const Aabb& roi, int resolution, Axis axis, int views);
+/// The bases that Options::axis and Options::views ask for: one along
+/// `axis` (Axis::Auto: the ROI's shortest extent; Axis::Skew: skew_basis()),
+/// or three along x, y and z (skew_triple() for Axis::Skew).
+std::vector<Basis> view_bases(const Aabb& roi, Axis axis, int views);
+
+/// The view of `roi` along the one basis view_bases(roi, axis, 1) gives.
+View make_view(const Aabb& roi, int resolution, Axis axis);
 
 /// One vertex of a triangle prepared for the A-buffer: position in pixels of
 /// its cell, depth in world units, the triangle ID with the object bit, and

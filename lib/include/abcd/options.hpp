@@ -16,8 +16,9 @@ enum class Axis {
     /// the fast mode's pixel centres find none of their pairs; this one keeps
     /// every face with an axis-aligned or 45-degree normal at least 12.5
     /// degrees from edge-on, the most one direction can. The view volume is
-    /// then the box around the ROI aligned with the view, so its pixels are
-    /// coarser than an axis view's (up to sqrt 3 times in width).
+    /// the box around the ROI aligned with the view, larger than the ROI: at
+    /// one resolution its pixels are coarser than an axis view's, with
+    /// pixel_size or resolution 0 it gets more of them instead.
     Skew,
 };
 
@@ -38,7 +39,8 @@ struct Options {
     Mode mode = Mode::Fast;
 
     /// A-buffer cell side in pixels: the ROI's longer side across the view
-    /// maps to this many pixels, the other side keeps square pixels. 128 is
+    /// (for a skew view, its box's around the ROI) maps to this many pixels,
+    /// the other side keeps square pixels. 128 is
     /// the paper's main setting (under 30% missed on a deep interpenetration);
     /// accuracy grows and speed falls with it. Range 1 to 4096, or 0: chosen
     /// per ROI so that the median triangle in it spans `edge_pixels` pixels,
@@ -46,8 +48,8 @@ struct Options {
     int resolution = 128;
 
     /// Cell side from the ROI's extent instead: world units per pixel, the
-    /// cell's longest side then ceil(ROI's longest side / pixel_size),
-    /// within 1 to 4096. Unset by default (resolution decides); set, it
+    /// cell's longest side then ceil(ROI's longest side / pixel_size) (for
+    /// a skew view, of its box around the ROI), within 1 to 4096. Unset by default (resolution decides); set, it
     /// overrides resolution, so that pixels are the same size in every ROI.
     std::optional<double> pixel_size;
 

@@ -32,7 +32,7 @@ struct Stats {
     // its cells were in; Frame::stats counts each A-buffer once.
     int views = 0;                    ///< cells rendered, one per view of the ROI (0: no ROI, no GPU work)
     int abuffers = 0;                 ///< A-buffer renders those cells were packed into
-    int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it)
+    int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it; a skew view chosen by pixel size gets more)
     int width = 0, height = 0;        ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
     int axis = -1;                    ///< view axis 0/1/2 (x/y/z), 3 for a skew view (Axis::Skew), -1 without a ROI
     int samples = 0;                  ///< K, fragments per pixel per pass
