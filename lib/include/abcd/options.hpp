@@ -5,12 +5,21 @@
 
 namespace abcd {
 
-/// The axis the ROI is viewed along (the A-buffer's depth axis).
+/// The direction the ROI is viewed along (the A-buffer's depth axis).
 enum class Axis {
     Auto, ///< the ROI's shortest extent: the two longer ones get the pixels
     X,
     Y,
     Z,
+    /// A fixed oblique direction, (1, 1 + sqrt 2, 1 + 2 sqrt 2) normalised:
+    /// an axis view sees the faces of axis-aligned geometry edge-on, where
+    /// the fast mode's pixel centres find none of their pairs; this one keeps
+    /// every face with an axis-aligned or 45-degree normal at least 12.5
+    /// degrees from edge-on, the most one direction can. The view volume is
+    /// the box around the ROI aligned with the view, larger than the ROI: at
+    /// one resolution its pixels are coarser than an axis view's, with
+    /// pixel_size or resolution 0 it gets more of them instead.
+    Skew,
 };
 
 /// What the A-buffer holds.
@@ -51,7 +60,8 @@ struct Options {
     Mode mode = Mode::Fast;
 
     /// A-buffer cell side in pixels: the ROI's longer side across the view
-    /// maps to this many pixels, the other side keeps square pixels. 128 is
+    /// (for a skew view, its box's around the ROI) maps to this many pixels,
+    /// the other side keeps square pixels. 128 is
     /// the paper's main setting (under 30% missed on a deep interpenetration);
     /// accuracy grows and speed falls with it. Range 1 to 4096, or 0: chosen
     /// per ROI so that the median triangle in it spans `edge_pixels` pixels,
@@ -59,8 +69,8 @@ struct Options {
     int resolution = 128;
 
     /// Cell side from the ROI's extent instead: world units per pixel, the
-    /// cell's longest side then ceil(ROI's longest side / pixel_size),
-    /// within 1 to 4096. Unset by default (resolution decides); set, it
+    /// cell's longest side then ceil(ROI's longest side / pixel_size) (for
+    /// a skew view, of its box around the ROI), within 1 to 4096. Unset by default (resolution decides); set, it
     /// overrides resolution, so that pixels are the same size in every ROI.
     std::optional<double> pixel_size;
 
@@ -123,14 +133,21 @@ struct Options {
     /// one thread, compute shaders on all (docs/bench.md has the figures).
     Reduction reduction = Reduction::Compute;
 
-    /// View direction of the A-buffer (with views == 1).
+    /// View direction of the A-buffer. With views == 3 only Axis::Skew
+    /// matters (it turns the three views; any other value gives x, y, z).
+    /// Auto by default, the paper's choice: the most pixels across the ROI;
+    /// Skew trades them for no blind spot on axis-aligned faces
+    /// (docs/accuracy.md has both measured).
     Axis axis = Axis::Auto;
 
     /// 1: one view (a cell of the A-buffer) along `axis`, the paper's
-    /// method. 3: one along each of x, y and z, PCSs united: a pair whose
-    /// intersection no pixel centre sees in one view is often seen in
-    /// another, for two to four times the GPU work. (Measured on a deep
-    /// interpenetration at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
+    /// method. 3: three orthogonal views, PCSs united: along x, y and z, or
+    /// with Axis::Skew along x, y and z turned by 71.3 degrees about (1,1,1),
+    /// which keeps axis-aligned and 45-degree faces at least 9.2 degrees from
+    /// edge-on in every view. A pair whose intersection no pixel centre sees
+    /// in one view is often seen in another, for two to four times the GPU
+    /// work; 1 by default for that cost. (Measured on a deep interpenetration
+    /// at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
     int views = 1;
 
     /// Throws abcd::Error naming the first option out of range.
