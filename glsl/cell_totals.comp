@@ -6,7 +6,12 @@
 // ABUFFER_LISTS 1: counts in the lists' buffer; 0: stencil routing's image.
 #include "layout.glsl"
 
-layout(local_size_x = 64) in;
+// One SIMD group (8 lanes on llvmpipe's 256 bits) a workgroup, and 512
+// pixels a lane: llvmpipe ends a shader's loops silently after 65535
+// iterations in all, shared by the SIMD groups of a workgroup. Workgroup
+// (c, k) sums pixels [k * CHUNK, (k + 1) * CHUNK) of cell c.
+layout(local_size_x = 8) in;
+const uint CHUNK = 8u * 512u;
 
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = BINDING_TOTALS) buffer CellTotals { Totals totals[]; };
@@ -25,8 +30,11 @@ void main()
     const uint c = gl_WorkGroupID.x;
     const Cell cell = cells[c];
     const uint width = uint(cell.width), pixels = uint(cell.width * cell.height);
+    const uint begin = gl_WorkGroupID.y * CHUNK;
+    if (begin >= pixels) return;
+    const uint end = min(begin + CHUNK, pixels);
     uint most = 0u, sum = 0u;
-    for (uint k = gl_LocalInvocationID.x; k < pixels; k += gl_WorkGroupSize.x) {
+    for (uint k = begin + gl_LocalInvocationID.x; k < end; k += gl_WorkGroupSize.x) {
         const uint n = count_at(ivec2(cell.x + int(k % width), cell.y + int(k / width)));
         most = max(most, n);
         sum += n;

@@ -5,7 +5,10 @@
 // A pixel's run then starts at list_rows[y] + list_heads[pixel].
 #include "layout.glsl"
 
-layout(local_size_x = 64) in;
+// One SIMD group a workgroup: a row is up to 4096 pixels, and llvmpipe ends
+// a shader's loops silently after 65535 iterations in all, shared by the
+// SIMD groups of a workgroup.
+layout(local_size_x = 8) in;
 
 layout(std430, binding = BINDING_LIST_COUNTS) readonly buffer ListCounts { uint list_counts[]; };
 layout(std430, binding = BINDING_LIST_HEADS) writeonly buffer ListHeads { uint list_heads[]; };

@@ -4,16 +4,19 @@
 // set; in a self-collision cell, pairs of one object's triangles that share
 // no vertex index. A pixel's fragments all come from one cell (one query's
 // view). The includer defines emit(uvec3 pcs), returning false to stop, and
-// calls pixel_pairs(p, skip) to emit the PCSs of pixel p after the first `skip`.
+// calls pixel_pairs(p, skip) for the PCSs of pixel p after its first `skip`,
+// or open_pixel() and later_pairs() for those of one fragment.
 layout(std430, binding = BINDING_PAIRINGS) readonly buffer Pairings { Pairing pairings[]; }; // per cell
 layout(std430, binding = BINDING_INDICES) readonly buffer Indices { uint indices[]; };      // 3 a triangle
 
+// Written out, not as loops: llvmpipe ends a shader's loops silently after
+// 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop
+// of an invocation), and the pair loops below must keep all of that budget.
 bool adjacent(uint base, uint s, uint t)
 {
-    for (uint i = 0u; i < 3u; ++i)
-        for (uint j = 0u; j < 3u; ++j)
-            if (indices[3u * (base + s) + i] == indices[3u * (base + t) + j]) return true;
-    return false;
+    const uvec3 a = uvec3(indices[3u * (base + s)], indices[3u * (base + s) + 1u], indices[3u * (base + s) + 2u]);
+    const uvec3 b = uvec3(indices[3u * (base + t)], indices[3u * (base + t) + 1u], indices[3u * (base + t) + 2u]);
+    return any(equal(a, b.xxx)) || any(equal(a, b.yyy)) || any(equal(a, b.zzz));
 }
 
 bool emit(uvec3 pcs);
@@ -22,31 +25,41 @@ bool emit(uvec3 pcs);
 // n(n-1)/2 within one.
 uint most_pairs(uint n, bool self) { return self ? n * (n - 1u) / 2u : (n / 2u) * ((n + 1u) / 2u); }
 
+// The PCSs of the open pixel's fragment i with its fragments from .. to-1
+// (from > i), emitted after the first `skip` that `seen` counts. False once
+// emit() stops.
+bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen)
+{
+    const uvec4 a = fragment(i);
+    const uint cell = a.w;
+    const float eps = pairings[cell].eps;
+    const bool self = pairings[cell].self_offset >= 0;
+    const uint base = uint(max(pairings[cell].self_offset, 0));
+    const float a_lo = uintBitsToFloat(a.y) - eps;
+    const float a_hi = uintBitsToFloat(a.z) + eps;
+    for (uint j = from; j < to; ++j) {
+        const uvec4 b = fragment(j);
+        if (self ? a.x == b.x : ((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
+        if (uintBitsToFloat(b.y) > a_hi || uintBitsToFloat(b.z) < a_lo) continue;
+        if (self && adjacent(base, a.x, b.x)) continue;
+        if (seen++ < skip) continue;
+        const uvec3 pcs = self ? uvec3(cell, min(a.x, b.x), max(a.x, b.x))
+                               : (a.x & OBJECT_BIT) == 0u ? uvec3(cell, a.x, b.x & ~OBJECT_BIT)
+                                                           : uvec3(cell, b.x, a.x & ~OBJECT_BIT);
+        if (!emit(pcs)) return false;
+    }
+    return true;
+}
+
+bool later_pairs(uint i, uint n, int skip, inout int seen) { return later_pairs_in(i, i + 1u, n, skip, seen); }
+
 void pixel_pairs(ivec2 p, int skip)
 {
     const uint n = open_pixel(p);
     if (n < 2u) return;
-    const uint cell = fragment(0u).w;
-    const float eps = pairings[cell].eps;
-    const bool self = pairings[cell].self_offset >= 0;
-    const uint base = uint(max(pairings[cell].self_offset, 0));
     // Pixels too shallow for this round's share of PCSs end at once.
-    if (most_pairs(n, self) <= uint(skip)) return;
+    if (most_pairs(n, pairings[fragment(0u).w].self_offset >= 0) <= uint(skip)) return;
     int seen = 0;
-    for (uint i = 0u; i + 1u < n; ++i) {
-        const uvec4 a = fragment(i);
-        const float a_lo = uintBitsToFloat(a.y) - eps;
-        const float a_hi = uintBitsToFloat(a.z) + eps;
-        for (uint j = i + 1u; j < n; ++j) {
-            const uvec4 b = fragment(j);
-            if (self ? a.x == b.x : ((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
-            if (uintBitsToFloat(b.y) > a_hi || uintBitsToFloat(b.z) < a_lo) continue;
-            if (self && adjacent(base, a.x, b.x)) continue;
-            if (seen++ < skip) continue;
-            const uvec3 pcs = self ? uvec3(cell, min(a.x, b.x), max(a.x, b.x))
-                                   : (a.x & OBJECT_BIT) == 0u ? uvec3(cell, a.x, b.x & ~OBJECT_BIT)
-                                                               : uvec3(cell, b.x, a.x & ~OBJECT_BIT);
-            if (!emit(pcs)) return;
-        }
-    }
+    for (uint i = 0u; i + 1u < n; ++i)
+        if (!later_pairs(i, n, skip, seen)) return;
 }

@@ -1,14 +1,28 @@
 // PCS stream reduction by a compute shader: the same PCSs as pcs_reduce.geom
-// (pcs_pairs.glsl), one invocation per pixel, appended to one buffer with an
-// atomic counter. On llvmpipe geometry shaders run serially on the main
+// (pcs_pairs.glsl), appended to one buffer with an atomic counter; one
+// invocation per pixel of stencil routing's layers, or per fragment of the
+// lists (pairing it with the later ones of its pixel), which spreads the
+// quadratic work of deep pixels over their fragments. On llvmpipe geometry shaders run serially on the main
 // thread; this runs on every core. A full buffer is not written past: the
 // counter still counts, and the caller grows the buffer and runs again.
 #include "layout.glsl"
 #include "abuffer_read.glsl"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+// One SIMD group (8 lanes on llvmpipe's 256 bits) a workgroup: llvmpipe
+// ends a shader's loops silently after 65535 iterations in all, shared by
+// the SIMD groups of a workgroup. For the same reason a fragment of the lists
+// is paired with at most CHUNK later ones an invocation, gl_WorkGroupID.z
+// choosing which; stencil routing's pixels hold at most 252 fragments, some
+// 32,000 pairs.
+#if ABUFFER_LISTS
+layout(local_size_x = 8) in;
+const uint CHUNK = 4096u;
+#else
+layout(local_size_x = 8, local_size_y = 1) in;
+#endif
 
 uniform int u_height;
+uniform uint u_slots;           // lists: fragments held
 uniform uint u_pcs_capacity;    // PCSs the buffer holds
 
 layout(std430, binding = BINDING_PCS) buffer Pcs {
@@ -31,7 +45,18 @@ bool emit(uvec3 pcs_value)
 
 void main()
 {
+#if ABUFFER_LISTS
+    const uint s = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x +
+                   gl_LocalInvocationID.x;
+    if (s >= u_slots) return;
+    uint rank;
+    const uint n = open_slot(s, rank);
+    const uint from = rank + 1u + gl_WorkGroupID.z * CHUNK;
+    int seen = 0;
+    if (from < n) later_pairs_in(rank, from, min(n, from + CHUNK), 0, seen);
+#else
     const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (p.x >= u_width || p.y >= u_height) return;
     pixel_pairs(p, 0);
+#endif
 }

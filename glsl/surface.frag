@@ -130,6 +130,7 @@ void main()
     const uint slot = list_rows[pixel.y] + list_heads[i] + rank;
     if (slot < u_capacity) {
         list_fragments[slot] = fragment;
+        list_pixels[slot] = uvec2(i, rank);
         list_index[slot] = slot;
     }
 #endif

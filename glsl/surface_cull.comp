@@ -25,7 +25,14 @@ void main()
     const ivec2 corner = ivec2(cell.x, cell.y);
     const ivec2 lo = max(ivec2(floor(min(q0, min(q1, q2)))), ivec2(0));
     const ivec2 hi = min(ivec2(ceil(max(q0, max(q1, q2)))), ivec2(cell.width, cell.height) - 1);
-    bool deep = false;
+    // llvmpipe ends any shader's loops silently after 65535 iterations in
+    // all (its LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop of an
+    // invocation, and on llvmpipe by the SIMD groups of a workgroup): a
+    // cut-short scan would cull a triangle that reaches a deep pixel. Boxes
+    // of more than kMostScanned pixels are drawn without a scan.
+    const int kMostScanned = 1024;
+    const ivec2 size = hi - lo + 1;
+    bool deep = size.x * size.y > kMostScanned;
     for (int y = lo.y; y <= hi.y && !deep; ++y)
         for (int x = lo.x; x <= hi.x && !deep; ++x)
             deep = texelFetch(u_counts, corner + ivec2(x, y), 0).r > u_threshold;

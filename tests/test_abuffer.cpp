@@ -389,3 +389,33 @@ TEST_CASE("fragment lists under a memory bound keep a prefix and count every pix
     for (std::size_t p = 0; p < pixels.size(); ++p)
         REQUIRE(pixels[p].size() == (p < 100 ? layers : p == 100 ? 4u : 0u));
 }
+
+TEST_CASE("large cells and triangles are counted and routed in full, past llvmpipe's loop budget", "[abuffer]")
+{
+    // One 1024 x 1024 cell: a triangle over all of it, and 3K + 1 layers of
+    // small triangles in its far corner. Counting a cell's pixels, and the
+    // stencil routing's culling scan over the big triangle's box, both loop
+    // over a million pixels, where llvmpipe ends a shader's loops after
+    // 65,535 iterations without a word.
+    test::context();
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name());
+    const int W = 1024, H = 1024, layers = 3 * 4 + 1;
+    // The big one last: in the corner it is fragment 14, in stencil
+    // routing's fourth pass, which draws it only if the scan of its box finds
+    // the corner.
+    std::vector<SurfaceVertex> vertices;
+    for (int l = 0; l < layers; ++l)
+        add_triangle(vertices, {W - 3.0, H - 3.0, l + 1.5}, {W + 1.0, H - 3.0, l + 1.5}, {W - 3.0, H + 1.0, l + 1.5},
+                     static_cast<std::uint32_t>(l + 1) | kObjectBit);
+    add_triangle(vertices, {-5, -5, 0.5}, {3 * W, -5, 0.5}, {-5, 3 * H, 0.5}, 0);
+    const auto report = abuffer.render(View::cell(W, H, layers + 2.0), vertices, false, 16);
+    CHECK(report.fragments == static_cast<std::uint64_t>(W) * H + layers * 8u);  // 8 pixel centres each
+    CHECK(report.max_count == static_cast<std::uint32_t>(layers + 1));
+    CHECK(report.captured == report.fragments);
+    const auto pixels = abuffer.read_fragments();
+    const auto& corner = pixels[static_cast<std::size_t>(H - 2) * W + (W - 2)];  // one of the 8
+    REQUIRE(corner.size() == static_cast<std::size_t>(layers + 1));
+    CHECK(corner.back().id == 0u);  // the big triangle last, in draw order
+}

@@ -118,3 +118,34 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
     sort_pairs(cpu);
     CHECK(gpu == cpu);
 }
+
+TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists, both reductions)", "[pcs]")
+{
+    // 600 fragments a pixel, 300 of each object, all within eps: 90,000 PCSs
+    // a pixel, past the 65,535 loop iterations after which llvmpipe ends a
+    // shader's loops without a word.
+    test::context();
+    auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
+    test::AnyABuffer lists(ABufferKind::Lists);
+    PcsReducer reducer;
+    const int W = 3, H = 2, layers = 600;
+    std::vector<SurfaceVertex> vertices;
+    for (int l = 0; l < layers; ++l) {
+        const std::uint32_t id = static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u);
+        const float d = 0.001f * static_cast<float>(l);
+        vertices.push_back({-5, -5, d, id});
+        vertices.push_back({50, -5, d, id});
+        vertices.push_back({-5, 50, d, id});
+    }
+    const auto report = lists.render(View::cell(W, H, 1.0), vertices, false, 1);
+    REQUIRE(report.fragments == static_cast<std::uint64_t>(W * H * layers));
+    REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
+    std::vector<glm::uvec2> gpu;
+    const auto reduced = reducer.reduce(lists.bind_for_reading(), report.max_count, 1.0f, reduction, gpu);
+    CHECK(reduced.by_compute);  // asked for, or the lists are too deep for the geometry shader
+    CHECK(gpu.size() == static_cast<std::size_t>(W * H * 300 * 300));
+    auto cpu = cpu_reduce(lists.read_fragments(), 1.0f);
+    sort_pairs(gpu);
+    sort_pairs(cpu);
+    CHECK(gpu == cpu);
+}

@@ -119,7 +119,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glUseProgram(offsets);
         glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
-        glDispatchCompute(static_cast<GLuint>((height + 63) / 64), 1, 1);
+        glDispatchCompute(static_cast<GLuint>((height + 7) / 8), 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
         glDispatchCompute(1, 1, 1);
@@ -204,6 +204,7 @@ FragmentSource FragmentLists::bind_for_reading() const
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListPixels, pixels_of_.id());
     return {true, width_, height_, 1, static_cast<std::uint32_t>(held_)};
 }
 

@@ -19,6 +19,8 @@ constexpr std::size_t kInitialCapacity = 1 << 16;
 // deepest pixel picks the program.
 constexpr int kSmallRound = 128;
 constexpr int kLargeRound = 512;
+// Deepest pixel the geometry-shader reduction takes from fragment lists.
+constexpr std::uint32_t kFeedbackDepth = 256;
 
 std::string source_defines(const FragmentSource& source)
 {
@@ -117,8 +119,12 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPairings, pairings_.id());
 
     Report report;
-    if (reduction == Reduction::Compute) {
-        report = reduce_by_compute(source, out);
+    // The geometry shader pairs a pixel's fragments in one invocation, which
+    // llvmpipe cuts short past 65535 loop iterations: stencil routing's 252
+    // fragments a pixel at most fit, deeper lists go to the compute shader.
+    if (reduction == Reduction::Compute || (source.lists && max_count > kFeedbackDepth)) {
+        report = reduce_by_compute(source, max_count, out);
+        report.by_compute = true;
     } else {
         // Most pairs the deepest pixel can form (pcs_pairs.glsl's most_pairs).
         const std::uint64_t n = source.lists ? max_count : std::min(max_count, source.capacity);
@@ -190,14 +196,18 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
     return report;
 }
 
-PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::vector<glm::uvec3>& out)
+PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::uint32_t max_count,
+                                                 std::vector<glm::uvec3>& out)
 {
     Report report;
     report.rounds = 1;
     const GLuint program =
         programs_.get("abcd PCS reduction (compute)", {"pcs_reduce.comp"}, source_defines(source)).id();
     set_source_uniforms(program, source);
-    glProgramUniform1i(program, uniform(program, "u_height"), source.height);
+    if (source.lists)
+        glProgramUniform1ui(program, uniform(program, "u_slots"), source.capacity);
+    else
+        glProgramUniform1i(program, uniform(program, "u_height"), source.height);
     glUseProgram(program);
     const GLuint zero = 0;
     std::uint32_t written = 0;
@@ -213,7 +223,16 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
                                   GL_UNSIGNED_INT, &zero);
         glProgramUniform1ui(program, uniform(program, "u_pcs_capacity"), static_cast<GLuint>(appended_capacity_));
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPcs, appended_.id());
-        glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>((source.height + 7) / 8), 1);
+        if (source.lists) {
+            // pcs_reduce.comp: 8 slots a workgroup, rows of 65535 workgroups,
+            // and a layer per 4096 later fragments of the deepest pixel.
+            const std::uint64_t groups = std::max<std::uint64_t>((source.capacity + 7) / 8, 1);
+            const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
+            glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
+                              std::max<GLuint>(1, (max_count + 4095) / 4096));
+        } else {
+            glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>(source.height), 1);
+        }
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
         glGetNamedBufferSubData(appended_.id(), 0, sizeof(std::uint32_t), &written);
         if (written <= appended_capacity_) break;

@@ -33,6 +33,7 @@ public:
         int regrows = 0;         ///< times the output buffer was too small and the reduction ran again
         int rounds = 0;          ///< geometry shader: instances drawn (see pcs_reduce.geom); compute: 1
         int per_round = 0;       ///< geometry shader: PCSs one invocation may emit
+        bool by_compute = false; ///< run by the compute shader (asked for, or lists too deep for the other)
     };
 
     /// Appends to `out` one (cell, triangle of object 0, triangle of object
@@ -41,7 +42,9 @@ public:
     /// each cell's fragments as `cells` (one per cell of the render) says; in
     /// a self-collision cell the PCSs are (cell, lower, higher) of triangles
     /// that share no vertex index. `max_count` is the deepest pixel's
-    /// fragment count from the render.
+    /// fragment count from the render. The transform-feedback reduction
+    /// takes fragment lists up to 256 fragments deep; deeper ones are
+    /// reduced by the compute shader (Report::by_compute).
     Report reduce(const FragmentSource& source, std::uint32_t max_count, std::span<const CellPairing> cells,
                   Reduction reduction, std::vector<glm::uvec3>& out);
 
@@ -51,7 +54,7 @@ public:
 
 private:
     Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out);
-    Report reduce_by_compute(const FragmentSource& source, std::vector<glm::uvec3>& out);
+    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_count, std::vector<glm::uvec3>& out);
 
     ProgramCache programs_;
     int most_per_round_ = 0;          ///< geometry-shader output limit, in PCSs

@@ -54,8 +54,10 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
     }
     std::vector<gpu::Cell> gpu_cells;
     gpu_cells.reserve(cells.size());
+    most_cell_pixels_ = 0;
     for (const Cell& c : cells) {
         assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
+        most_cell_pixels_ = std::max(most_cell_pixels_, std::size_t(c.view.width) * std::size_t(c.view.height));
         gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth), 0.0f});
     }
     glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
@@ -129,7 +131,8 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
     glUseProgram(program);
-    glDispatchCompute(static_cast<GLuint>(cells_in_use_), 1, 1);
+    // cell_totals.comp's chunks: 4096 pixels a workgroup.
+    glDispatchCompute(static_cast<GLuint>(cells_in_use_), static_cast<GLuint>((most_cell_pixels_ + 4095) / 4096), 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     std::vector<gpu::Totals> totals(cells_in_use_);
     glGetNamedBufferSubData(totals_.id(), 0, static_cast<GLsizeiptr>(totals.size() * sizeof(gpu::Totals)),

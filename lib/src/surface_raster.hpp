@@ -100,7 +100,7 @@ private:
     int max_viewport_ = 0;
     int width_ = 0, height_ = 0, guard_ = 0;
     bool conservative_ = false;
-    std::size_t triangles_ = 0, cells_in_use_ = 0;
+    std::size_t triangles_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
     std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
     Buffer vertices_, triangles_buffer_, cells_, totals_;
     VertexArray empty_array_;

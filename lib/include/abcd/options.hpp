@@ -107,7 +107,8 @@ struct Options {
     /// uses the range.)
     bool slope_aware = true;
 
-    /// Upper bound on stencil-routing passes (each captures K fragments a
+    /// Stencil routing only (fragment lists capture any depth in one pass):
+    /// upper bound on its passes (each captures K fragments a
     /// pixel, K = GL_MAX_INTEGER_SAMPLES). Passes run only as the deepest
     /// pixel needs them, so the bound costs nothing until it is reached;
     /// pixels deeper than K*max_passes lose fragments, and
@@ -116,10 +117,14 @@ struct Options {
     /// for: conservative mode at coarse resolutions needs tens of passes.
     int max_passes = 64;
 
-    /// Upper bound on the A-buffer's fragment layers in MiB (16 bytes a
-    /// fragment, K a pixel, one layer a pass): it caps the passes too, and a
-    /// capped pixel is reported like one past max_passes. 1024 holds 64
-    /// passes of a 512 x 512 cell at K = 4.
+    /// Upper bound on the fragments' memory of one A-buffer render, in MiB.
+    /// Stencil routing: its layers (16 bytes a fragment, K a pixel, one layer
+    /// a pass), which caps the passes too. Fragment lists: 28 bytes a
+    /// fragment and 8 a pixel. A frame whose cells do not fit is split into
+    /// renders that do; a single cell that does not fit keeps what fits and
+    /// reports the pixels that lost fragments (Stats::overflowed_pixels).
+    /// 1024 holds 64 passes of a 512 x 512 cell at K = 4, or 38 million
+    /// listed fragments.
     int max_memory_mib = 1024;
 
     /// Fragment lists by default: on llvmpipe they cost 0.2x to 0.5x of
