@@ -101,7 +101,7 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
     std::vector<Method> list;
     // Fragment lists with the compute reduction (the defaults), and the
     // paper's pipeline (stencil routing, transform feedback) beside them.
-    auto abcd_method = [&](abcd::Mode mode, int resolution, int views, bool paper = false) {
+    auto abcd_method = [&](abcd::Mode mode, int resolution, int views, bool paper = false, bool skew = false) {
         abcd::Options options;
         options.mode = mode;
         options.resolution = resolution;
@@ -110,8 +110,10 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
             options.abuffer = abcd::ABufferKind::Stencil;
             options.reduction = abcd::Reduction::TransformFeedback;
         }
+        if (skew) options.axis = abcd::Axis::Skew;
         const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
-                                   (views == 3 ? " 3 views" : "") + (paper ? " stencil" : "");
+                                   (views == 3 ? (skew ? " 3 skew views" : " 3 views") : skew ? " skew" : "") +
+                                   (paper ? " stencil" : "");
         const std::string label = family + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
         list.push_back({label, family, [&context, label, options] {
                             return std::make_unique<AbcdPeer>(context, label, options);
@@ -122,6 +124,8 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
         abcd_method(abcd::Mode::Fast, r, 1);
     abcd_method(abcd::Mode::Fast, 128, 1, true);
     if (!quick) abcd_method(abcd::Mode::Fast, 128, 3);
+    abcd_method(abcd::Mode::Fast, 128, 1, false, true);
+    if (!quick) abcd_method(abcd::Mode::Fast, 128, 3, false, true);
     // "auto": resolution 0, the cell side chosen per ROI from its triangles.
     if (!quick) abcd_method(abcd::Mode::Fast, 0, 1);
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 0})
