@@ -57,9 +57,14 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
     return values;
 }
 
-nlohmann::json stats_json(const abcd::Stats& s)
+const char* abuffer_name(abcd::ABufferKind kind);
+const char* reduction_name(abcd::Reduction r);
+
+// Stats as JSON, with the A-buffer and reduction that produced them.
+nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
 {
     return {
+        {"abuffer", abuffer_name(o.abuffer)}, {"reduction", reduction_name(o.reduction)},
         {"views", s.views}, {"abuffers", s.abuffers}, {"resolution", s.resolution}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
         {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
         {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
@@ -104,6 +109,8 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
                 "total %.2f ms\n",
                 s.broadphase_ms, s.gpu_surface_ms, reduction_name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
                 s.total_ms);
+    if (options.mode == abcd::Mode::Fast)
+        std::printf("fast mode finds the pairs that pixel centres see; --mode conservative finds every one\n");
     const std::size_t shown = std::min<std::size_t>(result.pairs.size(), 8);
     for (std::size_t k = 0; k < shown; ++k)
         std::printf("  triangle %u x triangle %u\n", result.pairs[k].a, result.pairs[k].b);
@@ -214,7 +221,7 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
             out["cpu_ms"] = cpu;
             out["total_ms"] = s.total_ms;
             out["scene_ms"] = scene_ms;
-            out["stats"] = stats_json(s);
+            out["stats"] = stats_json(s, options);
             out["stats"]["renderer"] = renderer;
             out["stats"]["platform"] = context->platform();
             std::cout << out.dump() << std::endl;
@@ -390,7 +397,7 @@ int main(int argc, char** argv)
                 out["pairs"].push_back({result.pairs[k].a, result.pairs[k].b});
                 out["segments"].push_back({{s.a.x, s.a.y, s.a.z}, {s.b.x, s.b.y, s.b.z}});
             }
-            out["stats"] = stats_json(result.stats);
+            out["stats"] = stats_json(result.stats, options);
             out["stats"]["renderer"] = context.renderer();
             out["stats"]["platform"] = context.platform();
             std::cout << out.dump() << '\n';

@@ -7,6 +7,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -86,11 +87,39 @@ TEST_CASE("collide --json prints pairs, segments and stats that match the librar
     CHECK(result.pairs == listed);
 }
 
+TEST_CASE("collide --abuffer and --reduction: both A-buffers and both reductions give the same PCSs and pairs", "[cli]")
+{
+    for (const char* mode : {"fast", "conservative"}) {
+        INFO(mode);
+        std::vector<nlohmann::json> outs;
+        for (const char* way : {"--abuffer lists --reduction compute", "--abuffer stencil --reduction feedback",
+                                "--abuffer lists --reduction feedback", "--abuffer stencil --reduction compute"}) {
+            const Run run = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --json --mode " +
+                                    mode + " " + way);
+            REQUIRE(run.status == 0);
+            outs.push_back(nlohmann::json::parse(run.out));
+        }
+        CHECK(outs[0].at("pairs").size() > 100);
+        CHECK(outs[0].at("stats").at("passes") == 1);   // lists: every fragment in one pass
+        CHECK(outs[1].at("stats").at("passes") > 1);    // stencil routing: a pass per 4 of the deepest pixel
+        for (const auto& out : outs) {
+            CHECK(out.at("pairs") == outs[0].at("pairs"));
+            CHECK(out.at("stats").at("pcs") == outs[0].at("stats").at("pcs"));
+            CHECK(out.at("stats").at("fragments") == outs[0].at("stats").at("fragments"));
+        }
+    }
+}
+
 TEST_CASE("collide without --json prints a readable summary", "[cli]")
 {
     const Run run = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64");
     REQUIRE(run.status == 0);
     CHECK_THAT(run.out, Catch::Contains("colliding triangle pairs") && Catch::Contains("A-buffer"));
+    // Fast mode (the default) says it can miss pairs, and how to find them all.
+    CHECK_THAT(run.out, Catch::Contains("--mode conservative finds every one"));
+    const Run conservative = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --mode conservative");
+    REQUIRE(conservative.status == 0);
+    CHECK_THAT(conservative.out, !Catch::Contains("--mode conservative finds every one"));
     const Run apart = collide(bunny + " " + bunny + " --translate-b 100,0,0");
     REQUIRE(apart.status == 0);
     CHECK_THAT(apart.out, Catch::Contains("no collision"));
@@ -193,6 +222,8 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --repeat 0", "repeat"},
         {bunny + " " + bunny + " --views 2", "views"},
         {bunny + " " + bunny + " --axis diagonal", "axis"},
+        {bunny + " " + bunny + " --abuffer routed", "abuffer"},
+        {bunny + " " + bunny + " --reduction fast", "reduction"},
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},
     };
     check_refused(cases);

@@ -406,10 +406,20 @@ void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, c
     g << "set output 'pareto.png'\nset multiplot layout " << layout << " title 'median time per frame against hit ratio ("
       << machine << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
       << "set yrange [0:105]\nset key off\n";
-    for (const auto& s : scenes)
-        g << "set title '" << s << "'\nplot 'summary.csv' using (strcol(1) eq '" << s
-          << "' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq '" << s
-          << "' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'\n";
+    // A point per method in its colour; the names in a key of their own in
+    // the layout's free slot (labels beside the points overlap where many
+    // methods reach 100%), else beside the last panel.
+    const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
+    for (std::size_t k = 0; k < scenes.size(); ++k)
+        g << "set title '" << scenes[k] << "'\n"
+          << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "")
+          << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
+          << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
+    if (slots > scenes.size())
+        g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
+             "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
+             "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
+             "set border\nset tics\nset xrange [*:*]\n";
     g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
     // (ii) time per frame through each scene (the paper's Fig. 11).
     g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine

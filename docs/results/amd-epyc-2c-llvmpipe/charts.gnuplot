@@ -14,18 +14,29 @@ set linetype 9 lc rgb '#8b4513' lw 1.5
 set linetype 10 lc rgb '#ff69b4' lw 1.5
 set linetype 11 lc rgb '#708090' lw 1.5
 set linetype 12 lc rgb '#2e8b57' lw 1.5
-array M[11]
+set linetype 13 lc rgb '#4b0082' lw 1.5
+set linetype 14 lc rgb '#b8860b' lw 1.5
+set linetype 15 lc rgb '#00ced1' lw 1.5
+set linetype 16 lc rgb '#dc143c' lw 1.5
+set linetype 17 lc rgb '#556b2f' lw 1.5
+set linetype 18 lc rgb '#1e90ff' lw 1.5
+array M[16]
 M[1] = 'abcd fast 64'
 M[2] = 'abcd fast 128'
 M[3] = 'abcd fast 256'
-M[4] = 'abcd fast 3 views 128'
-M[5] = 'abcd fast auto'
-M[6] = 'abcd conservative 64'
-M[7] = 'abcd conservative 128'
-M[8] = 'abcd conservative auto'
-M[9] = 'FCL'
-M[10] = 'Bullet'
-M[11] = 'CGAL exact'
+M[4] = 'abcd fast stencil 128'
+M[5] = 'abcd fast 3 views 128'
+M[6] = 'abcd fast skew 128'
+M[7] = 'abcd fast 3 skew views 128'
+M[8] = 'abcd fast auto'
+M[9] = 'abcd conservative 64'
+M[10] = 'abcd conservative 128'
+M[11] = 'abcd conservative auto'
+M[12] = 'abcd conservative stencil 128'
+M[13] = 'abcd conservative stencil auto'
+M[14] = 'FCL'
+M[15] = 'Bullet'
+M[16] = 'CGAL exact'
 set output 'pareto.png'
 set multiplot layout 2,3 title 'median time per frame against hit ratio (amd-epyc-2c-llvmpipe)'
 set logscale x
@@ -34,15 +45,28 @@ set ylabel 'hit ratio %'
 set yrange [0:105]
 set key off
 set title 'a_bunnies'
-plot 'summary.csv' using (strcol(1) eq 'a_bunnies' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'a_bunnies' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq 'a_bunnies' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]
 set title 'b_deforming'
-plot 'summary.csv' using (strcol(1) eq 'b_deforming' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'b_deforming' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq 'b_deforming' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]
 set title 'c_torn_cloth'
-plot 'summary.csv' using (strcol(1) eq 'c_torn_cloth' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'c_torn_cloth' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq 'c_torn_cloth' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]
 set title 'd_cloth_self'
-plot 'summary.csv' using (strcol(1) eq 'd_cloth_self' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'd_cloth_self' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq 'd_cloth_self' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]
 set title 'e_deep'
-plot 'summary.csv' using (strcol(1) eq 'e_deep' ? $4 : 1/0):7:3 with points pt 7 ps 1.5 lc variable, '' using (strcol(1) eq 'e_deep' ? $4 : 1/0):7:2 with labels offset 0,0.9 font ',7'
+plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq 'e_deep' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]
+set key center center font ',9' maxrows 20
+unset border
+unset tics
+unset xlabel
+unset ylabel
+set title ''
+unset logscale
+set xrange [0:1]
+set yrange [0:1]
+plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]
+set border
+set tics
+set xrange [*:*]
 unset multiplot
 unset logscale
 set yrange [*:*]

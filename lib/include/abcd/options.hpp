@@ -127,15 +127,19 @@ struct Options {
     /// listed fragments.
     int max_memory_mib = 1024;
 
-    /// Fragment lists by default: on llvmpipe they cost 0.2x to 0.5x of
-    /// stencil routing for the same fragments (docs/bench.md), most in
-    /// conservative mode, whose deep pixels need tens of routing passes.
-    /// Stencil routing stays for the paper's method and for GPUs where its
-    /// fixed-function routing may win; both are tested alike.
+    /// Fragment lists by default: on llvmpipe, with the compute reduction,
+    /// they cost 0.16 to 0.48 times the paper's pipeline in conservative mode
+    /// and 0.44 to 0.84 times in fast mode on the bundled scenes, for the
+    /// same PCSs (docs/bench.md). Stencil routing stays for the paper's
+    /// method and for GPUs where fixed-function routing may win; both are
+    /// tested alike.
     ABufferKind abuffer = ABufferKind::Lists;
 
     /// The compute reduction by default: llvmpipe runs geometry shaders on
-    /// one thread, compute shaders on all (docs/bench.md has the figures).
+    /// its main thread only, compute shaders on every core (on the bundled
+    /// scenes the PCS stage took 0.3 to 0.9 times as long). Transform
+    /// feedback takes fragment lists up to 256 fragments deep; deeper ones go
+    /// to the compute shader (docs/architecture.md, llvmpipe's loop budget).
     Reduction reduction = Reduction::Compute;
 
     /// View direction of the A-buffer. With views == 3 only Axis::Skew
