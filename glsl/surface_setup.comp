@@ -8,8 +8,9 @@
 // would split pixels along their inner edges. Done in a compute shader rather
 // than a geometry shader so that the work is not repeated in every pass
 // (llvmpipe spent about 1 us per triangle and pass in a geometry shader).
-// CONSERVATIVE (0 or 1, a link-time constant): every pixel the triangle
-// touches, not only those whose centre it holds.
+// Link-time constants: CONSERVATIVE (0 or 1): every pixel the triangle
+// touches, not only those whose centre it holds; SINGLE_SAMPLE (0 or 1): the
+// target has one sample a pixel (fragment lists), not stencil routing's K.
 layout(local_size_x = 64) in;
 
 #include "layout.glsl"
@@ -22,14 +23,23 @@ uniform uint u_count;           // triangles
 uniform vec2 u_band_lo;         // the guard band: where the viewport ends (A-buffer pixels)
 uniform vec2 u_band_hi;
 
-// How far to push an edge along its unit normal: half a pixel square's
-// extent covers every pixel whose centre is inside, the full extent every
-// pixel the triangle touches (conservative, and then a little more for the
-// fragment shader's slack); plus a little so that samples on the enlarged
-// edge are not lost to the rasteriser's tie rule.
+// How far to push an edge along its unit normal. Stencil routing needs every
+// sample of a kept pixel covered: half a pixel square's extent covers every
+// pixel whose centre is inside, the full extent every pixel the triangle
+// touches (conservative, and then a little more for the fragment shader's
+// slack). One sample a pixel (SINGLE_SAMPLE, the fragment lists) needs only
+// the centres of those pixels covered: nothing more than a margin for fast
+// mode, half the extent for conservative mode, which spares the fragment
+// shader the pixels it would discard. The margin (1/64 px) is above the
+// rasteriser's snapping of vertices (1/256 px on llvmpipe) and the fragment
+// shader's slack, so that the shader sees every pixel it may keep.
 float push(vec2 n)
 {
+#if SINGLE_SAMPLE
+    return (CONSERVATIVE == 1 ? 0.5 : 0.0) * (abs(n.x) + abs(n.y)) + 1.0 / 64.0;
+#else
     return (CONSERVATIVE == 1 ? 1.0 + 1.0 / 64.0 : 0.5) * (abs(n.x) + abs(n.y)) + 1.0 / 256.0;
+#endif
 }
 
 vec2 outward(vec2 a, vec2 b)

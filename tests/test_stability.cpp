@@ -31,8 +31,9 @@ struct Outcome {
 };
 
 /// Whether the conservative skew views must capture every fragment, or may
-/// reach the pass bound (and must then say so): a skew view's box around the
-/// ROI is larger, so at one resolution its pixels are larger and deeper.
+/// reach stencil routing's pass bound (and must then say so): a skew view's
+/// box around the ROI is larger, so at one resolution its pixels are larger
+/// and deeper.
 enum class SkewBound { Fits, MayOverflow };
 
 Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b, int resolution = 64,
@@ -54,7 +55,9 @@ Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const 
                                                             << static_cast<int>(axis));
         CHECK(test::accuracy(r.pairs, truth).false_positives == 0);
         if (mode == Mode::Conservative) {
-            const bool may_overflow = axis == Axis::Skew && skew_bound == SkewBound::MayOverflow;
+            // Only stencil routing has a depth bound: fragment lists hold any depth.
+            const bool may_overflow = axis == Axis::Skew && skew_bound == SkewBound::MayOverflow &&
+                                      options.abuffer == ABufferKind::Stencil;
             CHECK((r.stats.complete() || may_overflow));
             if (r.stats.complete()) CHECK(test::accuracy(r.pairs, truth).found == truth.size());
         }

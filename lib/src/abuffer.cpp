@@ -136,7 +136,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
                                 std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
                                 bool conservative)
 {
-    raster_.prepare(cells, width, height, vertices, conservative);
+    raster_.prepare(cells, width, height, vertices, conservative, false);
     width_ = width;
     height_ = height;
     const int pass_limit = std::clamp(max_passes, 1, max_passes_hw_);
@@ -201,7 +201,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again.
         reserve(width_, height_, passes_, pass_limit);
-        raster_.prepare(cells, width, height, vertices, conservative);
+        raster_.prepare(cells, width, height, vertices, conservative, false);
         glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
         draw_pass(0);
     }

@@ -51,7 +51,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
                                     std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
                                     std::uint64_t max_fragments, bool stop_if_short)
 {
-    raster_.prepare(cells, width, height, vertices, conservative);
+    raster_.prepare(cells, width, height, vertices, conservative, true);
     width_ = width;
     height_ = height;
     const std::size_t pixels = static_cast<std::size_t>(width) * height;

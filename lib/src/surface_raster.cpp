@@ -18,7 +18,7 @@ SurfaceRaster::SurfaceRaster()
 }
 
 void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
-                            std::span<const SurfaceVertex> vertices, bool conservative)
+                            std::span<const SurfaceVertex> vertices, bool conservative, bool single_sample)
 {
     assert(vertices.size() % 3 == 0);
     assert(!cells.empty());
@@ -66,7 +66,9 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
         glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
 
     const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"},
-                                       "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0)).id();
+                                       "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0) +
+                                           "\n#define SINGLE_SAMPLE " + std::to_string(single_sample ? 1 : 0))
+                             .id();
     // The guard band: where the viewport ends, in A-buffer pixels.
     const float band_lo = static_cast<float>(1 - guard_);
     glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles_));

@@ -72,10 +72,11 @@ public:
 
     /// Uploads `cells` (non-overlapping, inside width x height) and
     /// `vertices` (three a triangle, each tagged with its cell) and prepares
-    /// every triangle. Throws abcd::Error if the
+    /// every triangle, enlarged for a target of one sample a pixel
+    /// (`single_sample`) or of stencil routing's K. Throws abcd::Error if the
     /// A-buffer is too large for the guard band.
     void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
-                 bool conservative);
+                 bool conservative, bool single_sample);
 
     /// The pass state on the bound draw framebuffer (guard-band viewport,
     /// scissor to the A-buffer, no depth test, culling or blending) and the
