@@ -128,8 +128,8 @@ struct Options {
     int max_memory_mib = 1024;
 
     /// Fragment lists by default: on llvmpipe, with the compute reduction,
-    /// they cost 0.16 to 0.48 times the paper's pipeline in conservative mode
-    /// and 0.44 to 0.84 times in fast mode on the bundled scenes, for the
+    /// they cost 0.15 to 0.40 times the paper's pipeline in conservative mode
+    /// and 0.34 to 0.75 times in fast mode on the bundled scenes, for the
     /// same PCSs (docs/bench.md). Stencil routing stays for the paper's
     /// method and for GPUs where fixed-function routing may win; both are
     /// tested alike.
