@@ -36,7 +36,7 @@ done
     echo
     echo "- renderer: $renderer"
     echo "- CPU: $cpu, $(nproc) logical CPUs available"
-    echo "- options: collide's defaults (\`collide --scene FILE\`: fast mode, resolution 128, eps one pixel, one view)"
+    echo "- options: collide's defaults (\`collide --scene FILE\`: fast mode, resolution 128, eps one pixel, one view, fragment lists, compute reduction)"
     echo "- GPU ms: surface buffering and PCS reduction (timer queries); CPU ms: broad phase and narrow phase;"
     echo "  total ms: the whole \`World::collide\` call. The first frame with GPU work also pays for the driver"
     echo "  compiling its shaders: the means and maxima below leave it out."
