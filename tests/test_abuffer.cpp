@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <tuple>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -173,6 +172,31 @@ CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vec
     return check;
 }
 
+// The quick-start pair (the bunny, and a copy turned and moved), posed, with
+// their ROI; surface(view) gives both meshes' triangles in it for that view.
+struct BunnyPair {
+    std::vector<glm::dvec3> a, b;
+    Aabb roi;
+    std::vector<SurfaceVertex> surface(const View& view) const
+    {
+        const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+        std::vector<SurfaceVertex> vertices;
+        append_surface(a, bunny.triangles, roi, view, 0, vertices);
+        append_surface(b, bunny.triangles, roi, view, kObjectBit, vertices);
+        return vertices;
+    }
+};
+
+BunnyPair bunny_pair()
+{
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
+                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
+    BunnyPair pair{test::world_positions(bunny, Pose(1.0)), test::world_positions(bunny, pose_b), {}};
+    pair.roi = *overlap(bounds(pair.a), bounds(pair.b));
+    return pair;
+}
+
 } // namespace
 
 TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over passes", "[abuffer]")
@@ -294,17 +318,10 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
     test::AnyABuffer abuffer(kind);
     INFO(abuffer.name());
-    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
-                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
-    const auto wa = test::world_positions(bunny, Pose(1.0));
-    const auto wb = test::world_positions(bunny, pose_b);
-    const Aabb roi = *overlap(bounds(wa), bounds(wb));
+    const BunnyPair pair = bunny_pair();
     for (int resolution : {64, 200}) {
-        const View view = make_view(roi, resolution, Axis::Auto);
-        std::vector<SurfaceVertex> vertices;
-        append_surface(wa, bunny.triangles, roi, view, 0, vertices);
-        append_surface(wb, bunny.triangles, roi, view, kObjectBit, vertices);
+        const View view = make_view(pair.roi, resolution, Axis::Auto);
+        const std::vector<SurfaceVertex> vertices = pair.surface(view);
         for (bool conservative : {false, true}) {
             const auto check = against_cpu(abuffer, view, vertices, conservative);
             INFO(resolution << " px, " << (conservative ? "conservative" : "fast") << ": pixels with fragments "
@@ -325,20 +342,14 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
 {
     test::context();
     test::AnyABuffer stencil(ABufferKind::Stencil), lists(ABufferKind::Lists);
-    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
-                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
-    const auto wa = test::world_positions(bunny, Pose(1.0));
-    const auto wb = test::world_positions(bunny, pose_b);
-    const Aabb roi = *overlap(bounds(wa), bounds(wb));
-    const auto order = [](const Fragment& l, const Fragment& r) {
-        return std::tie(l.id, l.lo, l.hi, l.cell) < std::tie(r.id, r.lo, r.hi, r.cell);
+    const BunnyPair pair = bunny_pair();
+    const auto same = [](const Fragment& l, const Fragment& r) {
+        return l.id == r.id && std::bit_cast<std::uint32_t>(l.lo) == std::bit_cast<std::uint32_t>(r.lo) &&
+               std::bit_cast<std::uint32_t>(l.hi) == std::bit_cast<std::uint32_t>(r.hi) && l.cell == r.cell;
     };
     for (const bool conservative : {false, true}) {
-        const View view = make_view(roi, 96, Axis::Auto);
-        std::vector<SurfaceVertex> vertices;
-        append_surface(wa, bunny.triangles, roi, view, 0, vertices);
-        append_surface(wb, bunny.triangles, roi, view, kObjectBit, vertices);
+        const View view = make_view(pair.roi, 96, Axis::Auto);
+        const std::vector<SurfaceVertex> vertices = pair.surface(view);
         const auto routed = stencil.render(view, vertices, true, 63, conservative);
         const auto listed = lists.render(view, vertices, true, 63, conservative);
         INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_count);
@@ -348,20 +359,12 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
         CHECK(listed.fragments == routed.fragments);
         CHECK(listed.max_count == routed.max_count);
         CHECK(listed.captured == listed.fragments);
-        auto a = stencil.read_fragments(), b = lists.read_fragments();
+        // The same fragments, bit for bit, in the same (primitive) order.
+        const auto a = stencil.read_fragments(), b = lists.read_fragments();
         REQUIRE(a.size() == b.size());
         std::size_t differ = 0;
-        for (std::size_t p = 0; p < a.size(); ++p) {
-            std::sort(a[p].begin(), a[p].end(), order);
-            std::sort(b[p].begin(), b[p].end(), order);
-            const bool same = a[p].size() == b[p].size() &&
-                              std::equal(a[p].begin(), a[p].end(), b[p].begin(), [](const Fragment& l, const Fragment& r) {
-                                  return l.id == r.id && std::bit_cast<std::uint32_t>(l.lo) == std::bit_cast<std::uint32_t>(r.lo) &&
-                                         std::bit_cast<std::uint32_t>(l.hi) == std::bit_cast<std::uint32_t>(r.hi) &&
-                                         l.cell == r.cell;
-                              });
-            differ += same ? 0 : 1;
-        }
+        for (std::size_t p = 0; p < a.size(); ++p)
+            differ += a[p].size() == b[p].size() && std::equal(a[p].begin(), a[p].end(), b[p].begin(), same) ? 0 : 1;
         CHECK(differ == 0);
     }
 }

@@ -82,15 +82,6 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
 
     SurfaceReport report;
     const GLuint zero = 0;
-    auto bind = [&] {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListPixels, pixels_of_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRecorded, recorded_.id());
-    };
     auto draw = [&](SurfaceTarget target) {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
         const GLuint program = raster_.begin_pass(target, slope_aware);
@@ -110,7 +101,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
                                   GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
         glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER,
                                   GL_UNSIGNED_INT, &zero);
-        bind();
+        bind_buffers();
         draw(SurfaceTarget::ListRecord);
 
         const GLuint offsets = offsets_program_.id();
@@ -143,7 +134,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         check_errors("fragment list recording pass");
         return report;
     }
-    bind();
+    bind_buffers();
     if (!short_of_memory) {
         // Every record into its pixel's run.
         const GLuint bucket = bucket_program_.id();
@@ -197,14 +188,20 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     return report;
 }
 
-FragmentSource FragmentLists::bind_for_reading() const
+void FragmentLists::bind_buffers() const
 {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListHeads, heads_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListPixels, pixels_of_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRecorded, recorded_.id());
+}
+
+FragmentSource FragmentLists::bind_for_reading() const
+{
+    bind_buffers();
     return {true, width_, height_, 1, static_cast<std::uint32_t>(held_)};
 }
 

@@ -47,6 +47,7 @@ public:
 
 private:
     void reserve(std::uint64_t fragments);
+    void bind_buffers() const;  ///< every buffer of the lists, at layout.glsl's binding points
 
     SurfaceRaster raster_;
     Program offsets_program_, bucket_program_;
