@@ -27,6 +27,12 @@ fi
 [ -x "$build/apps/collide" ] || { echo "build failed"; exit 1; }
 ldd "$build/apps/collide" | grep -Ei 'egl|gl|epoxy'
 
+echo "== renderer on the device platform"
+renderer=$("$build/apps/collide" data/bunny.obj data/bunny.obj 2>&1 | head -1)
+echo "$renderer"
+# Mesa offers a software EGL device too: say so rather than report llvmpipe as a GPU.
+case "$renderer" in *llvmpipe*) echo "WARNING: the device platform gave llvmpipe, not a GPU";; esac
+
 echo "== collide on the device platform (renderer, both A-buffers, both modes)"
 pair=(data/bunny.obj data/bunny.obj --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --repeat 20)
 for mode in fast conservative; do

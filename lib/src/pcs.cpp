@@ -28,9 +28,11 @@ std::string source_defines(const FragmentSource& source)
            std::to_string(source.lists ? 1 : 0) + "\n";
 }
 
-void set_source_uniforms(GLuint program, const FragmentSource& source)
+// `per_pixel`: the program opens pixels (abuffer_read.glsl's open_pixel), so
+// it reads the width; the compute shader over lists opens slots instead.
+void set_source_uniforms(GLuint program, const FragmentSource& source, bool per_pixel)
 {
-    glProgramUniform1i(program, uniform(program, "u_width"), source.width);
+    if (per_pixel) glProgramUniform1i(program, uniform(program, "u_width"), source.width);
     glProgramUniform1ui(program, uniform(program, "u_capacity"), source.capacity);
     if (!source.lists) glProgramUniform1i(program, uniform(program, "u_samples"), source.samples);
 }
@@ -147,7 +149,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
             .get("abcd PCS reduction (transform feedback)", {"pcs_reduce.vert", "pcs_reduce.geom"},
                  source_defines(source) + "#define PCS_PER_ROUND " + std::to_string(report.per_round) + "\n")
             .id();
-    set_source_uniforms(program, source);
+    set_source_uniforms(program, source, true);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
     glBindVertexArray(empty_array_.id());
     glUseProgram(program);
@@ -203,7 +205,7 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
     report.rounds = 1;
     const GLuint program =
         programs_.get("abcd PCS reduction (compute)", {"pcs_reduce.comp"}, source_defines(source)).id();
-    set_source_uniforms(program, source);
+    set_source_uniforms(program, source, !source.lists);
     if (source.lists)
         glProgramUniform1ui(program, uniform(program, "u_slots"), source.capacity);
     else

@@ -40,9 +40,11 @@ enum class ABufferKind {
     /// pixel per pass (K = GL_MAX_INTEGER_SAMPLES, 4 on llvmpipe), as many
     /// passes as the deepest pixel needs.
     Stencil,
-    /// Fragment lists: a counting pass, a prefix sum and a scatter pass
-    /// into per-pixel runs of one buffer; every fragment in two passes,
-    /// whatever the depth complexity. The same fragments as Stencil.
+    /// Fragment lists: one pass counts and records every fragment, then a
+    /// prefix sum and a filing pass (compute) put them in per-pixel runs;
+    /// every fragment in one geometry pass, whatever the depth complexity
+    /// (two when the record buffer must grow). The same fragments as
+    /// Stencil, in the same order.
     Lists,
 };
 
