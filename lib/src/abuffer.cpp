@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
-#include <cmath>
 #include <string>
 
-#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
@@ -199,9 +197,9 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     report.needed_passes = std::max(1, static_cast<int>((report.max_count + samples_ - 1) / samples_));
     passes_ = std::min(report.needed_passes, pass_limit);
     if (passes_ > capacity_layers_) {
-        // Pass 0 went into the old storage: grow and draw it again.
+        // Pass 0 went into the old storage: grow and draw it again (the
+        // prepared triangles stay as they are).
         reserve(width_, height_, passes_, pass_limit);
-        raster_.prepare(cells, width, height, vertices, conservative, false);
         glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
         draw_pass(0);
     }
