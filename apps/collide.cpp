@@ -11,12 +11,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -31,6 +35,42 @@ namespace {
 
 constexpr int kUsage = 2;
 constexpr int kCannotRun = 1;
+constexpr int kInterrupted = 130;  // the shell's 128 + SIGINT
+constexpr int kMaxFrames = 1000000;
+
+// An abcd::Error from a query: the input's fault (2) or the machine's (1).
+int error_status(const abcd::Error& e)
+{
+    return dynamic_cast<const abcd::InputError*>(&e) != nullptr ? kUsage : kCannotRun;
+}
+
+std::string plain(double x)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", x);
+    return text;
+}
+
+// CLI11's numeric ranges let NaN through and print DBL_MAX in full: this
+// check parses the text itself and states its bounds in plain numbers.
+// `above`: lo itself is refused.
+CLI::Validator number_in(double lo, double hi, bool whole, bool above = false)
+{
+    const std::string bounds =
+        above ? "above " + plain(lo) + " and at most " + plain(hi) : "from " + plain(lo) + " to " + plain(hi);
+    return CLI::Validator(
+        [=](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (text.empty() || *end != '\0' || !std::isfinite(value) || (whole && value != std::floor(value)))
+                return "'" + text + "' is not " + (whole ? "a whole number" : "a finite number");
+            if (value < lo || (above && value == lo) || value > hi) return "'" + text + "' is not " + bounds;
+            return {};
+        },
+        (whole ? "INT " : "NUMBER ") + bounds);
+}
+
+volatile std::sig_atomic_t interrupted = 0;
 
 // "x,y,z" (or "deg,x,y,z") into numbers; throws CLI::ValidationError.
 std::vector<double> numbers(const std::string& text, std::size_t count, const char* option)
@@ -175,7 +215,13 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
         void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v), sum += v; }
     } total, pcs, collisions;
     int measured = 0, incomplete = 0, first_gpu = -1;
-    for (int f = 0; f < count; ++f) {
+    // Ctrl-C ends the run after the frame in progress, with the summary of
+    // the frames done; a terminal sees which frame it is at.
+    std::signal(SIGINT, [](int) { interrupted = 1; });
+    const bool progress = isatty(STDERR_FILENO) != 0;
+    int done = 0;
+    for (int f = 0; f < count && !interrupted; ++f, ++done) {
+        if (progress) std::fprintf(stderr, "\rframe %d of %d ", f + 1, count);
         abcd::Frame frame;
         double scene_ms = 0.0;
         try {
@@ -190,7 +236,7 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
             frame = world->collide(options);
         } catch (const abcd::Error& e) {
             std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", path.c_str(), f, e.what());
-            return kCannotRun;
+            return error_status(e);
         }
         const abcd::Stats& s = frame.stats;
         const double gpu = s.gpu_surface_ms + s.gpu_pcs_ms, cpu = s.broadphase_ms + s.narrowphase_ms;
@@ -229,21 +275,26 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
             std::printf("| %5d | %6llu | %10llu | %7.2f | %6.2f | %8.2f | %9zu | %17zu |\n", f,
                         static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.collisions), gpu,
                         cpu, s.total_ms, frame.box_pairs, frame.collisions.size());
+            std::fflush(stdout);  // a row a frame, also through a pipe
         }
     }
+    std::signal(SIGINT, SIG_DFL);
+    if (progress) std::fprintf(stderr, "\r\033[K");
+    if (interrupted) std::fprintf(stderr, "collide: interrupted after %d of %d frames\n", done, count);
+    if (done == 0) return kInterrupted;
     if (!json) {
         const std::string left_out =
-            first_gpu < 0 || count == 1 ? std::string()
+            first_gpu < 0 || done == 1 ? std::string()
                                         : " over all frames but " + std::to_string(first_gpu) + ", the first to use the GPU (it compiles shaders)";
         std::printf("\n%d frame%s: %.0f to %.0f PCSs, %.0f to %.0f colliding triangle pairs; total %.2f to %.2f ms "
                     "(mean %.2f)%s\n",
-                    count, count == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi, total.sum / measured,
+                    done, done == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi, total.sum / measured,
                     left_out.c_str());
         if (incomplete > 0)
             std::printf("%d frames lost fragments (a pass or memory bound was reached): pairs may be missed there\n",
                         incomplete);
     }
-    return 0;
+    return interrupted ? kInterrupted : 0;
 }
 
 } // namespace
@@ -263,16 +314,16 @@ int main(int argc, char** argv)
     app.add_flag("--self", self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
     app.add_option("--resolution", options.resolution,
                    "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
-        ->capture_default_str()->check(CLI::Range(0, 4096));
+        ->capture_default_str()->check(number_in(0, 4096, true));
     double pixel_size = 0.0;
     app.add_option("--pixel-size", pixel_size,
                    "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
-        ->check(CLI::PositiveNumber);
+        ->check(number_in(0, abcd::kMaxCoordinate, false, true));
     app.add_option("--abuffer-side", options.abuffer_side,
                    "largest side of the A-buffers that the cells of all ROIs are packed into")
-        ->capture_default_str()->check(CLI::Range(16, 4096));
+        ->capture_default_str()->check(number_in(16, 4096, true));
     app.add_option("--eps", eps, "depth threshold in world units (default: one pixel)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(number_in(0, abcd::kMaxCoordinate, false));
     app.add_option("--mode", mode, "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
         ->capture_default_str()
         ->check(CLI::IsMember({"fast", "conservative"}));
@@ -281,7 +332,7 @@ int main(int argc, char** argv)
         ->capture_default_str()->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
     app.add_option("--views", options.views,
                    "1: one view (along --axis); 3: along x, y and z (--axis skew: a skew orthogonal triple)")
-        ->capture_default_str()->check(CLI::IsMember({1, 3}));
+        ->capture_default_str()->check(number_in(1, 3, true))->check(CLI::IsMember({1, 3}));
     app.add_option("--abuffer", abuffer,
                    "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's "
                    "stencil routing, K fragments a pixel a pass)")
@@ -293,15 +344,15 @@ int main(int argc, char** argv)
         ->capture_default_str()
         ->check(CLI::IsMember({"compute", "feedback"}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(number_in(1, 1 << 20, true));
     app.add_option("--translate-b", translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
     app.add_option("--repeat", repeat,
                    "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
-        ->capture_default_str()->check(CLI::Range(1, 100000));
+        ->capture_default_str()->check(number_in(1, 100000, true));
     app.add_option("--scene", scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
     app.add_option("--frames", frames, "with --scene: how many frames to run (default: the file's count)")
-        ->check(CLI::PositiveNumber);
+        ->check(number_in(1, kMaxFrames, true));
     app.add_flag("--json", json, "print one JSON object: pairs, segments, stats (--scene: one a frame, a line each)");
     try {
         app.parse(argc, argv);
@@ -362,8 +413,11 @@ int main(int argc, char** argv)
         }
         if (!rotate.empty()) {
             const auto r = numbers(rotate, 4, "--rotate-b");
-            const glm::dvec3 around(r[1], r[2], r[3]);
-            if (glm::length(around) == 0.0) throw CLI::ValidationError("--rotate-b", "the axis is zero");
+            glm::dvec3 around(r[1], r[2], r[3]);
+            // Scaled first, so that an axis of huge components has a finite length.
+            const double largest = std::max({std::abs(around.x), std::abs(around.y), std::abs(around.z)});
+            if (largest == 0.0) throw CLI::ValidationError("--rotate-b", "the axis is zero");
+            around /= largest;
             pose_b = pose_b * glm::rotate(glm::dmat4(1.0), glm::radians(r[0]), glm::normalize(around));
         }
     } catch (const CLI::ParseError& e) {
@@ -406,7 +460,7 @@ int main(int argc, char** argv)
         }
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
-        return kCannotRun;
+        return error_status(e);
     }
     return 0;
 }

@@ -20,7 +20,7 @@
 #define BINDING_LIST_RECORDED 15 // fragment lists: fragments recorded (may pass the capacity)
 
 struct Vertex {
-    float x, y, depth;   // pixels from the cell's corner, world depth from the ROI's near side
+    float x, y, depth;   // pixels from the cell's corner; depth in pixels from the ROI's near side
     uint id;             // triangle ID with the object bit
     uint cell;           // index into cells[]
 };
@@ -37,7 +37,7 @@ struct Triangle {
 struct Cell {
     int x, y;            // corner pixel in the A-buffer
     int width, height;
-    float depth;         // ROI depth extent, world units
+    float depth;         // ROI depth extent, pixels
     float pad;
 };
 
@@ -47,7 +47,7 @@ struct Totals {
 };
 
 struct Pairing {
-    float eps;           // world units
+    float eps;           // pixels
     int self_offset;     // -1: pairs across two objects; else the object's first triangle in indices[]
 };
 

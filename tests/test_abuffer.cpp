@@ -144,8 +144,8 @@ CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vec
         const int y0 = std::max(0, int(std::floor(lo_y)) - 1), y1 = std::min(H - 1, int(std::ceil(hi_y)) + 1);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
-                const Coverage c = conservative ? touch(&vertices[t], x + 0.5, y + 0.5, view.depth)
-                                                : cover(&vertices[t], x + 0.5, y + 0.5, view.depth);
+                const Coverage c = conservative ? touch(&vertices[t], x + 0.5, y + 0.5, view.depth / view.pixel)
+                                                : cover(&vertices[t], x + 0.5, y + 0.5, view.depth / view.pixel);
                 if (!c.possible) continue;
                 candidates[y * W + x].push_back({vertices[t].id, c.certain});
                 if (!c.certain) ambiguous[y * W + x] = 1;

@@ -97,7 +97,7 @@ TEST_CASE("axis views pick coordinates exactly: origin, size and every vertex as
                     const SurfaceVertex& out = vertices[k_vertex];
                     differ += same_bits(out.x, static_cast<float>(local[u] / view.pixel)) &&
                                       same_bits(out.y, static_cast<float>(local[v] / view.pixel)) &&
-                                      same_bits(out.depth, static_cast<float>(local[k]))
+                                      same_bits(out.depth, static_cast<float>(local[k] / view.pixel))
                                   ? 0
                                   : 1;
                 }

@@ -3,46 +3,62 @@
 #include "abcd/detector.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <string>
 
 #include "abcd/error.hpp"
+#include "context_binding.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
 
+namespace {
+
+std::string number(double x)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
+
+} // namespace
+
 void Options::validate() const
 {
     if (resolution < 0 || resolution > 4096)
-        throw Error("option resolution=" + std::to_string(resolution) + " is outside 0..4096");
+        throw InputError("option resolution=" + std::to_string(resolution) + " is outside 0..4096");
     if (resolution == 0 && !(std::isfinite(edge_pixels) && edge_pixels > 0.0))
-        throw Error("option edge_pixels=" + std::to_string(edge_pixels) + " must be positive");
+        throw InputError("option edge_pixels=" + number(edge_pixels) + " must be positive");
     if (resolution == 0 && pixel_budget < 256)
-        throw Error("option pixel_budget=" + std::to_string(pixel_budget) + " must be at least 256 (16 x 16)");
+        throw InputError("option pixel_budget=" + std::to_string(pixel_budget) + " must be at least 256 (16 x 16)");
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
-        throw Error("option eps=" + std::to_string(*eps) + " must be finite and not negative");
-    if (max_passes < 1) throw Error("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
+        throw InputError("option eps=" + number(*eps) + " must be finite and not negative");
+    if (max_passes < 1) throw InputError("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
     if (max_memory_mib < 1)
-        throw Error("option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
+        throw InputError("option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z && axis != Axis::Skew)
-        throw Error("option axis has an unknown value");
-    if (mode != Mode::Fast && mode != Mode::Conservative) throw Error("option mode has an unknown value");
+        throw InputError("option axis has an unknown value");
+    if (mode != Mode::Fast && mode != Mode::Conservative) throw InputError("option mode has an unknown value");
     if (abuffer != ABufferKind::Stencil && abuffer != ABufferKind::Lists)
-        throw Error("option abuffer has an unknown value");
+        throw InputError("option abuffer has an unknown value");
     if (reduction != Reduction::TransformFeedback && reduction != Reduction::Compute)
-        throw Error("option reduction has an unknown value");
-    if (views != 1 && views != 3) throw Error("option views=" + std::to_string(views) + " must be 1 or 3");
+        throw InputError("option reduction has an unknown value");
+    if (views != 1 && views != 3) throw InputError("option views=" + std::to_string(views) + " must be 1 or 3");
     if (pixel_size && !(std::isfinite(*pixel_size) && *pixel_size > 0.0))
-        throw Error("option pixel_size=" + std::to_string(*pixel_size) + " must be finite and positive");
+        throw InputError("option pixel_size=" + number(*pixel_size) + " must be finite and positive");
     if (abuffer_side < 16 || abuffer_side > 4096)
-        throw Error("option abuffer_side=" + std::to_string(abuffer_side) + " is outside 16..4096");
+        throw InputError("option abuffer_side=" + std::to_string(abuffer_side) + " is outside 16..4096");
 }
 
 struct Detector::Impl {
+    detail::ContextBinding context;  // first: checked before the pipeline makes GL objects
     detail::Pipeline pipeline;
+
+    explicit Impl(const Context& c) : context(c, "Detector") {}
 };
 
-Detector::Detector(const Context&) : impl_(std::make_unique<Impl>()) {}
+Detector::Detector(const Context& context) : impl_(std::make_unique<Impl>(context)) {}
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 Detector::~Detector() = default;
@@ -53,13 +69,14 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
                          const Options& options)
 {
     const auto start = std::chrono::steady_clock::now();
+    impl_->context.require_current("Detector::collide");
     options.validate();
     validate(a, "a");
     validate(b, "b");
     detail::check_pose(pose_a, "mesh a");
     detail::check_pose(pose_b, "mesh b");
-    const auto world_a = detail::to_world(a, pose_a);
-    const auto world_b = detail::to_world(b, pose_b);
+    const auto world_a = detail::to_world(a, pose_a, "mesh a");
+    const auto world_b = detail::to_world(b, pose_b, "mesh b");
     const detail::Task task{a, world_a, b, world_b, false};
     Result result = std::move(impl_->pipeline.run({&task, 1}, options).results.front());
     result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -69,10 +86,11 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
 Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& options)
 {
     const auto start = std::chrono::steady_clock::now();
+    impl_->context.require_current("Detector::collide_self");
     options.validate();
     validate(mesh, "mesh");
     detail::check_pose(pose, "mesh");
-    const auto world = detail::to_world(mesh, pose);
+    const auto world = detail::to_world(mesh, pose, "mesh");
     const detail::Task task{mesh, world, mesh, world, true};
     Result result = std::move(impl_->pipeline.run({&task, 1}, options).results.front());
     result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

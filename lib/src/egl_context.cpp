@@ -12,6 +12,7 @@
 #include "abcd/context.hpp"
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
+#include "context_binding.hpp"
 #include "gl.hpp"
 
 namespace abcd {
@@ -21,6 +22,8 @@ struct Context::State {
     EGLContext context = EGL_NO_CONTEXT;
     std::string platform;
     bool owned = false;
+    // Expires with the context: what a Detector or World checks before it calls GL.
+    std::shared_ptr<const void> alive = std::make_shared<int>(0);
 
     ~State()
     {
@@ -194,6 +197,8 @@ Context Context::adopt_current()
         throw Error("no EGL context is current on this thread");
     auto state = std::make_unique<State>();
     state->platform = "adopted";
+    state->display = eglGetCurrentDisplay();
+    state->context = eglGetCurrentContext();
     require_gl45("the current context");
     return Context(std::move(state));
 }
@@ -218,5 +223,27 @@ std::string Context::version() const
 }
 
 std::string Context::platform() const { return state_->platform; }
+
+namespace detail {
+
+ContextBinding::ContextBinding(const Context& context, const char* user)
+    : alive_(context.state_ ? context.state_->alive : nullptr),
+      egl_context_(context.state_ ? context.state_->context : EGL_NO_CONTEXT)
+{
+    if (!context.state_) throw Error(std::string(user) + ": the Context was moved from");
+    if (eglGetCurrentContext() != egl_context_)
+        throw Error(std::string(user) + ": its Context is not current on this thread (Context::make_current)");
+}
+
+void ContextBinding::require_current(const char* call) const
+{
+    if (alive_.expired()) throw Error(std::string(call) + ": its Context was destroyed");
+    if (eglGetCurrentContext() != egl_context_)
+        throw Error(std::string(call) +
+                    ": its Context is not current on this thread (make it current there, or give each thread "
+                    "its own Context and Detector)");
+}
+
+} // namespace detail
 
 } // namespace abcd

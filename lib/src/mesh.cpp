@@ -30,7 +30,7 @@ std::string coord(float v)
 void validate(MeshView mesh, std::string_view name)
 {
     if (mesh.triangles.empty()) {
-        throw Error(prefix(name) + " has no triangles (" + std::to_string(mesh.positions.size()) +
+        throw InputError(prefix(name) + " has no triangles (" + std::to_string(mesh.positions.size()) +
                     " positions)");
     }
     const std::size_t n = mesh.positions.size();
@@ -38,7 +38,7 @@ void validate(MeshView mesh, std::string_view name)
         const glm::uvec3& tri = mesh.triangles[t];
         for (int k = 0; k < 3; ++k) {
             if (std::size_t(tri[k]) >= n) {
-                throw Error(prefix(name) + ": triangle " + std::to_string(t) + " has index " +
+                throw InputError(prefix(name) + ": triangle " + std::to_string(t) + " has index " +
                             std::to_string(tri[k]) + " but there are " + std::to_string(n) + " vertices");
             }
         }
@@ -48,7 +48,7 @@ void validate(MeshView mesh, std::string_view name)
         const glm::vec3& p = mesh.positions[i];
         for (int k = 0; k < 3; ++k) {
             if (!std::isfinite(p[k])) {
-                throw Error(prefix(name) + ": position " + std::to_string(i) + " is " +
+                throw InputError(prefix(name) + ": position " + std::to_string(i) + " is " +
                             (std::isnan(p[k]) ? "NaN" : "infinite") + " (" + axis[k] + " = " + coord(p[k]) +
                             ")");
             }
@@ -57,7 +57,7 @@ void validate(MeshView mesh, std::string_view name)
     for (const glm::uvec3& tri : mesh.triangles) {
         if (!detail::zero_area(mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z])) return;
     }
-    throw Error(prefix(name) + ": every triangle is degenerate (zero area), all " +
+    throw InputError(prefix(name) + ": every triangle is degenerate (zero area), all " +
                 std::to_string(mesh.triangles.size()) + " of them");
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -51,6 +52,27 @@ std::optional<double> median_edge(const Aabb& roi, const Task& task)
 
 double longest_side(const glm::dvec3& extent) { return std::max({extent.x, extent.y, extent.z}); }
 
+std::string number(double x)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return text;
+}
+
+// The size that sets a task's pixels: the ROI's longest side; for boxes that
+// only touch (a ROI that is a point, a segment or a flat box) a millionth of
+// the larger object, so that their contact still gets pixels that the
+// objects' coordinates resolve.
+double roi_scale(const Aabb& roi, const Aabb& box_a, const Aabb& box_b)
+{
+    const double side = longest_side(roi.extent());
+    if (side > 0.0) return side;
+    const double objects = 1e-6 * std::max(longest_side(box_a.extent()), longest_side(box_b.extent()));
+    if (objects > 0.0) return objects;
+    // Two single points: any pixel does; one that their coordinates resolve.
+    return std::max({std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z), 1e-300}) * 0x1p-40;
+}
+
 // The cell side of a view whose box around the ROI has `longest` as its
 // longest side. pixel_size and resolution 0 ask for a size of pixel, not of
 // cell: a skew view's box is larger than the ROI and gets more pixels.
@@ -70,16 +92,23 @@ void check_pose(const Pose& pose, const std::string& name)
 {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
-            if (!std::isfinite(pose[c][r])) throw Error("pose of " + name + " is not finite");
+            if (!std::isfinite(pose[c][r])) throw InputError("pose of " + name + " is not finite");
     if (pose[0][3] != 0.0 || pose[1][3] != 0.0 || pose[2][3] != 0.0 || pose[3][3] != 1.0)
-        throw Error("pose of " + name + " is not affine (projective last row)");
+        throw InputError("pose of " + name + " is not affine (projective last row)");
 }
 
-std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose)
+std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose, const std::string& name)
 {
     std::vector<glm::dvec3> world(mesh.positions.size());
-    for (std::size_t i = 0; i < world.size(); ++i)
+    for (std::size_t i = 0; i < world.size(); ++i) {
         world[i] = glm::dvec3(pose * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+        const glm::dvec3& p = world[i];
+        // A finite pose can still overflow a position, and past the range the
+        // ROI's extents, squared in the narrow phase, leave doubles.
+        if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate))
+            throw InputError(name + ": vertex " + std::to_string(i) + " is at (" + number(p.x) + ", " + number(p.y) +
+                        ", " + number(p.z) + ") after its pose; abcd accepts coordinates within +-1e18");
+    }
     return world;
 }
 
@@ -90,6 +119,7 @@ struct Pipeline::CellJob {
     float eps;
     std::span<const glm::uvec3> self_triangles;  ///< self-collision: the object's triangles
     std::vector<SurfaceVertex> vertices;
+    std::size_t triangles_a, triangles_b;        ///< the bounds of the IDs that come back
 };
 
 Pipeline::Pipeline()
@@ -113,16 +143,18 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
         const Task& task = tasks[i];
         Stats& stats = run.results[i].stats;
         stats.samples = samples();
-        const auto roi0 = overlap(bounds(task.world_a), bounds(task.world_b));
+        const Aabb box_a = bounds(task.world_a), box_b = bounds(task.world_b);
+        const auto roi0 = overlap(box_a, box_b);
         if (!roi0) {
             stats.broadphase_ms = ms_since(task_start);
             continue;
         }
+        const double scale = roi_scale(*roi0, box_a, box_b);
         const std::optional<double> median =
             options.resolution == 0 && !options.pixel_size ? median_edge(*roi0, task) : std::nullopt;
-        const int resolution = cell_side(options, longest_side(roi0->extent()), median);
+        const int resolution = cell_side(options, scale, median);
         stats.resolution = resolution;
-        const double pixel0 = longest_side(roi0->extent()) / resolution;
+        const double pixel0 = scale / resolution;
         const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
         // Where two triangles meet lies in both boxes, so roi0 holds every
         // intersection; a pixel's margin keeps fragments whose interval reaches
@@ -131,9 +163,12 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
         stats.eps = eps;
         for (const Basis& basis : view_bases(roi, options.axis, options.views)) {
             // For an axis view the box is roi0 itself, and the side `resolution`.
-            const int side = cell_side(options, longest_side(extent_in(*roi0, basis)), median);
-            CellJob job{i, make_view(roi, side, basis), static_cast<float>(eps),
-                        task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {}};
+            const int side = cell_side(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
+            const View view = make_view(roi, side, basis);
+            // The GPU compares depths in pixels.
+            CellJob job{i, view, static_cast<float>(eps / view.pixel),
+                        task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {},
+                        task.a.triangles.size(), task.b.triangles.size()};
             const std::size_t in_a = append_surface(task.world_a, task.a.triangles, roi, job.view, 0, job.vertices);
             const std::size_t in_b =
                 task.self ? in_a
@@ -255,6 +290,12 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     const double wall_ms = ms_since(gpu_start);
 
     for (const glm::uvec3& pcs : pcs_) {
+        // The narrow phase indexes the meshes with these: a GPU that returned
+        // garbage must not make it read out of bounds.
+        if (pcs.x >= cells.size() || pcs.y >= jobs[cells[pcs.x]].triangles_a ||
+            pcs.z >= jobs[cells[pcs.x]].triangles_b)
+            throw Error("internal error: the GPU returned a PCS (cell " + std::to_string(pcs.x) + ", triangles " +
+                        std::to_string(pcs.y) + ", " + std::to_string(pcs.z) + ") outside the query");
         const std::size_t task = jobs[cells[pcs.x]].task;
         found[task].emplace_back(pcs.y, pcs.z);
         run.results[task].stats.pcs += 1;

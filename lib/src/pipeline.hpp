@@ -28,8 +28,9 @@ struct Task {
 
 /// Throws abcd::Error unless `pose` is finite and affine.
 void check_pose(const Pose& pose, const std::string& name);
-/// The mesh's positions posed, in doubles.
-std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose);
+/// The mesh's positions posed, in doubles. Throws abcd::Error naming `name`
+/// and the vertex if one lies outside +-kMaxCoordinate.
+std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose, const std::string& name);
 
 class Pipeline {
 public:

@@ -58,7 +58,7 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
     for (const Cell& c : cells) {
         assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
         most_cell_pixels_ = std::max(most_cell_pixels_, std::size_t(c.view.width) * std::size_t(c.view.height));
-        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth), 0.0f});
+        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth / c.view.pixel), 0.0f});
     }
     glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
                          gpu_cells.data());

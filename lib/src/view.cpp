@@ -107,11 +107,10 @@ View make_view(const Aabb& roi, int resolution, const Basis& basis)
     view.origin = roi.lo + (lo.x * basis.u + lo.y * basis.v + lo.z * basis.w);
     const glm::dvec3 size = hi - lo;
     view.depth = size.z;
+    // The pipeline grows every ROI by a pixel, so `across` is positive; no
+    // floor of a fixed size: the GPU works in pixels, whatever the scale.
     const double across = std::max(size.x, size.y);
-    // A ROI that is a point or a segment across the view (touching corners
-    // or edges) still gets one pixel of a size that the coordinates resolve.
-    const double floor_size = 1e-9 * std::max({1.0, std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z)});
-    view.pixel = std::max(across / resolution, floor_size);
+    view.pixel = across / resolution;
     view.width = std::clamp(static_cast<int>(std::ceil(size.x / view.pixel)), 1, resolution);
     view.height = std::clamp(static_cast<int>(std::ceil(size.y / view.pixel)), 1, resolution);
     return view;
@@ -143,7 +142,7 @@ std::size_t append_surface(std::span<const glm::dvec3> positions,
             const glm::dvec3 local = *p - view.origin;
             out.push_back({static_cast<float>(glm::dot(local, view.basis.u) / view.pixel),
                            static_cast<float>(glm::dot(local, view.basis.v) / view.pixel),
-                           static_cast<float>(glm::dot(local, view.basis.w)), id, cell});
+                           static_cast<float>(glm::dot(local, view.basis.w) / view.pixel), id, cell});
         }
         ++appended;
     }

@@ -44,13 +44,15 @@ const std::array<Basis, 3>& skew_triple();
 
 /// The orthographic view of one ROI: world point p maps to window pixel
 /// (dot(p - origin, u) / pixel, dot(p - origin, v) / pixel) at depth
-/// dot(p - origin, w) (world units, 0 at the ROI's near side).
+/// dot(p - origin, w) / pixel (0 at the ROI's near side). All three in
+/// pixels, so that what the GPU computes in floats does not depend on the
+/// scene's scale: a scene scaled by 2^k renders the same fragments.
 struct View {
     Basis basis;
     glm::dvec3 origin{0.0};
     double pixel = 1.0;   ///< world units per pixel (square pixels)
     int width = 1, height = 1;
-    double depth = 0.0;   ///< the view volume's extent along w
+    double depth = 0.0;   ///< the view volume's extent along w, world units
 
     /// Stats::axis: 0, 1 or 2 looking along that coordinate axis, else 3.
     int axis() const;
@@ -87,7 +89,7 @@ std::vector<Basis> view_bases(const Aabb& roi, Axis axis, int views);
 View make_view(const Aabb& roi, int resolution, Axis axis);
 
 /// One vertex of a triangle prepared for the A-buffer: position in pixels of
-/// its cell, depth in world units, the triangle ID with the object bit, and
+/// its cell, depth in pixels, the triangle ID with the object bit, and
 /// the cell (an index into the cells of ABuffer::render).
 struct SurfaceVertex {
     float x, y, depth;

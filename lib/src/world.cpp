@@ -8,6 +8,7 @@
 
 #include "abcd/error.hpp"
 #include "broadphase.hpp"
+#include "context_binding.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -30,19 +31,22 @@ struct Object {
 } // namespace
 
 struct World::Impl {
+    detail::ContextBinding context;  // first: checked before the pipeline makes GL objects
     detail::Pipeline pipeline;
     std::map<ObjectId, Object> objects;  // ordered: frames list pairs by id
     ObjectId next = 0;
 
+    explicit Impl(const Context& c) : context(c, "World") {}
+
     Object& find(ObjectId id)
     {
         const auto it = objects.find(id);
-        if (it == objects.end()) throw Error("world has no object " + std::to_string(id));
+        if (it == objects.end()) throw InputError("world has no object " + std::to_string(id));
         return it->second;
     }
 };
 
-World::World(const Context&) : impl_(std::make_unique<Impl>()) {}
+World::World(const Context& context) : impl_(std::make_unique<Impl>(context)) {}
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
@@ -94,6 +98,7 @@ std::size_t World::size() const { return impl_->objects.size(); }
 Frame World::collide(const Options& options)
 {
     const auto start = Clock::now();
+    impl_->context.require_current("World::collide");
     options.validate();
     // World positions once per object and frame, shared by all its queries.
     std::vector<ObjectId> ids;
@@ -101,7 +106,7 @@ Frame World::collide(const Options& options)
     std::vector<detail::Aabb> boxes;
     for (const auto& [id, object] : impl_->objects) {
         ids.push_back(id);
-        world.push_back(detail::to_world(object.mesh, object.pose));
+        world.push_back(detail::to_world(object.mesh, object.pose, "object " + std::to_string(id)));
         boxes.push_back(detail::bounds(world.back()));
     }
     const auto overlapping = detail::overlapping_pairs(boxes);

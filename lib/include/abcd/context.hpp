@@ -6,6 +6,10 @@
 
 namespace abcd {
 
+namespace detail {
+class ContextBinding;
+}
+
 /// How a headless context is found.
 enum class Platform {
     Auto,        ///< ABCD_PLATFORM if set, else a hardware EGL device if there is one, else surfaceless
@@ -63,6 +67,7 @@ public:
     std::string platform() const;  ///< "surfaceless", "device N" or "adopted"
 
 private:
+    friend class detail::ContextBinding;
     struct State;
     explicit Context(std::unique_ptr<State> state);
     std::unique_ptr<State> state_;

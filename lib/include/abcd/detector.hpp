@@ -19,8 +19,11 @@ using Pose = glm::dmat4;
 
 /// Runs the pipeline (broad phase, A-buffer, PCS reduction, narrow phase) on
 /// a context. Keeps its GL objects between calls and grows them on demand.
-/// The context must be current on the calling thread for every call and must
-/// outlive the detector. Not thread-safe.
+/// Thread safety: a Detector belongs to its Context, which must be current on
+/// the calling thread for the constructor and every query; a query where it
+/// is not, or after the Context was destroyed, throws abcd::Error (nothing is
+/// computed). One thread at a time per Detector; detectors on different
+/// contexts run on different threads at once (one context per thread).
 class Detector {
 public:
     /// Compiles the shaders and checks the GL limits it needs. Throws

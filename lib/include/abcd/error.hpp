@@ -15,4 +15,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// The caller's input is at fault: a mesh, pose, option, file or scene that
+/// abcd refuses (collide exits 2 for these, 1 for the other errors).
+class InputError : public Error {
+public:
+    using Error::Error;
+};
+
 } // namespace abcd

@@ -11,6 +11,14 @@
 
 namespace abcd {
 
+/// The accepted range of world coordinates: every vertex, after its pose,
+/// lies within +-kMaxCoordinate on each axis, or the query is refused
+/// (abcd::Error naming the object and the vertex). Within it every step is
+/// finite: the narrow phase's products of coordinate differences stay far
+/// inside doubles, and the GPU works in pixels of each ROI, whatever its size
+/// (docs/robustness.md).
+inline constexpr double kMaxCoordinate = 1e18;
+
 /// A triangle mesh the caller owns: the detector reads it, never keeps it.
 /// Triangle i is `triangles[i]`; pairs in results name triangles by this index.
 struct MeshView {

@@ -37,7 +37,8 @@ struct Frame {
 /// Every object pair whose world boxes overlap, and every self-colliding
 /// object, is queried with the same options; their cells share A-buffers
 /// (Options::abuffer_side), so a frame costs a few renders, not one per
-/// pair. The context must be current, as for Detector.
+/// pair. Thread safety as for Detector: collide() throws abcd::Error where
+/// the World's Context is not current or was destroyed; one thread at a time.
 class World {
 public:
     explicit World(const Context& context);
