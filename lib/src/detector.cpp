@@ -7,6 +7,7 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "gl_state.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -42,7 +43,11 @@ struct Detector::Impl {
     detail::Pipeline pipeline;
 };
 
-Detector::Detector(const Context&) : impl_(std::make_unique<Impl>()) {}
+Detector::Detector(const Context&)
+{
+    const detail::GlStateGuard gl_state;
+    impl_ = std::make_unique<Impl>();
+}
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 Detector::~Detector() = default;
@@ -52,6 +57,7 @@ int Detector::samples() const { return impl_->pipeline.samples(); }
 Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
                          const Options& options)
 {
+    const detail::GlStateGuard gl_state;
     const auto start = std::chrono::steady_clock::now();
     options.validate();
     validate(a, "a");
@@ -68,6 +74,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
 
 Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& options)
 {
+    const detail::GlStateGuard gl_state;
     const auto start = std::chrono::steady_clock::now();
     options.validate();
     validate(mesh, "mesh");

@@ -26,6 +26,9 @@ enum Binding : unsigned {
     kListIndex = 14,
     kListRecorded = 15,
 };
+// One past the highest binding point (GlStateGuard restores that many; the
+// A-buffer dumps also use point 1).
+constexpr unsigned kBindingCount = kListRecorded + 1;
 
 struct Cell {
     std::int32_t x, y, width, height;

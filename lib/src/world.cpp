@@ -8,6 +8,7 @@
 
 #include "abcd/error.hpp"
 #include "broadphase.hpp"
+#include "gl_state.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -42,7 +43,11 @@ struct World::Impl {
     }
 };
 
-World::World(const Context&) : impl_(std::make_unique<Impl>()) {}
+World::World(const Context&)
+{
+    const detail::GlStateGuard gl_state;
+    impl_ = std::make_unique<Impl>();
+}
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
@@ -93,6 +98,7 @@ std::size_t World::size() const { return impl_->objects.size(); }
 
 Frame World::collide(const Options& options)
 {
+    const detail::GlStateGuard gl_state;
     const auto start = Clock::now();
     options.validate();
     // World positions once per object and frame, shared by all its queries.
