@@ -456,6 +456,76 @@ TEST_CASE("degenerate triangles keep their index and are counted", "[mesh]")
                       Contains("flat.obj") && Contains("degenerate"));
 }
 
+TEST_CASE("what assimp misreads without an error is refused with the file and line", "[mesh]")
+{
+    TempDir tmp;
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+    SECTION("OBJ: a number of more than 20 integer digits (assimp reads 0), out of range, not a number")
+    {
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("digits.obj", "v 0 0 0\nv 123456789012345678901 0 0\n"
+                                                                  "v 0 1 0\nf 1 2 3\n")),
+                          Contains("digits.obj") && Contains("line 2") && Contains("assimp reads it as 0"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("far.obj", "v 0 0 0\nv 1 0 0\nv 0 2e18 0\nf 1 2 3\n")),
+                          Contains("far.obj") && Contains("line 3") && Contains("outside +-1e18"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("w.obj", "v 0 0 0\nv 1 0 0\nv 0 1e18 0 0.5\nf 1 2 3\n")),
+                          Contains("line 3") && Contains("outside +-1e18"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("hex.obj", "v 0 0 0\nv 0x10 0 0\nv 0 1 0\nf 1 2 3\n")),
+                          Contains("line 2") && Contains("'0x10' is 16 but assimp reads it as 0"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n")),
+                          Contains("line 3") && Contains("infinite"));
+        // Long but exact numbers, comments, colours and w load as assimp reads them.
+        const abcd::Mesh mesh = abcd::load_mesh(
+            tmp.write("fine.obj", "# v 1e30 0 0\nv 0.000000000000000000001 0 0 # a comment\n"
+                                  "v 1000000000000000000 0 0 1e1\nv 0 1.2345678901234567890123 0 0.5 0.5 0.5\n"
+                                  "vn 0 0 1e30\nf 1 2 3\n"));
+        REQUIRE(mesh.positions.size() == 3);
+        CHECK(mesh.positions[1].x == 1e17f);
+    }
+
+    SECTION("ASCII PLY: a face that declares more corners than its line gives, a missing line")
+    {
+        const std::string header = "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty float x\n"
+                                   "property float y\nproperty float z\nelement face 2\n"
+                                   "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("corners.ply", header + "3 0 1 2\n255 0 1 2\n")),
+                          Contains("corners.ply") && Contains("line 15") &&
+                              Contains("face 1 declares 255 vertex_indices but gives 3"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("short.ply", header + "3 0 1 2\n")),
+                          Contains("short.ply") && Contains("declares 2 face elements but the file ends after 1"));
+        CHECK(abcd::load_mesh(tmp.write("good.ply", header + "3 0 1 2\n\n3 2 1 0\n")).triangles.size() == 2);
+    }
+
+    SECTION("OFF: a negative index (assimp reads vertex 0), one past the vertices, a missing corner")
+    {
+        const std::string header = "OFF\n# four corners\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("negative.off", header + "3 0 1 2\n3 0 -5 3\n")),
+                          Contains("negative.off") && Contains("line 9") && Contains("'-5'") &&
+                              Contains("negative index as vertex 0"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("past.off", header + "3 0 1 4\n3 0 1 3\n")),
+                          Contains("line 8") && Contains("face index 4 is past the 4 vertices"));
+        CHECK_THROWS_WITH(abcd::load_mesh(tmp.write("missing.off", header + "3 0 1 2\n3 0 1\n")),
+                          Contains("line 9") && Contains("declares 3 corners but gives 2"));
+        CHECK(abcd::load_mesh(tmp.write("good.off", header + "3 0 1 2\n3 0 1 3 0.5 0.5 0.5\n")).triangles.size() == 2);
+    }
+
+    SECTION("far from the origin, float storage makes triangles degenerate, and the report says how many")
+    {
+        // The bunny (10 units across) 1e7 units away: float steps there are 1, longer than most of its edges.
+        const abcd::Mesh bunny = abcd::load_mesh(std::string(ABCD_DATA_DIR) + "/bunny.obj");
+        std::ostringstream far;
+        far.precision(17);
+        for (const glm::vec3& p : bunny.positions)
+            far << "v " << 1e7 + p.x << " " << 1e7 + p.y << " " << 1e7 + p.z << "\n";
+        for (const glm::uvec3& t : bunny.triangles) far << "f " << t.x + 1 << " " << t.y + 1 << " " << t.z + 1 << "\n";
+        abcd::LoadReport report;
+        const abcd::Mesh moved = abcd::load_mesh(tmp.write("far_bunny.obj", far.str()), &report);
+        CHECK(moved.triangles.size() == bunny.triangles.size());
+        CHECK(report.degenerate_triangles > bunny.triangles.size() / 2);
+        CHECK(report.degenerate_triangles < bunny.triangles.size());
+    }
+}
+
 TEST_CASE("points and lines are counted, not kept", "[mesh]")
 {
     TempDir tmp;

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@
 #include <assimp/scene.h>
 
 #include "abcd/error.hpp"
+#include "mesh_text.hpp"
 #include "zero_area.hpp"
 
 namespace abcd {
@@ -157,6 +159,12 @@ std::string number(float v)
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.9g", double(v));
     return buf;
+}
+
+std::string read_text(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 std::string lowercase_extension(const fs::path& path)
@@ -330,6 +338,19 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
         throw fail(e.what());
     }
 
+    // What assimp's OBJ, PLY and OFF readers misread without an error (see
+    // mesh_text.hpp); another look at the text, which they read once already.
+    const bool unknown_extension = !importer.IsExtensionSupported(ext);
+    const bool off_reader = ext == ".off" || (off.keyword && unknown_extension);
+    if (ext == ".obj" || ext == ".ply" || off_reader || unknown_extension) {
+        const std::string text = read_text(path);
+        std::optional<std::string> problem;
+        if (ext == ".obj") problem = detail::obj_problem(text);
+        if (ext == ".ply" || (unknown_extension && text.starts_with("ply"))) problem = detail::ply_problem(text);
+        if (off_reader) problem = detail::off_problem(text);
+        if (problem) throw fail(*problem);
+    }
+
     // A scene assimp did not validate (no aiProcess_ValidateDataStructure: it
     // also rejects things that do not matter here): check what is used below
     // before anything dereferences it.
@@ -363,7 +384,6 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
 
     // assimp 5.2's OFF reader skips faces with 0 or more than 9 corners
     // without an error; the header says how many there should be.
-    const bool off_reader = ext == ".off" || (off.keyword && !importer.IsExtensionSupported(ext));
     if (off_reader && off.keyword && off.faces && scene->mNumMeshes == 1 &&
         scene->mMeshes[0]->mNumFaces != *off.faces) {
         throw fail("the OFF header declares " + std::to_string(*off.faces) + " faces but assimp read " +
