@@ -371,11 +371,23 @@ int main(int argc, char** argv)
         return kUsage;
     }
 
+    // Degenerate triangles never collide: say how many there are (often most
+    // of a file far from the origin, whose coordinates float rounds together).
+    const auto load_mesh_warning = [](const std::string& path) {
+        abcd::LoadReport report;
+        abcd::Mesh mesh = abcd::load_mesh(path, &report);
+        if (report.degenerate_triangles > 0)
+            std::fprintf(stderr,
+                         "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
+                         "float storage rounds coordinates far from the origin\n",
+                         path.c_str(), report.degenerate_triangles, mesh.triangles.size());
+        return mesh;
+    };
     abcd::Mesh a, b;
     try {
         options.validate();
-        a = abcd::load_mesh(path_a);
-        if (!self) b = abcd::load_mesh(path_b);
+        a = load_mesh_warning(path_a);
+        if (!self) b = load_mesh_warning(path_b);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return kUsage;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "abcd/detector.hpp"
+#include "abcd/mesh.hpp"
 #include "gl_fixture.hpp"
 #include "shapes.hpp"
 
@@ -227,6 +228,26 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
         {bunny + " " + bunny + " --no-such-option", "no-such-option"},
     };
     check_refused(cases);
+}
+
+TEST_CASE("collide: warns when a mesh loads with degenerate triangles (far from the origin)", "[cli]")
+{
+    // The bunny (10 units across) 1e7 units away: float steps there are 1, longer than most of its edges.
+    const abcd::Mesh near = abcd::load_mesh(bunny);
+    const std::string far = "abcd-cli-far-bunny-" + std::to_string(getpid()) + ".obj";
+    {
+        std::ofstream out(far);
+        out.precision(17);
+        for (const glm::vec3& p : near.positions)
+            out << "v " << 1e7 + p.x << " " << 1e7 + p.y << " " << 1e7 + p.z << "\n";
+        for (const glm::uvec3& t : near.triangles) out << "f " << t.x + 1 << " " << t.y + 1 << " " << t.z + 1 << "\n";
+    }
+    const Run run = collide(far + " " + bunny);
+    std::remove(far.c_str());
+    CHECK(run.status == 0);
+    CHECK_THAT(run.err, Catch::Contains(far + ": ") && Catch::Contains(" of 3674 triangles are degenerate (zero area)") &&
+                            Catch::Contains("far from the origin"));
+    CHECK(collide(bunny + " " + bunny + " --translate-b 0.4,0,0").err.empty());
 }
 
 TEST_CASE("collide: a machine without OpenGL 4.5 gets a clear error naming what it found", "[cli]")
