@@ -51,7 +51,7 @@ public:
     GlStateGuard(const GlStateGuard&) = delete;
     GlStateGuard& operator=(const GlStateGuard&) = delete;
 
-    /// The textures units the library binds (glBindTextureUnit).
+    /// The texture units the library binds (glBindTextureUnit).
     static constexpr int kTextureUnits = 2;
 
 private:
