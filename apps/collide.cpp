@@ -108,12 +108,29 @@ nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
         {"views", s.views}, {"abuffers", s.abuffers}, {"resolution", s.resolution}, {"width", s.width}, {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
         {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
         {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
-        {"overflowed_pixels", s.overflowed_pixels}, {"complete", s.complete()}, {"pcs", s.pcs},
+        {"overflowed_pixels", s.overflowed_pixels}, {"cells_skipped", s.cells_skipped},
+        {"pcs_dropped", s.pcs_dropped}, {"queries_skipped", s.queries_skipped}, {"complete", s.complete()}, {"pcs", s.pcs},
         {"pcs_unique", s.pcs_unique}, {"collisions", s.collisions}, {"feedback_regrows", s.feedback_regrows},
         {"eps", s.eps}, {"pixel_size", s.pixel_size}, {"broadphase_ms", s.broadphase_ms},
         {"gpu_surface_ms", s.gpu_surface_ms}, {"gpu_pcs_ms", s.gpu_pcs_ms}, {"gpu_wall_ms", s.gpu_wall_ms},
         {"narrowphase_ms", s.narrowphase_ms}, {"total_ms", s.total_ms},
     };
+}
+
+// What a bound cost, for a Stats that is not complete().
+std::string losses(const abcd::Stats& s)
+{
+    std::string out;
+    auto add = [&](std::uint64_t n, const char* what) {
+        if (n == 0) return;
+        if (!out.empty()) out += ", ";
+        out += std::to_string(n) + " " + what;
+    };
+    add(s.overflowed_pixels, "pixels lost fragments (max_passes or max_memory_mib)");
+    add(s.cells_skipped, "cells not rendered (max_memory_mib)");
+    add(s.pcs_dropped, "PCSs dropped (max_memory_mib)");
+    add(s.queries_skipped, "queries not run (max_queries)");
+    return out;
 }
 
 const char* abuffer_name(abcd::ABufferKind kind) { return kind == abcd::ABufferKind::Lists ? "lists" : "stencil"; }
@@ -138,10 +155,10 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     else
         std::snprintf(passes, sizeof passes, "stencil routing, %d pass%s of %d samples", s.passes,
                       s.passes == 1 ? "" : "es", s.samples);
-    std::printf("%d view%s, A-buffer %dx%d along %s, %s, %llu fragments (deepest pixel %u)%s\n", s.views,
+    std::printf("%d view%s, A-buffer %dx%d along %s, %s, %llu fragments (deepest pixel %u)\n", s.views,
                 s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], passes,
-                static_cast<unsigned long long>(s.fragments), s.max_depth_complexity,
-                s.complete() ? "" : ", SOME PIXELS OVERFLOWED");
+                static_cast<unsigned long long>(s.fragments), s.max_depth_complexity);
+    if (!s.complete()) std::printf("INCOMPLETE: %s; pairs may be missed\n", losses(s).c_str());
     std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n",
                 static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.pcs_unique),
                 static_cast<unsigned long long>(s.collisions));
@@ -291,7 +308,8 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
                     done, done == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi, total.sum / measured,
                     left_out.c_str());
         if (incomplete > 0)
-            std::printf("%d frames lost fragments (a pass or memory bound was reached): pairs may be missed there\n",
+            std::printf("%d frames reached a bound (passes, memory or queries; --json says which): pairs may be "
+                        "missed there\n",
                         incomplete);
     }
     return interrupted ? kInterrupted : 0;
@@ -345,6 +363,12 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"compute", "feedback"}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
         ->capture_default_str()->check(number_in(1, 1 << 20, true));
+    app.add_option("--max-memory-mib", options.max_memory_mib,
+                   "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
+                   "reported)")
+        ->capture_default_str()->check(number_in(1, 1 << 20, true));
+    app.add_option("--max-queries", options.max_queries, "with --scene: bound on the queries a frame runs")
+        ->capture_default_str()->check(number_in(1, 10000000, true));
     app.add_option("--translate-b", translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
     app.add_option("--repeat", repeat,
@@ -425,11 +449,23 @@ int main(int argc, char** argv)
         return kUsage;
     }
 
+    // Degenerate triangles never collide: say how many there are (often most
+    // of a file far from the origin, whose coordinates float rounds together).
+    const auto load_mesh_warning = [](const std::string& path) {
+        abcd::LoadReport report;
+        abcd::Mesh mesh = abcd::load_mesh(path, &report);
+        if (report.degenerate_triangles > 0)
+            std::fprintf(stderr,
+                         "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
+                         "the file has them, or float storage rounded coordinates far from the origin together\n",
+                         path.c_str(), report.degenerate_triangles, mesh.triangles.size());
+        return mesh;
+    };
     abcd::Mesh a, b;
     try {
         options.validate();
-        a = abcd::load_mesh(path_a);
-        if (!self) b = abcd::load_mesh(path_b);
+        a = load_mesh_warning(path_a);
+        if (!self) b = load_mesh_warning(path_b);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return kUsage;

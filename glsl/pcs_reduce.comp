@@ -3,8 +3,10 @@
 // invocation per pixel of stencil routing's layers, or per fragment of the
 // lists (pairing it with the later ones of its pixel), which spreads the
 // quadratic work of deep pixels over their fragments. On llvmpipe geometry shaders run serially on the main
-// thread; this runs on every core. A full buffer is not written past: the
-// counter still counts, and the caller grows the buffer and runs again.
+// thread; this runs on every core. A full buffer is not written past: an
+// invocation that finds it full stops and counts itself in pcs_cut, so the
+// work past a full buffer ends at once and the counter cannot wrap; the
+// caller grows the buffer (up to its memory bound) and runs again.
 #include "layout.glsl"
 #include "abuffer_read.glsl"
 
@@ -26,7 +28,8 @@ uniform uint u_slots;           // lists: fragments held
 uniform uint u_pcs_capacity;    // PCSs the buffer holds
 
 layout(std430, binding = BINDING_PCS) buffer Pcs {
-    uint pcs_count;
+    uint pcs_count;             // slots taken (past u_pcs_capacity by at most the invocations in flight)
+    uint pcs_cut;               // invocations that found the buffer full and stopped
     uint pcs[];                 // 3 a PCS: (cell, triangle of object 0, of object 1) or (cell, lower, higher)
 };
 
@@ -35,11 +38,13 @@ layout(std430, binding = BINDING_PCS) buffer Pcs {
 bool emit(uvec3 pcs_value)
 {
     const uint k = atomicAdd(pcs_count, 1u);
-    if (k < u_pcs_capacity) {
-        pcs[3u * k] = pcs_value.x;
-        pcs[3u * k + 1u] = pcs_value.y;
-        pcs[3u * k + 2u] = pcs_value.z;
+    if (k >= u_pcs_capacity) {
+        atomicAdd(pcs_cut, 1u);
+        return false;
     }
+    pcs[3u * k] = pcs_value.x;
+    pcs[3u * k + 1u] = pcs_value.y;
+    pcs[3u * k + 2u] = pcs_value.z;
     return true;
 }
 

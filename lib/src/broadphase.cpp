@@ -29,8 +29,10 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b)
     return both;
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes)
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes,
+                                                                       std::size_t most, std::size_t* total)
 {
+    std::size_t count = 0;
     std::vector<std::uint32_t> order;
     Aabb centres;
     for (std::uint32_t i = 0; i < boxes.size(); ++i) {
@@ -39,6 +41,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span
         centres.extend((boxes[i].lo + boxes[i].hi) * 0.5);
     }
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    if (total) *total = 0;
     if (order.size() < 2) return pairs;
     // Sweep along the axis on which the box centres spread most: fewest
     // boxes overlap there, so the active list stays short.
@@ -53,10 +56,11 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span
         // Boxes that ended before this one starts never meet a later one.
         std::erase_if(active, [&](std::uint32_t j) { return boxes[j].hi[axis] < box.lo[axis]; });
         for (const std::uint32_t j : active)
-            if (overlap(box, boxes[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
+            if (overlap(box, boxes[j]) && count++ < most) pairs.emplace_back(std::min(i, j), std::max(i, j));
         active.push_back(i);
     }
     std::sort(pairs.begin(), pairs.end());
+    if (total) *total = count;
     return pairs;
 }
 

@@ -32,6 +32,10 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b);
 /// Every pair (i, j), i < j, of `boxes` whose closed boxes overlap, sorted:
 /// sort and sweep along the axis of largest spread (O(n log n + k) for
 /// scenes that are not all stacked along one line). Empty boxes never pair.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes);
+/// Only the first `most` pairs the sweep meets are kept (the same on every
+/// run); `total`, if given, gets the count of all of them.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes,
+                                                                       std::size_t most = SIZE_MAX,
+                                                                       std::size_t* total = nullptr);
 
 } // namespace abcd::detail

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "abcd/error.hpp"
 #include "context_binding.hpp"
+#include "gl_state.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -35,6 +37,8 @@ void Options::validate() const
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
         throw InputError("option eps=" + number(*eps) + " must be finite and not negative");
     if (max_passes < 1) throw InputError("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
+    if (max_queries < 1 || max_queries > 10000000)
+        throw InputError("option max_queries=" + std::to_string(max_queries) + " is outside 1..10000000");
     if (max_memory_mib < 1)
         throw InputError("option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
     if (axis != Axis::Auto && axis != Axis::X && axis != Axis::Y && axis != Axis::Z && axis != Axis::Skew)
@@ -52,13 +56,18 @@ void Options::validate() const
 }
 
 struct Detector::Impl {
-    detail::ContextBinding context;  // first: checked before the pipeline makes GL objects
+    detail::ContextBinding context;
     detail::Pipeline pipeline;
 
-    explicit Impl(const Context& c) : context(c, "Detector") {}
+    explicit Impl(detail::ContextBinding binding) : context(std::move(binding)) {}
 };
 
-Detector::Detector(const Context& context) : impl_(std::make_unique<Impl>(context)) {}
+Detector::Detector(const Context& context)
+{
+    detail::ContextBinding binding(context, "Detector");
+    const detail::GlStateGuard gl_state;
+    impl_ = std::make_unique<Impl>(std::move(binding));
+}
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 Detector::~Detector() = default;
@@ -70,6 +79,7 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::collide");
+    const detail::GlStateGuard gl_state;
     options.validate();
     validate(a, "a");
     validate(b, "b");
@@ -87,6 +97,7 @@ Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& op
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::collide_self");
+    const detail::GlStateGuard gl_state;
     options.validate();
     validate(mesh, "mesh");
     detail::check_pose(pose, "mesh");

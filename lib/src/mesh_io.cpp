@@ -19,6 +19,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@
 #include <assimp/scene.h>
 
 #include "abcd/error.hpp"
+#include "mesh_text.hpp"
 #include "zero_area.hpp"
 
 namespace abcd {
@@ -157,6 +159,12 @@ std::string number(float v)
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.9g", double(v));
     return buf;
+}
+
+std::string read_text(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 std::string lowercase_extension(const fs::path& path)
@@ -290,10 +298,13 @@ unsigned primitive_types(const aiMesh& mesh)
 Mesh load_mesh(const fs::path& path, LoadReport* report)
 {
     const std::string where = path.string();
-    const auto fail = [&](const std::string& why) { return Error("cannot load mesh '" + where + "': " + why); };
+    const auto fail = [&](const std::string& why) { return InputError("cannot load mesh '" + where + "': " + why); };
 
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
+    // status() fails with the reason (a directory on the way that cannot be
+    // searched), or succeeds with "not found".
+    if (ec && ec != std::errc::no_such_file_or_directory) throw fail(ec.message());
     if (ec || !fs::exists(status)) throw fail("no such file");
     if (fs::is_directory(status)) throw fail("it is a directory");
     const std::uintmax_t size = fs::file_size(path, ec);
@@ -330,6 +341,19 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
         throw fail(e.what());
     }
 
+    // What assimp's OBJ, PLY and OFF readers misread without an error (see
+    // mesh_text.hpp); another look at the text, which they read once already.
+    const bool unknown_extension = !importer.IsExtensionSupported(ext);
+    const bool off_reader = ext == ".off" || (off.keyword && unknown_extension);
+    if (ext == ".obj" || ext == ".ply" || off_reader || unknown_extension) {
+        const std::string text = read_text(path);
+        std::optional<std::string> problem;
+        if (ext == ".obj") problem = detail::obj_problem(text);
+        if (ext == ".ply" || (unknown_extension && text.starts_with("ply"))) problem = detail::ply_problem(text);
+        if (off_reader) problem = detail::off_problem(text);
+        if (problem) throw fail(*problem);
+    }
+
     // A scene assimp did not validate (no aiProcess_ValidateDataStructure: it
     // also rejects things that do not matter here): check what is used below
     // before anything dereferences it.
@@ -363,7 +387,6 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
 
     // assimp 5.2's OFF reader skips faces with 0 or more than 9 corners
     // without an error; the header says how many there should be.
-    const bool off_reader = ext == ".off" || (off.keyword && !importer.IsExtensionSupported(ext));
     if (off_reader && off.keyword && off.faces && scene->mNumMeshes == 1 &&
         scene->mMeshes[0]->mNumFaces != *off.faces) {
         throw fail("the OFF header declares " + std::to_string(*off.faces) + " faces but assimp read " +

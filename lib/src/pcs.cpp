@@ -74,8 +74,9 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
 
 PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_count,
                                       std::span<const CellPairing> cells, Reduction reduction,
-                                      std::vector<glm::uvec3>& out)
+                                      std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
+    most_pcs = std::clamp<std::size_t>(most_pcs, 1, kUnbounded);
     // Self-collision cells index their object's triangles in one buffer; the
     // views of one object share its copy.
     std::vector<gpu::Pairing> pairings;
@@ -125,20 +126,20 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     // llvmpipe cuts short past 65535 loop iterations: stencil routing's 252
     // fragments a pixel at most fit, deeper lists go to the compute shader.
     if (reduction == Reduction::Compute || (source.lists && max_count > kFeedbackDepth)) {
-        report = reduce_by_compute(source, max_count, out);
+        report = reduce_by_compute(source, max_count, out, most_pcs);
         report.by_compute = true;
     } else {
         // Most pairs the deepest pixel can form (pcs_pairs.glsl's most_pairs).
         const std::uint64_t n = source.lists ? max_count : std::min(max_count, source.capacity);
         const std::uint64_t most = self ? n * (n > 0 ? n - 1 : 0) / 2 : (n / 2) * ((n + 1) / 2);
-        report = reduce_by_feedback(source, most, out);
+        report = reduce_by_feedback(source, most, out, most_pcs);
     }
     check_errors("PCS reduction");
     return report;
 }
 
 PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, std::uint64_t most,
-                                                  std::vector<glm::uvec3>& out)
+                                                  std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
     Report report;
     report.per_round = most > static_cast<std::uint64_t>(kSmallRound) ? std::min(most_per_round_, kLargeRound)
@@ -158,8 +159,8 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
     const GLsizei points = source.width * source.height;
     GLuint64 generated = 0, written = 0;
     for (;;) {
-        if (feedback_capacity_ == 0) {
-            feedback_capacity_ = kInitialCapacity;
+        if (feedback_capacity_ == 0 || feedback_capacity_ > most_pcs) {
+            feedback_capacity_ = std::min(kInitialCapacity, most_pcs);
             feedback_ = make_buffer("abcd PCS feedback");
             glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
                                  nullptr, 0);
@@ -175,9 +176,14 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
         glGetQueryObjectui64v(generated_.id(), GL_QUERY_RESULT, &generated);
         glGetQueryObjectui64v(written_.id(), GL_QUERY_RESULT, &written);
         if (generated <= feedback_capacity_) break;
-        // A full buffer drops the rest silently in GL: grow it and run again.
+        // A full buffer drops the rest silently in GL: grow it and run
+        // again, or at the bound keep what fits and count the rest.
+        if (feedback_capacity_ == most_pcs) {
+            report.dropped = generated - written;
+            break;
+        }
         ++report.regrows;
-        feedback_capacity_ = std::bit_ceil(static_cast<std::size_t>(generated));
+        feedback_capacity_ = std::min(std::bit_ceil(static_cast<std::size_t>(generated)), most_pcs);
         feedback_ = make_buffer("abcd PCS feedback");
         glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
                              nullptr, 0);
@@ -185,7 +191,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
     glDisable(GL_RASTERIZER_DISCARD);
     glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    if (written != generated)
+    if (written != generated && written != feedback_capacity_)
         throw Error("transform feedback wrote " + std::to_string(written) + " of " + std::to_string(generated) +
                     " PCSs into a buffer that holds them all");
 
@@ -199,7 +205,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
 }
 
 PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::uint32_t max_count,
-                                                 std::vector<glm::uvec3>& out)
+                                                 std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
     Report report;
     report.rounds = 1;
@@ -211,18 +217,18 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
     else
         glProgramUniform1i(program, uniform(program, "u_height"), source.height);
     glUseProgram(program);
-    const GLuint zero = 0;
-    std::uint32_t written = 0;
+    const GLuint zeros[2] = {0, 0};
+    constexpr GLsizeiptr kHeader = 2 * sizeof(std::uint32_t);  // pcs_count, pcs_cut
+    std::uint32_t header[2] = {0, 0};
     for (;;) {
-        if (appended_capacity_ == 0) {
-            appended_capacity_ = kInitialCapacity;
+        if (appended_capacity_ == 0 || appended_capacity_ > most_pcs) {
+            appended_capacity_ = std::min(kInitialCapacity, most_pcs);
             appended_ = make_buffer("abcd PCS output");
             glNamedBufferStorage(appended_.id(),
-                                 static_cast<GLsizeiptr>(sizeof(std::uint32_t) + appended_capacity_ * sizeof(glm::uvec3)),
+                                 static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)),
                                  nullptr, GL_DYNAMIC_STORAGE_BIT);
         }
-        glClearNamedBufferSubData(appended_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER,
-                                  GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferSubData(appended_.id(), GL_RG32UI, 0, kHeader, GL_RG_INTEGER, GL_UNSIGNED_INT, zeros);
         glProgramUniform1ui(program, uniform(program, "u_pcs_capacity"), static_cast<GLuint>(appended_capacity_));
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPcs, appended_.id());
         if (source.lists) {
@@ -236,22 +242,30 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
             glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>(source.height), 1);
         }
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-        glGetNamedBufferSubData(appended_.id(), 0, sizeof(std::uint32_t), &written);
-        if (written <= appended_capacity_) break;
-        // The shader counted past the end without writing there: grow and run again.
+        glGetNamedBufferSubData(appended_.id(), 0, kHeader, header);
+        if (header[1] == 0) break;
+        // Invocations stopped at a full buffer: how many PCSs they had left is
+        // not known, so the buffer at least doubles, more the more were cut
+        // (to its bound), and the reduction runs again; at the bound what
+        // fits is kept and the cut counted.
+        if (appended_capacity_ == most_pcs) {
+            report.dropped = header[1];
+            break;
+        }
         ++report.regrows;
-        appended_capacity_ = std::bit_ceil(static_cast<std::size_t>(written));
+        appended_capacity_ = std::min(std::bit_ceil(2 * appended_capacity_ + 4 * std::size_t(header[1])), most_pcs);
         appended_ = make_buffer("abcd PCS output");
         glNamedBufferStorage(appended_.id(),
-                             static_cast<GLsizeiptr>(sizeof(std::uint32_t) + appended_capacity_ * sizeof(glm::uvec3)),
+                             static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)),
                              nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
+    const std::uint32_t written = std::min<std::uint32_t>(header[0], static_cast<std::uint32_t>(appended_capacity_));
     report.pcs = written;
     const std::size_t start = out.size();
     out.resize(start + written);
     if (written > 0)
-        glGetNamedBufferSubData(appended_.id(), sizeof(std::uint32_t),
-                                static_cast<GLsizeiptr>(written * sizeof(glm::uvec3)), out.data() + start);
+        glGetNamedBufferSubData(appended_.id(), kHeader, static_cast<GLsizeiptr>(written * sizeof(glm::uvec3)),
+                                out.data() + start);
     return report;
 }
 

@@ -26,10 +26,16 @@ struct CellPairing {
 
 class PcsReducer {
 public:
+    static constexpr std::size_t kUnbounded = std::size_t(1) << 31;  ///< the counters' own limit
+
     PcsReducer();
 
     struct Report {
         std::uint64_t pcs = 0;   ///< PCSs written (duplicates included)
+        /// PCSs lost to the output bound: transform feedback, exactly those
+        /// generated past it; compute, the invocations that stopped at it
+        /// (each lost one PCS or more). 0: every PCS came back.
+        std::uint64_t dropped = 0;
         int regrows = 0;         ///< times the output buffer was too small and the reduction ran again
         int rounds = 0;          ///< geometry shader: instances drawn (see pcs_reduce.geom); compute: 1
         int per_round = 0;       ///< geometry shader: PCSs one invocation may emit
@@ -45,16 +51,20 @@ public:
     /// fragment count from the render. The transform-feedback reduction
     /// takes fragment lists up to 256 fragments deep; deeper ones are
     /// reduced by the compute shader (Report::by_compute).
+    /// The output buffer grows to at most `most_pcs` PCSs; past that the
+    /// rest is dropped and counted (Report::dropped).
     Report reduce(const FragmentSource& source, std::uint32_t max_count, std::span<const CellPairing> cells,
-                  Reduction reduction, std::vector<glm::uvec3>& out);
+                  Reduction reduction, std::vector<glm::uvec3>& out, std::size_t most_pcs = kUnbounded);
 
     /// The same for a render of one cell, without the cell index.
     Report reduce(const FragmentSource& source, std::uint32_t max_count, float eps, Reduction reduction,
                   std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
 
 private:
-    Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out);
-    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_count, std::vector<glm::uvec3>& out);
+    Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out,
+                              std::size_t most_pcs);
+    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_count, std::vector<glm::uvec3>& out,
+                             std::size_t most_pcs);
 
     ProgramCache programs_;
     int most_per_round_ = 0;          ///< geometry-shader output limit, in PCSs

@@ -135,9 +135,23 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
     run.totals.samples = samples();
     const bool conservative = options.mode == Mode::Conservative;
 
+    // Surface buffering and PCS reduction, one A-buffer per sheet of cells,
+    // for a batch of cells whose prepared triangles fit their memory share.
+    const MemoryBudget budget(options);
+    std::vector<CellJob> jobs;
+    std::vector<std::vector<glm::uvec2>> found(tasks.size());
+    double prepared = 0.0;
+    auto render_jobs = [&] {
+        std::vector<glm::ivec2> sizes;
+        for (const CellJob& job : jobs) sizes.emplace_back(job.view.width, job.view.height);
+        for (const Sheet& sheet : partition(sizes, options.abuffer_side))
+            render(sheet.cells, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
+        jobs.clear();
+        prepared = 0.0;
+    };
+
     // Broad phase per task: the ROI is where the world boxes overlap (for
     // self-collision, the object's own box), then a cell per view.
-    std::vector<CellJob> jobs;
     for (std::size_t i = 0; i < tasks.size(); ++i) {
         const auto task_start = Clock::now();
         const Task& task = tasks[i];
@@ -182,17 +196,13 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
                 stats.axis = job.view.axis();
                 stats.pixel_size = job.view.pixel;
             }
+            prepared += double(job.vertices.size() * sizeof(SurfaceVertex));
             jobs.push_back(std::move(job));
         }
         stats.broadphase_ms = ms_since(task_start);
+        if (prepared > budget.prepared) render_jobs();
     }
-
-    // Surface buffering and PCS reduction, one A-buffer per sheet of cells.
-    std::vector<glm::ivec2> sizes;
-    for (const CellJob& job : jobs) sizes.emplace_back(job.view.width, job.view.height);
-    std::vector<std::vector<glm::uvec2>> found(tasks.size());
-    for (const Sheet& sheet : partition(sizes, options.abuffer_side))
-        render(sheet.cells, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
+    render_jobs();
 
     for (std::size_t i = 0; i < tasks.size(); ++i) {
         const Task& task = tasks[i];
@@ -236,7 +246,37 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
 
     const auto gpu_start = Clock::now();
     const bool lists = options.abuffer == ABufferKind::Lists;
-    const double memory = double(options.max_memory_mib) * 1024 * 1024;
+    const MemoryBudget budget(options);
+    const double memory = budget.abuffer;
+    // Half of the cells at a time need less memory.
+    auto split = [&] {
+        const std::size_t half = cells.size() / 2;
+        for (const auto part : {cells.first(half), cells.subspan(half)}) {
+            std::vector<glm::ivec2> sizes;
+            for (const std::size_t c : part) sizes.emplace_back(jobs[c].view.width, jobs[c].view.height);
+            for (const Sheet& sheet : partition(sizes, std::max(width, height))) {
+                std::vector<std::size_t> ids;
+                for (const std::size_t s : sheet.cells) ids.push_back(part[s]);
+                render(ids, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
+            }
+        }
+    };
+    // What a render needs before its first fragment: the per-pixel counts and
+    // heads of the lists, one layer of stencil routing.
+    const double least = lists ? double(width) * height * 2.0 * sizeof(std::uint32_t)
+                               : double(width) * height * samples() * gpu::kFragmentBytes;
+    if (least > memory) {
+        if (cells.size() > 1) return split();
+        Stats& stats = run.results[jobs[cells[0]].task].stats;
+        stats.cells_skipped += 1;
+        run.totals.cells_skipped += 1;
+        log(LogLevel::Warning, "a " + std::to_string(width) + "x" + std::to_string(height) + " cell needs " +
+                                   std::to_string(static_cast<long long>(least / (1024 * 1024))) +
+                                   " MiB before its first fragment, more than max_memory_mib's A-buffer share (" +
+                                   std::to_string(static_cast<long long>(memory / (1024 * 1024))) +
+                                   " MiB): not rendered, its pairs are missed");
+        return;
+    }
     glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
     ABuffer::Report surface;
     bool short_of_memory = false;
@@ -259,21 +299,8 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     }
     glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
 
-    if (short_of_memory) {
-        // Memory, not the pass bound, ran out for this many cells: half of
-        // them at a time fit more.
-        const std::size_t half = cells.size() / 2;
-        for (const auto part : {cells.first(half), cells.subspan(half)}) {
-            std::vector<glm::ivec2> sizes;
-            for (const std::size_t c : part) sizes.emplace_back(jobs[c].view.width, jobs[c].view.height);
-            for (const Sheet& sheet : partition(sizes, std::max(width, height))) {
-                std::vector<std::size_t> ids;
-                for (const std::size_t s : sheet.cells) ids.push_back(part[s]);
-                render(ids, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
-            }
-        }
-        return;
-    }
+    // Memory, not the pass bound, ran out for this many cells.
+    if (short_of_memory) return split();
     if (surface.overflowed_pixels > 0)
         log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) +
                                    " pixels lost fragments (max_passes or max_memory_mib reached): some PCSs may "
@@ -281,7 +308,12 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
 
     pcs_.clear();
     const FragmentSource source = lists ? lists_.bind_for_reading() : abuffer_.bind_for_reading();
-    const auto reduction = reducer_.reduce(source, surface.max_count, pairings, options.reduction, pcs_);
+    const auto reduction = reducer_.reduce(source, surface.max_count, pairings, options.reduction, pcs_, budget.pcs);
+    if (reduction.dropped > 0)
+        log(LogLevel::Warning, "the PCS buffer reached its share of max_memory_mib (" + std::to_string(budget.pcs) +
+                                   " PCSs): " + std::to_string(reduction.dropped) +
+                                   (options.reduction == Reduction::Compute ? " or more" : "") +
+                                   " PCSs dropped, some pairs may be missed");
     glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
     GLuint64 t[3] = {0, 0, 0};
     for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
@@ -313,6 +345,12 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         stats.overflowed_pixels += cell.overflowed_pixels;
         if (std::find(seen.begin(), seen.end(), task) != seen.end()) continue;
         seen.push_back(task);
+        // Only distinct pairs are kept from render to render.
+        std::sort(found[task].begin(), found[task].end(), [](const glm::uvec2& l, const glm::uvec2& r) {
+            return l.x != r.x ? l.x < r.x : l.y < r.y;
+        });
+        found[task].erase(std::unique(found[task].begin(), found[task].end()), found[task].end());
+        stats.pcs_dropped += reduction.dropped;
         stats.abuffers += 1;
         stats.passes += surface.passes;
         stats.feedback_regrows += reduction.regrows;
@@ -329,6 +367,7 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     totals.max_depth_complexity = std::max(totals.max_depth_complexity, surface.max_count);
     totals.overflowed_pixels += surface.overflowed_pixels;
     totals.pcs += reduction.pcs;
+    totals.pcs_dropped += reduction.dropped;
     totals.feedback_regrows += reduction.regrows;
     totals.gpu_surface_ms += surface_ms;
     totals.gpu_pcs_ms += pcs_ms;

@@ -26,6 +26,21 @@ struct Task {
     bool self = false;
 };
 
+/// How Options::max_memory_mib is shared out (options.hpp says why).
+struct MemoryBudget {
+    double abuffer;            ///< bytes for one render's layers or lists
+    std::size_t pcs;           ///< PCSs one reduction may return
+    double prepared;           ///< bytes of triangles prepared for the GPU before a batch is rendered
+
+    explicit MemoryBudget(const Options& options)
+    {
+        const double total = double(options.max_memory_mib) * 1024.0 * 1024.0;
+        abuffer = total * 5.0 / 8.0;
+        pcs = static_cast<std::size_t>(total / 8.0 / (3 * sizeof(std::uint32_t)));
+        prepared = total / 8.0;
+    }
+};
+
 /// Throws abcd::Error unless `pose` is finite and affine.
 void check_pose(const Pose& pose, const std::string& name);
 /// The mesh's positions posed, in doubles. Throws abcd::Error naming `name`

@@ -26,6 +26,11 @@
 namespace abcd {
 namespace {
 
+// A scene's objects, copies included: far past any kinematic scene a test
+// or a benchmark needs, and small enough that a 100-byte file cannot ask for
+// gigabytes (n objects in one place make n(n-1)/2 box pairs).
+constexpr std::size_t kMaxObjects = 10000;
+
 using Json = nlohmann::json;
 
 enum class Sign { Any, Positive, NonNegative };
@@ -44,8 +49,8 @@ public:
     void label(const std::string& text) { where_ += " (" + text + ")"; }
     std::string where(const std::string& key) const { return where_ + "." + key; }
 
-    [[noreturn]] void fail(const std::string& why) const { throw Error(where_ + ": " + why); }
-    [[noreturn]] void fail(const std::string& key, const std::string& why) const { throw Error(where(key) + ": " + why); }
+    [[noreturn]] void fail(const std::string& why) const { throw InputError(where_ + ": " + why); }
+    [[noreturn]] void fail(const std::string& key, const std::string& why) const { throw InputError(where(key) + ": " + why); }
 
     const Json* find(const std::string& key)
     {
@@ -434,6 +439,9 @@ struct Loader {
             Fields f(*c, named.where("copies"));
             if (!f.find("count")) f.fail("count", "is required");
             count = f.integer("count", 1, 1);
+            if (out.size() + static_cast<std::size_t>(count) > kMaxObjects)
+                f.fail("count", std::to_string(count) + " copies would make more than " +
+                                    std::to_string(kMaxObjects) + " objects in the scene");
             step = f.vec3("step", step);
             delay = f.number("delay", delay);
             f.done();
@@ -485,7 +493,7 @@ struct Scene::Impl {
 
     std::span<const SceneObject> frame(int f)
     {
-        if (f < 0) throw Error("scene '" + name + "': frame " + std::to_string(f) + " is negative");
+        if (f < 0) throw InputError("scene '" + name + "': frame " + std::to_string(f) + " is negative");
         const double t = f * dt, before = (f - 1) * dt;
         for (std::size_t i = 0; i < objects.size(); ++i) {
             Object& o = objects[i];
@@ -518,9 +526,9 @@ Scene Scene::load(const std::filesystem::path& file)
 {
     const std::string prefix = "scene '" + file.string() + "': ";
     std::error_code ignored;
-    if (std::filesystem::is_directory(file, ignored)) throw Error(prefix + "is a directory, not a scene file");
+    if (std::filesystem::is_directory(file, ignored)) throw InputError(prefix + "is a directory, not a scene file");
     std::ifstream in(file);
-    if (!in) throw Error(prefix + "cannot open it (" + std::strerror(errno) + ")");
+    if (!in) throw InputError(prefix + "cannot open it (" + std::strerror(errno) + ")");
     Json root;
     try {
         root = Json::parse(in);
@@ -528,7 +536,7 @@ Scene Scene::load(const std::filesystem::path& file)
         // nlohmann's message starts with its own exception id: the reason is after it.
         std::string what = e.what();
         if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-        throw Error(prefix + "not valid JSON: " + what);
+        throw InputError(prefix + "not valid JSON: " + what);
     }
     auto impl = std::make_unique<Impl>();
     try {
@@ -544,9 +552,9 @@ Scene Scene::load(const std::filesystem::path& file)
         for (std::size_t i = 0; i < objects.size(); ++i) loader.read(objects[i], i, impl->objects);
         top.done();
     } catch (const Error& e) {
-        throw Error(prefix + e.what());
+        throw InputError(prefix + e.what());
     } catch (const Json::exception& e) {
-        throw Error(prefix + e.what());
+        throw InputError(prefix + e.what());
     }
     impl->current.resize(impl->objects.size());
     for (std::size_t i = 0; i < impl->objects.size(); ++i) {

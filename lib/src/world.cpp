@@ -5,10 +5,13 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "abcd/error.hpp"
+#include "abcd/log.hpp"
 #include "broadphase.hpp"
 #include "context_binding.hpp"
+#include "gl_state.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -31,12 +34,12 @@ struct Object {
 } // namespace
 
 struct World::Impl {
-    detail::ContextBinding context;  // first: checked before the pipeline makes GL objects
+    detail::ContextBinding context;
     detail::Pipeline pipeline;
     std::map<ObjectId, Object> objects;  // ordered: frames list pairs by id
     ObjectId next = 0;
 
-    explicit Impl(const Context& c) : context(c, "World") {}
+    explicit Impl(detail::ContextBinding binding) : context(std::move(binding)) {}
 
     Object& find(ObjectId id)
     {
@@ -46,7 +49,12 @@ struct World::Impl {
     }
 };
 
-World::World(const Context& context) : impl_(std::make_unique<Impl>(context)) {}
+World::World(const Context& context)
+{
+    detail::ContextBinding binding(context, "World");
+    const detail::GlStateGuard gl_state;
+    impl_ = std::make_unique<Impl>(std::move(binding));
+}
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
@@ -99,6 +107,7 @@ Frame World::collide(const Options& options)
 {
     const auto start = Clock::now();
     impl_->context.require_current("World::collide");
+    const detail::GlStateGuard gl_state;
     options.validate();
     // World positions once per object and frame, shared by all its queries.
     std::vector<ObjectId> ids;
@@ -109,9 +118,15 @@ Frame World::collide(const Options& options)
         world.push_back(detail::to_world(object.mesh, object.pose, "object " + std::to_string(id)));
         boxes.push_back(detail::bounds(world.back()));
     }
-    const auto overlapping = detail::overlapping_pairs(boxes);
+    // Options::max_queries: self-collisions first, then the pairs.
+    const auto limit = static_cast<std::size_t>(options.max_queries);
+    std::size_t selves = 0;
+    for (const auto& entry : impl_->objects) selves += entry.second.self_collision ? 1 : 0;
+    std::size_t box_pairs = 0;
+    const auto overlapping = detail::overlapping_pairs(boxes, limit - std::min(selves, limit), &box_pairs);
     Frame frame;
-    frame.box_pairs = overlapping.size();
+    frame.box_pairs = box_pairs;
+    std::size_t self_queries = 0;
 
     // Self-collision of object i sorts before its pairs (i, j > i).
     std::vector<detail::Task> tasks;
@@ -119,7 +134,7 @@ Frame World::collide(const Options& options)
     std::size_t next_pair = 0;
     for (std::uint32_t i = 0; i < ids.size(); ++i) {
         const Object& a = impl_->objects.at(ids[i]);
-        if (a.self_collision) {
+        if (a.self_collision && self_queries++ < limit) {
             tasks.push_back({a.mesh, world[i], a.mesh, world[i], true});
             owners.emplace_back(ids[i], ids[i]);
         }
@@ -136,6 +151,11 @@ Frame World::collide(const Options& options)
         if (!run.results[t].pairs.empty())
             frame.collisions.push_back({owners[t].first, owners[t].second, std::move(run.results[t])});
     frame.stats = run.totals;
+    frame.stats.queries_skipped = selves + box_pairs - tasks.size();
+    if (frame.stats.queries_skipped > 0)
+        log(LogLevel::Warning, std::to_string(frame.stats.queries_skipped) + " of " +
+                                   std::to_string(selves + box_pairs) +
+                                   " queries not run (Options::max_queries): their pairs are missed");
     frame.stats.broadphase_ms += frame.broadphase_ms;
     frame.total_ms = frame.stats.total_ms = ms_since(start);
     return frame;

@@ -119,15 +119,30 @@ struct Options {
     /// for: conservative mode at coarse resolutions needs tens of passes.
     int max_passes = 64;
 
-    /// Upper bound on the fragments' memory of one A-buffer render, in MiB.
-    /// Stencil routing: its layers (16 bytes a fragment, K a pixel, one layer
-    /// a pass), which caps the passes too. Fragment lists: 28 bytes a
-    /// fragment and 8 a pixel. A frame whose cells do not fit is split into
-    /// renders that do; a single cell that does not fit keeps what fits and
-    /// reports the pixels that lost fragments (Stats::overflowed_pixels).
-    /// 1024 holds 64 passes of a 512 x 512 cell at K = 4, or 38 million
-    /// listed fragments.
+    /// Upper bound on the memory of a query or World frame, in MiB, shared
+    /// out as: 5/8 the A-buffer (stencil routing: 16 bytes a fragment, K a
+    /// pixel, one layer a pass, which caps the passes too; fragment lists:
+    /// 28 bytes a fragment and 8 a pixel), 1/8 the PCS buffer on the GPU
+    /// (12 bytes a PCS), 1/8 its copy on the CPU and 1/8 the triangles
+    /// prepared for the GPU (60 bytes a triangle a view), a batch of cells
+    /// at a time. A frame whose cells do not fit is split into renders that
+    /// do; a single cell that does not fit keeps what fits and reports the
+    /// pixels that lost fragments (Stats::overflowed_pixels), and one whose
+    /// single layer or list header does not fit is not rendered
+    /// (Stats::cells_skipped). PCSs past their share are dropped and counted
+    /// (Stats::pcs_dropped). Every such loss makes Stats::complete() false.
+    /// 1024 holds 40 passes of a 512 x 512 cell at K = 4, or 23 million
+    /// listed fragments, and 11 million PCSs a render.
     int max_memory_mib = 1024;
+
+    /// World: at most this many queries a frame (overlapping object pairs and
+    /// self-colliding objects): self-collisions first, then the first pairs
+    /// that the sweep over the boxes meets (the same on every run); the rest
+    /// are counted in Stats::queries_skipped. Bounds a frame's work where thousands of
+    /// objects overlap (n objects: up to n(n-1)/2 pairs): 10,000 queries of
+    /// 128-pixel cells take about a minute on llvmpipe (2,000 overlapping
+    /// spheres make 1.2 million box pairs). Range 1 to 10^7.
+    int max_queries = 10000;
 
     /// Fragment lists by default: on llvmpipe, with the compute reduction,
     /// they cost 0.15 to 0.40 times the paper's pipeline in conservative mode

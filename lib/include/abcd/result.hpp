@@ -42,7 +42,10 @@ struct Stats {
     std::uint64_t fragments_captured = 0;  ///< of those, held in the A-buffer
     std::uint32_t max_depth_complexity = 0; ///< most fragments of one pixel
     std::uint64_t overflowed_pixels = 0;    ///< pixels deeper than K*max_passes: fragments lost
+    std::uint64_t cells_skipped = 0;  ///< cells not rendered: one layer or list header alone passes max_memory_mib
     std::uint64_t pcs = 0;            ///< PCSs from the GPU, duplicates included
+    std::uint64_t pcs_dropped = 0;    ///< PCSs lost at the PCS buffer's memory bound (compute reduction: a lower bound)
+    std::uint64_t queries_skipped = 0; ///< World: overlapping object pairs not queried (Options::max_queries)
     std::uint64_t pcs_unique = 0;     ///< distinct triangle pairs tested exactly
     std::uint64_t collisions = 0;     ///< pairs that intersect
     int feedback_regrows = 0;         ///< reductions run again with a larger buffer
@@ -57,8 +60,13 @@ struct Stats {
     double narrowphase_ms = 0.0;      ///< de-duplication and exact triangle tests
     double total_ms = 0.0;            ///< the whole call
 
-    /// True unless fragments were lost (overflowed_pixels > 0).
-    bool complete() const { return overflowed_pixels == 0; }
+    /// True unless a bound cost work that could hold pairs: fragments lost
+    /// (overflowed_pixels), cells not rendered, PCSs dropped or object
+    /// pairs not queried.
+    bool complete() const
+    {
+        return overflowed_pixels == 0 && cells_skipped == 0 && pcs_dropped == 0 && queries_skipped == 0;
+    }
 };
 
 struct Result {

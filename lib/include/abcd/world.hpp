@@ -23,7 +23,7 @@ struct ObjectResult {
 /// self-colliding object, sorted by (a, b).
 struct Frame {
     std::vector<ObjectResult> collisions;
-    std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap (queried)
+    std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap (all queried unless Stats::queries_skipped)
     double broadphase_ms = 0.0;    ///< world boxes and sort and sweep over them
     double total_ms = 0.0;
     /// The whole frame's work: sizes and times added up over every query
