@@ -13,6 +13,7 @@ target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PR
 target_compile_options(abcd-tests PRIVATE -Wall -Wextra)
 target_compile_definitions(abcd-tests PRIVATE
   ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  ABCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ABCD_TESTMODELS_DIR="/usr/share/assimp/models"
   ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
 add_dependencies(abcd-tests collide)

@@ -180,9 +180,9 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
         for (int limit : {0, 1}) {
             Options capped = options;
             if (limit == 0) capped.max_passes = 2;
-            else capped.max_memory_mib = 1;  // 1 MiB: under two 128 x 128 layers of 4 samples, and 94K fragments
+            else capped.max_memory_mib = 2;  // its A-buffer share, 1.25 MiB: under two 128 x 128 layers of 4 samples, and 42K fragments
             const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
-            INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 1"));
+            INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 2"));
             CHECK(result.stats.passes <= 2);
             CHECK(result.stats.fragments == full.stats.fragments);
             if (lists && limit == 0) {

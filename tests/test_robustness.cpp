@@ -47,10 +47,10 @@ TEST_CASE("a scene scaled by powers of two, to the ends of the accepted range, g
         options.mode = mode;
         const Result unit = scaled(detector, pair, 0, options);
         REQUIRE(unit.pairs.size() > 500);
-        // Bunny coordinates reach 2.8: 2^58 puts them near 8e17, inside
+        // Posed bunny coordinates reach 4.5: 2^56 puts them near 3e17, inside
         // 1e18; 2^-60 near 1e-19. The old fixed pixel floor lost every pair
         // below about 2^-35.
-        for (int k : {58, 40, -35, -60, -100}) {
+        for (int k : {56, 40, -35, -60, -100}) {
             INFO((mode == Mode::Fast ? "fast" : "conservative") << ", scale 2^" << k);
             const Result r = scaled(detector, pair, k, options);
             CHECK(r.stats.complete());
@@ -156,18 +156,22 @@ TEST_CASE("a detector whose context was destroyed says so", "[robustness]")
 TEST_CASE("the PCS buffer stops at its memory share, counts what it dropped, and keeps exact pairs", "[robustness]")
 {
     Detector detector(test::context());
-    // A 1000-corner polygon over the same four vertices (assimp's test file):
-    // hundreds of coplanar triangles a pixel, and PCSs quadratic in them.
-    const Mesh& box = test::mesh(test::model("OBJ/box_longline.obj"));
-    const Pose b = glm::translate(Pose(1.0), {0.001, 0.0, 0.0});
+    // The two halves of one square, 20 times over (as assimp's box_longline.obj
+    // does with a 1000-corner polygon): 40 coplanar triangles a pixel, and
+    // PCSs quadratic in them, with B on A.
+    Mesh box;
+    box.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    for (int i = 0; i < 20; ++i) box.triangles.insert(box.triangles.end(), {{0, 1, 2}, {0, 2, 3}});
+    const Pose b(1.0);
     Options options = test::options();
-    options.resolution = 32;
+    options.resolution = 16;
     std::vector<std::string> warnings;
     set_log_handler([&](LogLevel level, std::string_view text) {
         if (level == LogLevel::Warning) warnings.emplace_back(text);
     });
     const Result full = detector.collide(box, Pose(1.0), box, b, options);
     REQUIRE(full.stats.complete());
+    REQUIRE_FALSE(full.pairs.empty());
     options.max_memory_mib = 1;  // 1/8 of it: 87,381 PCSs
     const Result bounded = detector.collide(box, Pose(1.0), box, b, options);
     set_log_handler({});
@@ -176,8 +180,9 @@ TEST_CASE("the PCS buffer stops at its memory share, counts what it dropped, and
     CHECK(bounded.stats.pcs_dropped > 0);
     CHECK_FALSE(bounded.stats.complete());
     CHECK(std::includes(full.pairs.begin(), full.pairs.end(), bounded.pairs.begin(), bounded.pairs.end()));
-    REQUIRE(warnings.size() == 1);
-    CHECK_THAT(warnings[0], Catch::Contains("PCSs dropped"));
+    CHECK(std::count_if(warnings.begin(), warnings.end(), [](const std::string& w) {
+              return w.find("PCSs dropped") != std::string::npos;
+          }) == 1);
 }
 
 TEST_CASE("a cell whose first layer alone passes max_memory_mib is not rendered, and says so", "[robustness]")

@@ -19,6 +19,10 @@ public:
     /// and current on this thread.
     void require_current(const char* call) const;
 
+    /// Whether the context is alive and current on this thread (so that its
+    /// objects can be deleted).
+    bool current() const;
+
 private:
     std::weak_ptr<const void> alive_;
     void* egl_context_;

@@ -70,7 +70,15 @@ Detector::Detector(const Context& context)
 }
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
-Detector::~Detector() = default;
+Detector::~Detector()
+{
+    // Destroyed after its context, or on another thread: the GL objects are
+    // the context's to free (or already gone), not the current one's.
+    if (impl_ && !impl_->context.current()) {
+        const detail::OrphanedObjects orphaned;
+        impl_.reset();
+    }
+}
 
 int Detector::samples() const { return impl_->pipeline.samples(); }
 

@@ -235,6 +235,8 @@ ContextBinding::ContextBinding(const Context& context, const char* user)
         throw Error(std::string(user) + ": its Context is not current on this thread (Context::make_current)");
 }
 
+bool ContextBinding::current() const { return !alive_.expired() && eglGetCurrentContext() == egl_context_; }
+
 void ContextBinding::require_current(const char* call) const
 {
     if (alive_.expired()) throw Error(std::string(call) + ": its Context was destroyed");

@@ -11,13 +11,20 @@
 
 namespace abcd::detail {
 
-void delete_buffer(GLuint id) { glDeleteBuffers(1, &id); }
-void delete_texture(GLuint id) { glDeleteTextures(1, &id); }
-void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
-void delete_vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
-void delete_query(GLuint id) { glDeleteQueries(1, &id); }
-void delete_program(GLuint id) { glDeleteProgram(id); }
+namespace {
+thread_local bool g_orphaned = false;
+}
+
+OrphanedObjects::OrphanedObjects() : previous_(g_orphaned) { g_orphaned = true; }
+OrphanedObjects::~OrphanedObjects() { g_orphaned = previous_; }
+
+void delete_buffer(GLuint id) { if (!g_orphaned) glDeleteBuffers(1, &id); }
+void delete_texture(GLuint id) { if (!g_orphaned) glDeleteTextures(1, &id); }
+void delete_framebuffer(GLuint id) { if (!g_orphaned) glDeleteFramebuffers(1, &id); }
+void delete_renderbuffer(GLuint id) { if (!g_orphaned) glDeleteRenderbuffers(1, &id); }
+void delete_vertex_array(GLuint id) { if (!g_orphaned) glDeleteVertexArrays(1, &id); }
+void delete_query(GLuint id) { if (!g_orphaned) glDeleteQueries(1, &id); }
+void delete_program(GLuint id) { if (!g_orphaned) glDeleteProgram(id); }
 
 namespace {
 

@@ -46,6 +46,20 @@ private:
     GLuint id_ = 0;
 };
 
+/// While one lives on this thread, handles are forgotten, not deleted: for
+/// objects whose context was destroyed (it took them along) or is not
+/// current here (deleting would hit another context's names, or none).
+class OrphanedObjects {
+public:
+    OrphanedObjects();
+    ~OrphanedObjects();
+    OrphanedObjects(const OrphanedObjects&) = delete;
+    OrphanedObjects& operator=(const OrphanedObjects&) = delete;
+
+private:
+    bool previous_;
+};
+
 void delete_buffer(GLuint id);
 void delete_texture(GLuint id);
 void delete_framebuffer(GLuint id);

@@ -57,7 +57,15 @@ World::World(const Context& context)
 }
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
-World::~World() = default;
+World::~World()
+{
+    // Destroyed after its context, or on another thread: the GL objects are
+    // the context's to free (or already gone), not the current one's.
+    if (impl_ && !impl_->context.current()) {
+        const detail::OrphanedObjects orphaned;
+        impl_.reset();
+    }
+}
 
 ObjectId World::add(Mesh mesh, const Pose& pose, bool self_collision)
 {
