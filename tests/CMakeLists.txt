@@ -3,7 +3,7 @@ find_package(CGAL REQUIRED)          # exact reference: tests only, never linked
 find_package(nlohmann_json 3 REQUIRED)
 include(Catch)
 
-file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 target_link_libraries(abcd-tests PRIVATE abcd::abcd Catch2::Catch2 CGAL::CGAL PkgConfig::GMP
                       PkgConfig::EPOXY nlohmann_json::nlohmann_json
@@ -22,3 +22,11 @@ catch_discover_tests(abcd-tests)
 # routing, transform-feedback reduction): both A-buffers answer every case.
 catch_discover_tests(abcd-tests TEST_SPEC "[e2e],[stability],[scene]~[cli],[world],[partition]" TEST_PREFIX "stencil: "
                      PROPERTIES ENVIRONMENT ABCD_TEST_PIPELINE=stencil+feedback)
+
+# A soak: one World over many frames of a deforming scene, its memory and GL
+# objects flat and its pairs those of a fresh World (docs/robustness.md). The
+# default loop runs 1,000 frames; tools/soak.sh runs 10,000 and charts them.
+add_executable(abcd-soak soak.cpp)
+target_link_libraries(abcd-soak PRIVATE abcd::abcd PkgConfig::EPOXY)
+add_test(NAME "soak: 1,000 frames of a deforming scene in one World" COMMAND abcd-soak
+         ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)
