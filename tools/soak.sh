@@ -13,7 +13,7 @@ gnuplot <<GNUPLOT
 set terminal pngcairo size 720,360
 set output '$out/soak.png'
 set datafile separator ','
-set key top left
+set key bottom right
 set xlabel 'frame'
 set ylabel 'resident memory, MiB'
 set y2label 'live GL objects'
