@@ -1,15 +1,19 @@
 cmake_minimum_required(VERSION 3.22)
+# Sanitizer build type: cmake -DCMAKE_BUILD_TYPE=Asan (tools/sanitize.sh).
+# The *_INIT values must be set before project(): project() itself creates
+# the CMAKE_*_FLAGS_<CONFIG> cache entries of the build type, from these, and
+# a later set(... CACHE) leaves such an entry as it is (empty). A -D on the
+# command line still overrides them.
+set(ABCD_SANITIZE "-fsanitize=address,undefined")
+set(CMAKE_CXX_FLAGS_ASAN_INIT "-O1 -g ${ABCD_SANITIZE} -fno-omit-frame-pointer")
+set(CMAKE_EXE_LINKER_FLAGS_ASAN_INIT "${ABCD_SANITIZE}")
+set(CMAKE_SHARED_LINKER_FLAGS_ASAN_INIT "${ABCD_SANITIZE}")
 project(abcd VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "A-buffer collision detection for triangle meshes on OpenGL 4.5")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# Sanitizer build type: cmake -DCMAKE_BUILD_TYPE=Asan
-set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer"
-    CACHE STRING "Flags for the Asan build type")
-set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
-set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
