@@ -17,6 +17,10 @@ template <class... F>
 struct Overloaded : F... {
     using F::operator()...;
 };
+// C++20 deduces this aggregate's arguments by itself, but clang before 17
+// does not (P1816): the fuzzers are built with clang 14.
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 double fold_angle(const Fold& fold, double tau)
 {
