@@ -152,6 +152,36 @@ OffHeader read_off_header(const fs::path& path)
     return h;
 }
 
+// --- the PLY pre-check -------------------------------------------------------
+//
+// assimp 5.2's PLY reader loops for ever, allocating as it goes, on a header
+// that never ends: it skips lines it does not know until a line starts with
+// end_header, and past the end of the file it keeps "reading" empty lines
+// (found by tests/fuzz: "ply\nformat ascii 1.0\n" alone). So a PLY file must
+// have such a line before assimp sees it. A good file has it within its
+// header, so this reads little more than the header.
+
+bool starts_with_ply(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    char magic[3] = {};
+    in.read(magic, sizeof magic);
+    return in.gcount() == 3 && std::memcmp(magic, "ply", 3) == 0;
+}
+
+bool has_ply_end_header(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    constexpr std::string_view token = "end_header";
+    for (std::string line; std::getline(in, line);) {
+        const std::size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos || line.compare(start, token.size(), token) != 0) continue;
+        const std::size_t after = start + token.size();
+        if (after == line.size() || std::isspace(static_cast<unsigned char>(line[after]))) return true;
+    }
+    return false;
+}
+
 std::string number(float v)
 {
     char buf[32];
@@ -320,6 +350,12 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     // The file's axes: no rotation of Z-up Collada files to Y-up. (Its unit
     // is still applied: assimp 5.2 has no switch for that.)
     importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+    // See "the PLY pre-check" above; assimp reads a file of another extension
+    // as PLY when it starts with "ply" and no reader claims the extension.
+    if ((ext == ".ply" || (!importer.IsExtensionSupported(ext) && starts_with_ply(path))) &&
+        !has_ply_end_header(path)) {
+        throw fail("the PLY header has no end_header line (truncated or malformed file)");
+    }
     const aiScene* scene = nullptr;
     try {
         scene = importer.ReadFile(where, 0);
