@@ -40,7 +40,12 @@ TEST_CASE("fuzz_mesh regressions load or throw abcd::Error", "[fuzz][mesh]")
     // assimp 5.2's PLY reader looped for ever on a header without end_header.
     CHECK_THROWS_WITH(abcd::load_mesh(dir / "ply-no-end-header.ply"), Catch::Contains("no end_header"));
     CHECK_THROWS_WITH(abcd::load_mesh(dir / "ply-no-end-header-fuzzed.ply"), Catch::Contains("no end_header"));
-    // The pre-check must not refuse a good file.
+    // assimp 5.2's OFF reader wrapped its face count around and crashed on
+    // more skipped face lines (0 or over 9 corners) than the header's faces.
+    CHECK_THROWS_WITH(abcd::load_mesh(dir / "off-skipped-faces.off"), Catch::Contains("0 or more than 9 corners"));
+    CHECK_THROWS_WITH(abcd::load_mesh(dir / "off-skipped-faces-fuzzed.off"),
+                      Catch::Contains("0 or more than 9 corners"));
+    // The pre-checks must not refuse a good file.
     CHECK(loads(dir / "ply-triangle.ply"));
 
     int files = 0;
@@ -49,5 +54,5 @@ TEST_CASE("fuzz_mesh regressions load or throw abcd::Error", "[fuzz][mesh]")
         loads(entry.path());
         ++files;
     }
-    CHECK(files >= 3);
+    CHECK(files >= 5);
 }

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
@@ -150,6 +151,87 @@ OffHeader read_off_header(const fs::path& path)
     h.vertices = parse_count(t);
     h.faces = parse_count(next_token());
     return h;
+}
+
+// The face count assimp 5.2's OFF reader ends with. It skips a face line with
+// 0 or more than 9 corners by decrementing aiMesh::mNumFaces without counting
+// the line towards the header's count, so more such lines than the header
+// has faces wrap mNumFaces around to ~2^32, and assimp's own scene
+// preprocessing, still inside ReadFile, reads far past the face array (found
+// by tests/fuzz: "1 2 3\n0 0 0\n0\n0\n24\n" crashes). This follows the
+// reader's tokens and lines exactly (OFFLoader.cpp and ParsingUtils.h) to
+// count those lines; nothing else of the file is read. Returns false where
+// the count would wrap.
+bool off_face_count_survives(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.push_back('\0'); // as assimp's TextFileToBuffer
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    const auto line_end = [](char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; };
+    const auto skip_spaces_and_line_ends = [&] {
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
+    };
+    const auto next_token = [&] { // skips blanks, line ends and # comment lines
+        skip_spaces_and_line_ends();
+        while (p < end && (*p == '#' || *p == '\n' || *p == '\r')) {
+            while (*p != '\r' && *p != '\n' && *p != '\0') ++p;
+            skip_spaces_and_line_ends();
+        }
+    };
+    const auto number = [](const char*& q, const char* stop) { // strtoul10: 32-bit, wrapping
+        std::uint32_t v = 0;
+        for (; q < stop && *q >= '0' && *q <= '9'; ++q) v = v * 10u + std::uint32_t(*q - '0');
+        return v;
+    };
+    // GetNextLine: a copy of 4096 characters at most, the rest is the next line.
+    const auto next_line = [&](std::string_view& out) {
+        if (*p == '\0') return false;
+        const char* start = p;
+        for (std::size_t n = 0; !line_end(*p) && n < 4096; ++n) ++p;
+        out = std::string_view(start, std::size_t(p - start));
+        while (line_end(*p) && *p != '\0') ++p;
+        return true;
+    };
+
+    next_token();
+    if (p < end - 2 && p[0] == 'S' && p[1] == 'T') p += 2;
+    if (p < end - 1 && p[0] == 'C') ++p;
+    if (p < end - 1 && p[0] == 'N') ++p;
+    if (p < end - 1 && p[0] == '4') ++p;
+    bool dimension = false;
+    if (p < end - 1 && p[0] == 'n') dimension = true, ++p;
+    if (p < end - 3 && p[0] == 'O' && p[1] == 'F' && p[2] == 'F') p += 3;
+    next_token();
+    if (dimension) {
+        number(p, end);
+        next_token();
+    }
+    next_token();
+    const std::uint32_t vertices = number(p, end);
+    next_token();
+    const std::uint32_t faces = number(p, end);
+    next_token();
+    number(p, end); // the edge count
+    next_token();
+
+    std::string_view line;
+    for (std::uint32_t v = 0; v < vertices && next_line(line); ++v) {
+    }
+    std::uint64_t skipped = 0;
+    for (std::uint32_t f = 0; f < faces && next_line(line);) {
+        const char* q = line.data();
+        const char* const stop = q + line.size();
+        while (q < stop && (*q == ' ' || *q == '\t')) ++q;
+        const std::uint32_t corners = number(q, stop);
+        if (corners == 0 || corners > 9) {
+            if (++skipped > faces) return false;
+        } else {
+            ++f;
+        }
+    }
+    return true;
 }
 
 // --- the PLY pre-check -------------------------------------------------------
@@ -350,6 +432,10 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     // The file's axes: no rotation of Z-up Collada files to Y-up. (Its unit
     // is still applied: assimp 5.2 has no switch for that.)
     importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+    if ((ext == ".off" || (off.keyword && !importer.IsExtensionSupported(ext))) && !off_face_count_survives(path)) {
+        throw fail("the OFF file has more faces with 0 or more than 9 corners than its header has faces "
+                   "(assimp would skip them and crash)");
+    }
     // See "the PLY pre-check" above; assimp reads a file of another extension
     // as PLY when it starts with "ply" and no reader claims the extension.
     if ((ext == ".ply" || (!importer.IsExtensionSupported(ext) && starts_with_ply(path))) &&
