@@ -20,6 +20,16 @@
 
 namespace {
 
+// Under AddressSanitizer the resident size counts shadow memory for every
+// address range ever used (it stays resident after a free), so it measures
+// allocation churn, not what is live: that build prints it without a bound,
+// and LeakSanitizer checks for leaks there instead.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kBoundRss = false;
+#else
+constexpr bool kBoundRss = true;
+#endif
+
 long rss_kib()
 {
     std::ifstream statm("/proc/self/statm");
@@ -92,7 +102,7 @@ int main(int argc, char** argv)
                     rss_100 = rss;
                     objects_100 = objects;
                 } else if (f > 100) {
-                    if (rss - rss_100 > max_growth) {
+                    if (kBoundRss && rss - rss_100 > max_growth) {
                         std::fprintf(stderr, "abcd-soak: frame %d: resident memory grew by %ld KiB since frame 100\n",
                                      f, rss - rss_100);
                         ++failures;
