@@ -3,7 +3,6 @@
 #include "abcd/detector.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -15,27 +14,16 @@
 
 namespace abcd {
 
-namespace {
-
-std::string number(double x)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
-}
-
-} // namespace
-
 void Options::validate() const
 {
     if (resolution < 0 || resolution > 4096)
         throw InputError("option resolution=" + std::to_string(resolution) + " is outside 0..4096");
     if (resolution == 0 && !(std::isfinite(edge_pixels) && edge_pixels > 0.0))
-        throw InputError("option edge_pixels=" + number(edge_pixels) + " must be positive");
+        throw InputError("option edge_pixels=" + detail::number(edge_pixels) + " must be positive");
     if (resolution == 0 && pixel_budget < 256)
         throw InputError("option pixel_budget=" + std::to_string(pixel_budget) + " must be at least 256 (16 x 16)");
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
-        throw InputError("option eps=" + number(*eps) + " must be finite and not negative");
+        throw InputError("option eps=" + detail::number(*eps) + " must be finite and not negative");
     if (max_passes < 1) throw InputError("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
     if (max_queries < 1 || max_queries > 10000000)
         throw InputError("option max_queries=" + std::to_string(max_queries) + " is outside 1..10000000");
@@ -50,7 +38,7 @@ void Options::validate() const
         throw InputError("option reduction has an unknown value");
     if (views != 1 && views != 3) throw InputError("option views=" + std::to_string(views) + " must be 1 or 3");
     if (pixel_size && !(std::isfinite(*pixel_size) && *pixel_size > 0.0))
-        throw InputError("option pixel_size=" + number(*pixel_size) + " must be finite and positive");
+        throw InputError("option pixel_size=" + detail::number(*pixel_size) + " must be finite and positive");
     if (abuffer_side < 16 || abuffer_side > 4096)
         throw InputError("option abuffer_side=" + std::to_string(abuffer_side) + " is outside 16..4096");
 }

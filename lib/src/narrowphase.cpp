@@ -6,14 +6,19 @@
 
 namespace abcd::detail {
 
-std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
-                         std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
-                         std::span<const glm::uvec3> triangles_b, Result& result)
+void sort_unique(std::vector<glm::uvec2>& pcs)
 {
     std::sort(pcs.begin(), pcs.end(), [](const glm::uvec2& l, const glm::uvec2& r) {
         return l.x != r.x ? l.x < r.x : l.y < r.y;
     });
     pcs.erase(std::unique(pcs.begin(), pcs.end()), pcs.end());
+}
+
+std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
+                         std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
+                         std::span<const glm::uvec3> triangles_b, Result& result)
+{
+    sort_unique(pcs);
 
     for (const glm::uvec2& pair : pcs) {
         const glm::uvec3& ta = triangles_a[pair.x];

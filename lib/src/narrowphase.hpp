@@ -12,6 +12,9 @@
 
 namespace abcd::detail {
 
+/// Sorts `pcs` (by a, then b) and removes repeats, in place.
+void sort_unique(std::vector<glm::uvec2>& pcs);
+
 /// Sorts and de-duplicates `pcs` in place (pairs of triangle indices of a and
 /// b), tests each distinct pair exactly over the world-space positions, and
 /// appends the intersecting ones with their segments to `result` (sorted,

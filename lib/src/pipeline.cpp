@@ -52,13 +52,6 @@ std::optional<double> median_edge(const Aabb& roi, const Task& task)
 
 double longest_side(const glm::dvec3& extent) { return std::max({extent.x, extent.y, extent.z}); }
 
-std::string number(double x)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", x);
-    return text;
-}
-
 // The size that sets a task's pixels: the ROI's longest side; for boxes that
 // only touch (a ROI that is a point, a segment or a flat box) a millionth of
 // the larger object, so that their contact still gets pixels that the
@@ -87,6 +80,13 @@ int cell_side(const Options& options, double longest, std::optional<double> medi
 }
 
 } // namespace
+
+std::string number(double x)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
 
 void check_pose(const Pose& pose, const std::string& name)
 {
@@ -345,11 +345,7 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
         stats.overflowed_pixels += cell.overflowed_pixels;
         if (std::find(seen.begin(), seen.end(), task) != seen.end()) continue;
         seen.push_back(task);
-        // Only distinct pairs are kept from render to render.
-        std::sort(found[task].begin(), found[task].end(), [](const glm::uvec2& l, const glm::uvec2& r) {
-            return l.x != r.x ? l.x < r.x : l.y < r.y;
-        });
-        found[task].erase(std::unique(found[task].begin(), found[task].end()), found[task].end());
+        sort_unique(found[task]);  // only distinct pairs are kept from render to render
         stats.pcs_dropped += reduction.dropped;
         stats.abuffers += 1;
         stats.passes += surface.passes;

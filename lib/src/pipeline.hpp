@@ -41,6 +41,9 @@ struct MemoryBudget {
     }
 };
 
+/// `x` as printf's %g writes it, for messages.
+std::string number(double x);
+
 /// Throws abcd::Error unless `pose` is finite and affine.
 void check_pose(const Pose& pose, const std::string& name);
 /// The mesh's positions posed, in doubles. Throws abcd::Error naming `name`
