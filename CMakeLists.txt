@@ -11,22 +11,32 @@ set(CMAKE_SHARED_LINKER_FLAGS_ASAN_INIT "${ABCD_SANITIZE}")
 project(abcd VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "A-buffer collision detection for triangle meshes on OpenGL 4.5")
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
-
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-
 set(ABCD_TOP_LEVEL OFF)
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(ABCD_TOP_LEVEL ON)
 endif()
+# A build type only for abcd's own build: inside another project (through
+# add_subdirectory) the parent's cache is the parent's.
+if(ABCD_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The library's targets carry their C++20 requirement (cxx_std_20 below);
+# this sets it for abcd's own programs and tests.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(ABCD_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
+
+# Independent of each other: any combination configures.
 option(ABCD_BUILD_APPS "Build collide" ${ABCD_TOP_LEVEL})
-option(ABCD_BUILD_TESTS "Build the Catch2 tests" ${ABCD_TOP_LEVEL})
+option(ABCD_BUILD_BENCH "Build abcd-bench (needs FCL, Bullet, CGAL)" ${ABCD_TOP_LEVEL})
+option(ABCD_BUILD_TESTS "Build the Catch2 tests (needs CGAL, FCL, Bullet)" ${ABCD_TOP_LEVEL})
+option(ABCD_INSTALL "Install the library, its CMake package and pkg-config file" ${ABCD_TOP_LEVEL})
 option(ABCD_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+option(BUILD_SHARED_LIBS "Build libabcd as a shared library" OFF)
 if(ABCD_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ABCD_BUILD_FUZZERS needs clang for libFuzzer: CXX=clang++ cmake ...")
@@ -38,11 +48,14 @@ if(ABCD_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# Prefixed names, so that neither these nor the lookups that abcdConfig.cmake
+# repeats for a static consumer clash with the consumer's own.
+pkg_check_modules(abcd_epoxy REQUIRED IMPORTED_TARGET epoxy)
 find_package(glm REQUIRED)
 find_package(assimp REQUIRED)
-pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+pkg_check_modules(abcd_gmp REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(nlohmann_json 3 REQUIRED)   # scene files
 
 # --- shaders, embedded as string literals so an installed program needs no files
@@ -60,25 +73,86 @@ add_custom_command(
   COMMENT "Embedding GLSL shaders" VERBATIM)
 
 # --- the library
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/include/abcd/version.hpp @ONLY)
 file(GLOB ABCD_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.cpp)
-add_library(abcd ${ABCD_SOURCES} ${ABCD_SHADER_CPP})
-add_library(abcd::abcd ALIAS abcd)
-target_include_directories(abcd
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib/include> $<INSTALL_INTERFACE:include>
+# The objects once, for libabcd and for the tests, which reach internal
+# stages that a shared libabcd does not export.
+add_library(abcd_objects OBJECT ${ABCD_SOURCES} ${ABCD_SHADER_CPP})
+target_include_directories(abcd_objects
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
-target_link_libraries(abcd PUBLIC glm::glm PRIVATE PkgConfig::EPOXY assimp::assimp PkgConfig::GMP
+target_compile_features(abcd_objects PUBLIC cxx_std_20)
+target_link_libraries(abcd_objects PUBLIC glm::glm PRIVATE PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_gmp
                       nlohmann_json::nlohmann_json)
-target_compile_options(abcd PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+target_compile_options(abcd_objects PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # KHR_debug output reaches the log in debug builds only.
-target_compile_definitions(abcd PRIVATE $<$<CONFIG:Debug,Asan>:ABCD_GL_DEBUG=1>)
+target_compile_definitions(abcd_objects PRIVATE $<$<CONFIG:Debug,Asan>:ABCD_GL_DEBUG=1>)
+# Position-independent: a static libabcd links into plugins and Python
+# extensions too. Hidden by default: only ABCD_API declarations are exported.
+set_target_properties(abcd_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-include(GNUInstallDirs)
-install(TARGETS abcd EXPORT abcdTargets)
-install(DIRECTORY lib/include/abcd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT abcdTargets NAMESPACE abcd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/abcd)
+# What libabcd's users see: the headers, C++20, GLM; the rest is private.
+function(abcd_usage target)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC glm::glm PRIVATE PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_gmp
+                        nlohmann_json::nlohmann_json)
+endfunction()
+add_library(abcd $<TARGET_OBJECTS:abcd_objects>)
+add_library(abcd::abcd ALIAS abcd)
+abcd_usage(abcd)
+# The tests and the benchmark's peers reach internal stages: with a shared
+# libabcd, which exports none, they link a static copy of the same objects.
+if(BUILD_SHARED_LIBS)
+  add_library(abcd_static STATIC $<TARGET_OBJECTS:abcd_objects>)
+  abcd_usage(abcd_static)
+  set(ABCD_INTERNAL abcd_static)
+else()
+  set(ABCD_INTERNAL abcd)
+endif()
+# 0.x: every minor version may change the ABI, so the soname carries it.
+set_target_properties(abcd PROPERTIES VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+if(BUILD_SHARED_LIBS)
+  target_link_options(abcd PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/abcd.map"
+                      "LINKER:--no-undefined")
+  set_property(TARGET abcd APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/abcd.map)
+endif()
+
+# --- installation: headers, library, CMake package, pkg-config file, data
+if(ABCD_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS abcd EXPORT abcdTargets)
+  install(DIRECTORY lib/include/abcd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${PROJECT_BINARY_DIR}/generated/include/abcd/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/abcd)
+  set(ABCD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/abcd)
+  install(EXPORT abcdTargets NAMESPACE abcd:: DESTINATION ${ABCD_CMAKE_DIR})
+  configure_package_config_file(cmake/abcdConfig.cmake.in ${PROJECT_BINARY_DIR}/abcdConfig.cmake
+                                INSTALL_DESTINATION ${ABCD_CMAKE_DIR})
+  # 0.x: a consumer asking for 0.1 gets 0.1.y only.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/abcdConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/abcdConfig.cmake ${PROJECT_BINARY_DIR}/abcdConfigVersion.cmake
+          DESTINATION ${ABCD_CMAKE_DIR})
+  configure_file(cmake/abcd.pc.in ${PROJECT_BINARY_DIR}/abcd.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/abcd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  # The bundled mesh and scenes, for the installed programs (apps/data_dir.hpp).
+  install(FILES data/bunny.obj DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
+  install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
+endif()
 
 if(ABCD_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+# The benchmark's peers (FCL, Bullet, the exact reference) serve the tests too.
+if(ABCD_BUILD_BENCH OR ABCD_BUILD_TESTS)
+  add_subdirectory(apps/bench)
 endif()
 if(ABCD_BUILD_TESTS)
   enable_testing()

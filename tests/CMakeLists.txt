@@ -4,9 +4,12 @@ find_package(nlohmann_json 3 REQUIRED)
 include(Catch)
 
 file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+if(NOT TARGET collide)
+  list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_cli[.]cpp$")
+endif()
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
-target_link_libraries(abcd-tests PRIVATE abcd::abcd Catch2::Catch2 CGAL::CGAL PkgConfig::GMP
-                      PkgConfig::EPOXY nlohmann_json::nlohmann_json
+target_link_libraries(abcd-tests PRIVATE ${ABCD_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp
+                      PkgConfig::abcd_epoxy nlohmann_json::nlohmann_json
                       abcd-bench-peers)  # test_peers.cpp: FCL, Bullet and the exact peer of apps/bench
 # Tests reach internal stages (the A-buffer, the reduction) through lib/src headers.
 target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
@@ -14,9 +17,12 @@ target_compile_options(abcd-tests PRIVATE -Wall -Wextra)
 target_compile_definitions(abcd-tests PRIVATE
   ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   ABCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ABCD_TESTMODELS_DIR="/usr/share/assimp/models"
-  ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
-add_dependencies(abcd-tests collide)
+  ABCD_TESTMODELS_DIR="/usr/share/assimp/models")
+# The command-line tests run collide, when it is built (ABCD_BUILD_APPS).
+if(TARGET collide)
+  target_compile_definitions(abcd-tests PRIVATE ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
+  add_dependencies(abcd-tests collide)
+endif()
 catch_discover_tests(abcd-tests)
 # The whole-pipeline cases once more on the paper's own pipeline (stencil
 # routing, transform-feedback reduction): both A-buffers answer every case.
@@ -27,6 +33,6 @@ catch_discover_tests(abcd-tests TEST_SPEC "[e2e],[stability],[scene]~[cli],[worl
 # objects flat and its pairs those of a fresh World (docs/robustness.md). The
 # default loop runs 1,000 frames; tools/soak.sh runs 10,000 and charts them.
 add_executable(abcd-soak soak.cpp)
-target_link_libraries(abcd-soak PRIVATE abcd::abcd PkgConfig::EPOXY)
+target_link_libraries(abcd-soak PRIVATE ${ABCD_INTERNAL} PkgConfig::abcd_epoxy)
 add_test(NAME "soak: 1,000 frames of a deforming scene in one World" COMMAND abcd-soak
          ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)

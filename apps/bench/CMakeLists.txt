@@ -9,17 +9,20 @@ find_package(CGAL REQUIRED)
 add_library(abcd-bench-peers STATIC collect.cpp peer_fcl.cpp peer_bullet.cpp peer_exact.cpp)
 target_include_directories(abcd-bench-peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # reference.hpp, the exact oracle
-target_link_libraries(abcd-bench-peers PUBLIC abcd::abcd PRIVATE fcl PkgConfig::BULLET CGAL::CGAL PkgConfig::GMP)
+target_link_libraries(abcd-bench-peers PUBLIC ${ABCD_INTERNAL} PRIVATE fcl PkgConfig::BULLET CGAL::CGAL PkgConfig::abcd_gmp)
 # reference.hpp brings the tests' mesh helpers (poses.hpp), which name these folders.
 target_compile_definitions(abcd-bench-peers PRIVATE
   ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   ABCD_TESTMODELS_DIR="/usr/share/assimp/models")
 target_compile_options(abcd-bench-peers PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
+if(NOT ABCD_BUILD_BENCH)
+  return()
+endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(abcd-bench main.cpp)
-target_link_libraries(abcd-bench PRIVATE abcd-bench-peers abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(abcd-bench PRIVATE ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(abcd-bench PRIVATE abcd-bench-peers CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(abcd-bench PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(abcd-bench PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 install(TARGETS abcd-bench)

@@ -28,6 +28,7 @@
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
 #include "abcd/world.hpp"
+#include "data_dir.hpp"
 #include "peer.hpp"
 
 namespace fs = std::filesystem;
@@ -468,7 +469,7 @@ int main(int argc, char** argv)
     }
     try {
         if (scene_files.empty()) {
-            for (const auto& entry : fs::directory_iterator(fs::path(ABCD_DATA_DIR) / "scenes"))
+            for (const auto& entry : fs::directory_iterator(bench::data_dir() / "scenes"))
                 if (entry.path().extension() == ".json") scene_files.push_back(entry.path().string());
             std::sort(scene_files.begin(), scene_files.end());
         }

@@ -1,5 +1,6 @@
 // abcd: the OpenGL 4.5 core context the detector runs on (headless EGL, or the caller's).
 #pragma once
+#include "abcd/export.hpp"
 
 #include <memory>
 #include <string>
@@ -41,7 +42,7 @@ struct ContextOptions {
 
 /// An OpenGL 4.5 core context, current on the calling thread while the
 /// detector uses it. Move-only; destroying an owned context releases it.
-class Context {
+class ABCD_API Context {
 public:
     /// Creates a headless context (no window, no surface) and makes it current.
     /// Throws abcd::Error when there is no EGL display on the chosen platform

@@ -1,5 +1,6 @@
 // abcd: collision queries between two posed meshes.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <memory>
 
@@ -24,7 +25,7 @@ using Pose = glm::dmat4;
 /// is not, or after the Context was destroyed, throws abcd::Error (nothing is
 /// computed). One thread at a time per Detector; detectors on different
 /// contexts run on different threads at once (one context per thread).
-class Detector {
+class ABCD_API Detector {
 public:
     /// Compiles the shaders and checks the GL limits it needs. Throws
     /// abcd::Error if a shader fails (the log names the file).

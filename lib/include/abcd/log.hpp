@@ -1,5 +1,6 @@
 // abcd: where the library's messages go (GL debug output, warnings).
 #pragma once
+#include "abcd/export.hpp"
 
 #include <functional>
 #include <string_view>
@@ -14,9 +15,9 @@ enum class LogLevel { Debug, Info, Warning, Error };
 using LogHandler = std::function<void(LogLevel, std::string_view)>;
 
 /// Replaces the handler; an empty function restores the default.
-void set_log_handler(LogHandler handler);
+ABCD_API void set_log_handler(LogHandler handler);
 
 /// Sends a message to the current handler.
-void log(LogLevel level, std::string_view message);
+ABCD_API void log(LogLevel level, std::string_view message);
 
 } // namespace abcd

@@ -1,5 +1,6 @@
 // abcd: triangle meshes (positions + indices), owned or viewed, and loading.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <cstddef>
 #include <filesystem>
@@ -40,7 +41,7 @@ struct Mesh {
 /// index below positions.size(), every position finite, and at least one
 /// triangle of non-zero area. Degenerate triangles among good ones are kept
 /// (they keep their index and simply never collide as a surface).
-void validate(MeshView mesh, std::string_view name);
+ABCD_API void validate(MeshView mesh, std::string_view name);
 
 /// What `load_mesh` had to change or leave out; nothing is dropped silently.
 struct LoadReport {
@@ -61,6 +62,6 @@ struct LoadReport {
 /// PLY, STL, OFF). Throws abcd::Error for an unreadable or malformed file, or
 /// one that holds no triangle; the result passes `validate`. `report` is
 /// written only on success. See docs/meshes.md.
-Mesh load_mesh(const std::filesystem::path& path, LoadReport* report = nullptr);
+ABCD_API Mesh load_mesh(const std::filesystem::path& path, LoadReport* report = nullptr);
 
 } // namespace abcd

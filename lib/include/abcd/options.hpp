@@ -1,5 +1,6 @@
 // abcd: what a collision query may vary, with documented defaults.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <optional>
 
@@ -57,7 +58,7 @@ enum class Reduction {
     Compute,
 };
 
-struct Options {
+struct ABCD_API Options {
     /// Mode::Fast by default, as in the paper.
     Mode mode = Mode::Fast;
 

@@ -1,6 +1,7 @@
 // abcd: scenes read from JSON files: objects (mesh files or procedural
 // shapes) and their kinematic motion, deformation and tearing over frames.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -24,7 +25,7 @@ struct SceneObject {
 /// A scene file: objects and where they are at each frame, as functions of
 /// time t = frame * dt (falling, rotating, moving, a travelling sine wave, a
 /// fold, a tear; no physics). The format is in docs/scenes.md. Move-only.
-class Scene {
+class ABCD_API Scene {
 public:
     /// Reads a scene file; mesh paths in it are relative to the file.
     /// Throws abcd::Error naming the file and the first bad field (bad JSON,

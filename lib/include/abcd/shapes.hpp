@@ -1,6 +1,7 @@
 // abcd: procedural meshes (ground grid, cloth patch, sphere, capsule, spike)
 // for scenes and tests.
 #pragma once
+#include "abcd/export.hpp"
 
 #include "abcd/mesh.hpp"
 
@@ -19,7 +20,7 @@ struct GroundOptions {
     int cells_z = 31;     ///< quads along z
 };
 /// 2 cells_x cells_z triangles, open. Cells from 1 to 4096 a side.
-Mesh ground_grid(const GroundOptions& options = {});
+ABCD_API Mesh ground_grid(const GroundOptions& options = {});
 
 /// A cloth patch: the same flat rectangle, counted by vertices as cloth is.
 struct ClothOptions {
@@ -29,7 +30,7 @@ struct ClothOptions {
     int vertices_z = 22;  ///< vertices along z
 };
 /// 2 (vertices_x - 1)(vertices_z - 1) triangles, open. From 2 to 4097 vertices a side.
-Mesh cloth_patch(const ClothOptions& options = {});
+ABCD_API Mesh cloth_patch(const ClothOptions& options = {});
 
 /// A UV sphere centred on the origin, poles on the y axis.
 struct SphereOptions {
@@ -38,7 +39,7 @@ struct SphereOptions {
     int segments = 24;    ///< longitude segments (at least 3); 16 x 24 gives 720 triangles
 };
 /// 2 segments (rings - 1) triangles, closed.
-Mesh uv_sphere(const SphereOptions& options = {});
+ABCD_API Mesh uv_sphere(const SphereOptions& options = {});
 
 /// A capsule along the y axis, centred on the origin: a cylinder with a
 /// hemisphere at each end.
@@ -51,7 +52,7 @@ struct CapsuleOptions {
 };
 /// 2 segments (2 cap_rings + body_rings - 1) triangles, closed: 360 at the
 /// defaults, the paper's capsule.
-Mesh capsule(const CapsuleOptions& options = {});
+ABCD_API Mesh capsule(const CapsuleOptions& options = {});
 
 /// A thin cone standing on the origin, its tip at (0, height, 0): the sharp
 /// objects that tear the paper's cloth.
@@ -62,6 +63,6 @@ struct SpikeOptions {
     int rings = 30;        ///< bands from the base to the tip (at least 1); 35 x 30 gives 2100 triangles
 };
 /// 2 segments rings triangles, closed (a flat base, a point at the tip).
-Mesh spike(const SpikeOptions& options = {});
+ABCD_API Mesh spike(const SpikeOptions& options = {});
 
 } // namespace abcd

@@ -1,5 +1,6 @@
 // abcd: many objects, posed, deforming and fracturing, collided once a frame.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -39,7 +40,7 @@ struct Frame {
 /// (Options::abuffer_side), so a frame costs a few renders, not one per
 /// pair. Thread safety as for Detector: collide() throws abcd::Error where
 /// the World's Context is not current or was destroyed; one thread at a time.
-class World {
+class ABCD_API World {
 public:
     explicit World(const Context& context);
     World(World&&) noexcept;

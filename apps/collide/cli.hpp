@@ -1,0 +1,34 @@
+// collide's exit codes and the checks of its option values.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "abcd/error.hpp"
+
+namespace collide {
+
+constexpr int kUsage = 2;        // bad input or usage
+constexpr int kCannotRun = 1;    // no EGL display, no OpenGL 4.5, a GL failure
+constexpr int kInterrupted = 130;  // the shell's 128 + SIGINT
+
+/// An abcd::Error from a query: the input's fault (2) or the machine's (1).
+int error_status(const abcd::Error& e);
+
+/// A number in [lo, hi] (or (lo, hi] when `above`), whole when asked.
+/// CLI11's numeric ranges let NaN through and print DBL_MAX in full: this
+/// check parses the text itself and states its bounds in plain numbers.
+CLI::Validator number_in(double lo, double hi, bool whole, bool above = false);
+
+/// "x,y,z" (or "deg,x,y,z") into `count` finite numbers; throws
+/// CLI::ValidationError naming `option`.
+std::vector<double> numbers(const std::string& text, std::size_t count, const char* option);
+
+/// The message for arguments nobody asked for: a mistyped option gets the
+/// nearest real one ("unknown option '--resolutoin' (did you mean
+/// --resolution?)"), a word left over is named.
+std::string unexpected(const CLI::App& app, const std::vector<std::string>& extras);
+
+} // namespace collide

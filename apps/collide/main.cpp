@@ -1,0 +1,261 @@
+// collide: which triangles of two meshes intersect (docs/architecture.md's contract).
+//   collide A B [--resolution N] [--eps E] [--mode fast|conservative] [--json]
+//   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
+//   collide --scene FILE [--frames N] [...]: a scene (docs/scenes.md) frame by
+//     frame, as a table like the paper's Table 1 or one JSON object a frame
+// Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
+// 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "abcd/context.hpp"
+#include "abcd/detector.hpp"
+#include "abcd/error.hpp"
+#include "abcd/mesh.hpp"
+#include "abcd/version.hpp"
+#include "cli.hpp"
+#include "report.hpp"
+#include "scene_run.hpp"
+
+using namespace collide;
+
+namespace {
+
+constexpr int kMaxFrames = 1000000;
+
+// Everything the command line says, before it becomes abcd::Options.
+struct Arguments {
+    std::string path_a, path_b, scene;
+    std::string mode = "fast", axis = "auto", abuffer = "lists", reduction = "compute";
+    std::string translate, rotate;
+    double eps = -1.0, pixel_size = 0.0;
+    int repeat = 1, frames = 0;
+    bool self = false, json = false;
+    abcd::Options options;  // the fields that map one to one
+};
+
+void add_options(CLI::App& app, Arguments& args)
+{
+    abcd::Options& options = args.options;
+    app.set_version_flag("--version", std::string("collide ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")");
+    app.add_option("A", args.path_a, "first mesh file (any format assimp reads)");
+    app.add_option("B", args.path_b, "second mesh file (not with --self)");
+    app.add_flag("--self", args.self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
+    app.add_option("--resolution", options.resolution,
+                   "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
+        ->capture_default_str()->check(number_in(0, 4096, true));
+    app.add_option("--pixel-size", args.pixel_size,
+                   "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
+        ->check(number_in(0, abcd::kMaxCoordinate, false, true));
+    app.add_option("--abuffer-side", options.abuffer_side,
+                   "largest side of the A-buffers that the cells of all ROIs are packed into")
+        ->capture_default_str()->check(number_in(16, 4096, true));
+    app.add_option("--eps", args.eps, "depth threshold in world units (default: one pixel)")
+        ->check(number_in(0, abcd::kMaxCoordinate, false));
+    app.add_option("--mode", args.mode,
+                   "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"fast", "conservative"}));
+    app.add_option("--axis", args.axis,
+                   "view axis: auto, x, y, z or skew (an oblique one that sees no axis-aligned face edge-on)")
+        ->capture_default_str()->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
+    app.add_option("--views", options.views,
+                   "1: one view (along --axis); 3: along x, y and z (--axis skew: a skew orthogonal triple)")
+        ->capture_default_str()->check(number_in(1, 3, true))->check(CLI::IsMember({1, 3}));
+    app.add_option("--abuffer", args.abuffer,
+                   "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's "
+                   "stencil routing, K fragments a pixel a pass)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"lists", "stencil"}));
+    app.add_option("--reduction", args.reduction,
+                   "how PCSs are compacted on the GPU: compute (a compute shader) or feedback (the paper's "
+                   "transform-feedback geometry shader)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"compute", "feedback"}));
+    app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
+        ->capture_default_str()->check(number_in(1, 1 << 20, true));
+    app.add_option("--max-memory-mib", options.max_memory_mib,
+                   "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
+                   "reported)")
+        ->capture_default_str()->check(number_in(1, 1 << 20, true));
+    app.add_option("--max-queries", options.max_queries, "with --scene: bound on the queries a frame runs")
+        ->capture_default_str()->check(number_in(1, 10000000, true));
+    app.add_option("--translate-b", args.translate, "move B by X,Y,Z (after --rotate-b)");
+    app.add_option("--rotate-b", args.rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
+    app.add_option("--repeat", args.repeat,
+                   "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
+        ->capture_default_str()->check(number_in(1, 100000, true));
+    app.add_option("--scene", args.scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
+    app.add_option("--frames", args.frames, "with --scene: how many frames to run (default: the file's count)")
+        ->check(number_in(1, kMaxFrames, true));
+    app.add_flag("--json", args.json,
+                 "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
+                 "line each)");
+}
+
+// The enumerations and optional values that the command line spells out.
+abcd::Options to_options(const Arguments& args)
+{
+    abcd::Options options = args.options;
+    options.mode = args.mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
+    if (args.eps >= 0.0) options.eps = args.eps;
+    options.abuffer = args.abuffer == "stencil" ? abcd::ABufferKind::Stencil : abcd::ABufferKind::Lists;
+    options.reduction =
+        args.reduction == "feedback" ? abcd::Reduction::TransformFeedback : abcd::Reduction::Compute;
+    if (args.pixel_size > 0.0) options.pixel_size = args.pixel_size;
+    options.axis = args.axis == "x" ? abcd::Axis::X : args.axis == "y" ? abcd::Axis::Y
+                   : args.axis == "z" ? abcd::Axis::Z : args.axis == "skew" ? abcd::Axis::Skew : abcd::Axis::Auto;
+    return options;
+}
+
+// B's pose from --translate-b and --rotate-b; throws CLI::ValidationError.
+abcd::Pose pose_of_b(const Arguments& args)
+{
+    abcd::Pose pose(1.0);
+    if (!args.translate.empty()) {
+        const auto t = numbers(args.translate, 3, "--translate-b");
+        pose = glm::translate(glm::dmat4(1.0), glm::dvec3(t[0], t[1], t[2]));
+    }
+    if (!args.rotate.empty()) {
+        const auto r = numbers(args.rotate, 4, "--rotate-b");
+        glm::dvec3 around(r[1], r[2], r[3]);
+        // Scaled first, so that an axis of huge components has a finite length.
+        const double largest = std::max({std::abs(around.x), std::abs(around.y), std::abs(around.z)});
+        if (largest == 0.0) throw CLI::ValidationError("--rotate-b", "the axis is zero");
+        around /= largest;
+        pose = pose * glm::rotate(glm::dmat4(1.0), glm::radians(r[0]), glm::normalize(around));
+    }
+    return pose;
+}
+
+// Degenerate triangles never collide: say how many there are (often most of
+// a file far from the origin, whose coordinates float rounds together).
+abcd::Mesh load_mesh_warning(const std::string& path)
+{
+    abcd::LoadReport report;
+    abcd::Mesh mesh = abcd::load_mesh(path, &report);
+    if (report.degenerate_triangles > 0)
+        std::fprintf(stderr,
+                     "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
+                     "the file has them, or float storage rounded coordinates far from the origin together\n",
+                     path.c_str(), report.degenerate_triangles, mesh.triangles.size());
+    return mesh;
+}
+
+// A usage error, with where to read the usage.
+int usage(const std::string& message)
+{
+    std::fprintf(stderr, "collide: %s\nsee collide --help\n", message.c_str());
+    return kUsage;
+}
+
+// Which combinations of arguments make sense; empty when they do.
+std::string misuse(const CLI::App& app, const Arguments& args)
+{
+    if (!args.scene.empty()) {
+        const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
+                            : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
+                            : app.count("--repeat") ? "--repeat" : nullptr;
+        if (other) return std::string("--scene takes no ") + other + " (the scene file says what there is)";
+        return {};
+    }
+    if (args.frames > 0) return "--frames needs --scene";
+    if (args.path_a.empty()) return "A is required (or --scene FILE)";
+    if (args.self && !args.path_b.empty()) return "--self takes one mesh, not two";
+    if (!args.self && args.path_b.empty()) return "B is required (or --self for one mesh)";
+    if (args.self && (!args.translate.empty() || !args.rotate.empty()))
+        return "--translate-b and --rotate-b need a mesh B, not --self";
+    return {};
+}
+
+// A pair of meshes (or one, with --self): the summary or one JSON object.
+int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b)
+{
+    abcd::Mesh a, b;
+    try {
+        a = load_mesh_warning(args.path_a);
+        if (!args.self) b = load_mesh_warning(args.path_b);
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return kUsage;
+    }
+    try {
+        abcd::Context context = abcd::Context::create();
+        abcd::Detector detector(context);
+        abcd::Result result;
+        for (int run = 0; run < args.repeat; ++run)
+            result = args.self ? detector.collide_self(a, abcd::Pose(1.0), options)
+                               : detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
+        if (args.json) {
+            nlohmann::json out = provenance_json(context);
+            out["mode"] = mode_name(options.mode);
+            out["options"] = options_json(options);
+            out["inputs"] = nlohmann::json::array({input_json(args.path_a, a)});
+            if (!args.self) out["inputs"].push_back(input_json(args.path_b, b));
+            out["self"] = args.self;
+            out["pose_b"] = nlohmann::json::array();
+            for (int row = 0; row < 4; ++row)
+                for (int col = 0; col < 4; ++col) out["pose_b"].push_back(pose_b[col][row]);  // row-major
+            out["pairs"] = nlohmann::json::array();
+            out["segments"] = nlohmann::json::array();
+            for (std::size_t k = 0; k < result.pairs.size(); ++k) {
+                const auto& s = result.segments[k];
+                out["pairs"].push_back({result.pairs[k].a, result.pairs[k].b});
+                out["segments"].push_back({{s.a.x, s.a.y, s.a.z}, {s.b.x, s.b.y, s.b.z}});
+            }
+            out["stats"] = stats_json(result.stats, options);
+            out["stats"]["renderer"] = context.renderer();
+            out["stats"]["platform"] = context.platform();
+            std::cout << out.dump() << '\n';
+        } else {
+            print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
+                          result, context, options);
+        }
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return error_status(e);
+    }
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"collide: the colliding triangle pairs of two meshes, by A-buffer collision detection"};
+    Arguments args;
+    add_options(app, args);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {  // --help, --version
+        return app.exit(e);
+    } catch (const CLI::ExtrasError&) {
+        return usage(unexpected(app, app.remaining()));
+    } catch (const CLI::ParseError& e) {
+        return usage(e.what());
+    }
+    if (const std::string wrong = misuse(app, args); !wrong.empty()) return usage(wrong);
+    const abcd::Options options = to_options(args);
+    try {
+        options.validate();
+    } catch (const abcd::Error& e) {
+        return usage(e.what());
+    }
+    if (!args.scene.empty()) return run_scene(args.scene, args.frames, options, args.json);
+    abcd::Pose pose_b(1.0);
+    try {
+        pose_b = pose_of_b(args);
+    } catch (const CLI::ParseError& e) {
+        return usage(e.what());
+    }
+    return run_pair(args, options, pose_b);
+}

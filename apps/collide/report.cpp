@@ -1,0 +1,132 @@
+#include "report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "abcd/version.hpp"
+
+namespace collide {
+
+const char* abuffer_name(abcd::ABufferKind kind) { return kind == abcd::ABufferKind::Lists ? "lists" : "stencil"; }
+const char* reduction_name(abcd::Reduction r) { return r == abcd::Reduction::Compute ? "compute" : "feedback"; }
+const char* mode_name(abcd::Mode mode) { return mode == abcd::Mode::Conservative ? "conservative" : "fast"; }
+const char* axis_name(abcd::Axis axis)
+{
+    static const char* names[] = {"auto", "x", "y", "z", "skew"};  // in the order of abcd::Axis
+    return names[static_cast<int>(axis)];
+}
+
+nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
+{
+    return {
+        {"abuffer", abuffer_name(o.abuffer)}, {"reduction", reduction_name(o.reduction)},
+        {"views", s.views}, {"abuffers", s.abuffers}, {"resolution", s.resolution}, {"width", s.width},
+        {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
+        {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
+        {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
+        {"overflowed_pixels", s.overflowed_pixels}, {"cells_skipped", s.cells_skipped},
+        {"pcs_dropped", s.pcs_dropped}, {"queries_skipped", s.queries_skipped}, {"complete", s.complete()},
+        {"pcs", s.pcs}, {"pcs_unique", s.pcs_unique}, {"collisions", s.collisions},
+        {"feedback_regrows", s.feedback_regrows}, {"eps", s.eps}, {"pixel_size", s.pixel_size},
+        {"broadphase_ms", s.broadphase_ms}, {"gpu_surface_ms", s.gpu_surface_ms}, {"gpu_pcs_ms", s.gpu_pcs_ms},
+        {"gpu_wall_ms", s.gpu_wall_ms}, {"narrowphase_ms", s.narrowphase_ms}, {"total_ms", s.total_ms},
+    };
+}
+
+nlohmann::json options_json(const abcd::Options& o)
+{
+    const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+    return {
+        {"mode", mode_name(o.mode)}, {"resolution", o.resolution}, {"pixel_size", optional(o.pixel_size)},
+        {"abuffer_side", o.abuffer_side}, {"edge_pixels", o.edge_pixels}, {"pixel_budget", o.pixel_budget},
+        {"eps", optional(o.eps)}, {"slope_aware", o.slope_aware}, {"max_passes", o.max_passes},
+        {"max_memory_mib", o.max_memory_mib}, {"max_queries", o.max_queries}, {"abuffer", abuffer_name(o.abuffer)},
+        {"reduction", reduction_name(o.reduction)}, {"axis", axis_name(o.axis)}, {"views", o.views},
+    };
+}
+
+nlohmann::json provenance_json(const abcd::Context& context)
+{
+    return {{"version", ABCD_VERSION_STRING},
+            {"library_version", abcd::version()},
+            {"renderer", context.renderer()},
+            {"gl_version", context.version()},
+            {"platform", context.platform()}};
+}
+
+nlohmann::json input_json(const std::string& path, const abcd::Mesh& mesh)
+{
+    return {{"path", path}, {"vertices", mesh.positions.size()}, {"triangles", mesh.triangles.size()}};
+}
+
+std::string losses(const abcd::Stats& s)
+{
+    std::string out;
+    auto add = [&](std::uint64_t n, const char* what) {
+        if (n == 0) return;
+        if (!out.empty()) out += ", ";
+        out += std::to_string(n) + " " + what;
+    };
+    add(s.overflowed_pixels, "pixels lost fragments (max_passes or max_memory_mib)");
+    add(s.cells_skipped, "cells not rendered (max_memory_mib)");
+    add(s.pcs_dropped, "PCSs dropped (max_memory_mib)");
+    add(s.queries_skipped, "queries not run (max_queries)");
+    return out;
+}
+
+std::string describe(const abcd::Options& o)
+{
+    char eps[64];
+    if (o.eps) std::snprintf(eps, sizeof eps, "%g", *o.eps);
+    else std::snprintf(eps, sizeof eps, "%s", o.mode == abcd::Mode::Conservative ? "1e-4 of the ROI" : "one pixel");
+    char pixel[64];
+    if (o.pixel_size) std::snprintf(pixel, sizeof pixel, "pixel size %g", *o.pixel_size);
+    const std::string cells = o.pixel_size ? std::string(pixel)
+                              : o.resolution == 0 ? std::string("resolution chosen per ROI")
+                                                  : "resolution " + std::to_string(o.resolution);
+    const std::string views = o.views == 3 ? (o.axis == abcd::Axis::Skew ? "3 skew views" : "3 views")
+                                           : std::string("1 view along ") + axis_name(o.axis);
+    return std::string("mode ") + mode_name(o.mode) + ", " + cells + ", eps " + eps + ", " + views + ", A-buffer " +
+           abuffer_name(o.abuffer) + ", reduction " + reduction_name(o.reduction) +
+           (o.abuffer == abcd::ABufferKind::Stencil ? ", at most " + std::to_string(o.max_passes) + " passes" : "");
+}
+
+void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b, const abcd::Mesh& b,
+                   const abcd::Result& result, const abcd::Context& context, const abcd::Options& options)
+{
+    const abcd::Stats& s = result.stats;
+    std::printf("%s (%zu triangles) against %s (%zu triangles) on %s\n", name_a.c_str(), a.triangles.size(),
+                name_b.c_str(), b.triangles.size(), context.renderer().c_str());
+    if (s.views == 0) {
+        std::printf("the bounding boxes do not overlap, or no triangle reaches into their overlap: no collision\n");
+        return;
+    }
+    // Stats::axis: 0, 1, 2 along x, y, z; 3 a skew view.
+    static const char* axes[] = {"x", "y", "z", "skew"};
+    char passes[96];
+    if (options.abuffer == abcd::ABufferKind::Lists)
+        std::snprintf(passes, sizeof passes, "fragment lists, %d pass%s", s.passes, s.passes == 1 ? "" : "es");
+    else
+        std::snprintf(passes, sizeof passes, "stencil routing, %d pass%s of %d samples", s.passes,
+                      s.passes == 1 ? "" : "es", s.samples);
+    std::printf("%d view%s, A-buffer %dx%d along %s, %s, %llu fragments (deepest pixel %u)\n", s.views,
+                s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], passes,
+                static_cast<unsigned long long>(s.fragments), s.max_depth_complexity);
+    if (!s.complete()) std::printf("INCOMPLETE: %s; pairs may be missed\n", losses(s).c_str());
+    std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n",
+                static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.pcs_unique),
+                static_cast<unsigned long long>(s.collisions));
+    std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS (%s) %.2f ms, narrow phase %.2f ms, "
+                "total %.2f ms\n",
+                s.broadphase_ms, s.gpu_surface_ms, reduction_name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
+                s.total_ms);
+    if (options.mode == abcd::Mode::Fast)
+        std::printf("fast mode may miss pairs: it finds those that pixel centres see; --mode conservative finds "
+                    "every one\n");
+    const std::size_t shown = std::min<std::size_t>(result.pairs.size(), 8);
+    for (std::size_t k = 0; k < shown; ++k)
+        std::printf("  triangle %u x triangle %u\n", result.pairs[k].a, result.pairs[k].b);
+    if (shown < result.pairs.size()) std::printf("  ... and %zu more (--json lists all)\n", result.pairs.size() - shown);
+}
+
+} // namespace collide

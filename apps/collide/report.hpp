@@ -1,0 +1,42 @@
+// What collide prints: the summary, the option line, and the JSON records
+// that say what produced a result (version, mode, options, inputs).
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "abcd/context.hpp"
+#include "abcd/mesh.hpp"
+#include "abcd/options.hpp"
+#include "abcd/result.hpp"
+
+namespace collide {
+
+const char* abuffer_name(abcd::ABufferKind kind);
+const char* reduction_name(abcd::Reduction r);
+const char* mode_name(abcd::Mode mode);
+const char* axis_name(abcd::Axis axis);
+
+/// Stats as JSON, with the A-buffer and reduction that produced them.
+nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o);
+
+/// Every field of Options as it was used (an unset eps or pixel size is null:
+/// the library chose it, and stats says what it chose).
+nlohmann::json options_json(const abcd::Options& o);
+
+/// The version of collide and of the library it runs, and the renderer.
+nlohmann::json provenance_json(const abcd::Context& context);
+
+/// An input mesh: its path and size.
+nlohmann::json input_json(const std::string& path, const abcd::Mesh& mesh);
+
+/// What a bound cost, for a Stats that is not complete().
+std::string losses(const abcd::Stats& s);
+
+/// The options on one line, for a terminal.
+std::string describe(const abcd::Options& o);
+
+void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b, const abcd::Mesh& b,
+                   const abcd::Result& result, const abcd::Context& context, const abcd::Options& options);
+
+} // namespace collide

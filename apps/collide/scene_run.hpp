@@ -1,0 +1,14 @@
+// collide --scene: a scene file's frames, one after another in one World.
+#pragma once
+#include <string>
+
+#include "abcd/options.hpp"
+
+namespace collide {
+
+/// Prints a table like the paper's Table 1 (or one JSON object a frame) and
+/// returns collide's exit status. Scene errors are bad input (2), GL
+/// failures cannot run (1), Ctrl-C ends after the current frame (130).
+int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json);
+
+} // namespace collide
