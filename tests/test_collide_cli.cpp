@@ -16,6 +16,7 @@
 
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/version.hpp"
 #include "gl_fixture.hpp"
 #include "shapes.hpp"
 
@@ -55,6 +56,16 @@ Run collide(const std::string& arguments, const std::string& environment = "")
 const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
 
 bool one_line(const std::string& text) { return !text.empty() && text.find('\n') == text.size() - 1; }
+
+const std::string see_help = "see collide --help\n";
+
+// One line naming the reason; after a usage error (an argument, not a
+// file's content) a second that points to --help.
+bool reason_line(const std::string& text)
+{
+    const bool pointer = text.size() > see_help.size() && text.ends_with(see_help);
+    return one_line(pointer ? text.substr(0, text.size() - see_help.size()) : text);
+}
 
 } // namespace
 
@@ -187,8 +198,8 @@ struct Refusal {
     std::string arguments, reason;
 };
 
-// Each run must exit 2 with one line on stderr naming `reason`, and print
-// nothing on stdout.
+// Each run must exit 2 with one line on stderr naming `reason` (and
+// perhaps the pointer to --help), and print nothing on stdout.
 template <std::size_t N>
 void check_refused(const Refusal (&cases)[N])
 {
@@ -196,7 +207,7 @@ void check_refused(const Refusal (&cases)[N])
         INFO("collide " << c.arguments);
         const Run run = collide(c.arguments);
         CHECK(run.status == 2);
-        CHECK(one_line(run.err));
+        CHECK(reason_line(run.err));
         CHECK_THAT(run.err, Catch::Contains(c.reason));
         CHECK(run.out.empty());
     }
@@ -238,6 +249,53 @@ TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
     check_refused(cases);
     // An axis of huge components is still a direction.
     CHECK(collide(bunny + " " + bunny + " --rotate-b 40,1e300,1e300,1e300 --json").status == 0);
+}
+
+TEST_CASE("collide --version, usage errors point to --help, a mistyped option gets a suggestion", "[cli]")
+{
+    const Run version = collide("--version");
+    CHECK(version.status == 0);
+    CHECK(version.out == std::string("collide ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")\n");
+
+    const Run typo = collide(bunny + " " + bunny + " --resolutoin 64");
+    CHECK(typo.status == 2);
+    CHECK(typo.err == "collide: unknown option '--resolutoin' (did you mean --resolution?)\n" + see_help);
+    const Run far = collide(bunny + " " + bunny + " --quux");
+    CHECK(far.err == "collide: unknown option '--quux'\n" + see_help);
+    const Run extra = collide(bunny + " " + bunny + " " + bunny);
+    CHECK_THAT(extra.err, Catch::StartsWith("collide: unexpected argument '" + bunny + "'") &&
+                              Catch::EndsWith(see_help));
+    const Run missing = collide("");
+    CHECK(missing.err == "collide: A is required (or --scene FILE)\n" + see_help);
+    // Bad input in a file is not a usage error: no pointer to --help.
+    const Run file = collide("/no/such/file.obj " + bunny);
+    CHECK(file.status == 2);
+    CHECK(one_line(file.err));
+}
+
+TEST_CASE("collide --json records what produced it: version, mode, options, inputs", "[cli]")
+{
+    const Run run = collide(bunny + " " + bunny + " --translate-b 0.4,0.05,0.1 --json --mode conservative "
+                                                  "--pixel-size 0.05 --abuffer stencil --max-passes 7");
+    REQUIRE(run.status == 0);
+    const auto j = nlohmann::json::parse(run.out);
+    CHECK(j.at("version") == ABCD_VERSION_STRING);
+    CHECK(j.at("library_version") == abcd::version());
+    CHECK(j.at("mode") == "conservative");
+    const auto& o = j.at("options");
+    CHECK(o.at("mode") == "conservative");
+    CHECK(o.at("pixel_size") == 0.05);
+    CHECK(o.at("eps").is_null());  // chosen by the library: stats says what it chose
+    CHECK(j.at("stats").at("eps").get<double>() > 0.0);
+    CHECK(o.at("abuffer") == "stencil");
+    CHECK(o.at("max_passes") == 7);
+    CHECK(o.at("resolution") == abcd::Options{}.resolution);
+    REQUIRE(j.at("inputs").size() == 2);
+    CHECK(j.at("inputs")[0].at("path") == bunny);
+    CHECK(j.at("inputs")[1].at("triangles") == 3674);
+    CHECK(j.at("pose_b").size() == 16);
+    CHECK(j.at("pose_b")[3] == 0.4);  // row-major: row 0, column 3
+    CHECK(j.at("self") == false);
 }
 
 TEST_CASE("collide: warns when a mesh loads with degenerate triangles (far from the origin)", "[cli]")
@@ -305,8 +363,20 @@ TEST_CASE("collide --scene prints a table of the scene's frames, or one JSON obj
               Approx(j.at("stats").at("gpu_surface_ms").get<double>() + j.at("stats").at("gpu_pcs_ms").get<double>()));
         CHECK(j.at("stats").at("complete") == true);
         CHECK_FALSE(j.at("stats").at("renderer").get<std::string>().empty());
+        // Each line says what produced it.
+        CHECK(j.at("run").at("version") == ABCD_VERSION_STRING);
+        CHECK(j.at("run").at("mode") == "conservative");
+        CHECK(j.at("run").at("options").at("views") == 1);
+        CHECK(j.at("run").at("scene").at("path") == scenes + "e_deep.json");
+        CHECK(j.at("run").at("scene").at("objects") == 2);
     }
     CHECK(frame == 3);
+
+    // The header names the option that sets the cells: here the pixel size.
+    const Run sized = collide("--scene " + scenes + "e_deep.json --frames 1 --pixel-size 0.01");
+    REQUIRE(sized.status == 0);
+    CHECK_THAT(sized.out, Catch::Contains("options: mode fast, pixel size 0.01, eps"));
+    CHECK_THAT(sized.out, !Catch::Contains("resolution 128"));
 }
 
 TEST_CASE("collide --scene: bad scene files and usage exit 2 with a one-line reason", "[cli][scene]")
