@@ -36,7 +36,10 @@ option(ABCD_BUILD_BENCH "Build abcd-bench (needs FCL, Bullet, CGAL)" ${ABCD_TOP_
 option(ABCD_BUILD_TESTS "Build the Catch2 tests (needs CGAL, FCL, Bullet)" ${ABCD_TOP_LEVEL})
 option(ABCD_INSTALL "Install the library, its CMake package and pkg-config file" ${ABCD_TOP_LEVEL})
 option(ABCD_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
-option(BUILD_SHARED_LIBS "Build libabcd as a shared library" OFF)
+# The standard switch; declared only here, never in a parent project's cache.
+if(ABCD_TOP_LEVEL)
+  option(BUILD_SHARED_LIBS "Build libabcd as a shared library" OFF)
+endif()
 if(ABCD_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ABCD_BUILD_FUZZERS needs clang for libFuzzer: CXX=clang++ cmake ...")
@@ -140,6 +143,9 @@ if(ABCD_INSTALL)
                                    COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/abcdConfig.cmake ${PROJECT_BINARY_DIR}/abcdConfigVersion.cmake
           DESTINATION ${ABCD_CMAKE_DIR})
+  # Relocatable: the prefix is found from the .pc file's own place, so that
+  # `cmake --install build --prefix P` gives a P/.../abcd.pc that names P.
+  file(RELATIVE_PATH ABCD_PC_TO_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
   configure_file(cmake/abcd.pc.in ${PROJECT_BINARY_DIR}/abcd.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/abcd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
   # The bundled mesh and scenes, for the installed programs (apps/data_dir.hpp).

@@ -453,7 +453,7 @@ int main(int argc, char** argv)
     std::string out_dir;
     bool quick = false, charts = true, scaling = true;
     int frames = 0;
-    app.add_option("scenes", scene_files, "scene files (default: data/scenes/*.json)");
+    app.add_option("scenes", scene_files, "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
     app.add_flag("--quick", quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");
     app.add_option("--frames", frames, "frames per scene (default: the scene's own count)")->check(CLI::PositiveNumber);
     app.add_option("--out", out_dir, "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
