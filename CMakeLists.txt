@@ -40,6 +40,40 @@ option(ABCD_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang on
 if(ABCD_TOP_LEVEL)
   option(BUILD_SHARED_LIBS "Build libabcd as a shared library" OFF)
 endif()
+# The Python module (python/, docs/python.md): on by default where pybind11
+# and a Python 3 with NumPy are found, in abcd's own build.
+set(ABCD_PYTHON_FOUND OFF)
+if(ABCD_TOP_LEVEL OR ABCD_BUILD_PYTHON)
+  # The interpreter whose NumPy the tests use. FindPython takes the first
+  # python3 on PATH, which may be a build without NumPy (pyenv's): then the
+  # system one. -DPython3_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE)
+    find_program(abcd_python3 NAMES python3 NO_CACHE)
+    foreach(candidate IN ITEMS ${abcd_python3} /usr/bin/python3)
+      execute_process(COMMAND ${candidate} -c "import numpy" RESULT_VARIABLE abcd_numpy_rc OUTPUT_QUIET ERROR_QUIET)
+      if(abcd_numpy_rc EQUAL 0)
+        set(Python3_EXECUTABLE ${candidate})
+        break()
+      endif()
+    endforeach()
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  # After Python3: pybind11 then uses it instead of its own, older search.
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(ABCD_PYTHON_FOUND ON)
+  endif()
+endif()
+option(ABCD_BUILD_PYTHON "Build the Python module (needs pybind11, Python 3 with NumPy)"
+       ${ABCD_PYTHON_FOUND})
+if(ABCD_BUILD_PYTHON AND NOT ABCD_PYTHON_FOUND)
+  message(FATAL_ERROR "ABCD_BUILD_PYTHON needs pybind11 and Python 3 with its development files and NumPy "
+                      "(Debian: pybind11-dev python3-dev python3-numpy); found: Python3 ${Python3_FOUND} "
+                      "(${Python3_EXECUTABLE}), pybind11 ${pybind11_FOUND}")
+endif()
+
 if(ABCD_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ABCD_BUILD_FUZZERS needs clang for libFuzzer: CXX=clang++ cmake ...")
@@ -166,4 +200,7 @@ if(ABCD_BUILD_TESTS)
 endif()
 if(ABCD_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
+endif()
+if(ABCD_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

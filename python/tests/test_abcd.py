@@ -1,0 +1,295 @@
+"""Tests of the Python module (python/abcd_module.cpp), run by ctest.
+
+The module comes from PYTHONPATH (build/python), the bundled data from
+ABCD_DATA_DIR and collide from ABCD_COLLIDE_EXE (python/CMakeLists.txt sets
+all three); the tests that need collide are skipped without it.
+"""
+import json
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import abcd
+
+DATA = os.environ.get("ABCD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
+BUNNY = os.path.join(DATA, "bunny.obj")
+COLLIDE = os.environ.get("ABCD_COLLIDE_EXE")
+needs_collide = pytest.mark.skipif(not COLLIDE, reason="ABCD_COLLIDE_EXE not set (collide not built)")
+
+
+def pose_b():
+    """collide's --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1: T * R, row-major."""
+    c, s = np.cos(np.radians(40.0)), np.sin(np.radians(40.0))
+    return np.array([[c, 0, s, 0.4], [0, 1, 0, 0.05], [-s, 0, c, 0.1], [0, 0, 0, 1.0]])
+
+
+def collide_json(*extra):
+    out = subprocess.run([COLLIDE, BUNNY, BUNNY, "--rotate-b", "40,0,1,0", "--translate-b", "0.4,0.05,0.1",
+                          "--json", *extra], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+# One context for the module's tests, as a program would have: the EGL
+# context is current on this (pytest's main) thread.
+@pytest.fixture(scope="module")
+def context():
+    return abcd.Context()
+
+
+@pytest.fixture(scope="module")
+def detector(context):
+    return abcd.Detector(context)
+
+
+@pytest.fixture(scope="module")
+def bunny():
+    return abcd.load_mesh(BUNNY)
+
+
+@needs_collide
+@pytest.mark.parametrize("mode", ["fast", "conservative"])
+def test_pairs_segments_and_stats_are_those_of_collide_json(detector, bunny, mode):
+    cli = collide_json("--mode", mode)
+    v, t = bunny
+    r = detector.collide(v, t, None, v, t, pose_b(), mode=mode)
+    assert len(cli["pairs"]) > 100
+    assert r.pairs.shape == (len(cli["pairs"]), 2) and r.pairs.dtype == np.uint32
+    assert r.pairs.tolist() == cli["pairs"]
+    assert r.segments.shape == (len(r.pairs), 2, 3) and r.segments.dtype == np.float64
+    np.testing.assert_allclose(r.segments, np.array(cli["segments"]), rtol=0, atol=1e-12)
+    # The same names (those collide adds about the context aside), the same counts.
+    assert set(cli["stats"]) - {"renderer", "platform"} <= set(r.stats)
+    for key in ("views", "resolution", "width", "height", "axis", "fragments", "pcs", "pcs_unique", "collisions"):
+        assert r.stats[key] == cli["stats"][key], key
+    assert r.stats["collisions"] == len(r.pairs)
+
+
+@needs_collide
+def test_collide_self_matches_collide_self_json(detector, bunny):
+    out = subprocess.run([COLLIDE, BUNNY, "--self", "--json", "--mode", "conservative"], check=True,
+                         capture_output=True, text=True)
+    cli = json.loads(out.stdout)
+    v, t = bunny
+    r = detector.collide_self(v, t, mode="conservative")
+    assert r.pairs.tolist() == cli["pairs"]
+    assert r.stats["pcs_unique"] == cli["stats"]["pcs_unique"]
+
+
+def crossing_triangles():
+    """Two triangles that cross along x = 0..0.5 on the line y = 0, z = 0, sharing no vertex."""
+    v = np.array([[-1, -1, 0], [1, -1, 0], [0, 1, 0],          # in the plane z = 0
+                  [0, 0, -1], [0, 0, 1], [0.5, 0, 0]], dtype=np.float32)  # in the plane y = 0
+    return v, np.array([[0, 1, 2], [3, 4, 5]], dtype=np.uint32)
+
+
+def test_collide_self_finds_two_crossing_triangles_and_their_segment(detector):
+    v, t = crossing_triangles()
+    r = detector.collide_self(v, t, mode="conservative")
+    assert r.pairs.tolist() == [[0, 1]]
+    ends = sorted(map(tuple, r.segments[0].tolist()))
+    np.testing.assert_allclose(ends, [(0, 0, 0), (0.5, 0, 0)], atol=1e-12)
+    # Moved, the segment is in world coordinates.
+    pose = np.eye(4)
+    pose[:3, 3] = (10, 20, 30)
+    moved = detector.collide_self(v, t, pose, mode="conservative")
+    np.testing.assert_allclose(sorted(map(tuple, moved.segments[0].tolist())),
+                               [(10, 20, 30), (10.5, 20, 30)], atol=1e-12)
+
+
+def test_poses_are_row_major_math_matrices(detector, bunny):
+    v, t = bunny
+    far = np.eye(4)
+    far[0, 3] = 100.0  # translation in the last column
+    r = detector.collide(v, t, None, v, t, far)
+    assert len(r.pairs) == 0 and r.stats["views"] == 0
+    # Its transpose has the translation in the last row: not affine, refused.
+    with pytest.raises(abcd.InputError, match="not affine"):
+        detector.collide(v, t, None, v, t, far.T)
+    # A list of lists is a pose too; None is the identity.
+    assert detector.collide(v, t, np.eye(4).tolist(), v, t, pose_b()).pairs.tolist() == \
+        detector.collide(v, t, None, v, t, pose_b()).pairs.tolist()
+    with pytest.raises(abcd.InputError, match=r"pose_b must have shape \(4, 4\), got \(3, 3\)"):
+        detector.collide(v, t, None, v, t, np.eye(3))
+
+
+def test_packed_float32_and_uint32_pass_without_a_copy(detector, bunny):
+    v, t = bunny
+    assert v.dtype == np.float32 and t.dtype == np.uint32 and v.flags.c_contiguous
+    r = detector.collide(v, t, None, v, t, pose_b())
+    assert r.stats["python_bytes_copied"] == 0
+    # int32 indices, all non-negative, are the same bits: read in place too.
+    r32 = detector.collide(v, t.astype(np.int32), None, v, t.astype(np.int32), pose_b())
+    assert r32.stats["python_bytes_copied"] == 0
+    assert r32.pairs.tolist() == r.pairs.tolist()
+
+
+def test_other_layouts_are_converted_once_with_the_same_pairs(detector, bunny):
+    v, t = bunny
+    expected = detector.collide(v, t, None, v, t, pose_b()).pairs.tolist()
+    wide = np.zeros((len(v), 6), dtype=np.float32)
+    wide[:, 3:] = v  # a column slice: rows 24 bytes apart
+    layouts = [
+        (v.astype(np.float64), t, len(v) * 12),             # float64 -> float32 (exact: they were floats)
+        (v, t.astype(np.int64), len(t) * 12),               # int64 -> uint32, after the range check
+        (np.asfortranarray(v), t, len(v) * 12),             # column-major
+        (wide[:, 3:], t, len(v) * 12),                      # strided rows
+        (v.tolist(), t.tolist(), len(v) * 12 + len(t) * 12),  # lists
+    ]
+    for va, ta, copied in layouts:
+        r = detector.collide(va, ta, None, v, t, pose_b())
+        assert r.pairs.tolist() == expected
+        assert r.stats["python_bytes_copied"] == copied
+
+
+def test_results_own_their_arrays(context, bunny):
+    v, t = bunny
+    det = abcd.Detector(context)
+    r = det.collide(v, t, None, v, t, pose_b())
+    pairs, segments = r.pairs.copy(), r.segments.copy()
+    # Views over the C++ result: alive after the result object, the detector
+    # and other queries are gone.
+    p, s = r.pairs, r.segments
+    del r, det
+    other = abcd.Detector(context).collide(v, t, None, v, t, np.eye(4))
+    assert len(other.pairs) > 0
+    assert np.array_equal(p, pairs) and np.array_equal(s, segments)
+    assert p.base is not None  # a view, not a copy
+
+
+def test_input_errors_carry_the_library_message(detector, bunny):
+    v, t = bunny
+    with pytest.raises(abcd.InputError, match=r"vertices_a must have shape \(n, 3\).*got \(1839, 2\)"):
+        detector.collide(v[:, :2], t, None, v, t, None)
+    with pytest.raises(abcd.InputError, match="triangles_b must hold integer vertex indices"):
+        detector.collide(v, t, None, v, t.astype(np.float32), None)
+    bad = t.astype(np.int64)
+    bad[7, 1] = -1
+    with pytest.raises(abcd.InputError, match="triangles_a holds the index -1"):
+        detector.collide(v, bad, None, v, t, None)
+    bad[7, 1] = 2**33
+    with pytest.raises(abcd.InputError, match="holds the index 8589934592"):
+        detector.collide(v, bad, None, v, t, None)
+    # The library's own checks, its message as it is.
+    big = t.copy()
+    big[3, 0] = len(v)
+    with pytest.raises(abcd.InputError, match="triangle 3 has index 1839 but there are 1839 vertices"):
+        detector.collide(v, big, None, v, t, None)
+    with pytest.raises(abcd.InputError, match=r"option resolution=5000 is outside 0\.\.4096"):
+        detector.collide(v, t, None, v, t, None, resolution=5000)
+    # An abcd.InputError is an abcd.Error, a ValueError and a RuntimeError.
+    with pytest.raises(ValueError):
+        detector.collide(v, t, None, v, t, None, views=2)
+    assert issubclass(abcd.InputError, abcd.Error) and issubclass(abcd.Error, RuntimeError)
+    with pytest.raises(abcd.InputError, match="option mode='slow' is not one of 'fast', 'conservative'"):
+        detector.collide(v, t, None, v, t, None, mode="slow")
+    with pytest.raises(TypeError, match="unknown option 'resoluton'"):
+        detector.collide(v, t, None, v, t, None, resoluton=64)
+    with pytest.raises(abcd.InputError, match="no such file"):
+        abcd.load_mesh(os.path.join(DATA, "no-such-mesh.obj"))
+
+
+def test_options_object_and_keywords(detector, bunny):
+    v, t = bunny
+    o = abcd.Options(mode="conservative", resolution=64)
+    assert o.mode == "conservative" and o.resolution == 64 and o.eps is None
+    r = detector.collide(v, t, None, v, t, pose_b(), options=o)
+    assert r.stats["resolution"] == 64
+    # A keyword overrides the options object for this call only.
+    assert detector.collide(v, t, None, v, t, pose_b(), options=o, resolution=32).stats["resolution"] == 32
+    assert o.resolution == 64
+    with pytest.raises(abcd.InputError, match="max_passes=0"):
+        o.max_passes = 0
+    assert o.max_passes == 64  # unchanged
+    o.eps = 1e-3
+    assert o.as_dict()["eps"] == 1e-3
+
+
+def test_gil_is_released_during_a_query(detector, bunny):
+    v, t = bunny
+    count = 0
+    stop = False
+
+    def spin():
+        nonlocal count
+        while not stop:
+            count += 1
+
+    thread = threading.Thread(target=spin)
+    thread.start()
+    try:
+        time.sleep(0.01)
+        before = count
+        # A query of some length: with the GIL held, spin() would not run at all.
+        r = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", resolution=256)
+        during = count - before
+    finally:
+        stop = True
+        thread.join()
+    assert r.stats["total_ms"] > 10
+    assert during > 1000, during
+
+
+def test_a_detector_is_refused_on_another_thread(detector, bunny):
+    v, t = bunny
+    caught = []
+
+    def query():
+        try:
+            detector.collide(v, t, None, v, t, pose_b())
+        except abcd.Error as e:
+            caught.append(str(e))
+
+    thread = threading.Thread(target=query)
+    thread.start()
+    thread.join()
+    assert len(caught) == 1 and "current" in caught[0], caught
+    # The context's own thread goes on as before.
+    assert len(detector.collide(v, t, None, v, t, pose_b()).pairs) > 0
+
+
+def test_load_mesh(bunny):
+    assert bunny.positions.shape == (1839, 3) and bunny.triangles.shape == (3674, 3)
+    assert bunny.report == {"meshes": 1, "polygons_split": 0, "points_and_lines": 0, "degenerate_triangles": 0}
+    v, t = bunny
+    assert np.shares_memory(v, bunny.positions)  # views over the loaded mesh, not copies
+    assert int(t.max()) == len(v) - 1
+
+
+def test_world_collides_like_the_detector(context, detector, bunny):
+    v, t = bunny
+    world = abcd.World(context)
+    a = world.add(v, t)
+    b = world.add(v, t, pose_b())
+    far = np.eye(4)
+    far[0, 3] = 100.0
+    c = world.add(v, t, far)
+    assert len(world) == 3
+    frame = world.collide(mode="conservative")
+    assert frame.box_pairs == 1
+    assert [(r.a, r.b) for r in frame.collisions] == [(a, b)]
+    expected = detector.collide(v, t, None, v, t, pose_b(), mode="conservative")
+    assert frame.collisions[0].result.pairs.tolist() == expected.pairs.tolist()
+    assert frame.stats["collisions"] == len(expected.pairs)
+
+    world.set_pose(c, pose_b())
+    assert len(world.collide(mode="conservative").collisions) == 3  # a-b, a-c, b-c (the same place)
+    world.remove(c)
+    with pytest.raises(abcd.Error):
+        world.set_pose(c, None)
+
+    # Deformation: B's vertices moved 50 along x collide no more.
+    moved = v + np.float32(50.0)
+    world.set_positions(b, moved)
+    assert world.collide().collisions == []
+    mv, mt = world.mesh(b)
+    assert np.array_equal(mv, moved) and np.array_equal(mt, t)
+
+    # Self-collision of two crossing triangles.
+    cv, ct = crossing_triangles()
+    s = world.add(cv + 1000.0, ct, self_collision=True)
+    frame = world.collide(mode="conservative")
+    assert [(r.a, r.b, r.result.pairs.tolist()) for r in frame.collisions] == [(s, s, [[0, 1]])]
