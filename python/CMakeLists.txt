@@ -12,21 +12,21 @@ target_link_libraries(abcd_python PRIVATE abcd::abcd)
 target_compile_options(abcd_python PRIVATE -Wall -Wextra -Wshadow)
 
 if(ABCD_INSTALL)
-  # Python3_SITEARCH is an absolute path of the interpreter's own prefix
-  # (/usr/lib/python3/dist-packages): install under CMAKE_INSTALL_PREFIX
-  # instead, at the same path relative to the interpreter's prefix, so that
-  # `cmake --install build --prefix P` stays inside P.
+  # Relative to CMAKE_INSTALL_PREFIX, so that `cmake --install build --prefix
+  # P` stays inside P: the interpreter's own site directory relative to its
+  # prefix (lib/python3.11/site-packages). Debian's python3 reads
+  # lib/python3.11/dist-packages under both /usr and /usr/local instead (its
+  # sysconfig names /usr/local even for /usr), so that one there.
   if(NOT DEFINED ABCD_PYTHON_INSTALL_DIR)
     execute_process(
       COMMAND ${Python3_EXECUTABLE} -c
               "import sys, sysconfig, os; print(os.path.relpath(sysconfig.get_path('platlib'), sys.prefix))"
       OUTPUT_VARIABLE abcd_python_site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE abcd_python_rc)
-    # Debian's python3 says lib/python3.11/site-packages here and reads
-    # lib/python3/dist-packages for its own packages (/usr/local: that too).
-    if(NOT abcd_python_rc EQUAL 0 OR abcd_python_site STREQUAL "")
-      set(abcd_python_site ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
-    elseif(EXISTS /usr/lib/python3/dist-packages AND Python3_EXECUTABLE MATCHES "^/usr/bin/")
-      set(abcd_python_site lib/python3/dist-packages)
+    set(abcd_python_lib lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})
+    if(abcd_python_site MATCHES "dist-packages$")
+      set(abcd_python_site ${abcd_python_lib}/dist-packages)
+    elseif(NOT abcd_python_rc EQUAL 0 OR abcd_python_site STREQUAL "" OR abcd_python_site MATCHES "^[.][.]")
+      set(abcd_python_site ${abcd_python_lib}/site-packages)
     endif()
     set(ABCD_PYTHON_INSTALL_DIR ${abcd_python_site} CACHE PATH
         "Where the Python module is installed, relative to CMAKE_INSTALL_PREFIX")

@@ -246,7 +246,8 @@ def test_a_detector_is_refused_on_another_thread(detector, bunny):
     thread = threading.Thread(target=query)
     thread.start()
     thread.join()
-    assert len(caught) == 1 and "current" in caught[0], caught
+    assert caught == ["Detector::collide: its Context is not current on this thread (make it current there, "
+                      "or give each thread its own Context and Detector)"], caught
     # The context's own thread goes on as before.
     assert len(detector.collide(v, t, None, v, t, pose_b()).pairs) > 0
 
@@ -293,3 +294,16 @@ def test_world_collides_like_the_detector(context, detector, bunny):
     s = world.add(cv + 1000.0, ct, self_collision=True)
     frame = world.collide(mode="conservative")
     assert [(r.a, r.b, r.result.pairs.tolist()) for r in frame.collisions] == [(s, s, [[0, 1]])]
+
+
+def test_the_readme_example_runs_as_written():
+    root = os.path.abspath(os.path.join(DATA, ".."))
+    readme = open(os.path.join(root, "README.md"), encoding="utf-8").read()
+    section = readme[readme.index("\n## Python\n"):]
+    code = section[section.index("```python\n") + len("```python\n"):section.index("\n```\n")]
+    assert len(code.splitlines()) <= 10
+    out = subprocess.run(["/usr/bin/python3" if os.path.exists("/usr/bin/python3") else "python3", "-c", code],
+                         cwd=root, check=True, capture_output=True, text=True).stdout
+    # Conservative mode finds all 987 intersecting pairs of the bundled pair (README's quick start).
+    assert out.startswith("987 pairs; the first [   1 3546] meets along [["), out
+    assert "complete: True" in out
