@@ -142,7 +142,7 @@ if(ABCD_INSTALL)
           DESTINATION ${ABCD_CMAKE_DIR})
   configure_file(cmake/abcd.pc.in ${PROJECT_BINARY_DIR}/abcd.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/abcd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-  # The bundled mesh and scenes, for the installed programs (apps/data_dir.hpp).
+  # The bundled mesh and scenes, for the installed programs (apps/bench/data_dir.hpp).
   install(FILES data/bunny.obj DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
   install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
 endif()

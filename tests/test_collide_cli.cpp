@@ -1,4 +1,5 @@
-// collide, run as a user runs it: design.md's contract of output and exit status.
+// collide, run as a user runs it: the output and exit status that README.md and
+// docs/robustness.md ("Exit codes of collide") promise.
 #include <catch2/catch.hpp>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 # The benchmark's peers (peer.hpp): FCL, Bullet and the exact CGAL reference,
-# each as its users would use it, for apps/abcd-bench and tests/test_peers.cpp.
+# each as its users would use it, for abcd-bench (main.cpp) and tests/test_peers.cpp.
 # FCL's CMake package, not its pkg-config file: that one adds -std=c++11.
 find_package(fcl 0.7 REQUIRED)
 # Bullet's default (single-precision) build, the one its users link.
