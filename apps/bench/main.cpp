@@ -14,6 +14,7 @@
 #include <functional>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -148,6 +149,24 @@ std::vector<bench::Object> objects_of(std::span<const abcd::SceneObject> scene)
 struct Score {
     std::size_t truth = 0, found = 0, false_positives = 0;
 };
+
+// Found / true pairs; none where there was no true pair to find (a scene's
+// frames before the first contact): calling that 100% would read as a
+// measurement.
+std::optional<double> hit_percent(std::size_t found, std::size_t truth)
+{
+    if (truth == 0) return std::nullopt;
+    return 100.0 * double(found) / double(truth);
+}
+
+// A hit ratio in a CSV field: empty where there is none.
+std::string csv_percent(std::optional<double> percent)
+{
+    if (!percent) return "";
+    std::ostringstream out;
+    out << *percent;
+    return out.str();
+}
 
 Score score(const bench::FrameResult& got, const bench::FrameResult& reference)
 {
@@ -335,7 +354,6 @@ struct Summary {
     std::size_t truth = 0, found = 0, false_positives = 0;
     int frames = 0;
     bool complete = true;
-    double hit() const { return truth ? double(found) / double(truth) : 1.0; }
 };
 
 std::vector<Summary> summarise(const std::vector<Row>& rows)
@@ -388,9 +406,15 @@ struct SpherePair {
     }
 };
 
-void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, const std::vector<std::string>& labels,
-                  const std::string& machine)
+// Writes charts.gnuplot for the data this run wrote: no scene, no scene
+// charts; no sweep (--no-scaling), no scaling chart (gnuplot stops at a
+// missing file and leaves an empty PNG, and an old scaling-summary.csv in the
+// folder would be another run's). Returns the PNGs it draws.
+std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std::string>& scenes,
+                                      const std::vector<Summary>& summary, const std::vector<std::string>& labels,
+                                      const std::string& machine, bool scaling)
 {
+    std::vector<std::string> charts;
     std::ofstream g(dir / "charts.gnuplot");
     g << "# Written by abcd-bench; run in this folder: gnuplot charts.gnuplot\n"
       << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,950 font ',10'\nset grid\n";
@@ -403,45 +427,68 @@ void write_charts(const fs::path& dir, const std::vector<std::string>& scenes, c
     g << "array M[" << labels.size() << "]\n";
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
     const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());
-    // (i) Pareto: median ms per frame against hit ratio, one panel per scene.
-    g << "set output 'pareto.png'\nset multiplot layout " << layout << " title 'median time per frame against hit ratio ("
-      << machine << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
-      << "set yrange [0:105]\nset key off\n";
-    // A point per method in its colour; the names in a key of their own in
-    // the layout's free slot (labels beside the points overlap where many
-    // methods reach 100%), else beside the last panel.
-    const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
-    for (std::size_t k = 0; k < scenes.size(); ++k)
-        g << "set title '" << scenes[k] << "'\n"
-          << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "")
-          << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
-          << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
-    if (slots > scenes.size())
-        g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
-             "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
-             "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
-             "set border\nset tics\nset xrange [*:*]\n";
-    g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
-    // (ii) time per frame through each scene (the paper's Fig. 11).
-    g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
-      << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
-    for (std::size_t k = 0; k < scenes.size(); ++k)
-        g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
-          << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
-          << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
-    g << "unset multiplot\nset key outside right\n";
-    // (iii) time against triangle count.
-    g << "set output 'scaling.png'\nset title 'two overlapping spheres in rigid motion: median ms per frame after "
-         "the first (" << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
-      << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints "
-         "lt i title M[i]\n";
-    // (iv) abcd's stages.
-    g << "set output 'stages.png'\nunset logscale\nunset xlabel\nset title 'abcd per stage, median frame (" << machine
-      << ")'\nset style data histograms\nset style histogram rowstacked\nset style fill solid 0.8\n"
-      << "set boxwidth 0.8\nset xtics rotate by -35 font ',8'\nset ylabel 'ms'\n"
-      << "plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, cells', "
-         "'' using 4 title 'GPU: surface passes', '' using 5 title 'GPU: PCS reduction', '' using 6 title 'CPU: "
-         "narrow phase', '' using 7 title 'read-backs, waits, rest'\n";
+    if (!scenes.empty()) {
+        // (i) Pareto: median ms per frame against hit ratio, one panel per
+        // scene; a method with no true pair to find has no point (no hit
+        // ratio, an empty field), a scene without one a panel that says so
+        // (gnuplot refuses a log axis over no point at all).
+        charts.push_back("pareto.png");
+        g << "set output 'pareto.png'\nset multiplot layout " << layout
+          << " title 'median time per frame against hit ratio (" << machine
+          << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
+          << "set yrange [0:105]\nset key off\n";
+        // A point per method in its colour; the names in a key of their own
+        // in the layout's free slot (labels beside the points overlap where
+        // many methods reach 100%), else beside the last panel.
+        const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
+        for (std::size_t k = 0; k < scenes.size(); ++k) {
+            g << "set title '" << scenes[k] << "'\n"
+              << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "");
+            const bool truth = std::any_of(summary.begin(), summary.end(),
+                                           [&](const Summary& s) { return s.scene == scenes[k] && s.truth > 0; });
+            if (truth)
+                g << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
+                  << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
+            else
+                g << "unset logscale\nset xrange [0:1]\nset label 1 'no true pair in these frames: no hit ratio' at "
+                     "graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\nset xrange [*:*]\nset logscale x\n";
+        }
+        if (slots > scenes.size())
+            g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
+                 "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
+                 "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
+                 "set border\nset tics\nset xrange [*:*]\n";
+        g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
+        // (ii) time per frame through each scene (the paper's Fig. 11).
+        charts.push_back("frames.png");
+        g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
+          << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
+        for (std::size_t k = 0; k < scenes.size(); ++k)
+            g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
+              << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
+              << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
+        g << "unset multiplot\n";
+    }
+    g << "set key outside right\n";
+    if (scaling) {
+        // (iii) time against triangle count.
+        charts.push_back("scaling.png");
+        g << "set output 'scaling.png'\nset title 'two overlapping spheres in rigid motion: median ms per frame after "
+             "the first (" << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
+          << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints "
+             "lt i title M[i]\n";
+    }
+    if (!scenes.empty()) {
+        // (iv) abcd's stages.
+        charts.push_back("stages.png");
+        g << "set output 'stages.png'\nunset logscale\nunset xlabel\nset title 'abcd per stage, median frame ("
+          << machine << ")'\nset style data histograms\nset style histogram rowstacked\nset style fill solid 0.8\n"
+          << "set boxwidth 0.8\nset xtics rotate by -35 font ',8'\nset ylabel 'ms'\n"
+          << "plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, "
+             "cells', '' using 4 title 'GPU: surface passes', '' using 5 title 'GPU: PCS reduction', '' using 6 "
+             "title 'CPU: narrow phase', '' using 7 title 'read-backs, waits, rest'\n";
+    }
+    return charts;
 }
 
 } // namespace
@@ -540,8 +587,8 @@ int main(int argc, char** argv)
                 for (const Summary& t : summary)
                     if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
                 out << s.scene << ',' << s.method << ',' << family_index(s.method) << ',' << s.median_ms << ','
-                    << s.median_gpu_ms << ',' << s.frames << ',' << 100.0 * s.hit() << ',' << s.false_positives << ','
-                    << s.truth << ',' << (s.complete ? 1 : 0) << ',' << (fcl > 0 ? s.median_ms / fcl : 0.0) << '\n';
+                    << s.median_gpu_ms << ',' << s.frames << ',' << csv_percent(hit_percent(s.found, s.truth)) << ','
+                    << s.false_positives << ',' << s.truth << ',' << (s.complete ? 1 : 0) << ',' << (fcl > 0 ? s.median_ms / fcl : 0.0) << '\n';
             }
         }
         // stages.csv: abcd's median frame per scene split into stages.
@@ -579,7 +626,7 @@ int main(int argc, char** argv)
                     total.false_positives += r->score.false_positives;
                 }
                 out << key.second << ',' << key.first << ',' << median(later) << ',' << group.front()->ms << ','
-                    << (total.truth ? 100.0 * double(total.found) / double(total.truth) : 100.0) << ','
+                    << csv_percent(hit_percent(total.found, total.truth)) << ','
                     << total.false_positives << ',' << (complete ? 1 : 0) << '\n';
             }
         }
@@ -593,23 +640,41 @@ int main(int argc, char** argv)
         std::ofstream(dir / "run.json") << meta.dump(2) << '\n';
 
         // The table a reader wants first: median ms per frame and hit ratio per scene and method.
-        std::printf("%-16s %-26s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
+        std::printf("%-16s %-30s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
+        bool no_truth = false;
         for (const Summary& s : summary) {
             double fcl = 0;
             for (const Summary& t : summary)
                 if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
-            std::printf("%-16s %-26s %10.2f %8.1f %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
-                        100.0 * s.hit(), s.false_positives, fcl > 0 ? s.median_ms / fcl : 0.0,
+            const std::optional<double> hit = hit_percent(s.found, s.truth);
+            no_truth = no_truth || !hit;
+            char hit_text[16];
+            std::snprintf(hit_text, sizeof hit_text, hit ? "%.1f" : "-", hit.value_or(0.0));
+            std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
+                        hit_text, s.false_positives, fcl > 0 ? s.median_ms / fcl : 0.0,
                         s.complete ? "" : "  (fragments lost)");
         }
+        if (no_truth)
+            std::printf("hit %% -: no true pair in these frames, so no hit ratio (empty hit_percent in summary.csv)\n");
         std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(),
                     cpu_model().c_str());
 
         if (charts) {
-            write_charts(dir, names, families, machine);
+            const auto drawn = write_charts(dir, names, summary, families, machine, scaling);
             const std::string command = "cd '" + dir.string() + "' && gnuplot charts.gnuplot";
-            if (std::system(command.c_str()) != 0)
-                std::fprintf(stderr, "abcd-bench: gnuplot failed: charts not drawn (the CSV files are there)\n");
+            if (std::system(command.c_str()) != 0) {
+                // gnuplot opens a chart's file before it reads the data: an
+                // empty PNG is a chart it did not draw.
+                std::string missing;
+                for (const std::string& png : drawn)
+                    if (std::error_code e; !fs::exists(dir / png) || fs::file_size(dir / png, e) == 0) {
+                        fs::remove(dir / png, e);
+                        missing += " " + png;
+                    }
+                std::fprintf(stderr, "abcd-bench: gnuplot failed (%s, its message above); not drawn:%s; the CSV "
+                                     "files are there\n", command.c_str(), missing.empty() ? " none" : missing.c_str());
+                return 1;
+            }
         }
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "abcd-bench: %s\n", e.what());
