@@ -5,11 +5,11 @@
 # text file but data/ and docs/results/ (meshes and measured rows, no prose).
 # A cited path is a token starting with docs/, data/, tools/, lib/, tests/,
 # apps/, glsl/, cmake/ or .ci/ (optionally after ../), or any token ending in
-# .md; it must exist relative to the repository root or to the citing file's
-# folder (Markdown links are relative to their file). Braces expand
-# (glsl/surface.{vert,frag} is two paths); a token cut short by a placeholder
-# or glob (docs/results/<machine>/, data/scenes/*.json, docs/scenes-$slug.md)
-# only needs its folder to exist.
+# .md; it must be a tracked file or folder (what a clean clone has), relative
+# to the repository root or to the citing file's folder (Markdown links are
+# relative to their file). Braces expand (glsl/surface.{vert,frag} is two
+# paths); a token cut short by a placeholder or glob (docs/results/<machine>/,
+# data/scenes/*.json, docs/scenes-$slug.md) only needs its folder.
 # Usage: tools/check_doc_links.sh  (from anywhere inside the repository)
 set -euo pipefail
 root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
@@ -17,7 +17,6 @@ cd "$root"
 git ls-files -z | /usr/bin/python3 -c '
 import os, re, sys
 
-root = os.getcwd()
 text_ext = (".md", ".cpp", ".hpp", ".h", ".glsl", ".comp", ".vert", ".frag", ".geom",
             ".sh", ".cmake", ".in", ".txt", ".gnuplot", ".map")
 part = r"(?:[\w./+-]|\{[\w.,+-]+\})"
@@ -35,16 +34,24 @@ def expand(path):
     return [p for alt in brace.group(1).split(",")
             for p in expand(path[:brace.start()] + alt + path[brace.end():])]
 
+names = [n for n in sys.stdin.read().split("\0") if n]
+tracked = set(names)
+for n in names:
+    while "/" in n:
+        n = n.rsplit("/", 1)[0]
+        tracked.add(n)
+tracked.add(".")
+
 def exists(path, folder):
-    for base in (root, os.path.join(root, folder)):
-        full = os.path.normpath(os.path.join(base, path))
-        if (full == root or full.startswith(root + os.sep)) and os.path.exists(full):
+    for base in ("", folder):
+        if os.path.normpath(os.path.join(base, path)) in tracked:
             return True
     return False
 
 bad = []
-for name in sys.stdin.read().split("\0"):
-    if not name or name.startswith(("data/", "docs/results/")):
+for name in names:
+    # Removed in the working tree but not yet in the index: nothing to read.
+    if name.startswith(("data/", "docs/results/")) or not os.path.isfile(name):
         continue
     base = os.path.basename(name)
     if not (name.endswith(text_ext) or base == "CMakeLists.txt" or name.startswith(".ci/")):
