@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 namespace collide {
 
 int error_status(const abcd::Error& e)
@@ -60,6 +62,21 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
     }
     if (values.size() != count) throw refuse();
     return values;
+}
+
+abcd::Pose turn_then_move(const std::vector<double>& translate, const std::vector<double>& rotate)
+{
+    abcd::Pose pose(1.0);
+    if (!translate.empty()) pose = glm::translate(glm::dmat4(1.0), glm::dvec3(translate[0], translate[1], translate[2]));
+    if (!rotate.empty()) {
+        glm::dvec3 around(rotate[1], rotate[2], rotate[3]);
+        // Scaled first, so that an axis of huge components has a finite length.
+        const double largest = std::max({std::abs(around.x), std::abs(around.y), std::abs(around.z)});
+        if (largest == 0.0) throw abcd::InputError("the axis is zero");
+        around /= largest;
+        pose = pose * glm::rotate(glm::dmat4(1.0), glm::radians(rotate[0]), glm::normalize(around));
+    }
+    return pose;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 
 namespace collide {
@@ -25,6 +26,12 @@ CLI::Validator number_in(double lo, double hi, bool whole, bool above = false);
 /// "x,y,z" (or "deg,x,y,z") into `count` finite numbers; throws
 /// CLI::ValidationError naming `option`.
 std::vector<double> numbers(const std::string& text, std::size_t count, const char* option);
+
+/// The pose that turns by rotate = {deg, x, y, z} about the axis (x, y, z)
+/// through the origin and then moves by translate = {x, y, z}; an empty one
+/// is left out. --rotate-b/--translate-b and --batch's poses, so that both
+/// give the same matrix bit for bit. Throws abcd::InputError for a zero axis.
+abcd::Pose turn_then_move(const std::vector<double>& translate, const std::vector<double>& rotate);
 
 /// The message for arguments nobody asked for: a mistyped option gets the
 /// nearest real one ("unknown option '--resolutoin' (did you mean

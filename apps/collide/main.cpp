@@ -3,25 +3,24 @@
 //   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
 //   collide --scene FILE [--frames N] [...]: a scene (docs/scenes.md) frame by
 //     frame, as a table like the paper's Table 1 or one JSON object a frame
+//   collide --batch FILE [...]: one query a JSON line of FILE (docs/batch.md)
+//     in one context, one JSON line out a query
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/version.hpp"
+#include "batch.hpp"
 #include "cli.hpp"
 #include "report.hpp"
 #include "scene_run.hpp"
@@ -34,7 +33,7 @@ constexpr int kMaxFrames = 1000000;
 
 // Everything the command line says, before it becomes abcd::Options.
 struct Arguments {
-    std::string path_a, path_b, scene;
+    std::string path_a, path_b, scene, batch;
     std::string mode = "fast", axis = "auto", abuffer = "lists", reduction = "compute";
     std::string translate, rotate;
     double eps = -1.0, pixel_size = 0.0;
@@ -97,6 +96,9 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_option("--scene", args.scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
     app.add_option("--frames", args.frames, "with --scene: how many frames to run (default: the file's count)")
         ->check(number_in(1, kMaxFrames, true));
+    app.add_option("--batch", args.batch,
+                   "a file of queries, a JSON line each (docs/batch.md; - reads stdin), run in one context: one "
+                   "JSON line a query; the options given here are each line's defaults");
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");
@@ -120,35 +122,13 @@ abcd::Options to_options(const Arguments& args)
 // B's pose from --translate-b and --rotate-b; throws CLI::ValidationError.
 abcd::Pose pose_of_b(const Arguments& args)
 {
-    abcd::Pose pose(1.0);
-    if (!args.translate.empty()) {
-        const auto t = numbers(args.translate, 3, "--translate-b");
-        pose = glm::translate(glm::dmat4(1.0), glm::dvec3(t[0], t[1], t[2]));
+    const auto t = args.translate.empty() ? std::vector<double>() : numbers(args.translate, 3, "--translate-b");
+    const auto r = args.rotate.empty() ? std::vector<double>() : numbers(args.rotate, 4, "--rotate-b");
+    try {
+        return turn_then_move(t, r);
+    } catch (const abcd::InputError& e) {
+        throw CLI::ValidationError("--rotate-b", e.what());
     }
-    if (!args.rotate.empty()) {
-        const auto r = numbers(args.rotate, 4, "--rotate-b");
-        glm::dvec3 around(r[1], r[2], r[3]);
-        // Scaled first, so that an axis of huge components has a finite length.
-        const double largest = std::max({std::abs(around.x), std::abs(around.y), std::abs(around.z)});
-        if (largest == 0.0) throw CLI::ValidationError("--rotate-b", "the axis is zero");
-        around /= largest;
-        pose = pose * glm::rotate(glm::dmat4(1.0), glm::radians(r[0]), glm::normalize(around));
-    }
-    return pose;
-}
-
-// Degenerate triangles never collide: say how many there are (often most of
-// a file far from the origin, whose coordinates float rounds together).
-abcd::Mesh load_mesh_warning(const std::string& path)
-{
-    abcd::LoadReport report;
-    abcd::Mesh mesh = abcd::load_mesh(path, &report);
-    if (report.degenerate_triangles > 0)
-        std::fprintf(stderr,
-                     "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
-                     "the file has them, or float storage rounded coordinates far from the origin together\n",
-                     path.c_str(), report.degenerate_triangles, mesh.triangles.size());
-    return mesh;
 }
 
 // A usage error, with where to read the usage.
@@ -161,6 +141,14 @@ int usage(const std::string& message)
 // Which combinations of arguments make sense; empty when they do.
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
+    if (!args.batch.empty()) {
+        const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
+                            : !args.scene.empty() ? "--scene" : args.frames > 0 ? "--frames"
+                            : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
+                            : app.count("--repeat") ? "--repeat" : nullptr;
+        if (other) return std::string("--batch takes no ") + other + " (each line says what to run)";
+        return {};
+    }
     if (!args.scene.empty()) {
         const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
                             : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
@@ -196,26 +184,10 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
             result = args.self ? detector.collide_self(a, abcd::Pose(1.0), options)
                                : detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
         if (args.json) {
-            nlohmann::json out = provenance_json(context);
-            out["mode"] = mode_name(options.mode);
-            out["options"] = options_json(options);
-            out["inputs"] = nlohmann::json::array({input_json(args.path_a, a)});
-            if (!args.self) out["inputs"].push_back(input_json(args.path_b, b));
-            out["self"] = args.self;
-            out["pose_b"] = nlohmann::json::array();
-            for (int row = 0; row < 4; ++row)
-                for (int col = 0; col < 4; ++col) out["pose_b"].push_back(pose_b[col][row]);  // row-major
-            out["pairs"] = nlohmann::json::array();
-            out["segments"] = nlohmann::json::array();
-            for (std::size_t k = 0; k < result.pairs.size(); ++k) {
-                const auto& s = result.segments[k];
-                out["pairs"].push_back({result.pairs[k].a, result.pairs[k].b});
-                out["segments"].push_back({{s.a.x, s.a.y, s.a.z}, {s.b.x, s.b.y, s.b.z}});
-            }
-            out["stats"] = stats_json(result.stats, options);
-            out["stats"]["renderer"] = context.renderer();
-            out["stats"]["platform"] = context.platform();
-            std::cout << out.dump() << '\n';
+            nlohmann::json inputs = nlohmann::json::array({input_json(args.path_a, a)});
+            if (!args.self) inputs.push_back(input_json(args.path_b, b));
+            std::cout << result_json(context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b, result).dump()
+                      << '\n';
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
@@ -250,6 +222,7 @@ int main(int argc, char** argv)
     } catch (const abcd::Error& e) {
         return usage(e.what());
     }
+    if (!args.batch.empty()) return run_batch(args.batch, options);
     if (!args.scene.empty()) return run_scene(args.scene, args.frames, options, args.json);
     abcd::Pose pose_b(1.0);
     try {

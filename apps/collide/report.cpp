@@ -59,6 +59,51 @@ nlohmann::json input_json(const std::string& path, const abcd::Mesh& mesh)
     return {{"path", path}, {"vertices", mesh.positions.size()}, {"triangles", mesh.triangles.size()}};
 }
 
+nlohmann::json pose_json(const abcd::Pose& pose)
+{
+    nlohmann::json out = nlohmann::json::array();
+    for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 4; ++col) out.push_back(pose[col][row]);  // glm is column-major
+    return out;
+}
+
+nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs,
+                           bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result)
+{
+    nlohmann::json out = provenance_json(context);
+    out["mode"] = mode_name(options.mode);
+    out["options"] = options_json(options);
+    out["inputs"] = std::move(inputs);
+    out["self"] = self;
+    out["pose_a"] = pose_json(pose_a);
+    out["pose_b"] = pose_json(pose_b);
+    out["pairs"] = nlohmann::json::array();
+    out["segments"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < result.pairs.size(); ++k) {
+        const auto& s = result.segments[k];
+        out["pairs"].push_back({result.pairs[k].a, result.pairs[k].b});
+        out["segments"].push_back({{s.a.x, s.a.y, s.a.z}, {s.b.x, s.b.y, s.b.z}});
+    }
+    out["stats"] = stats_json(result.stats, options);
+    out["stats"]["renderer"] = context.renderer();
+    out["stats"]["platform"] = context.platform();
+    return out;
+}
+
+// Degenerate triangles never collide: say how many there are (often most of
+// a file far from the origin, whose coordinates float rounds together).
+abcd::Mesh load_mesh_warning(const std::string& path)
+{
+    abcd::LoadReport report;
+    abcd::Mesh mesh = abcd::load_mesh(path, &report);
+    if (report.degenerate_triangles > 0)
+        std::fprintf(stderr,
+                     "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
+                     "the file has them, or float storage rounded coordinates far from the origin together\n",
+                     path.c_str(), report.degenerate_triangles, mesh.triangles.size());
+    return mesh;
+}
+
 std::string losses(const abcd::Stats& s)
 {
     std::string out;

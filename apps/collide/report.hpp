@@ -6,6 +6,7 @@
 #include <string>
 
 #include "abcd/context.hpp"
+#include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
 #include "abcd/result.hpp"
@@ -29,6 +30,19 @@ nlohmann::json provenance_json(const abcd::Context& context);
 
 /// An input mesh: its path and size.
 nlohmann::json input_json(const std::string& path, const abcd::Mesh& mesh);
+
+/// A pose as 16 numbers, row-major (row 0 ends with the x translation).
+nlohmann::json pose_json(const abcd::Pose& pose);
+
+/// One query as collide --json prints it: provenance, mode, options,
+/// `inputs` (from input_json), self, pose_a and pose_b, pairs, segments
+/// (world coordinates) and stats. collide A B and each line of --batch.
+nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs,
+                           bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result);
+
+/// load_mesh, with a warning on stderr when the mesh has degenerate
+/// triangles. Throws abcd::Error as load_mesh does.
+abcd::Mesh load_mesh_warning(const std::string& path);
 
 /// What a bound cost, for a Stats that is not complete().
 std::string losses(const abcd::Stats& s);

@@ -1,0 +1,286 @@
+#include "batch.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "abcd/context.hpp"
+#include "abcd/detector.hpp"
+#include "abcd/error.hpp"
+#include "abcd/mesh.hpp"
+#include "cli.hpp"
+#include "report.hpp"
+
+namespace collide {
+
+namespace {
+
+using nlohmann::json;
+
+// One line of the file, parsed and checked.
+struct Query {
+    std::string a, b;  // paths as opened: relative ones resolved against the file's folder
+    bool self = false;
+    abcd::Pose pose_a{1.0}, pose_b{1.0};
+    abcd::Options options;
+};
+
+std::string joined(const std::vector<std::string>& names)
+{
+    std::string out;
+    for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+    return out;
+}
+
+// Keys outside `known` are refused rather than ignored: a mistyped
+// "resolutoin" would otherwise run at the default without a word.
+void only_known(const json& object, const std::vector<std::string>& known, const std::string& where)
+{
+    for (const auto& item : object.items())
+        if (std::find(known.begin(), known.end(), item.key()) == known.end())
+            throw abcd::InputError("unknown key '" + item.key() + "'" + where + " (known: " + joined(known) + ")");
+}
+
+double finite(const json& value, const std::string& key)
+{
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+        throw abcd::InputError(key + " must be a finite number, not " + value.dump());
+    return value.get<double>();
+}
+
+int whole(const json& value, const std::string& key)
+{
+    const double x = value.is_number() ? value.get<double>() : NAN;
+    if (!(x == std::floor(x) && x >= INT_MIN && x <= INT_MAX))
+        throw abcd::InputError(key + " must be a whole number, not " + value.dump());
+    return static_cast<int>(x);
+}
+
+std::vector<double> numbers_of(const json& value, std::size_t count, const std::string& key)
+{
+    if (!value.is_array() || value.size() != count)
+        throw abcd::InputError(key + " must be an array of " + std::to_string(count) + " numbers, not " +
+                               value.dump());
+    std::vector<double> out;
+    for (const json& x : value) out.push_back(finite(x, key));
+    return out;
+}
+
+// The inverse of a *_name function of report.hpp: the value whose name is `value`.
+template <typename Enum, std::size_t N>
+Enum named(const json& value, const std::string& key, const std::array<Enum, N>& values, const char* (*name)(Enum))
+{
+    std::vector<std::string> names;
+    for (Enum v : values) {
+        if (value.is_string() && value.get<std::string>() == name(v)) return v;
+        names.push_back(std::string("\"") + name(v) + "\"");
+    }
+    throw abcd::InputError(key + " must be one of " + joined(names) + ", not " + value.dump());
+}
+
+// 16 numbers row-major, as collide --json writes a pose, or a turn and a
+// move as --rotate-b and --translate-b give them.
+abcd::Pose pose_of(const json& value, const std::string& key)
+{
+    if (value.is_array()) {
+        const std::vector<double> m = numbers_of(value, 16, key);
+        abcd::Pose pose;
+        for (int row = 0; row < 4; ++row)
+            for (int col = 0; col < 4; ++col) pose[col][row] = m[row * 4 + col];
+        return pose;
+    }
+    if (!value.is_object())
+        throw abcd::InputError(key + " must be 16 numbers (row-major) or {\"rotate\": [deg, x, y, z], "
+                               "\"translate\": [x, y, z]}, not " + value.dump());
+    only_known(value, {"rotate", "translate"}, " in " + key);
+    const std::vector<double> t =
+        value.contains("translate") ? numbers_of(value["translate"], 3, key + ".translate") : std::vector<double>();
+    const std::vector<double> r =
+        value.contains("rotate") ? numbers_of(value["rotate"], 4, key + ".rotate") : std::vector<double>();
+    try {
+        return turn_then_move(t, r);
+    } catch (const abcd::InputError& e) {
+        throw abcd::InputError(key + ".rotate: " + e.what());
+    }
+}
+
+// `options` over `defaults`, with the names and values that options_json
+// writes, so that a record's "options" can be fed back as they are.
+abcd::Options options_of(const json& value, abcd::Options o)
+{
+    if (!value.is_object()) throw abcd::InputError("options must be an object, not " + value.dump());
+    const json written = options_json(o);
+    std::vector<std::string> known;
+    for (const auto& item : written.items()) known.push_back(item.key());
+    only_known(value, known, " in options");
+    const auto optional = [](const json& v, const std::string& key) {
+        return v.is_null() ? std::optional<double>() : std::optional<double>(finite(v, key));
+    };
+    for (const auto& item : value.items()) {
+        const std::string& key = item.key();
+        const json& v = item.value();
+        if (key == "mode") o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, mode_name);
+        else if (key == "resolution") o.resolution = whole(v, key);
+        else if (key == "pixel_size") o.pixel_size = optional(v, key);
+        else if (key == "abuffer_side") o.abuffer_side = whole(v, key);
+        else if (key == "edge_pixels") o.edge_pixels = finite(v, key);
+        else if (key == "pixel_budget") o.pixel_budget = whole(v, key);
+        else if (key == "eps") o.eps = optional(v, key);
+        else if (key == "slope_aware") {
+            if (!v.is_boolean()) throw abcd::InputError("slope_aware must be true or false, not " + v.dump());
+            o.slope_aware = v.get<bool>();
+        } else if (key == "max_passes") o.max_passes = whole(v, key);
+        else if (key == "max_memory_mib") o.max_memory_mib = whole(v, key);
+        else if (key == "max_queries") o.max_queries = whole(v, key);
+        else if (key == "abuffer")
+            o.abuffer = named(v, key, std::array{abcd::ABufferKind::Lists, abcd::ABufferKind::Stencil}, abuffer_name);
+        else if (key == "reduction")
+            o.reduction = named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback},
+                                reduction_name);
+        else if (key == "axis")
+            o.axis = named(v, key, std::array{abcd::Axis::Auto, abcd::Axis::X, abcd::Axis::Y, abcd::Axis::Z,
+                                              abcd::Axis::Skew},
+                           axis_name);
+        else if (key == "views") o.views = whole(v, key);
+    }
+    o.validate();
+    return o;
+}
+
+std::string mesh_path(const json& value, const std::string& key, const std::filesystem::path& folder)
+{
+    if (!value.is_string() || value.get<std::string>().empty())
+        throw abcd::InputError(key + " must be a mesh file's path, not " + value.dump());
+    const std::filesystem::path path(value.get<std::string>());
+    return (path.is_absolute() ? path : folder / path).lexically_normal().string();
+}
+
+Query query_of(const std::string& text, const std::filesystem::path& folder, const abcd::Options& defaults)
+{
+    json line;
+    try {
+        line = json::parse(text);
+    } catch (const json::parse_error& e) {
+        throw abcd::InputError(std::string("not JSON: ") + e.what());
+    }
+    if (!line.is_object()) throw abcd::InputError("a line must be a JSON object, not " + line.dump());
+    only_known(line, {"a", "b", "self", "pose_a", "pose_b", "options"}, "");
+    Query q;
+    if (line.contains("self")) {
+        if (!line["self"].is_boolean()) throw abcd::InputError("self must be true or false, not " + line["self"].dump());
+        q.self = line["self"].get<bool>();
+    }
+    if (!line.contains("a")) throw abcd::InputError("\"a\" (a mesh file) is required");
+    q.a = mesh_path(line["a"], "a", folder);
+    if (q.self && line.contains("b")) throw abcd::InputError("\"self\": true takes one mesh, \"a\", not \"b\"");
+    if (q.self && line.contains("pose_b")) throw abcd::InputError("\"self\": true has no mesh b to take pose_b");
+    if (!q.self) {
+        if (!line.contains("b")) throw abcd::InputError("\"b\" (a mesh file) is required (or \"self\": true)");
+        q.b = mesh_path(line["b"], "b", folder);
+    }
+    if (line.contains("pose_a")) q.pose_a = pose_of(line["pose_a"], "pose_a");
+    if (line.contains("pose_b")) q.pose_b = pose_of(line["pose_b"], "pose_b");
+    q.options = line.contains("options") ? options_of(line["options"], defaults) : defaults;
+    return q;
+}
+
+// Meshes by the path they were opened at: a file named by many lines is read once.
+class Meshes {
+public:
+    // The mesh, and whether this call read it from its file.
+    std::pair<const abcd::Mesh*, bool> get(const std::string& path)
+    {
+        if (auto found = meshes_.find(path); found != meshes_.end()) return {&found->second, false};
+        return {&meshes_.emplace(path, load_mesh_warning(path)).first->second, true};
+    }
+
+private:
+    std::map<std::string, abcd::Mesh> meshes_;
+};
+
+} // namespace
+
+int run_batch(const std::string& path, const abcd::Options& defaults)
+{
+    std::ifstream file;
+    if (path != "-") {
+        file.open(path);
+        if (!file) {
+            std::fprintf(stderr, "collide: cannot read the batch file '%s'\n", path.c_str());
+            return kUsage;
+        }
+    }
+    std::istream& in = path == "-" ? std::cin : file;
+    const std::string name = path == "-" ? "stdin" : path;
+    // Standard input's relative paths are the working directory's.
+    const std::filesystem::path folder = path == "-" ? std::filesystem::path() : std::filesystem::path(path).parent_path();
+
+    std::optional<abcd::Context> context;
+    std::optional<abcd::Detector> detector;
+    try {
+        context = abcd::Context::create();
+        detector.emplace(*context);
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return kCannotRun;
+    }
+    // A terminal watching a redirected output sees which line runs.
+    const bool progress = isatty(STDERR_FILENO) != 0 && isatty(STDOUT_FILENO) == 0;
+    Meshes meshes;
+    bool bad_input = false, cannot_run = false;
+    std::string text;
+    int query = 0;
+    for (int line = 1; std::getline(in, text); ++line) {
+        const auto first = text.find_first_not_of(" \t\r");
+        if (first == std::string::npos || text[first] == '#') continue;
+        json out = {{"query", query}, {"line", line}};
+        if (progress) std::fprintf(stderr, "\rline %d (query %d) ", line, query);
+        const auto fail = [&](const std::string& message) {
+            if (progress) std::fprintf(stderr, "\r\033[K");
+            std::fprintf(stderr, "collide: %s:%d: %s\n", name.c_str(), line, message.c_str());
+            out["error"] = message;
+        };
+        try {
+            const Query q = query_of(text, folder, defaults);
+            const auto [a, a_loaded] = meshes.get(q.a);
+            json inputs = json::array({input_json(q.a, *a)});
+            inputs[0]["loaded"] = a_loaded;
+            abcd::Result result;
+            if (q.self) {
+                result = detector->collide_self(*a, q.pose_a, q.options);
+            } else {
+                const auto [b, b_loaded] = meshes.get(q.b);
+                inputs.push_back(input_json(q.b, *b));
+                inputs[1]["loaded"] = b_loaded;
+                result = detector->collide(*a, q.pose_a, *b, q.pose_b, q.options);
+            }
+            out.update(result_json(*context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result));
+        } catch (const abcd::Error& e) {
+            fail(e.what());
+            (error_status(e) == kUsage ? bad_input : cannot_run) = true;
+        }
+        std::cout << out.dump() << std::endl;  // flushed: a reader sees each query as it ends
+        ++query;
+    }
+    if (progress) std::fprintf(stderr, "\r\033[K");
+    if (in.bad()) {
+        std::fprintf(stderr, "collide: reading the batch file '%s' failed\n", name.c_str());
+        bad_input = true;
+    }
+    return cannot_run ? kCannotRun : bad_input ? kUsage : 0;
+}
+
+} // namespace collide

@@ -1,0 +1,18 @@
+// collide --batch: many queries in one process, one context (docs/batch.md).
+#pragma once
+#include <string>
+
+#include "abcd/options.hpp"
+
+namespace collide {
+
+/// Runs the queries of `path` ("-": standard input), a JSON object a line,
+/// in one context and Detector, and prints one JSON line a query on stdout,
+/// flushed. `defaults` are the command line's options, which a line's
+/// "options" override field by field. A bad line prints an error line (and
+/// its reason on stderr) and the rest still run. Returns collide's exit
+/// status: 1 if the machine failed a query (or has no context), else 2 if
+/// any line was bad input (or the file cannot be read), else 0.
+int run_batch(const std::string& path, const abcd::Options& defaults);
+
+} // namespace collide
