@@ -34,13 +34,13 @@ std::string slurp(const std::string& path)
 }
 
 // As test_collide_cli.cpp's, with a file for standard input.
-Run collide(const std::string& arguments, const std::string& input = "/dev/null")
+Run collide(const std::string& arguments, const std::string& input = "/dev/null", const std::string& environment = "")
 {
     // ctest runs test cases in parallel processes: each gets its own files.
     static int runs = 0;
     const std::string stem = "abcd-batch-test-" + std::to_string(getpid()) + "-" + std::to_string(runs++);
     const std::string out = stem + ".out", err = stem + ".err";
-    const std::string command = std::string(ABCD_COLLIDE_EXE) + " " + arguments + " >" + out + " 2>" + err + " <" + input;
+    const std::string command = environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " <" + input;
     const int raw = std::system(command.c_str());
     Run run;
     run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -226,4 +226,17 @@ TEST_CASE("collide --batch: refuses what a batch does not take, and a file it ca
     CHECK(missing.status == 2);
     CHECK_THAT(missing.err, Catch::Contains("/no/such/batch.jsonl"));
     CHECK(missing.out.empty());
+}
+
+TEST_CASE("collide --batch: a machine without OpenGL 4.5 exits 1 before any line", "[cli][batch]")
+{
+    const Folder folder;
+    const std::string batch =
+        folder.write("gl.jsonl", "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\"}\n");
+    // Mesa caps the version it offers to what this variable says.
+    const Run old = collide("--batch " + batch, "/dev/null", "MESA_GL_VERSION_OVERRIDE=4.1 ABCD_PLATFORM=surfaceless");
+    CHECK(old.status == 1);
+    CHECK_THAT(old.err, Catch::Contains("OpenGL 4.5 core is required"));
+    CHECK(old.out.empty());
+    CHECK(collide("--batch " + batch).status == 0);
 }
