@@ -14,8 +14,8 @@ target_compile_options(abcd_python PRIVATE -Wall -Wextra -Wshadow)
 if(ABCD_INSTALL)
   # Relative to CMAKE_INSTALL_PREFIX, so that `cmake --install build --prefix
   # P` stays inside P: the interpreter's own site directory relative to its
-  # prefix (lib/python3.11/site-packages). Debian's python3 reads
-  # lib/python3.11/dist-packages under both /usr and /usr/local instead (its
+  # prefix (P/lib/python3.11/site-packages). Debian's python3 reads
+  # <prefix>/lib/python3.11/dist-packages under both /usr and /usr/local instead (its
   # sysconfig names /usr/local even for /usr), so that one there.
   if(NOT DEFINED ABCD_PYTHON_INSTALL_DIR)
     execute_process(
