@@ -41,9 +41,10 @@ if(ABCD_TOP_LEVEL)
   option(BUILD_SHARED_LIBS "Build libabcd as a shared library" OFF)
 endif()
 # The Python module (python/, docs/python.md): on by default where pybind11
-# and a Python 3 with NumPy are found, in abcd's own build.
+# and a Python 3 with NumPy are found, in abcd's own build; not with the
+# fuzzers, whose instrumentation needs libFuzzer's runtime in the process.
 set(ABCD_PYTHON_FOUND OFF)
-if(ABCD_TOP_LEVEL OR ABCD_BUILD_PYTHON)
+if((ABCD_TOP_LEVEL AND NOT ABCD_BUILD_FUZZERS) OR ABCD_BUILD_PYTHON)
   # The interpreter whose NumPy the tests use. FindPython takes the first
   # python3 on PATH, which may be a build without NumPy (pyenv's): then the
   # system one. -DPython3_EXECUTABLE=... chooses another.

@@ -32,6 +32,11 @@ if(ABCD_INSTALL)
         "Where the Python module is installed, relative to CMAKE_INSTALL_PREFIX")
   endif()
   install(TARGETS abcd_python LIBRARY DESTINATION ${ABCD_PYTHON_INSTALL_DIR})
+  # A shared libabcd: the installed module finds it from its own place.
+  if(BUILD_SHARED_LIBS)
+    file(RELATIVE_PATH abcd_module_to_lib /root/${ABCD_PYTHON_INSTALL_DIR} /root/${CMAKE_INSTALL_LIBDIR})
+    set_target_properties(abcd_python PROPERTIES INSTALL_RPATH "$ORIGIN/${abcd_module_to_lib}")
+  endif()
 endif()
 
 if(ABCD_BUILD_TESTS)
@@ -43,6 +48,18 @@ if(ABCD_BUILD_TESTS)
     # The module from the build tree; collide (when built) for the check
     # against the C++ program's pairs; the bundled data.
     set(abcd_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "ABCD_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+    # Under the sanitizers (tools/sanitize.sh) the interpreter itself is not
+    # instrumented: ASan's runtime must be loaded first, with libstdc++
+    # beside it (ASan finds the __cxa_throw it intercepts at start-up, and
+    # python3 links no libstdc++), and LeakSanitizer stays off, since
+    # CPython keeps objects alive to its exit by design.
+    if(CMAKE_BUILD_TYPE STREQUAL "Asan")
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE abcd_libasan
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE abcd_libstdcxx
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND abcd_python_env "LD_PRELOAD=${abcd_libasan}:${abcd_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0")
+    endif()
     if(TARGET collide)
       list(APPEND abcd_python_env "ABCD_COLLIDE_EXE=$<TARGET_FILE:collide>")
     endif()

@@ -294,6 +294,17 @@ def test_world_collides_like_the_detector(context, detector, bunny):
     s = world.add(cv + 1000.0, ct, self_collision=True)
     frame = world.collide(mode="conservative")
     assert [(r.a, r.b, r.result.pairs.tolist()) for r in frame.collisions] == [(s, s, [[0, 1]])]
+    # Fracture: one triangle left cannot collide with itself.
+    world.set_triangles(s, ct[:1])
+    assert world.collide(mode="conservative").collisions == []
+    world.set_self_collision(s, False)
+    world.set_triangles(s, ct)
+    assert world.collide(mode="conservative").collisions == []
+
+
+def test_context_platform_names():
+    with pytest.raises(abcd.InputError, match="platform='gpu' is not one of 'auto', 'device', 'surfaceless'"):
+        abcd.Context(platform="gpu")
 
 
 def test_the_readme_example_runs_as_written():
