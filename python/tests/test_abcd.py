@@ -210,27 +210,29 @@ def test_options_object_and_keywords(detector, bunny):
 
 def test_gil_is_released_during_a_query(detector, bunny):
     v, t = bunny
-    count = 0
+    steps = []  # the times at which a spinning thread ran
     stop = False
 
     def spin():
-        nonlocal count
         while not stop:
-            count += 1
+            steps.append(time.perf_counter())
 
     thread = threading.Thread(target=spin)
     thread.start()
     try:
         time.sleep(0.01)
-        before = count
-        # A query of some length: with the GIL held, spin() would not run at all.
+        start = time.perf_counter()
         r = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", resolution=256)
-        during = count - before
+        end = time.perf_counter()
     finally:
         stop = True
         thread.join()
-    assert r.stats["total_ms"] > 10
-    assert during > 1000, during
+    # With the GIL held through the query, spin() could run only at its ends
+    # (a switch interval, 5 ms, around the call): none in its middle half.
+    quarter = (end - start) / 4
+    assert end - start > 0.04, "the query is too short for the check"
+    middle = [x for x in steps if start + quarter < x < end - quarter]
+    assert len(middle) > 100, len(middle)
 
 
 def test_a_detector_is_refused_on_another_thread(detector, bunny):
