@@ -1,8 +1,13 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# collide --picture: PNG files (docs/pictures.md).
+pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)
 
-add_executable(collide collide/main.cpp collide/cli.cpp collide/report.cpp collide/scene_run.cpp)
-target_link_libraries(collide PRIVATE abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(collide collide/main.cpp collide/cli.cpp collide/report.cpp collide/scene_run.cpp
+               collide/picture.cpp collide/export.cpp)
+# epoxy and assimp directly too: collide draws its pictures in the context
+# the library made current, and writes --export files with assimp's exporter.
+target_link_libraries(collide PRIVATE abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_png)
 target_compile_options(collide PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 install(TARGETS collide)
-

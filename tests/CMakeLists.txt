@@ -5,7 +5,7 @@ include(Catch)
 
 file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 if(NOT TARGET collide)
-  list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_cli[.]cpp$")
+  list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_(cli|picture)[.]cpp$")
 endif()
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 target_link_libraries(abcd-tests PRIVATE ${ABCD_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp
@@ -22,6 +22,11 @@ target_compile_definitions(abcd-tests PRIVATE
 if(TARGET collide)
   target_compile_definitions(abcd-tests PRIVATE ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
   add_dependencies(abcd-tests collide)
+  # test_collide_picture.cpp reads collide's PNGs (libpng) and exports
+  # (assimp), looking for the colours of apps/collide/palette.hpp.
+  pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)
+  target_link_libraries(abcd-tests PRIVATE PkgConfig::abcd_png assimp::assimp)
+  target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/collide)
 endif()
 catch_discover_tests(abcd-tests)
 # The whole-pipeline cases once more on the paper's own pipeline (stencil

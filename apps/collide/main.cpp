@@ -3,6 +3,8 @@
 //   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
 //   collide --scene FILE [--frames N] [...]: a scene (docs/scenes.md) frame by
 //     frame, as a table like the paper's Table 1 or one JSON object a frame
+//   --picture F.png, --export F.ply, --scene ... --picture-dir D: what a query
+//     found, as pictures and coloured meshes (picture.hpp, docs/pictures.md)
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
@@ -23,6 +25,7 @@
 #include "abcd/mesh.hpp"
 #include "abcd/version.hpp"
 #include "cli.hpp"
+#include "picture.hpp"
 #include "report.hpp"
 #include "scene_run.hpp"
 
@@ -40,6 +43,7 @@ struct Arguments {
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
     bool self = false, json = false;
+    PictureArguments picture;  // --picture, --picture-dir, --export
     abcd::Options options;  // the fields that map one to one
 };
 
@@ -100,6 +104,7 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");
+    add_picture_options(app, args.picture);
 }
 
 // The enumerations and optional values that the command line spells out.
@@ -161,6 +166,7 @@ int usage(const std::string& message)
 // Which combinations of arguments make sense; empty when they do.
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
+    if (std::string wrong = picture_misuse(args.picture, !args.scene.empty()); !wrong.empty()) return wrong;
     if (!args.scene.empty()) {
         const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
                             : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
@@ -178,7 +184,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
 }
 
 // A pair of meshes (or one, with --self): the summary or one JSON object.
-int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b)
+int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b, const View& view)
 {
     abcd::Mesh a, b;
     try {
@@ -220,6 +226,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
         }
+        write_pair_outputs(args.picture, view, a, b, pose_b, result, args.self);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return error_status(e);
@@ -250,12 +257,19 @@ int main(int argc, char** argv)
     } catch (const abcd::Error& e) {
         return usage(e.what());
     }
-    if (!args.scene.empty()) return run_scene(args.scene, args.frames, options, args.json);
+    View view;
+    try {
+        view = parse_view(args.picture);
+    } catch (const CLI::ParseError& e) {
+        return usage(e.what());
+    }
+    if (!args.scene.empty())
+        return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view);
     abcd::Pose pose_b(1.0);
     try {
         pose_b = pose_of_b(args);
     } catch (const CLI::ParseError& e) {
         return usage(e.what());
     }
-    return run_pair(args, options, pose_b);
+    return run_pair(args, options, pose_b, view);
 }

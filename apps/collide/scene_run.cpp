@@ -28,12 +28,19 @@ volatile std::sig_atomic_t interrupted = 0;
 
 // Timed as the paper's Table 1: GPU (surface buffering and PCS reduction)
 // and CPU (broad and narrow phase).
-int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json)
+int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
+              const std::string& picture_dir, const View& view)
 {
     using Clock = std::chrono::steady_clock;
     std::optional<abcd::Scene> scene;
     try {
         scene = abcd::Scene::load(path);
+    } catch (const abcd::Error& e) {
+        std::fprintf(stderr, "collide: %s\n", e.what());
+        return kUsage;
+    }
+    try {
+        if (!picture_dir.empty()) make_picture_dir(picture_dir);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return kUsage;
@@ -94,6 +101,7 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
         }
         try {
             frame = world->collide(options);
+            if (!picture_dir.empty()) write_frame_picture(picture_dir, f, view, scene->frame(f), frame);
         } catch (const abcd::Error& e) {
             std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", path.c_str(), f, e.what());
             return error_status(e);

@@ -3,12 +3,15 @@
 #include <string>
 
 #include "abcd/options.hpp"
+#include "picture.hpp"
 
 namespace collide {
 
 /// Prints a table like the paper's Table 1 (or one JSON object a frame) and
 /// returns collide's exit status. Scene errors are bad input (2), GL
 /// failures cannot run (1), Ctrl-C ends after the current frame (130).
-int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json);
+/// A `picture_dir` gets a picture a frame (picture.hpp), seen from `view`.
+int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
+              const std::string& picture_dir, const View& view);
 
 } // namespace collide
