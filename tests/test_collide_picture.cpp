@@ -52,7 +52,8 @@ std::string scratch(const std::string& suffix)
 Run run_collide(const std::string& arguments)
 {
     const std::string out = scratch(".out"), err = scratch(".err");
-    const std::string command = std::string(ABCD_COLLIDE_EXE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
+    const std::string command =
+        std::string(ABCD_COLLIDE_EXE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
     const int raw = std::system(command.c_str());
     Run run;
     run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -200,8 +201,8 @@ TEST_CASE("collide --export writes both meshes with a colour a face, and assimp 
 TEST_CASE("collide --scene --picture-dir writes a picture a frame", "[cli][picture]")
 {
     const std::string dir = scratch("-frames");
-    const Run run = run_collide("--scene " + std::string(ABCD_DATA_DIR) + "/scenes/a_bunnies.json --frames 2 --picture-dir " +
-                            dir + " --picture-size 160,120");
+    const Run run = run_collide("--scene " + std::string(ABCD_DATA_DIR) +
+                                "/scenes/a_bunnies.json --frames 2 --picture-dir " + dir + " --picture-size 160,120");
     REQUIRE(run.status == 0);
     for (const char* name : {"frame_00000.png", "frame_00001.png"}) {
         const Image image = read_png(dir + "/" + name);

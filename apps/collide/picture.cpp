@@ -84,7 +84,10 @@ struct Box {
     double radius() const { return glm::length(hi - lo) * 0.5; }
 };
 
-glm::dvec3 world(const abcd::Pose& pose, const glm::vec3& p) { return glm::dvec3(pose * glm::dvec4(glm::dvec3(p), 1.0)); }
+glm::dvec3 world(const abcd::Pose& pose, const glm::vec3& p)
+{
+    return glm::dvec3(pose * glm::dvec4(glm::dvec3(p), 1.0));
+}
 
 // One vertex of the picture: unshared, so that each face carries its own
 // normal and colour (flat shading without a geometry shader).
@@ -190,7 +193,8 @@ Name program()
 {
     Name p([](GLuint id) { glDeleteProgram(id); });
     p.id = glCreateProgram();
-    for (const auto& [stage, source] : {std::pair{GL_VERTEX_SHADER, kVertexShader}, {GL_FRAGMENT_SHADER, kFragmentShader}}) {
+    for (const auto& [stage, source] :
+         {std::pair{GL_VERTEX_SHADER, kVertexShader}, {GL_FRAGMENT_SHADER, kFragmentShader}}) {
         const GLuint shader = compile(stage, source);
         glAttachShader(p.id, shader);
         glDeleteShader(shader);  // flagged only: it goes with the program
