@@ -5,6 +5,8 @@
 //     frame, as a table like the paper's Table 1 or one JSON object a frame
 //   collide --batch FILE [...]: one query a JSON line of FILE (docs/batch.md)
 //     in one context, one JSON line out a query
+//   --picture F.png, --export F.ply, --scene ... --picture-dir D: what a query
+//     found, as pictures and coloured meshes (picture.hpp, docs/pictures.md)
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
 // 1 when the machine cannot run it (no EGL display, no OpenGL 4.5).
 #include <CLI/CLI.hpp>
@@ -22,6 +24,7 @@
 #include "abcd/version.hpp"
 #include "batch.hpp"
 #include "cli.hpp"
+#include "picture.hpp"
 #include "report.hpp"
 #include "scene_run.hpp"
 
@@ -39,6 +42,7 @@ struct Arguments {
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
     bool self = false, json = false;
+    PictureArguments picture;  // --picture, --picture-dir, --export
     abcd::Options options;  // the fields that map one to one
 };
 
@@ -102,6 +106,7 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");
+    add_picture_options(app, args.picture);
 }
 
 // The enumerations and optional values that the command line spells out.
@@ -145,10 +150,13 @@ std::string misuse(const CLI::App& app, const Arguments& args)
         const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
                             : !args.scene.empty() ? "--scene" : args.frames > 0 ? "--frames"
                             : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
-                            : app.count("--repeat") ? "--repeat" : nullptr;
+                            : app.count("--repeat") ? "--repeat"
+                            : !args.picture.picture.empty() || !args.picture.picture_dir.empty() || !args.picture.view.empty() || !args.picture.size.empty() ? "--picture"
+                            : !args.picture.export_path.empty() ? "--export" : nullptr;
         if (other) return std::string("--batch takes no ") + other + " (each line says what to run)";
         return {};
     }
+    if (std::string wrong = picture_misuse(args.picture, !args.scene.empty()); !wrong.empty()) return wrong;
     if (!args.scene.empty()) {
         const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
                             : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
@@ -166,7 +174,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
 }
 
 // A pair of meshes (or one, with --self): the summary or one JSON object.
-int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b)
+int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b, const View& view)
 {
     abcd::Mesh a, b;
     try {
@@ -192,6 +200,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
         }
+        write_pair_outputs(args.picture, view, a, b, pose_b, result, args.self);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return error_status(e);
@@ -223,12 +232,19 @@ int main(int argc, char** argv)
         return usage(e.what());
     }
     if (!args.batch.empty()) return run_batch(args.batch, options);
-    if (!args.scene.empty()) return run_scene(args.scene, args.frames, options, args.json);
+    View view;
+    try {
+        view = parse_view(args.picture);
+    } catch (const CLI::ParseError& e) {
+        return usage(e.what());
+    }
+    if (!args.scene.empty())
+        return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view);
     abcd::Pose pose_b(1.0);
     try {
         pose_b = pose_of_b(args);
     } catch (const CLI::ParseError& e) {
         return usage(e.what());
     }
-    return run_pair(args, options, pose_b);
+    return run_pair(args, options, pose_b, view);
 }
