@@ -3,8 +3,8 @@
 # turned, moved copy of itself (some colliding, some apart), run (a) as one
 # `collide --batch` over 20 lines and (b) as 20 `collide --json` processes,
 # interleaved, REPS times; checks that both give the same pairs, query by
-# query, and writes each run's wall time to RESULTS/batch.csv and the
-# medians to RESULTS/batch.md. build/ must hold collide.
+# query, and writes each run's wall time and the medians to the results folder
+# (by default docs/results/amd-epyc-2c-llvmpipe/batch.{csv,md}). build/ must hold collide.
 #   tools/batch_vs_processes.sh [results-dir] [reps]
 # Needs jq (to compare the pairs).
 set -euo pipefail
