@@ -81,7 +81,7 @@ PositionInput positions_of(py::handle object, const std::string& name)
     PositionInput in;
     if (!packed_rows<float>(a)) {
         a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-        if (!a) throw py::error_already_set();
+        if (!a) throw abcd::InputError(name + " cannot be converted to float32 rows");
         in.bytes_copied = static_cast<std::size_t>(a.nbytes());
     }
     in.keep = a;
@@ -122,7 +122,7 @@ TriangleInput triangles_of(py::handle object, const std::string& name)
     }
     if (!fits_bits) {
         a = py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>::ensure(a);
-        if (!a) throw py::error_already_set();
+        if (!a) throw abcd::InputError(name + " cannot be converted to uint32 rows");
         in.bytes_copied = static_cast<std::size_t>(a.nbytes());
     }
     in.keep = a;
