@@ -66,9 +66,11 @@ if((ABCD_TOP_LEVEL AND NOT ABCD_BUILD_FUZZERS) OR ABCD_BUILD_PYTHON)
   if(Python3_FOUND AND pybind11_FOUND)
     set(ABCD_PYTHON_FOUND ON)
     message(STATUS "Python module: pybind11 ${pybind11_VERSION}, ${Python3_EXECUTABLE} ${Python3_VERSION}")
+  elseif(NOT Python3_FOUND)
+    message(STATUS "Python module: not built: no Python 3 with its headers and NumPy (tried "
+                   "'${Python3_EXECUTABLE}'; Debian: python3-dev python3-numpy)")
   else()
-    message(STATUS "Python module: not built (needs pybind11-dev python3-dev python3-numpy; found Python3 "
-                   "${Python3_FOUND}, pybind11 ${pybind11_FOUND})")
+    message(STATUS "Python module: not built: no pybind11 (Debian: pybind11-dev)")
   endif()
 endif()
 option(ABCD_BUILD_PYTHON "Build the Python module (needs pybind11, Python 3 with NumPy)"
