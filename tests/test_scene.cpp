@@ -69,7 +69,13 @@ glm::dvec3 normal(const Mesh& m, const glm::uvec3& t)
 
 glm::dvec3 moved(const Pose& pose, glm::dvec3 p) { return glm::dvec3(pose * glm::dvec4(p, 1.0)); }
 
-Mesh copy(MeshView v) { return {{v.positions.begin(), v.positions.end()}, {v.triangles.begin(), v.triangles.end()}}; }
+Mesh copy(const MeshArrays& v)
+{
+    Mesh m;
+    for (std::size_t i = 0; i < v.positions.size(); ++i) m.positions.push_back(glm::vec3(v.positions[i]));
+    for (std::size_t i = 0; i < v.triangles.size(); ++i) m.triangles.push_back(v.triangles[i]);
+    return m;
+}
 
 // Scene files written for one test, removed with it.
 struct TempScenes {

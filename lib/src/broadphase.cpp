@@ -29,10 +29,12 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b)
     return both;
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes,
-                                                                       std::size_t most, std::size_t* total)
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(
+    std::span<const Aabb> boxes, std::size_t most, std::size_t* total,
+    const std::function<bool(std::uint32_t, std::uint32_t)>& accept, std::size_t* rejected)
 {
-    std::size_t count = 0;
+    std::size_t count = 0, refused = 0;
+    if (rejected) *rejected = 0;
     std::vector<std::uint32_t> order;
     Aabb centres;
     for (std::uint32_t i = 0; i < boxes.size(); ++i) {
@@ -55,12 +57,19 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span
         const Aabb& box = boxes[i];
         // Boxes that ended before this one starts never meet a later one.
         std::erase_if(active, [&](std::uint32_t j) { return boxes[j].hi[axis] < box.lo[axis]; });
-        for (const std::uint32_t j : active)
-            if (overlap(box, boxes[j]) && count++ < most) pairs.emplace_back(std::min(i, j), std::max(i, j));
+        for (const std::uint32_t j : active) {
+            if (!overlap(box, boxes[j])) continue;
+            if (accept && !accept(std::min(i, j), std::max(i, j))) {
+                ++refused;
+                continue;
+            }
+            if (count++ < most) pairs.emplace_back(std::min(i, j), std::max(i, j));
+        }
         active.push_back(i);
     }
     std::sort(pairs.begin(), pairs.end());
     if (total) *total = count;
+    if (rejected) *rejected = refused;
     return pairs;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <functional>
 #include <optional>
 #include <span>
 #include <utility>
@@ -33,9 +34,10 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b);
 /// sort and sweep along the axis of largest spread (O(n log n + k) for
 /// scenes that are not all stacked along one line). Empty boxes never pair.
 /// Only the first `most` pairs the sweep meets are kept (the same on every
-/// run); `total`, if given, gets the count of all of them.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(std::span<const Aabb> boxes,
-                                                                       std::size_t most = SIZE_MAX,
-                                                                       std::size_t* total = nullptr);
+/// run); `total`, if given, gets the count of all of them. With `accept`,
+/// only the pairs (i < j) it accepts count; `rejected` gets the others'.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(
+    std::span<const Aabb> boxes, std::size_t most = SIZE_MAX, std::size_t* total = nullptr,
+    const std::function<bool(std::uint32_t, std::uint32_t)>& accept = {}, std::size_t* rejected = nullptr);
 
 } // namespace abcd::detail

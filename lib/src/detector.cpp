@@ -70,7 +70,7 @@ Detector::~Detector()
 
 int Detector::samples() const { return impl_->pipeline.samples(); }
 
-Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
+Result Detector::collide(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,
                          const Options& options)
 {
     const auto start = std::chrono::steady_clock::now();
@@ -81,15 +81,18 @@ Result Detector::collide(MeshView a, const Pose& pose_a, MeshView b, const Pose&
     validate(b, "b");
     detail::check_pose(pose_a, "mesh a");
     detail::check_pose(pose_b, "mesh b");
-    const auto world_a = detail::to_world(a, pose_a, "mesh a");
-    const auto world_b = detail::to_world(b, pose_b, "mesh b");
-    const detail::Task task{a, world_a, b, world_b, false};
+    const auto world_a = detail::to_world(a.positions, pose_a, "mesh a");
+    const auto world_b = detail::to_world(b.positions, pose_b, "mesh b");
+    const detail::PackedTriangles triangles_a(a.triangles), triangles_b(b.triangles);
+    const detail::Task task{triangles_a.span(), world_a, triangles_b.span(), world_b, false};
     Result result = std::move(impl_->pipeline.run({&task, 1}, options).results.front());
+    result.stats.bytes_copied = (world_a.size() + world_b.size()) * sizeof(glm::dvec3) +
+                                triangles_a.bytes_copied() + triangles_b.bytes_copied();
     result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;
 }
 
-Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& options)
+Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Options& options)
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::collide_self");
@@ -97,9 +100,11 @@ Result Detector::collide_self(MeshView mesh, const Pose& pose, const Options& op
     options.validate();
     validate(mesh, "mesh");
     detail::check_pose(pose, "mesh");
-    const auto world = detail::to_world(mesh, pose, "mesh");
-    const detail::Task task{mesh, world, mesh, world, true};
+    const auto world = detail::to_world(mesh.positions, pose, "mesh");
+    const detail::PackedTriangles triangles(mesh.triangles);
+    const detail::Task task{triangles.span(), world, triangles.span(), world, true};
     Result result = std::move(impl_->pipeline.run({&task, 1}, options).results.front());
+    result.stats.bytes_copied = world.size() * sizeof(glm::dvec3) + triangles.bytes_copied();
     result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;
 }

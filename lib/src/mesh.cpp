@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "abcd/error.hpp"
@@ -19,7 +20,7 @@ std::string prefix(std::string_view name)
     return s;
 }
 
-std::string coord(float v)
+std::string coord(double v)
 {
     if (std::isnan(v)) return "nan";
     return v > 0 ? "inf" : "-inf";
@@ -27,15 +28,51 @@ std::string coord(float v)
 
 } // namespace
 
-void validate(MeshView mesh, std::string_view name)
+glm::dvec3 PositionArray::operator[](std::size_t i) const
 {
-    if (mesh.triangles.empty()) {
+    const char* at = static_cast<const char*>(data) + i * step();
+    if (type == CoordinateType::Float32) {
+        float xyz[3];
+        std::memcpy(xyz, at, sizeof xyz);  // memcpy: a stride need not keep floats aligned
+        return {xyz[0], xyz[1], xyz[2]};
+    }
+    double xyz[3];
+    std::memcpy(xyz, at, sizeof xyz);
+    return {xyz[0], xyz[1], xyz[2]};
+}
+
+glm::uvec3 TriangleArray::operator[](std::size_t i) const
+{
+    const char* at = static_cast<const char*>(data) + i * step();
+    if (type == IndexType::UInt16) {
+        std::uint16_t abc[3];
+        std::memcpy(abc, at, sizeof abc);
+        return {abc[0], abc[1], abc[2]};
+    }
+    std::uint32_t abc[3];
+    std::memcpy(abc, at, sizeof abc);
+    return {abc[0], abc[1], abc[2]};
+}
+
+std::span<const glm::uvec3> TriangleArray::packed() const
+{
+    if (type != IndexType::UInt32 || step() != sizeof(glm::uvec3) ||
+        reinterpret_cast<std::uintptr_t>(data) % alignof(glm::uvec3) != 0)
+        return {};
+    return {static_cast<const glm::uvec3*>(data), count};
+}
+
+void validate(const MeshArrays& mesh, std::string_view name)
+{
+    if (mesh.triangles.size() == 0) {
         throw InputError(prefix(name) + " has no triangles (" + std::to_string(mesh.positions.size()) +
                     " positions)");
     }
+    if (mesh.positions.data == nullptr || mesh.triangles.data == nullptr)
+        throw InputError(prefix(name) + ": a null array pointer with a non-zero count");
     const std::size_t n = mesh.positions.size();
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        const glm::uvec3& tri = mesh.triangles[t];
+        const glm::uvec3 tri = mesh.triangles[t];
         for (int k = 0; k < 3; ++k) {
             if (std::size_t(tri[k]) >= n) {
                 throw InputError(prefix(name) + ": triangle " + std::to_string(t) + " has index " +
@@ -45,7 +82,7 @@ void validate(MeshView mesh, std::string_view name)
     }
     static constexpr const char* axis[] = {"x", "y", "z"};
     for (std::size_t i = 0; i < n; ++i) {
-        const glm::vec3& p = mesh.positions[i];
+        const glm::dvec3 p = mesh.positions[i];
         for (int k = 0; k < 3; ++k) {
             if (!std::isfinite(p[k])) {
                 throw InputError(prefix(name) + ": position " + std::to_string(i) + " is " +
@@ -54,8 +91,12 @@ void validate(MeshView mesh, std::string_view name)
             }
         }
     }
-    for (const glm::uvec3& tri : mesh.triangles) {
-        if (!detail::zero_area(mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z])) return;
+    const bool floats = mesh.positions.type == CoordinateType::Float32;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3 tri = mesh.triangles[t];
+        const glm::dvec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
+        const bool zero = floats ? detail::zero_area(glm::vec3(a), glm::vec3(b), glm::vec3(c)) : detail::zero_area(a, b, c);
+        if (!zero) return;
     }
     throw InputError(prefix(name) + ": every triangle is degenerate (zero area), all " +
                 std::to_string(mesh.triangles.size()) + " of them");

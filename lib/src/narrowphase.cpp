@@ -1,5 +1,7 @@
 #include "narrowphase.hpp"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 
 #include "tritri.hpp"
@@ -16,11 +18,17 @@ void sort_unique(std::vector<glm::uvec2>& pcs)
 
 std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
                          std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
-                         std::span<const glm::uvec3> triangles_b, Result& result)
+                         std::span<const glm::uvec3> triangles_b, const NarrowOptions& options, Result& result)
 {
     sort_unique(pcs);
 
+    // The plane normal of a triangle that intersects another: it has an area
+    // (zero-area triangles never intersect as surfaces), so the cross
+    // product is not zero.
+    const auto normal = [](const glm::dvec3 (&t)[3]) { return glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0])); };
+    std::size_t tested = 0;
     for (const glm::uvec2& pair : pcs) {
+        ++tested;
         const glm::uvec3& ta = triangles_a[pair.x];
         const glm::uvec3& tb = triangles_b[pair.y];
         const glm::dvec3 p[3] = {positions_a[ta[0]], positions_a[ta[1]], positions_a[ta[2]]};
@@ -29,9 +37,11 @@ std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec
         if (triangles_intersect(p, q, &segment)) {
             result.pairs.push_back({pair.x, pair.y});
             result.segments.push_back(segment);
+            if (options.normals) result.normals.push_back({normal(p), normal(q)});
+            if (options.first_contact) break;
         }
     }
-    return pcs.size();
+    return tested;
 }
 
 } // namespace abcd::detail

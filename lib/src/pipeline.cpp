@@ -33,16 +33,16 @@ double ms_since(Clock::time_point start)
 std::optional<double> median_edge(const Aabb& roi, const Task& task)
 {
     std::vector<double> edges;
-    auto collect = [&](MeshView mesh, std::span<const glm::dvec3> world) {
-        for (const auto& t : mesh.triangles) {
+    auto collect = [&](std::span<const glm::uvec3> triangles, std::span<const glm::dvec3> world) {
+        for (const auto& t : triangles) {
             const glm::dvec3 &p = world[t[0]], &q = world[t[1]], &r = world[t[2]];
             const glm::dvec3 lo = glm::min(p, glm::min(q, r)), hi = glm::max(p, glm::max(q, r));
             if (overlap(roi, {lo, hi}))
                 edges.push_back(std::max({glm::length(q - p), glm::length(r - q), glm::length(p - r)}));
         }
     };
-    collect(task.a, task.world_a);
-    if (!task.self) collect(task.b, task.world_b);
+    collect(task.triangles_a, task.world_a);
+    if (!task.self) collect(task.triangles_b, task.world_b);
     if (edges.empty()) return std::nullopt;
     std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
     const double median = edges[edges.size() / 2];
@@ -97,11 +97,19 @@ void check_pose(const Pose& pose, const std::string& name)
         throw InputError("pose of " + name + " is not affine (projective last row)");
 }
 
-std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose, const std::string& name)
+PackedTriangles::PackedTriangles(const TriangleArray& triangles) : view_(triangles.packed())
 {
-    std::vector<glm::dvec3> world(mesh.positions.size());
+    if (!view_.empty() || triangles.size() == 0) return;
+    copy_.resize(triangles.size());
+    for (std::size_t i = 0; i < copy_.size(); ++i) copy_[i] = triangles[i];
+    view_ = copy_;
+}
+
+std::vector<glm::dvec3> to_world(const PositionArray& positions, const Pose& pose, const std::string& name)
+{
+    std::vector<glm::dvec3> world(positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) {
-        world[i] = glm::dvec3(pose * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+        world[i] = glm::dvec3(pose * glm::dvec4(positions[i], 1.0));
         const glm::dvec3& p = world[i];
         // A finite pose can still overflow a position, and past the range the
         // ROI's extents, squared in the narrow phase, leave doubles.
@@ -181,12 +189,12 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
             const View view = make_view(roi, side, basis);
             // The GPU compares depths in pixels.
             CellJob job{i, view, static_cast<float>(eps / view.pixel),
-                        task.self ? task.a.triangles : std::span<const glm::uvec3>{}, {},
-                        task.a.triangles.size(), task.b.triangles.size()};
-            const std::size_t in_a = append_surface(task.world_a, task.a.triangles, roi, job.view, 0, job.vertices);
+                        task.self ? task.triangles_a : std::span<const glm::uvec3>{}, {},
+                        task.triangles_a.size(), task.triangles_b.size()};
+            const std::size_t in_a = append_surface(task.world_a, task.triangles_a, roi, job.view, 0, job.vertices);
             const std::size_t in_b =
                 task.self ? in_a
-                          : append_surface(task.world_b, task.b.triangles, roi, job.view, kObjectBit, job.vertices);
+                          : append_surface(task.world_b, task.triangles_b, roi, job.view, kObjectBit, job.vertices);
             // No triangle of one mesh reaches into the ROI: nothing can collide.
             if (in_a == 0 || in_b == 0 || (task.self && in_a < 2)) break;
             if (stats.views++ == 0) {
@@ -209,7 +217,8 @@ Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
         Result& result = run.results[i];
         Stats& stats = result.stats;
         const auto narrow_start = Clock::now();
-        stats.pcs_unique = narrow_phase(found[i], task.world_a, task.a.triangles, task.world_b, task.b.triangles, result);
+        stats.pcs_unique = narrow_phase(found[i], task.world_a, task.triangles_a, task.world_b, task.triangles_b,
+                                        {options.first_contact, options.normals}, result);
         stats.collisions = result.pairs.size();
         stats.narrowphase_ms = ms_since(narrow_start);
 

@@ -16,14 +16,27 @@
 
 namespace abcd::detail {
 
-/// One collision query: two meshes with their world-space positions, or
-/// (self) one mesh against itself, given as both.
+/// One collision query: two meshes' triangles with their world-space
+/// positions, or (self) one mesh against itself, given as both.
 struct Task {
-    MeshView a;
+    std::span<const glm::uvec3> triangles_a;
     std::span<const glm::dvec3> world_a;
-    MeshView b;
+    std::span<const glm::uvec3> triangles_b;
     std::span<const glm::dvec3> world_b;
     bool self = false;
+};
+
+/// A mesh's triangles as packed 32-bit indices, the layout the stages read:
+/// the caller's array itself when it is stored so, else one copy.
+class PackedTriangles {
+public:
+    explicit PackedTriangles(const TriangleArray& triangles);
+    std::span<const glm::uvec3> span() const { return view_; }
+    std::size_t bytes_copied() const { return copy_.size() * sizeof(glm::uvec3); }
+
+private:
+    std::vector<glm::uvec3> copy_;
+    std::span<const glm::uvec3> view_;
 };
 
 /// How Options::max_memory_mib is shared out (options.hpp says why).
@@ -48,7 +61,7 @@ std::string number(double x);
 void check_pose(const Pose& pose, const std::string& name);
 /// The mesh's positions posed, in doubles. Throws abcd::Error naming `name`
 /// and the vertex if one lies outside +-kMaxCoordinate.
-std::vector<glm::dvec3> to_world(MeshView mesh, const Pose& pose, const std::string& name);
+std::vector<glm::dvec3> to_world(const PositionArray& positions, const Pose& pose, const std::string& name);
 
 class Pipeline {
 public:

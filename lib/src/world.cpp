@@ -2,6 +2,7 @@
 // overlapping pair and self-colliding object, their cells sharing A-buffers.
 #include "abcd/world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -26,9 +27,20 @@ double ms_since(Clock::time_point start)
 }
 
 struct Object {
-    Mesh mesh;
+    Mesh mesh;          // owned (add, set_positions, set_triangles)
+    MeshArrays view;    // what is read: `mesh`'s arrays, or the caller's (add_view)
+    bool borrowed = false;
     Pose pose{1.0};
     bool self_collision = false;
+    CollisionFilter filter;
+    void* user_data = nullptr;
+
+    void own(Mesh m)
+    {
+        mesh = std::move(m);
+        view = MeshArrays(mesh.view());
+        borrowed = false;
+    }
 };
 
 } // namespace
@@ -38,6 +50,7 @@ struct World::Impl {
     detail::Pipeline pipeline;
     std::map<ObjectId, Object> objects;  // ordered: frames list pairs by id
     ObjectId next = 0;
+    PairFilter pair_filter;
 
     explicit Impl(detail::ContextBinding binding) : context(std::move(binding)) {}
 
@@ -72,8 +85,33 @@ ObjectId World::add(Mesh mesh, const Pose& pose, bool self_collision)
     validate(mesh, "object " + std::to_string(impl_->next));
     detail::check_pose(pose, "object " + std::to_string(impl_->next));
     const ObjectId id = impl_->next++;
-    impl_->objects.emplace(id, Object{std::move(mesh), pose, self_collision});
+    Object& object = impl_->objects[id];
+    object.own(std::move(mesh));
+    object.pose = pose;
+    object.self_collision = self_collision;
     return id;
+}
+
+ObjectId World::add_view(const MeshArrays& mesh, const Pose& pose, bool self_collision)
+{
+    validate(mesh, "object " + std::to_string(impl_->next));
+    detail::check_pose(pose, "object " + std::to_string(impl_->next));
+    const ObjectId id = impl_->next++;
+    Object& object = impl_->objects[id];
+    object.view = mesh;
+    object.borrowed = true;
+    object.pose = pose;
+    object.self_collision = self_collision;
+    return id;
+}
+
+void World::set_view(ObjectId id, const MeshArrays& mesh)
+{
+    Object& object = impl_->find(id);
+    validate(mesh, "object " + std::to_string(id));
+    object.mesh = {};
+    object.view = mesh;
+    object.borrowed = true;
 }
 
 void World::remove(ObjectId id)
@@ -89,25 +127,60 @@ void World::set_pose(ObjectId id, const Pose& pose)
     object.pose = pose;
 }
 
+// The other array as the object reads it now, for set_positions and
+// set_triangles on an object that may be a view.
+namespace {
+std::vector<glm::vec3> positions_of(const Object& object)
+{
+    if (!object.borrowed) return object.mesh.positions;
+    std::vector<glm::vec3> out(object.view.positions.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = glm::vec3(object.view.positions[i]);
+    return out;
+}
+std::vector<glm::uvec3> triangles_of(const Object& object)
+{
+    if (!object.borrowed) return object.mesh.triangles;
+    std::vector<glm::uvec3> out(object.view.triangles.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = object.view.triangles[i];
+    return out;
+}
+} // namespace
+
 void World::set_positions(ObjectId id, std::span<const glm::vec3> positions)
 {
     Object& object = impl_->find(id);
-    Mesh changed{{positions.begin(), positions.end()}, object.mesh.triangles};
+    Mesh changed{{positions.begin(), positions.end()}, triangles_of(object)};
     validate(changed, "object " + std::to_string(id));
-    object.mesh = std::move(changed);
+    object.own(std::move(changed));
 }
 
 void World::set_triangles(ObjectId id, std::span<const glm::uvec3> triangles)
 {
     Object& object = impl_->find(id);
-    Mesh changed{object.mesh.positions, {triangles.begin(), triangles.end()}};
+    Mesh changed{positions_of(object), {triangles.begin(), triangles.end()}};
     validate(changed, "object " + std::to_string(id));
-    object.mesh = std::move(changed);
+    object.own(std::move(changed));
 }
 
 void World::set_self_collision(ObjectId id, bool on) { impl_->find(id).self_collision = on; }
 
-MeshView World::mesh(ObjectId id) const { return impl_->find(id).mesh; }
+void World::set_filter(ObjectId id, const CollisionFilter& filter) { impl_->find(id).filter = filter; }
+CollisionFilter World::filter(ObjectId id) const { return impl_->find(id).filter; }
+void World::set_pair_filter(PairFilter filter) { impl_->pair_filter = std::move(filter); }
+void World::set_user_data(ObjectId id, void* data) { impl_->find(id).user_data = data; }
+void* World::user_data(ObjectId id) const { return impl_->find(id).user_data; }
+
+MeshArrays World::mesh(ObjectId id) const { return impl_->find(id).view; }
+
+const ObjectResult* Frame::find(ObjectId a, ObjectId b) const
+{
+    if (a > b) std::swap(a, b);
+    const auto it = std::lower_bound(collisions.begin(), collisions.end(), std::pair(a, b),
+                                     [](const ObjectResult& r, const std::pair<ObjectId, ObjectId>& key) {
+                                         return std::pair(r.a, r.b) < key;
+                                     });
+    return it != collisions.end() && it->a == a && it->b == b ? &*it : nullptr;
+}
 
 std::size_t World::size() const { return impl_->objects.size(); }
 
@@ -118,22 +191,41 @@ Frame World::collide(const Options& options)
     const detail::GlStateGuard gl_state;
     options.validate();
     // World positions once per object and frame, shared by all its queries.
+    // Triangles packed once per object and frame too (a copy only for a
+    // view of another layout). A view may have changed in place since the
+    // last frame: it is validated again.
     std::vector<ObjectId> ids;
+    std::vector<const Object*> objects;
     std::vector<std::vector<glm::dvec3>> world;
+    std::vector<detail::PackedTriangles> triangles;
     std::vector<detail::Aabb> boxes;
+    std::uint64_t bytes_copied = 0;
     for (const auto& [id, object] : impl_->objects) {
+        const std::string name = "object " + std::to_string(id);
+        if (object.borrowed) validate(object.view, name);
         ids.push_back(id);
-        world.push_back(detail::to_world(object.mesh, object.pose, "object " + std::to_string(id)));
+        objects.push_back(&object);
+        world.push_back(detail::to_world(object.view.positions, object.pose, name));
+        triangles.emplace_back(object.view.triangles);
         boxes.push_back(detail::bounds(world.back()));
+        bytes_copied += world.back().size() * sizeof(glm::dvec3) + triangles.back().bytes_copied();
     }
     // Options::max_queries: self-collisions first, then the pairs.
     const auto limit = static_cast<std::size_t>(options.max_queries);
     std::size_t selves = 0;
     for (const auto& entry : impl_->objects) selves += entry.second.self_collision ? 1 : 0;
-    std::size_t box_pairs = 0;
-    const auto overlapping = detail::overlapping_pairs(boxes, limit - std::min(selves, limit), &box_pairs);
+    // Filters before the bound on queries, so that it counts real queries.
+    const auto meet = [&](std::uint32_t i, std::uint32_t j) {
+        const CollisionFilter &f = objects[i]->filter, &g = objects[j]->filter;
+        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0) return false;
+        return !impl_->pair_filter || impl_->pair_filter(ids[i], ids[j]);
+    };
+    std::size_t box_pairs = 0, filtered = 0;
+    const auto overlapping =
+        detail::overlapping_pairs(boxes, limit - std::min(selves, limit), &box_pairs, meet, &filtered);
     Frame frame;
     frame.box_pairs = box_pairs;
+    frame.filtered_pairs = filtered;
     std::size_t self_queries = 0;
 
     // Self-collision of object i sorts before its pairs (i, j > i).
@@ -141,14 +233,13 @@ Frame World::collide(const Options& options)
     std::vector<std::pair<ObjectId, ObjectId>> owners;
     std::size_t next_pair = 0;
     for (std::uint32_t i = 0; i < ids.size(); ++i) {
-        const Object& a = impl_->objects.at(ids[i]);
-        if (a.self_collision && self_queries++ < limit) {
-            tasks.push_back({a.mesh, world[i], a.mesh, world[i], true});
+        if (objects[i]->self_collision && self_queries++ < limit) {
+            tasks.push_back({triangles[i].span(), world[i], triangles[i].span(), world[i], true});
             owners.emplace_back(ids[i], ids[i]);
         }
         for (; next_pair < overlapping.size() && overlapping[next_pair].first == i; ++next_pair) {
             const std::uint32_t j = overlapping[next_pair].second;
-            tasks.push_back({a.mesh, world[i], impl_->objects.at(ids[j]).mesh, world[j], false});
+            tasks.push_back({triangles[i].span(), world[i], triangles[j].span(), world[j], false});
             owners.emplace_back(ids[i], ids[j]);
         }
     }
@@ -159,6 +250,7 @@ Frame World::collide(const Options& options)
         if (!run.results[t].pairs.empty())
             frame.collisions.push_back({owners[t].first, owners[t].second, std::move(run.results[t])});
     frame.stats = run.totals;
+    frame.stats.bytes_copied = bytes_copied;
     frame.stats.queries_skipped = selves + box_pairs - tasks.size();
     if (frame.stats.queries_skipped > 0)
         log(LogLevel::Warning, std::to_string(frame.stats.queries_skipped) + " of " +

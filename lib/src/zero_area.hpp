@@ -32,4 +32,14 @@ inline bool zero_area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c
            diff_of_products(ux, vy, uy, vx) == 0.0;
 }
 
+// Doubles (MeshArrays of Float64): the same test; the edge differences can
+// round, so a triangle this calls non-degenerate may still be a sliver,
+// which is all validate() asks (one triangle that can hold a surface).
+inline bool zero_area(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
+{
+    const glm::dvec3 u = b - a, v = c - a;
+    return diff_of_products(u.y, v.z, u.z, v.y) == 0.0 && diff_of_products(u.z, v.x, u.x, v.z) == 0.0 &&
+           diff_of_products(u.x, v.y, u.y, v.x) == 0.0;
+}
+
 } // namespace abcd::detail

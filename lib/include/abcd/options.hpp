@@ -177,6 +177,19 @@ struct ABCD_API Options {
     /// at 128: docs/accuracy.md; on the scenes: docs/bench.md.)
     int views = 1;
 
+    /// Early exit, for "do these two touch at all?": the narrow phase stops
+    /// at the first intersecting pair (the lowest (a, b) of the PCSs found),
+    /// so Result::pairs holds at most one pair a query (in a World, one per
+    /// object pair). The GPU stages run in full (they see every cell at
+    /// once); what it saves is the narrow phase's remaining tests, measured
+    /// in docs/queries.md. Off by default.
+    bool first_contact = false;
+
+    /// Result::normals: each pair's two triangle normals in world
+    /// coordinates, beside its segment. Off by default (most callers want
+    /// pairs only).
+    bool normals = false;
+
     /// Throws abcd::Error naming the first option out of range.
     void validate() const;
 };

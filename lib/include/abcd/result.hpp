@@ -24,6 +24,14 @@ struct Segment {
     glm::dvec3 b{0.0};
 };
 
+/// The planes of two intersecting triangles: each one's unit normal, in
+/// world coordinates, oriented by its corner order (counter-clockwise seen
+/// from the side it points to).
+struct ContactNormals {
+    glm::dvec3 a{0.0};
+    glm::dvec3 b{0.0};
+};
+
 struct Stats {
     // Sizes: every buffer that could fill up says how full it was.
     // With several views, sizes and times add up over them and width,
@@ -46,11 +54,12 @@ struct Stats {
     std::uint64_t pcs = 0;            ///< PCSs from the GPU, duplicates included
     std::uint64_t pcs_dropped = 0;    ///< PCSs lost at the PCS buffer's memory bound (compute reduction: a lower bound)
     std::uint64_t queries_skipped = 0; ///< World: overlapping object pairs not queried (Options::max_queries)
-    std::uint64_t pcs_unique = 0;     ///< distinct triangle pairs tested exactly
+    std::uint64_t pcs_unique = 0;     ///< distinct triangle pairs tested exactly (first_contact: up to the first hit)
     std::uint64_t collisions = 0;     ///< pairs that intersect
     int feedback_regrows = 0;         ///< reductions run again with a larger buffer
     double eps = 0.0;                 ///< depth threshold used, world units
     double pixel_size = 0.0;          ///< world units per pixel (first view)
+    std::uint64_t bytes_copied = 0;   ///< bytes made from the caller's meshes: posed positions in doubles, repacked indices
 
     // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
     double broadphase_ms = 0.0;       ///< AABBs, ROI and the selection of triangles in it (CPU)
@@ -72,6 +81,7 @@ struct Stats {
 struct Result {
     std::vector<TrianglePair> pairs;  ///< sorted, distinct, every one intersecting
     std::vector<Segment> segments;    ///< segments[k] belongs to pairs[k]
+    std::vector<ContactNormals> normals;  ///< normals[k] belongs to pairs[k]; empty unless Options::normals
     Stats stats;
 };
 

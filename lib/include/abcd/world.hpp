@@ -3,6 +3,7 @@
 #include "abcd/export.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -22,18 +23,37 @@ struct ObjectResult {
 
 /// What one frame found: one entry per colliding object pair and per
 /// self-colliding object, sorted by (a, b).
-struct Frame {
+struct ABCD_API Frame {
     std::vector<ObjectResult> collisions;
-    std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap (all queried unless Stats::queries_skipped)
+    std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap and whose filters let them meet (all queried unless Stats::queries_skipped)
+    std::size_t filtered_pairs = 0;  ///< object pairs whose boxes overlap but a filter kept apart
     double broadphase_ms = 0.0;    ///< world boxes and sort and sweep over them
     double total_ms = 0.0;
     /// The whole frame's work: sizes and times added up over every query
     /// (colliding or not); total_ms includes the world broad phase.
     Stats stats;
+
+    /// The result of objects a and b (in either order; a == b for a
+    /// self-collision), or nullptr where they do not collide this frame.
+    /// A binary search: collisions are sorted.
+    const ObjectResult* find(ObjectId a, ObjectId b) const;
 };
 
-/// Objects for simulation code. Meshes are copied in; nothing is
-/// precomputed, so a new pose, new vertex positions (deformation) or new
+/// Which objects may meet, as in Bullet's and FCL's broad phases: objects i
+/// and j are queried only where (group_i & mask_j) != 0 and
+/// (group_j & mask_i) != 0. By default everything meets everything.
+struct CollisionFilter {
+    std::uint32_t group = 1;
+    std::uint32_t mask = ~std::uint32_t(0);
+};
+
+/// A further say per object pair (a < b) whose boxes overlap and whose
+/// filters meet: false skips it (bodies joined by a hinge, a hand and what it
+/// holds). Called during World::collide on its thread, in no given order.
+using PairFilter = std::function<bool(ObjectId a, ObjectId b)>;
+
+/// Objects for simulation code. Meshes are moved or copied in (add), or
+/// read in place from caller memory (add_view); nothing is precomputed, so a new pose, new vertex positions (deformation) or new
 /// triangles (fracture) take effect at the next collide() with no rebuild.
 /// Every object pair whose world boxes overlap, and every self-colliding
 /// object, is queried with the same options; their cells share A-buffers
@@ -50,17 +70,36 @@ public:
     /// Adds an object; throws abcd::Error for an invalid mesh or pose (as
     /// set_pose, set_positions and set_triangles do, leaving it unchanged).
     ObjectId add(Mesh mesh, const Pose& pose = Pose(1.0), bool self_collision = false);
+    /// Adds an object whose mesh stays in caller memory, in any layout
+    /// MeshArrays describes: nothing is copied in. The arrays are read at
+    /// every collide() (so deformation in place needs no call, and is
+    /// validated there), until remove() or set_view(); the caller keeps them
+    /// alive and as large as the view says until then.
+    ObjectId add_view(const MeshArrays& mesh, const Pose& pose = Pose(1.0), bool self_collision = false);
+    /// Points an object at other caller arrays (a reallocated buffer, a
+    /// fracture), or an owned object at caller memory.
+    void set_view(ObjectId id, const MeshArrays& mesh);
     /// Removes it; its id is not reused. Throws abcd::Error for an unknown id.
     void remove(ObjectId id);
     void set_pose(ObjectId id, const Pose& pose);
-    /// Deformation: new positions (any count, as long as the triangles index them).
+    /// Deformation: new positions (any count, as long as the triangles index
+    /// them), copied in; a view object becomes an owned one.
     void set_positions(ObjectId id, std::span<const glm::vec3> positions);
     /// Topology change (fracture, tearing): new triangles over the current positions.
     void set_triangles(ObjectId id, std::span<const glm::uvec3> triangles);
     void set_self_collision(ObjectId id, bool on);
+    void set_filter(ObjectId id, const CollisionFilter& filter);
+    CollisionFilter filter(ObjectId id) const;
+    /// One filter for the whole world; an empty function removes it.
+    void set_pair_filter(PairFilter filter);
+    /// The caller's own pointer for the object (its body, its entity): kept
+    /// and handed back as it is, never dereferenced. nullptr by default.
+    void set_user_data(ObjectId id, void* data);
+    void* user_data(ObjectId id) const;
 
-    /// The mesh as the world holds it (valid until the object changes).
-    MeshView mesh(ObjectId id) const;
+    /// The mesh as the world reads it: its own arrays (valid until the
+    /// object changes) or the caller's (add_view).
+    MeshArrays mesh(ObjectId id) const;
     std::size_t size() const;
 
     /// One frame: the broad phase over all objects, then a query per
