@@ -299,6 +299,28 @@ TEST_CASE("collide --json records what produced it: version, mode, options, inpu
     CHECK(j.at("self") == false);
 }
 
+TEST_CASE("collide --first-contact gives the first pair only, --normals each pair's planes", "[cli]")
+{
+    const std::string args = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --json";
+    const auto full = nlohmann::json::parse(collide(args).out);
+    const auto first = nlohmann::json::parse(collide(args + " --first-contact").out);
+    REQUIRE(full.at("pairs").size() > 1);
+    REQUIRE(first.at("pairs").size() == 1);
+    CHECK(first.at("pairs")[0] == full.at("pairs")[0]);
+    CHECK(first.at("options").at("first_contact") == true);
+    CHECK_FALSE(full.contains("normals"));
+    const auto normals = nlohmann::json::parse(collide(args + " --normals").out);
+    CHECK(normals.at("pairs") == full.at("pairs"));
+    REQUIRE(normals.at("normals").size() == full.at("pairs").size());
+    for (const auto& n : normals.at("normals")) {
+        REQUIRE(n.size() == 2);
+        for (const auto& v : n) {
+            const double x = v[0], y = v[1], z = v[2];
+            CHECK(std::sqrt(x * x + y * y + z * z) == Approx(1.0));
+        }
+    }
+}
+
 TEST_CASE("collide: warns when a mesh loads with degenerate triangles (far from the origin)", "[cli]")
 {
     // The bunny (10 units across) 1e7 units away: float steps there are 1, longer than most of its edges.

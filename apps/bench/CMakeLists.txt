@@ -26,3 +26,9 @@ target_link_libraries(abcd-bench PRIVATE abcd-bench-peers CLI11::CLI11 nlohmann_
 target_compile_definitions(abcd-bench PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(abcd-bench PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 install(TARGETS abcd-bench)
+
+# Options::first_contact against the full query (docs/queries.md).
+add_executable(abcd-early-exit early_exit.cpp)
+target_link_libraries(abcd-early-exit PRIVATE abcd::abcd CLI11::CLI11)
+target_compile_definitions(abcd-early-exit PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(abcd-early-exit PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -126,6 +126,10 @@ abcd::Options options_of(const json& value, abcd::Options o)
     std::vector<std::string> known;
     for (const auto& item : written.items()) known.push_back(item.key());
     only_known(value, known, " in options");
+    const auto flag = [](const json& v, const std::string& key) {
+        if (!v.is_boolean()) throw abcd::InputError(key + " must be true or false, not " + v.dump());
+        return v.get<bool>();
+    };
     const auto optional = [](const json& v, const std::string& key) {
         return v.is_null() ? std::optional<double>() : std::optional<double>(finite(v, key));
     };
@@ -139,10 +143,10 @@ abcd::Options options_of(const json& value, abcd::Options o)
         else if (key == "edge_pixels") o.edge_pixels = finite(v, key);
         else if (key == "pixel_budget") o.pixel_budget = whole(v, key);
         else if (key == "eps") o.eps = optional(v, key);
-        else if (key == "slope_aware") {
-            if (!v.is_boolean()) throw abcd::InputError("slope_aware must be true or false, not " + v.dump());
-            o.slope_aware = v.get<bool>();
-        } else if (key == "max_passes") o.max_passes = whole(v, key);
+        else if (key == "slope_aware") o.slope_aware = flag(v, key);
+        else if (key == "first_contact") o.first_contact = flag(v, key);
+        else if (key == "normals") o.normals = flag(v, key);
+        else if (key == "max_passes") o.max_passes = whole(v, key);
         else if (key == "max_memory_mib") o.max_memory_mib = whole(v, key);
         else if (key == "max_queries") o.max_queries = whole(v, key);
         else if (key == "abuffer")

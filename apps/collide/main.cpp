@@ -103,6 +103,9 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_option("--batch", args.batch,
                    "a file of queries, a JSON line each (docs/batch.md; - reads stdin), run in one context: one "
                    "JSON line a query; the options given here are each line's defaults");
+    app.add_flag("--first-contact", options.first_contact,
+                 "stop at the first colliding pair (\"do they touch at all?\"): at most one pair a query");
+    app.add_flag("--normals", options.normals, "with --json: each pair's two triangle normals (world coordinates)");
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");

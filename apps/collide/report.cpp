@@ -30,6 +30,7 @@ nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
         {"feedback_regrows", s.feedback_regrows}, {"eps", s.eps}, {"pixel_size", s.pixel_size},
         {"broadphase_ms", s.broadphase_ms}, {"gpu_surface_ms", s.gpu_surface_ms}, {"gpu_pcs_ms", s.gpu_pcs_ms},
         {"gpu_wall_ms", s.gpu_wall_ms}, {"narrowphase_ms", s.narrowphase_ms}, {"total_ms", s.total_ms},
+        {"bytes_copied", s.bytes_copied},
     };
 }
 
@@ -42,6 +43,7 @@ nlohmann::json options_json(const abcd::Options& o)
         {"eps", optional(o.eps)}, {"slope_aware", o.slope_aware}, {"max_passes", o.max_passes},
         {"max_memory_mib", o.max_memory_mib}, {"max_queries", o.max_queries}, {"abuffer", abuffer_name(o.abuffer)},
         {"reduction", reduction_name(o.reduction)}, {"axis", axis_name(o.axis)}, {"views", o.views},
+        {"first_contact", o.first_contact}, {"normals", o.normals},
     };
 }
 
@@ -83,6 +85,10 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
         const auto& s = result.segments[k];
         out["pairs"].push_back({result.pairs[k].a, result.pairs[k].b});
         out["segments"].push_back({{s.a.x, s.a.y, s.a.z}, {s.b.x, s.b.y, s.b.z}});
+    }
+    if (options.normals) {
+        out["normals"] = nlohmann::json::array();  // normals[k]: pairs[k]'s two planes
+        for (const auto& n : result.normals) out["normals"].push_back({{n.a.x, n.a.y, n.a.z}, {n.b.x, n.b.y, n.b.z}});
     }
     out["stats"] = stats_json(result.stats, options);
     out["stats"]["renderer"] = context.renderer();

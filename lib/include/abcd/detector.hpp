@@ -38,15 +38,11 @@ public:
     /// `pose_b`. Throws abcd::Error for an invalid mesh or option (nothing is
     /// computed then). Pairs in the result intersect exactly; pairs may be
     /// missed where the A-buffer does not see them (resolution, view axis).
-    /// Meshes in caller memory of any layout (floats or doubles, 16- or
-    /// 32-bit indices, strides): read in place (MeshArrays says what is copied).
+    /// The meshes are a Mesh, a MeshView or caller memory of any layout
+    /// (MeshArrays: floats or doubles, 16- or 32-bit indices, strides),
+    /// read in place; MeshArrays says what a query copies.
     Result collide(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,
                    const Options& options = {});
-    /// Packed floats and 32-bit indices (a Mesh, or spans of glm vectors).
-    Result collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b, const Options& options = {})
-    {
-        return collide(MeshArrays(a), pose_a, MeshArrays(b), pose_b, options);
-    }
 
     /// Self-collision: the intersecting pairs (a < b) of triangles of `mesh`
     /// that share no vertex index. Triangles that share a vertex (or an edge)
@@ -54,10 +50,6 @@ public:
     /// must: weld the mesh (load_mesh does) so that neighbours share indices.
     /// The ROI is the mesh's whole box; the same options and stats apply.
     Result collide_self(const MeshArrays& mesh, const Pose& pose, const Options& options = {});
-    Result collide_self(MeshView mesh, const Pose& pose, const Options& options = {})
-    {
-        return collide_self(MeshArrays(mesh), pose, options);
-    }
 
     /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
     int samples() const;

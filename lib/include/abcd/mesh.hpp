@@ -87,6 +87,15 @@ struct TriangleArray {
     std::span<const glm::uvec3> packed() const;
 };
 
+/// A triangle mesh that owns its arrays (what `load_mesh` returns).
+struct Mesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::uvec3> triangles;
+
+    MeshView view() const { return {positions, triangles}; }
+    operator MeshView() const { return view(); }
+};
+
 /// A triangle mesh in caller memory, of any layout that PositionArray and
 /// TriangleArray describe. A query reads it in place: its one copy is the
 /// posed positions in doubles that every query computes; indices other than
@@ -98,15 +107,7 @@ struct MeshArrays {
     MeshArrays() = default;
     MeshArrays(PositionArray p, TriangleArray t) : positions(p), triangles(t) {}
     MeshArrays(MeshView view) : positions(view.positions), triangles(view.triangles) {}
-};
-
-/// A triangle mesh that owns its arrays (what `load_mesh` returns).
-struct Mesh {
-    std::vector<glm::vec3> positions;
-    std::vector<glm::uvec3> triangles;
-
-    MeshView view() const { return {positions, triangles}; }
-    operator MeshView() const { return view(); }
+    MeshArrays(const Mesh& mesh) : MeshArrays(mesh.view()) {}
 };
 
 /// Checks what the pipeline relies on and throws abcd::Error naming `name`
@@ -115,7 +116,6 @@ struct Mesh {
 /// triangle of non-zero area. Degenerate triangles among good ones are kept
 /// (they keep their index and simply never collide as a surface).
 ABCD_API void validate(const MeshArrays& mesh, std::string_view name);
-inline void validate(MeshView mesh, std::string_view name) { validate(MeshArrays(mesh), name); }
 
 /// What `load_mesh` had to change or leave out; nothing is dropped silently.
 struct LoadReport {
