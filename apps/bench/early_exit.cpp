@@ -59,7 +59,8 @@ int main(int argc, char** argv)
         std::printf("%-14s %-14s %7s %10s %10s %7s\n", "scene", "mode", "frames", "full ms", "first ms", "ratio");
         for (const auto& file : files) {
             for (const abcd::Mode mode : {abcd::Mode::Fast, abcd::Mode::Conservative}) {
-                abcd::Scene scene = abcd::Scene::load(file);
+                // A scene follows one world: one each.
+                abcd::Scene scene = abcd::Scene::load(file), scene_first = abcd::Scene::load(file);
                 abcd::World full_world(context), first_world(context);
                 abcd::Options full;
                 full.mode = mode;
@@ -71,7 +72,7 @@ int main(int argc, char** argv)
                 std::vector<double> full_ms, first_ms, ratios;
                 for (int f = 0; f < count; ++f) {
                     scene.apply(f, full_world);
-                    scene.apply(f, first_world);
+                    scene_first.apply(f, first_world);
                     abcd::Frame a = full_world.collide(full), b = first_world.collide(first);  // warm-up
                     if (a.collisions.empty()) continue;
                     // The same object pairs, each with the full query's first pair.
