@@ -16,39 +16,17 @@
 #include <nlohmann/json.hpp>
 
 #include "abcd/mesh.hpp"
+#include "collide_run.hpp"
 #include "shapes.hpp"
 
 namespace {
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
+using abcd::test::Run;
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-// As test_collide_cli.cpp's, with a file for standard input.
+// Standard input (for --batch -) before the environment here.
 Run collide(const std::string& arguments, const std::string& input = "/dev/null", const std::string& environment = "")
 {
-    // ctest runs test cases in parallel processes: each gets its own files.
-    static int runs = 0;
-    const std::string stem = "abcd-batch-test-" + std::to_string(getpid()) + "-" + std::to_string(runs++);
-    const std::string out = stem + ".out", err = stem + ".err";
-    const std::string command = environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " <" + input;
-    const int raw = std::system(command.c_str());
-    Run run;
-    run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    run.out = slurp(out);
-    run.err = slurp(err);
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return run;
+    return abcd::test::collide(arguments, environment, input);
 }
 
 std::vector<nlohmann::json> json_lines(const std::string& text)

@@ -18,41 +18,14 @@
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/version.hpp"
+#include "collide_run.hpp"
 #include "gl_fixture.hpp"
 #include "shapes.hpp"
 
 namespace {
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-Run collide(const std::string& arguments, const std::string& environment = "")
-{
-    // ctest runs test cases in parallel processes: each gets its own files.
-    static int runs = 0;
-    const std::string stem = "abcd-cli-test-" + std::to_string(getpid()) + "-" + std::to_string(runs++);
-    const std::string out = stem + ".out", err = stem + ".err";
-    const std::string command =
-        environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
-    const int raw = std::system(command.c_str());
-    Run run;
-    run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    run.out = slurp(out);
-    run.err = slurp(err);
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return run;
-}
+using abcd::test::collide;
+using abcd::test::Run;
 
 const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
 

@@ -21,48 +21,17 @@
 #include <assimp/scene.h>
 #include <nlohmann/json.hpp>
 
+#include "collide_run.hpp"
 #include "palette.hpp"
 
 namespace {
 
 namespace palette = collide::palette;
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
+using abcd::test::Run;
+using abcd::test::scratch;
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-// Each run and each file its own name: ctest runs cases in parallel processes.
-std::string scratch(const std::string& suffix)
-{
-    static int files = 0;
-    return (std::filesystem::temp_directory_path() /
-            ("abcd-picture-test-" + std::to_string(getpid()) + "-" + std::to_string(files++) + suffix))
-        .string();
-}
-
-Run run_collide(const std::string& arguments)
-{
-    const std::string out = scratch(".out"), err = scratch(".err");
-    const std::string command =
-        std::string(ABCD_COLLIDE_EXE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
-    const int raw = std::system(command.c_str());
-    Run run;
-    run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    run.out = slurp(out);
-    run.err = slurp(err);
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return run;
-}
+Run run_collide(const std::string& arguments) { return abcd::test::collide(arguments); }
 
 const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
 const std::string quick_start = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1";
