@@ -18,41 +18,14 @@
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/version.hpp"
+#include "collide_run.hpp"
 #include "gl_fixture.hpp"
 #include "shapes.hpp"
 
 namespace {
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-Run collide(const std::string& arguments, const std::string& environment = "")
-{
-    // ctest runs test cases in parallel processes: each gets its own files.
-    static int runs = 0;
-    const std::string stem = "abcd-cli-test-" + std::to_string(getpid()) + "-" + std::to_string(runs++);
-    const std::string out = stem + ".out", err = stem + ".err";
-    const std::string command =
-        environment + " " + ABCD_COLLIDE_EXE + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
-    const int raw = std::system(command.c_str());
-    Run run;
-    run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    run.out = slurp(out);
-    run.err = slurp(err);
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return run;
-}
+using abcd::test::collide;
+using abcd::test::Run;
 
 const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
 
@@ -297,6 +270,28 @@ TEST_CASE("collide --json records what produced it: version, mode, options, inpu
     CHECK(j.at("pose_b").size() == 16);
     CHECK(j.at("pose_b")[3] == 0.4);  // row-major: row 0, column 3
     CHECK(j.at("self") == false);
+}
+
+TEST_CASE("collide --first-contact gives the first pair only, --normals each pair's planes", "[cli]")
+{
+    const std::string args = bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1 --json";
+    const auto full = nlohmann::json::parse(collide(args).out);
+    const auto first = nlohmann::json::parse(collide(args + " --first-contact").out);
+    REQUIRE(full.at("pairs").size() > 1);
+    REQUIRE(first.at("pairs").size() == 1);
+    CHECK(first.at("pairs")[0] == full.at("pairs")[0]);
+    CHECK(first.at("options").at("first_contact") == true);
+    CHECK_FALSE(full.contains("normals"));
+    const auto normals = nlohmann::json::parse(collide(args + " --normals").out);
+    CHECK(normals.at("pairs") == full.at("pairs"));
+    REQUIRE(normals.at("normals").size() == full.at("pairs").size());
+    for (const auto& n : normals.at("normals")) {
+        REQUIRE(n.size() == 2);
+        for (const auto& v : n) {
+            const double x = v[0], y = v[1], z = v[2];
+            CHECK(std::sqrt(x * x + y * y + z * z) == Approx(1.0));
+        }
+    }
 }
 
 TEST_CASE("collide: warns when a mesh loads with degenerate triangles (far from the origin)", "[cli]")

@@ -38,7 +38,10 @@ public:
     /// `pose_b`. Throws abcd::Error for an invalid mesh or option (nothing is
     /// computed then). Pairs in the result intersect exactly; pairs may be
     /// missed where the A-buffer does not see them (resolution, view axis).
-    Result collide(MeshView a, const Pose& pose_a, MeshView b, const Pose& pose_b,
+    /// The meshes are a Mesh, a MeshView or caller memory of any layout
+    /// (MeshArrays: floats or doubles, 16- or 32-bit indices, strides),
+    /// read in place; MeshArrays says what a query copies.
+    Result collide(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,
                    const Options& options = {});
 
     /// Self-collision: the intersecting pairs (a < b) of triangles of `mesh`
@@ -46,7 +49,7 @@ public:
     /// touch by construction and are left out, as every self-collision method
     /// must: weld the mesh (load_mesh does) so that neighbours share indices.
     /// The ROI is the mesh's whole box; the same options and stats apply.
-    Result collide_self(MeshView mesh, const Pose& pose, const Options& options = {});
+    Result collide_self(const MeshArrays& mesh, const Pose& pose, const Options& options = {});
 
     /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
     int samples() const;
