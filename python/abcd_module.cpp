@@ -36,8 +36,6 @@ namespace {
 
 // --- meshes from NumPy arrays ------------------------------------------------
 
-bool aligned(const void* p, std::size_t alignment) { return reinterpret_cast<std::uintptr_t>(p) % alignment == 0; }
-
 std::string shape_of(const py::array& a)
 {
     std::string out = "(";
@@ -46,9 +44,11 @@ std::string shape_of(const py::array& a)
 }
 
 // An (n, 3) array of `what` (vertices or triangles), else abcd.InputError.
-py::array rows_of_three(py::handle object, const std::string& name, const char* what)
+// `made`: the bytes of the array NumPy made where `object` was not one (a list).
+py::array rows_of_three(py::handle object, const std::string& name, const char* what, std::size_t& made)
 {
     py::array a = py::array::ensure(object);
+    made = a && !py::isinstance<py::array>(object) ? static_cast<std::size_t>(a.nbytes()) : 0;
     if (!a) throw abcd::InputError(name + " must be an array of " + what + ", shape (n, 3)");
     if (a.ndim() != 2 || a.shape(1) != 3)
         throw abcd::InputError(name + " must have shape (n, 3) (one row of three per " +
@@ -56,84 +56,108 @@ py::array rows_of_three(py::handle object, const std::string& name, const char* 
     return a;
 }
 
-// True where `a` is C-contiguous rows of three `T`, aligned for T.
+// The byte stride between rows where `a` holds rows of three consecutive
+// `T` (the column stride T's size, rows forward and not overlapping, native
+// byte order): what PositionArray and TriangleArray read in place, with any
+// row stride (a column slice of a wider array, an interleaved buffer).
+// 0 where the layout does not fit.
 template <typename T>
-bool packed_rows(const py::array& a)
+std::size_t row_stride(const py::array& a)
 {
-    return a.dtype().is(py::dtype::of<T>()) && (a.flags() & py::array::c_style) != 0 &&
-           aligned(a.data(), alignof(T));
+    if (!a.dtype().is(py::dtype::of<T>())) return 0;
+    if (a.shape(0) == 0) return 3 * sizeof(T);
+    if (a.strides(1) != static_cast<py::ssize_t>(sizeof(T))) return 0;
+    // One row: any stride reads it. Otherwise forward, and at least a row
+    // apart: stride 0 would mean "packed" to the library, and a broadcast
+    // (stride 0) or reversed array is not a plain table of rows.
+    if (a.shape(0) == 1) return 3 * sizeof(T);
+    if (a.strides(0) < static_cast<py::ssize_t>(3 * sizeof(T))) return 0;
+    return static_cast<std::size_t>(a.strides(0));
 }
 
-// Vertex positions: float32 C-contiguous rows are read in place; other
-// real arrays (float64, integers, strided views) are converted to float32.
+// Vertex positions: float32 or float64 rows are read in place (any row
+// stride); other real arrays (integers, float16, a byte-swapped or reversed
+// array, lists) are converted once, to float64.
 struct PositionInput {
-    py::array keep;  // the array the span points into, referenced until the query returns
-    std::span<const glm::vec3> span;
+    py::array keep;  // the array `array` points into, referenced until the query returns
+    abcd::PositionArray array;
     std::size_t bytes_copied = 0;
 };
 
 PositionInput positions_of(py::handle object, const std::string& name)
 {
-    py::array a = rows_of_three(object, name, "vertices");
+    PositionInput in;
+    py::array a = rows_of_three(object, name, "vertices", in.bytes_copied);
     const char kind = a.dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u')
         throw abcd::InputError(name + " must hold real numbers, got dtype " + py::str(a.dtype()).cast<std::string>());
-    PositionInput in;
-    if (!packed_rows<float>(a)) {
-        a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-        if (!a) throw abcd::InputError(name + " cannot be converted to float32 rows");
-        in.bytes_copied = static_cast<std::size_t>(a.nbytes());
+    const auto n = static_cast<std::size_t>(a.shape(0));
+    if (const std::size_t stride = row_stride<float>(a)) {
+        in.array = abcd::PositionArray(static_cast<const float*>(a.data()), n, stride);
+    } else if (const std::size_t stride64 = row_stride<double>(a)) {
+        in.array = abcd::PositionArray(static_cast<const double*>(a.data()), n, stride64);
+    } else {
+        a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+        if (!a) throw abcd::InputError(name + " cannot be converted to float64 rows");
+        in.bytes_copied += static_cast<std::size_t>(a.nbytes());
+        in.array = abcd::PositionArray(static_cast<const double*>(a.data()), n);
     }
     in.keep = a;
-    in.span = {static_cast<const glm::vec3*>(a.data()), static_cast<std::size_t>(a.shape(0))};
     return in;
 }
 
-// Triangle indices: uint32 C-contiguous rows are read in place, and so are
-// int32 ones whose values are all non-negative (the same bits); others are
-// converted after a check that every index fits, so that a negative or huge
-// index is refused as itself instead of wrapping to another vertex.
+// Triangle indices: uint32 and uint16 rows are read in place (any row
+// stride), and so are int32 and int16 ones whose values are all
+// non-negative (the same bits); others are converted to uint32 after a check
+// that every index fits, so that a negative or huge index is refused as
+// itself instead of wrapping to another vertex.
 struct TriangleInput {
     py::array keep;
-    std::span<const glm::uvec3> span;
+    abcd::TriangleArray array;
     std::size_t bytes_copied = 0;
 };
 
 TriangleInput triangles_of(py::handle object, const std::string& name)
 {
-    py::array a = rows_of_three(object, name, "triangles");
+    TriangleInput in;
+    py::array a = rows_of_three(object, name, "triangles", in.bytes_copied);
     const char kind = a.dtype().kind();
     if (kind != 'i' && kind != 'u')
         throw abcd::InputError(name + " must hold integer vertex indices, got dtype " +
                                py::str(a.dtype()).cast<std::string>());
-    TriangleInput in;
-    const bool fits_bits = packed_rows<std::uint32_t>(a) || packed_rows<std::int32_t>(a);
-    const bool may_wrap = !a.dtype().is(py::dtype::of<std::uint32_t>()) && !a.dtype().is(py::dtype::of<std::uint16_t>()) &&
-                          !a.dtype().is(py::dtype::of<std::uint8_t>());
-    if (may_wrap && a.size() > 0) {
-        // Python integers: exact for every NumPy integer type.
-        const py::object lo = a.attr("min")(), hi = a.attr("max")();
-        if (lo < py::int_(0))
-            throw abcd::InputError(name + " holds the index " + py::repr(lo).cast<std::string>() +
-                                   ": vertex indices are 0 or more");
-        if (hi > py::int_(UINT32_MAX))
-            throw abcd::InputError(name + " holds the index " + py::repr(hi).cast<std::string>() +
-                                   ": vertex indices are 32-bit");
+    if (kind == 'i' || a.dtype().itemsize() > 4) {
+        if (a.size() > 0) {
+            // Python integers: exact for every NumPy integer type.
+            const py::object lo = a.attr("min")(), hi = a.attr("max")();
+            if (lo < py::int_(0))
+                throw abcd::InputError(name + " holds the index " + py::repr(lo).cast<std::string>() +
+                                       ": vertex indices are 0 or more");
+            if (hi > py::int_(UINT32_MAX))
+                throw abcd::InputError(name + " holds the index " + py::repr(hi).cast<std::string>() +
+                                       ": vertex indices are 32-bit");
+        }
     }
-    if (!fits_bits) {
+    const auto m = static_cast<std::size_t>(a.shape(0));
+    // Signed ones, checked non-negative above, have the unsigned type's bits.
+    std::size_t stride = 0;
+    if ((stride = row_stride<std::uint32_t>(a)) || (stride = row_stride<std::int32_t>(a))) {
+        in.array = abcd::TriangleArray(static_cast<const std::uint32_t*>(a.data()), m, stride);
+    } else if ((stride = row_stride<std::uint16_t>(a)) || (stride = row_stride<std::int16_t>(a))) {
+        in.array = abcd::TriangleArray(static_cast<const std::uint16_t*>(a.data()), m, stride);
+    } else {
         a = py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>::ensure(a);
         if (!a) throw abcd::InputError(name + " cannot be converted to uint32 rows");
-        in.bytes_copied = static_cast<std::size_t>(a.nbytes());
+        in.bytes_copied += static_cast<std::size_t>(a.nbytes());
+        in.array = abcd::TriangleArray(static_cast<const std::uint32_t*>(a.data()), m);
     }
     in.keep = a;
-    in.span = {static_cast<const glm::uvec3*>(a.data()), static_cast<std::size_t>(a.shape(0))};
     return in;
 }
 
 struct MeshInput {
     PositionInput positions;
     TriangleInput triangles;
-    abcd::MeshView view() const { return {positions.span, triangles.span}; }
+    abcd::MeshArrays arrays() const { return {positions.array, triangles.array}; }
     std::size_t bytes_copied() const { return positions.bytes_copied + triangles.bytes_copied; }
 };
 
@@ -228,6 +252,8 @@ const std::map<std::string, OptionField>& option_fields()
         ABCD_NUMBER(max_memory_mib, int),
         ABCD_NUMBER(max_queries, int),
         ABCD_NUMBER(views, int),
+        ABCD_NUMBER(first_contact, bool),
+        ABCD_NUMBER(normals, bool),
     };
 #undef ABCD_NUMBER
     return fields;
@@ -300,6 +326,7 @@ py::dict stats_dict(const abcd::Stats& s, const abcd::Options& o)
     d["gpu_wall_ms"] = s.gpu_wall_ms;
     d["narrowphase_ms"] = s.narrowphase_ms;
     d["total_ms"] = s.total_ms;
+    d["bytes_copied"] = s.bytes_copied;
     return d;
 }
 
@@ -308,6 +335,7 @@ py::dict stats_dict(const abcd::Stats& s, const abcd::Options& o)
 struct PyResult {
     py::array pairs;     // (n, 2) uint32
     py::array segments;  // (n, 2, 3) float64
+    py::array normals;   // (n, 2, 3) float64 with Options::normals, else (0, 2, 3)
     py::dict stats;
 };
 
@@ -328,11 +356,14 @@ PyResult to_python(abcd::Result&& result, const abcd::Options& options, std::siz
     const auto n = static_cast<py::ssize_t>(owner->pairs.size());
     static_assert(sizeof(abcd::TrianglePair) == 2 * sizeof(std::uint32_t));
     static_assert(sizeof(abcd::Segment) == 6 * sizeof(double));
+    static_assert(sizeof(abcd::ContactNormals) == 6 * sizeof(double));
     PyResult out;
     out.pairs = view_of(owner, owner->pairs.data(), {n, 2}, {sizeof(abcd::TrianglePair), sizeof(std::uint32_t)},
                         py::dtype::of<std::uint32_t>());
     out.segments = view_of(owner, owner->segments.data(), {n, 2, 3},
                            {sizeof(abcd::Segment), sizeof(glm::dvec3), sizeof(double)}, py::dtype::of<double>());
+    out.normals = view_of(owner, owner->normals.data(), {static_cast<py::ssize_t>(owner->normals.size()), 2, 3},
+                          {sizeof(abcd::ContactNormals), sizeof(glm::dvec3), sizeof(double)}, py::dtype::of<double>());
     out.stats = stats_dict(owner->stats, options);
     out.stats["python_bytes_copied"] = bytes_copied;
     return out;
@@ -347,15 +378,52 @@ struct PyObjectResult {
 
 struct PyFrame {
     std::vector<PyObjectResult> collisions;
-    std::size_t box_pairs;
+    std::size_t box_pairs, filtered_pairs;
     double broadphase_ms, total_ms;
     py::dict stats;
 };
 
+// A World and what Python keeps for it: the arrays of add_view objects
+// (referenced while the world reads them), each object's user data, and the
+// first exception a pair filter raised during a frame.
+struct PyWorld {
+    abcd::World world;
+    std::map<abcd::ObjectId, MeshInput> views;
+    std::map<abcd::ObjectId, py::object> user_data;
+    std::shared_ptr<std::optional<py::error_already_set>> filter_error =
+        std::make_shared<std::optional<py::error_already_set>>();
+    explicit PyWorld(const abcd::Context& context) : world(context) {}
+};
+
+std::vector<glm::vec3> float_positions(const abcd::PositionArray& p)
+{
+    std::vector<glm::vec3> out(p.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = glm::vec3(p[i]);
+    return out;
+}
+
+std::vector<glm::uvec3> packed_triangles(const abcd::TriangleArray& t)
+{
+    std::vector<glm::uvec3> out(t.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = t[i];
+    return out;
+}
+
+// World::add owns float32 positions and uint32 indices: other input is
+// converted on the way in (add_view reads it as it is).
 abcd::Mesh owned_mesh(py::handle vertices, py::handle triangles)
 {
     const MeshInput in = mesh_of(vertices, triangles, "vertices", "triangles");
-    return {{in.positions.span.begin(), in.positions.span.end()}, {in.triangles.span.begin(), in.triangles.span.end()}};
+    return {float_positions(in.positions.array), packed_triangles(in.triangles.array)};
+}
+
+template <typename T>
+py::array copy_rows(std::size_t n, const std::function<void(T*, std::size_t)>& fill)
+{
+    py::array_t<T> out({static_cast<py::ssize_t>(n), py::ssize_t(3)});
+    T* data = out.mutable_data();
+    for (std::size_t i = 0; i < n; ++i) fill(data + 3 * i, i);
+    return out;
 }
 
 // A loaded mesh: NumPy arrays over the abcd::Mesh's vectors (writable, so
@@ -448,6 +516,9 @@ PYBIND11_MODULE(abcd, m)
     py::class_<PyResult>(m, "Result", "Colliding triangle pairs, their segments (world coordinates) and stats.")
         .def_readonly("pairs", &PyResult::pairs, "(n, 2) uint32: triangle of A, triangle of B; sorted, distinct")
         .def_readonly("segments", &PyResult::segments, "(n, 2, 3) float64: where pair k meets, world coordinates")
+        .def_readonly("normals", &PyResult::normals,
+                      "(n, 2, 3) float64: the two triangles' unit normals, world coordinates (normals=True; "
+                      "else (0, 2, 3))")
         .def_readonly("stats", &PyResult::stats, "dict: the names of collide --json's stats")
         .def("__len__", [](const PyResult& r) { return r.pairs.shape(0); })
         .def("__repr__", [](const PyResult& r) {
@@ -473,7 +544,7 @@ PYBIND11_MODULE(abcd, m)
                 {
                     // `a` and `b` keep the arrays referenced; only the C++ side runs meanwhile.
                     py::gil_scoped_release release;
-                    result = d.collide(a.view(), pose_a, b.view(), pose_b, options);
+                    result = d.collide(a.arrays(), pose_a, b.arrays(), pose_b, options);
                 }
                 return to_python(std::move(result), options, a.bytes_copied() + b.bytes_copied());
             },
@@ -489,7 +560,7 @@ PYBIND11_MODULE(abcd, m)
                 abcd::Result result;
                 {
                     py::gil_scoped_release release;
-                    result = d.collide_self(mesh.view(), pose, options);
+                    result = d.collide_self(mesh.arrays(), pose, options);
                 }
                 return to_python(std::move(result), options, mesh.bytes_copied());
             },
@@ -509,59 +580,186 @@ PYBIND11_MODULE(abcd, m)
     py::class_<PyFrame>(m, "Frame")
         .def_readonly("collisions", &PyFrame::collisions, "list of ObjectResult, sorted by (a, b)")
         .def_readonly("box_pairs", &PyFrame::box_pairs)
+        .def_readonly("filtered_pairs", &PyFrame::filtered_pairs)
         .def_readonly("broadphase_ms", &PyFrame::broadphase_ms)
         .def_readonly("total_ms", &PyFrame::total_ms)
-        .def_readonly("stats", &PyFrame::stats);
+        .def_readonly("stats", &PyFrame::stats)
+        .def(
+            "find",
+            [](const PyFrame& f, abcd::ObjectId a, abcd::ObjectId b) -> py::object {
+                if (a > b) std::swap(a, b);
+                for (const PyObjectResult& r : f.collisions)
+                    if (r.a == a && r.b == b) return py::cast(r);
+                return py::none();
+            },
+            py::arg("a"), py::arg("b"), "The ObjectResult of objects a and b (either order), or None");
 
-    py::class_<abcd::World>(m, "World",
-                            "Many posed objects collided once a frame (meshes copied in; use it on the Context's "
-                            "thread).")
+    py::class_<PyWorld>(m, "World",
+                        "Many posed objects collided once a frame; use it on the Context's thread.")
         .def(py::init<const abcd::Context&>(), py::arg("context"), py::keep_alive<1, 2>())
         .def(
             "add",
-            [](abcd::World& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
-                return w.add(owned_mesh(v, t), pose_of(pose, "pose"), self_collision);
+            [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
+                return w.world.add(owned_mesh(v, t), pose_of(pose, "pose"), self_collision);
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(),
-            py::arg("self_collision") = false)
-        .def("remove", &abcd::World::remove, py::arg("id"))
+            py::arg("self_collision") = false, "Adds an object, its mesh copied in; returns its id.")
         .def(
-            "set_pose", [](abcd::World& w, abcd::ObjectId id, py::handle pose) { w.set_pose(id, pose_of(pose, "pose")); },
+            "add_view",
+            [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
+                MeshInput in = mesh_of(v, t, "vertices", "triangles");
+                const abcd::ObjectId id = w.world.add_view(in.arrays(), pose_of(pose, "pose"), self_collision);
+                w.views.insert_or_assign(id, std::move(in));
+                return id;
+            },
+            py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(),
+            py::arg("self_collision") = false,
+            "Adds an object read in place from the arrays at every collide() (kept referenced by the world): "
+            "writing into them deforms it. Converted once here where the layout does not fit.")
+        .def(
+            "set_view",
+            [](PyWorld& w, abcd::ObjectId id, py::handle v, py::handle t) {
+                MeshInput in = mesh_of(v, t, "vertices", "triangles");
+                w.world.set_view(id, in.arrays());
+                w.views.insert_or_assign(id, std::move(in));
+            },
+            py::arg("id"), py::arg("vertices"), py::arg("triangles"))
+        .def(
+            "remove",
+            [](PyWorld& w, abcd::ObjectId id) {
+                w.world.remove(id);
+                w.views.erase(id);
+                w.user_data.erase(id);
+            },
+            py::arg("id"))
+        .def(
+            "set_pose", [](PyWorld& w, abcd::ObjectId id, py::handle pose) { w.world.set_pose(id, pose_of(pose, "pose")); },
             py::arg("id"), py::arg("pose"))
         .def(
             "set_positions",
-            [](abcd::World& w, abcd::ObjectId id, py::handle v) { w.set_positions(id, positions_of(v, "vertices").span); },
+            [](PyWorld& w, abcd::ObjectId id, py::handle v) {
+                w.world.set_positions(id, float_positions(positions_of(v, "vertices").array));
+                w.views.erase(id);  // copied in: the object no longer reads the arrays
+            },
             py::arg("id"), py::arg("vertices"))
         .def(
             "set_triangles",
-            [](abcd::World& w, abcd::ObjectId id, py::handle t) {
-                w.set_triangles(id, triangles_of(t, "triangles").span);
+            [](PyWorld& w, abcd::ObjectId id, py::handle t) {
+                w.world.set_triangles(id, packed_triangles(triangles_of(t, "triangles").array));
+                w.views.erase(id);  // owned now, positions and all
             },
             py::arg("id"), py::arg("triangles"))
-        .def("set_self_collision", &abcd::World::set_self_collision, py::arg("id"), py::arg("on"))
+        .def(
+            "set_self_collision", [](PyWorld& w, abcd::ObjectId id, bool on) { w.world.set_self_collision(id, on); },
+            py::arg("id"), py::arg("on"))
+        .def(
+            "set_filter",
+            [](PyWorld& w, abcd::ObjectId id, std::uint32_t group, std::uint32_t mask) {
+                w.world.set_filter(id, {group, mask});
+            },
+            py::arg("id"), py::arg("group") = 1, py::arg("mask") = UINT32_MAX,
+            "Objects i and j meet only where (group_i & mask_j) and (group_j & mask_i) are non-zero.")
+        .def(
+            "filter",
+            [](const PyWorld& w, abcd::ObjectId id) {
+                const abcd::CollisionFilter f = w.world.filter(id);
+                return py::make_tuple(f.group, f.mask);
+            },
+            py::arg("id"), "(group, mask)")
+        .def(
+            "set_pair_filter",
+            [](PyWorld& w, py::object filter) {
+                if (filter.is_none()) {
+                    w.world.set_pair_filter({});
+                    return;
+                }
+                if (!PyCallable_Check(filter.ptr())) throw py::type_error("the pair filter must be callable or None");
+                // Called inside World::collide, where the GIL is released:
+                // it takes the GIL for the call. The callable is held by a
+                // shared_ptr, so that copies of the std::function inside the
+                // library touch no Python reference count. An exception is
+                // kept (the pair skipped) and raised when the frame ends.
+                auto held = std::make_shared<py::object>(std::move(filter));
+                auto pending = w.filter_error;
+                w.world.set_pair_filter([held, pending](abcd::ObjectId a, abcd::ObjectId b) {
+                    py::gil_scoped_acquire gil;
+                    if (pending->has_value()) return false;
+                    try {
+                        const py::object verdict = (*held)(a, b);
+                        const int truth = PyObject_IsTrue(verdict.ptr());  // any truthy value, as `if` reads it
+                        if (truth < 0) throw py::error_already_set();
+                        return truth == 1;
+                    } catch (py::error_already_set& e) {
+                        pending->emplace(std::move(e));
+                    }
+                    return false;
+                });
+            },
+            py::arg("filter"),
+            "filter(a, b) -> bool for each object pair (a < b) whose boxes overlap and whose groups meet; "
+            "False skips it. None removes it.")
+        .def(
+            "set_user_data",
+            [](PyWorld& w, abcd::ObjectId id, py::object data) {
+                (void)w.world.filter(id);  // throws abcd.Error for an unknown id
+                if (data.is_none()) w.user_data.erase(id);
+                else w.user_data.insert_or_assign(id, std::move(data));
+            },
+            py::arg("id"), py::arg("data"), "Any Python object, kept for the object and handed back by user_data")
+        .def(
+            "user_data",
+            [](const PyWorld& w, abcd::ObjectId id) -> py::object {
+                (void)w.world.filter(id);
+                const auto it = w.user_data.find(id);
+                return it == w.user_data.end() ? py::none() : it->second;
+            },
+            py::arg("id"))
         .def(
             "mesh",
-            [](const abcd::World& w, abcd::ObjectId id) {
+            [](const PyWorld& w, abcd::ObjectId id) {
                 // Copies: the world's arrays change with the object.
-                const abcd::MeshView view = w.mesh(id);
-                py::array_t<float> positions({static_cast<py::ssize_t>(view.positions.size()), py::ssize_t(3)});
-                py::array_t<std::uint32_t> triangles({static_cast<py::ssize_t>(view.triangles.size()), py::ssize_t(3)});
-                std::memcpy(positions.mutable_data(), view.positions.data(), view.positions.size_bytes());
-                std::memcpy(triangles.mutable_data(), view.triangles.data(), view.triangles.size_bytes());
+                const abcd::MeshArrays mesh = w.world.mesh(id);
+                const abcd::PositionArray p = mesh.positions;
+                const abcd::TriangleArray t = mesh.triangles;
+                py::array positions =
+                    p.type == abcd::CoordinateType::Float32
+                        ? copy_rows<float>(p.size(), [&](float* row, std::size_t i) {
+                              const glm::vec3 v(p[i]);
+                              row[0] = v.x, row[1] = v.y, row[2] = v.z;
+                          })
+                        : copy_rows<double>(p.size(), [&](double* row, std::size_t i) {
+                              const glm::dvec3 v = p[i];
+                              row[0] = v.x, row[1] = v.y, row[2] = v.z;
+                          });
+                py::array triangles = copy_rows<std::uint32_t>(t.size(), [&](std::uint32_t* row, std::size_t i) {
+                    const glm::uvec3 v = t[i];
+                    row[0] = v.x, row[1] = v.y, row[2] = v.z;
+                });
                 return py::make_tuple(positions, triangles);
             },
-            py::arg("id"), "(vertices, triangles): copies of the object's mesh")
-        .def("__len__", &abcd::World::size)
+            py::arg("id"), "(vertices, triangles): copies of the object's mesh as the world reads it")
+        .def("__len__", [](const PyWorld& w) { return w.world.size(); })
         .def(
             "collide",
-            [](abcd::World& w, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
+            [](PyWorld& w, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
                 const abcd::Options options = options_of(base, kwargs);
                 abcd::Frame frame;
+                w.filter_error->reset();
                 {
                     py::gil_scoped_release release;
-                    frame = w.collide(options);
+                    frame = w.world.collide(options);
                 }
-                PyFrame out{{}, frame.box_pairs, frame.broadphase_ms, frame.total_ms, stats_dict(frame.stats, options)};
+                if (w.filter_error->has_value()) {
+                    py::error_already_set e = std::move(**w.filter_error);
+                    w.filter_error->reset();
+                    throw std::move(e);
+                }
+                PyFrame out{{},
+                            frame.box_pairs,
+                            frame.filtered_pairs,
+                            frame.broadphase_ms,
+                            frame.total_ms,
+                            stats_dict(frame.stats, options)};
                 for (abcd::ObjectResult& r : frame.collisions)
                     out.collisions.push_back({r.a, r.b, to_python(std::move(r.result), options, 0)});
                 return out;
@@ -620,7 +818,7 @@ PYBIND11_MODULE(abcd, m)
         "validate",
         [](py::handle v, py::handle t, const std::string& name) {
             const MeshInput in = mesh_of(v, t, "vertices", "triangles");
-            abcd::validate(in.view(), name);
+            abcd::validate(in.arrays(), name);
         },
         py::arg("vertices"), py::arg("triangles"), py::arg("name") = "mesh",
         "Raises abcd.InputError naming the first offending element of an unusable mesh.");

@@ -69,6 +69,18 @@ def test_pairs_segments_and_stats_are_those_of_collide_json(detector, bunny, mod
 
 
 @needs_collide
+def test_normals_and_first_contact_are_those_of_collide_json(detector, bunny):
+    v, t = bunny
+    cli = collide_json("--mode", "conservative", "--normals")
+    r = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", normals=True)
+    assert r.pairs.tolist() == cli["pairs"]
+    np.testing.assert_allclose(r.normals, np.array(cli["normals"]), rtol=0, atol=1e-12)
+    cli = collide_json("--mode", "conservative", "--first-contact")
+    first = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", first_contact=True)
+    assert len(cli["pairs"]) == 1 and first.pairs.tolist() == cli["pairs"]
+
+
+@needs_collide
 def test_collide_self_matches_collide_self_json(detector, bunny):
     out = subprocess.run([COLLIDE, BUNNY, "--self", "--json", "--mode", "conservative"], check=True,
                          capture_output=True, text=True)
@@ -116,33 +128,52 @@ def test_poses_are_row_major_math_matrices(detector, bunny):
         detector.collide(v, t, None, v, t, np.eye(3))
 
 
-def test_packed_float32_and_uint32_pass_without_a_copy(detector, bunny):
+def test_layouts_the_library_reads_pass_without_a_copy(detector, bunny):
     v, t = bunny
     assert v.dtype == np.float32 and t.dtype == np.uint32 and v.flags.c_contiguous
-    r = detector.collide(v, t, None, v, t, pose_b())
-    assert r.stats["python_bytes_copied"] == 0
-    # int32 indices, all non-negative, are the same bits: read in place too.
-    r32 = detector.collide(v, t.astype(np.int32), None, v, t.astype(np.int32), pose_b())
-    assert r32.stats["python_bytes_copied"] == 0
-    assert r32.pairs.tolist() == r.pairs.tolist()
+    expected = detector.collide(v, t, None, v, t, pose_b())
+    assert expected.stats["python_bytes_copied"] == 0
+    wide = np.zeros((len(v), 7), dtype=np.float64)
+    wide[:, 2:5] = v  # a column slice of a wider float64 array: rows 56 bytes apart
+    tri_wide = np.zeros((len(t), 4), dtype=np.uint16)
+    tri_wide[:, 1:] = t
+    layouts = [
+        (v.astype(np.float64), t),   # float64 (exactly the float32 values)
+        (wide[:, 2:5], t),           # strided rows
+        (v, t.astype(np.int32)),     # int32, all non-negative: the same bits as uint32
+        (v, t.astype(np.uint16)),    # 16-bit indices
+        (v, t.astype(np.int16)),
+        (v, tri_wide[:, 1:]),        # strided 16-bit rows
+    ]
+    for va, ta in layouts:
+        r = detector.collide(va, ta, None, va, ta, pose_b())
+        assert r.stats["python_bytes_copied"] == 0, (va.dtype, ta.dtype, va.strides, ta.strides)
+        assert r.pairs.tolist() == expected.pairs.tolist()
 
 
 def test_other_layouts_are_converted_once_with_the_same_pairs(detector, bunny):
     v, t = bunny
     expected = detector.collide(v, t, None, v, t, pose_b()).pairs.tolist()
-    wide = np.zeros((len(v), 6), dtype=np.float32)
-    wide[:, 3:] = v  # a column slice: rows 24 bytes apart
+    n, m = len(v), len(t)
     layouts = [
-        (v.astype(np.float64), t, len(v) * 12),             # float64 -> float32 (exact: they were floats)
-        (v, t.astype(np.int64), len(t) * 12),               # int64 -> uint32, after the range check
-        (np.asfortranarray(v), t, len(v) * 12),             # column-major
-        (wide[:, 3:], t, len(v) * 12),                      # strided rows
-        (v.tolist(), t.tolist(), len(v) * 12 + len(t) * 12),  # lists
+        (v, t.astype(np.int64), m * 12),                      # int64 (NumPy's default) -> uint32, range-checked
+        (np.asfortranarray(v), t, n * 24),                    # column-major -> float64 rows
+        (v.astype(">f4"), t, n * 24),                         # byte-swapped
+        (v, np.asfortranarray(t), m * 12),                    # column-major indices -> uint32 rows
+        # Lists: NumPy makes a float64 array (read as it is) and an int64 one (then uint32).
+        (v.tolist(), t.tolist(), n * 24 + m * 24 + m * 12),
     ]
     for va, ta, copied in layouts:
         r = detector.collide(va, ta, None, v, t, pose_b())
         assert r.pairs.tolist() == expected
         assert r.stats["python_bytes_copied"] == copied
+    # The library's own count (posed positions in doubles, and indices it
+    # repacks: uint16 ones) is apart from the binding's.
+    r = detector.collide(v, t, None, v, t, pose_b())
+    assert r.stats["bytes_copied"] > 0 and r.stats["python_bytes_copied"] == 0
+    r16 = detector.collide(v, t.astype(np.uint16), None, v, t, pose_b())
+    assert r16.stats["bytes_copied"] == r.stats["bytes_copied"] + m * 12
+    assert r16.stats["python_bytes_copied"] == 0
 
 
 def test_results_own_their_arrays(context, bunny):
@@ -320,3 +351,64 @@ def test_the_readme_example_runs_as_written():
     # Conservative mode finds all 987 intersecting pairs of the bundled pair (README's quick start).
     assert out.startswith("987 pairs; the first [   1 3546] meets along [["), out
     assert "complete: True" in out
+
+
+def test_normals_and_first_contact(detector, bunny):
+    v, t = bunny
+    full = detector.collide(v, t, None, v, t, pose_b(), mode="conservative")
+    assert full.normals.shape == (0, 2, 3)
+    r = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", normals=True)
+    assert r.pairs.tolist() == full.pairs.tolist()
+    assert r.normals.shape == (len(r.pairs), 2, 3)
+    np.testing.assert_allclose(np.linalg.norm(r.normals, axis=2), 1.0, atol=1e-9)
+    # Normal a is perpendicular to triangle a's edges in world coordinates (A is not moved).
+    corners = v[t[r.pairs[:, 0]]].astype(np.float64)
+    edges = corners[:, 1:] - corners[:, :1]
+    dots = np.einsum("kij,kj->ki", edges, r.normals[:, 0]) / np.linalg.norm(edges, axis=2)
+    assert np.abs(dots).max() < 1e-5
+    first = detector.collide(v, t, None, v, t, pose_b(), mode="conservative", first_contact=True)
+    assert len(first.pairs) == 1 and first.pairs.tolist()[0] in full.pairs.tolist()
+
+
+def test_world_views_filters_user_data_and_find(context, bunny):
+    v, t = bunny
+    world = abcd.World(context)
+    mine = v.astype(np.float64)  # read in place: the world keeps it referenced
+    a = world.add_view(mine, t)
+    b = world.add(v, t, pose_b())
+    assert world.collide().find(b, a).a == a
+    # Deformation in place, no call: the next frame reads the new values.
+    mine += 100.0
+    frame = world.collide()
+    assert frame.collisions == [] and frame.find(a, b) is None
+    mine -= 100.0
+    del mine  # the world still holds the array
+    assert len(world.collide().collisions) == 1
+    assert world.mesh(a)[0].dtype == np.float64
+
+    # Groups and masks keep a and b apart; a pair filter does too.
+    world.set_filter(a, group=1, mask=1)
+    world.set_filter(b, group=2, mask=~0 & 0xFFFFFFFF)
+    assert world.filter(a) == (1, 1)
+    frame = world.collide()
+    assert frame.collisions == [] and frame.filtered_pairs == 1
+    world.set_filter(a)
+    asked = []
+    world.set_pair_filter(lambda i, j: asked.append((i, j)) or False)
+    assert world.collide().collisions == [] and asked == [(a, b)]
+    world.set_pair_filter(lambda i, j: True)
+    assert len(world.collide().collisions) == 1
+
+    def broken(i, j):
+        raise KeyError("from the filter")
+    world.set_pair_filter(broken)
+    with pytest.raises(KeyError, match="from the filter"):
+        world.collide()
+    world.set_pair_filter(None)
+    assert len(world.collide().collisions) == 1
+
+    world.set_user_data(b, {"name": "bunny b"})
+    assert world.user_data(b) == {"name": "bunny b"} and world.user_data(a) is None
+    world.remove(b)
+    with pytest.raises(abcd.Error):
+        world.user_data(b)
