@@ -28,16 +28,35 @@ if(TARGET collide)
   target_link_libraries(abcd-tests PRIVATE PkgConfig::abcd_png assimp::assimp)
   target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/collide)
 endif()
-catch_discover_tests(abcd-tests)
+# The default loop while working, `ctest -LE slow` (about a minute on two
+# cores), leaves out the cases labelled slow: those tagged [slow], the
+# soak, and on the paper's pipeline those tagged [slow-stencil]. The full
+# suite (plain ctest, what CI runs) has them all.
+catch_discover_tests(abcd-tests TEST_SPEC "~[slow]~[.]")  # [.]: hidden, run by hand (docs)
+catch_discover_tests(abcd-tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
 # The whole-pipeline cases once more on the paper's own pipeline (stencil
 # routing, transform-feedback reduction): both A-buffers answer every case.
-catch_discover_tests(abcd-tests TEST_SPEC "[e2e],[stability],[scene]~[cli],[world],[partition]" TEST_PREFIX "stencil: "
+# Catch's specs: a comma is "or", tags side by side "and".
+set(ABCD_STENCIL_TAGS "[e2e]" "[stability]" "[scene]~[cli]" "[world]" "[partition]")
+set(ABCD_STENCIL_QUICK "")
+set(ABCD_STENCIL_SLOW "")
+foreach(tags IN LISTS ABCD_STENCIL_TAGS)
+  list(APPEND ABCD_STENCIL_QUICK "${tags}~[slow]~[slow-stencil]")
+  list(APPEND ABCD_STENCIL_SLOW "${tags}[slow]" "${tags}[slow-stencil]")
+endforeach()
+list(JOIN ABCD_STENCIL_QUICK "," ABCD_STENCIL_QUICK)
+list(JOIN ABCD_STENCIL_SLOW "," ABCD_STENCIL_SLOW)
+catch_discover_tests(abcd-tests TEST_SPEC "${ABCD_STENCIL_QUICK}" TEST_PREFIX "stencil: "
                      PROPERTIES ENVIRONMENT ABCD_TEST_PIPELINE=stencil+feedback)
+catch_discover_tests(abcd-tests TEST_SPEC "${ABCD_STENCIL_SLOW}" TEST_PREFIX "stencil: "
+                     PROPERTIES ENVIRONMENT ABCD_TEST_PIPELINE=stencil+feedback LABELS slow)
 
 # A soak: one World over many frames of a deforming scene, its memory and GL
 # objects flat and its pairs those of a fresh World (docs/robustness.md). The
 # default loop runs 1,000 frames; tools/soak.sh runs 10,000 and charts them.
 add_executable(abcd-soak soak.cpp)
 target_link_libraries(abcd-soak PRIVATE ${ABCD_INTERNAL} PkgConfig::abcd_epoxy)
-add_test(NAME "soak: 1,000 frames of a deforming scene in one World" COMMAND abcd-soak
+set(ABCD_SOAK_TEST "soak: 1,000 frames of a deforming scene in one World")
+add_test(NAME "${ABCD_SOAK_TEST}" COMMAND abcd-soak
          ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)
+set_tests_properties("${ABCD_SOAK_TEST}" PROPERTIES LABELS slow)

@@ -65,7 +65,7 @@ std::map<std::string, std::string> scene_hashes(const std::string& path, std::st
 
 } // namespace
 
-TEST_CASE("every frame of every bundled scene gives the committed pairs, with both A-buffers", "[determinism]")
+TEST_CASE("every frame of every bundled scene gives the committed pairs, with both A-buffers", "[determinism][slow]")
 {
     const std::string committed = std::string(ABCD_SOURCE_DIR) + "/tests/data/scene_hashes.txt";
     const char* write = std::getenv("ABCD_WRITE_SCENE_HASHES");

@@ -139,7 +139,7 @@ TEST_CASE("stability: touching, zero-volume contact", "[stability]")
     run("vertex on face (box on its corner)", a, Pose(1.0), corner, place);
 }
 
-TEST_CASE("stability: sub-pixel triangles", "[stability]")
+TEST_CASE("stability: sub-pixel triangles", "[stability][slow-stencil]")
 {
     const Mesh a = test::sphere_mesh({0, 0, 0}, 1.0f, 100, 200);  // 39,800 triangles
     const Mesh b = test::sphere_mesh({1.5f, 0.2f, 0.1f}, 1.0f, 100, 200);
@@ -238,7 +238,7 @@ TEST_CASE("stability: a pose jittered by a tenth of a pixel", "[stability]")
     }
 }
 
-TEST_CASE("conservative mode on 1,000 random poses of real mesh pairs: every colliding pair", "[stability]")
+TEST_CASE("conservative mode on 1,000 random poses of real mesh pairs: every colliding pair", "[stability][slow]")
 {
     static Detector detector(test::context());
     const Mesh* meshes[] = {&test::mesh(test::data("bunny.obj")), &test::mesh(test::model("OFF/Wuson.off")),
