@@ -130,8 +130,6 @@ target_compile_features(abcd_objects PUBLIC cxx_std_20)
 target_link_libraries(abcd_objects PUBLIC glm::glm PRIVATE PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_gmp
                       nlohmann_json::nlohmann_json)
 target_compile_options(abcd_objects PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-# KHR_debug output reaches the log in debug builds only.
-target_compile_definitions(abcd_objects PRIVATE $<$<CONFIG:Debug,Asan>:ABCD_GL_DEBUG=1>)
 # Position-independent: a static libabcd links into plugins and Python
 # extensions too. Hidden by default: only ABCD_API declarations are exported.
 set_target_properties(abcd_objects PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -21,7 +21,6 @@ OrphanedObjects::~OrphanedObjects() { g_orphaned = previous_; }
 void delete_buffer(GLuint id) { if (!g_orphaned) glDeleteBuffers(1, &id); }
 void delete_texture(GLuint id) { if (!g_orphaned) glDeleteTextures(1, &id); }
 void delete_framebuffer(GLuint id) { if (!g_orphaned) glDeleteFramebuffers(1, &id); }
-void delete_renderbuffer(GLuint id) { if (!g_orphaned) glDeleteRenderbuffers(1, &id); }
 void delete_vertex_array(GLuint id) { if (!g_orphaned) glDeleteVertexArrays(1, &id); }
 void delete_query(GLuint id) { if (!g_orphaned) glDeleteQueries(1, &id); }
 void delete_program(GLuint id) { if (!g_orphaned) glDeleteProgram(id); }
@@ -119,14 +118,6 @@ Framebuffer make_framebuffer(std::string_view name)
     glCreateFramebuffers(1, &id);
     label(GL_FRAMEBUFFER, id, name);
     return Framebuffer(id);
-}
-
-Renderbuffer make_renderbuffer(std::string_view name)
-{
-    GLuint id = 0;
-    glCreateRenderbuffers(1, &id);
-    label(GL_RENDERBUFFER, id, name);
-    return Renderbuffer(id);
 }
 
 VertexArray make_vertex_array(std::string_view name)

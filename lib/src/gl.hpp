@@ -63,7 +63,6 @@ private:
 void delete_buffer(GLuint id);
 void delete_texture(GLuint id);
 void delete_framebuffer(GLuint id);
-void delete_renderbuffer(GLuint id);
 void delete_vertex_array(GLuint id);
 void delete_query(GLuint id);
 void delete_program(GLuint id);
@@ -71,7 +70,6 @@ void delete_program(GLuint id);
 using Buffer = Handle<delete_buffer>;
 using Texture = Handle<delete_texture>;
 using Framebuffer = Handle<delete_framebuffer>;
-using Renderbuffer = Handle<delete_renderbuffer>;
 using VertexArray = Handle<delete_vertex_array>;
 using Query = Handle<delete_query>;
 using Program = Handle<delete_program>;
@@ -80,7 +78,6 @@ using Program = Handle<delete_program>;
 Buffer make_buffer(std::string_view label);
 Texture make_texture(GLenum target, std::string_view label);
 Framebuffer make_framebuffer(std::string_view label);
-Renderbuffer make_renderbuffer(std::string_view label);
 VertexArray make_vertex_array(std::string_view label);
 Query make_query(GLenum target);
 

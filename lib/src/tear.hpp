@@ -38,7 +38,6 @@ public:
     /// Edges cut at time t; the triangles change exactly when this does.
     std::size_t cut(double t) const;
     /// Edges the line can cut at all.
-    std::size_t cuttable() const { return candidates_.size(); }
 
     /// The sheet at time t: the rest positions, moved aside near the line,
     /// then one new vertex for each extra side a vertex has on the cut (in

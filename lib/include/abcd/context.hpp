@@ -26,8 +26,9 @@ struct ContextOptions {
     /// Index among the EGL devices (Platform::Device only). -1: the first
     /// hardware device, or with none the first device at all.
     int device = -1;
-    /// A KHR_debug context whose messages reach abcd::log. Defaults to on in
-    /// debug builds (where the library is compiled with ABCD_GL_DEBUG).
+    /// A KHR_debug context whose messages reach abcd::log. Defaults to on
+    /// where the caller's code is compiled without NDEBUG (a debug build of
+    /// the program that includes this header), off in release builds.
     bool debug = default_debug();
 
     static constexpr bool default_debug()
