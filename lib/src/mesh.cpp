@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "abcd/error.hpp"
@@ -27,32 +26,6 @@ std::string coord(double v)
 }
 
 } // namespace
-
-glm::dvec3 PositionArray::operator[](std::size_t i) const
-{
-    const char* at = static_cast<const char*>(data) + i * step();
-    if (type == CoordinateType::Float32) {
-        float xyz[3];
-        std::memcpy(xyz, at, sizeof xyz);  // memcpy: a stride need not keep floats aligned
-        return {xyz[0], xyz[1], xyz[2]};
-    }
-    double xyz[3];
-    std::memcpy(xyz, at, sizeof xyz);
-    return {xyz[0], xyz[1], xyz[2]};
-}
-
-glm::uvec3 TriangleArray::operator[](std::size_t i) const
-{
-    const char* at = static_cast<const char*>(data) + i * step();
-    if (type == IndexType::UInt16) {
-        std::uint16_t abc[3];
-        std::memcpy(abc, at, sizeof abc);
-        return {abc[0], abc[1], abc[2]};
-    }
-    std::uint32_t abc[3];
-    std::memcpy(abc, at, sizeof abc);
-    return {abc[0], abc[1], abc[2]};
-}
 
 std::span<const glm::uvec3> TriangleArray::packed() const
 {

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <span>
 #include <string_view>
@@ -86,6 +87,33 @@ struct TriangleArray {
     /// stored (read in place, no copy), else an empty span.
     std::span<const glm::uvec3> packed() const;
 };
+
+// Inline: every query reads each vertex through this (the posing loop).
+inline glm::dvec3 PositionArray::operator[](std::size_t i) const
+{
+    const char* at = static_cast<const char*>(data) + i * step();
+    if (type == CoordinateType::Float32) {
+        float xyz[3];
+        std::memcpy(xyz, at, sizeof xyz);  // memcpy: a stride need not keep floats aligned
+        return {xyz[0], xyz[1], xyz[2]};
+    }
+    double xyz[3];
+    std::memcpy(xyz, at, sizeof xyz);
+    return {xyz[0], xyz[1], xyz[2]};
+}
+
+inline glm::uvec3 TriangleArray::operator[](std::size_t i) const
+{
+    const char* at = static_cast<const char*>(data) + i * step();
+    if (type == IndexType::UInt16) {
+        std::uint16_t abc[3];
+        std::memcpy(abc, at, sizeof abc);
+        return {abc[0], abc[1], abc[2]};
+    }
+    std::uint32_t abc[3];
+    std::memcpy(abc, at, sizeof abc);
+    return {abc[0], abc[1], abc[2]};
+}
 
 /// A triangle mesh that owns its arrays (what `load_mesh` returns).
 struct Mesh {
