@@ -214,7 +214,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
 
     const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 16);
     CHECK(report.passes == (layers + K - 1) / K);
-    CHECK(report.max_count == static_cast<std::uint32_t>(layers));
+    CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     CHECK(report.fragments == static_cast<std::uint64_t>(layers) * W * H);
     CHECK(report.overflowed_pixels == 0);
 
@@ -257,7 +257,7 @@ TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
     const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 2);
     CHECK(report.passes == 2);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H));
-    CHECK(report.captured == static_cast<std::uint64_t>(2 * K * W * H));
+    CHECK(report.fragments_captured == static_cast<std::uint64_t>(2 * K * W * H));
     const auto pixels = abuffer.read_fragments();
     for (const auto& fragments : pixels) {
         REQUIRE(fragments.size() == static_cast<std::size_t>(2 * K));
@@ -352,13 +352,13 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
         const std::vector<SurfaceVertex> vertices = pair.surface(view);
         const auto routed = stencil.render(view, vertices, true, 63, conservative);
         const auto listed = lists.render(view, vertices, true, 63, conservative);
-        INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_count);
+        INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_depth_complexity);
         CHECK(routed.passes > 2);
         CHECK(listed.passes <= 2);  // one, and one more if the record buffer had to grow
         CHECK(lists.render(view, vertices, true, 63, conservative).passes == 1);  // it has grown now
         CHECK(listed.fragments == routed.fragments);
-        CHECK(listed.max_count == routed.max_count);
-        CHECK(listed.captured == listed.fragments);
+        CHECK(listed.max_depth_complexity == routed.max_depth_complexity);
+        CHECK(listed.fragments_captured == listed.fragments);
         // The same fragments, bit for bit, in the same (primitive) order.
         const auto a = stencil.read_fragments(), b = lists.read_fragments();
         REQUIRE(a.size() == b.size());
@@ -384,10 +384,10 @@ TEST_CASE("fragment lists under a memory bound keep a prefix and count every pix
     const auto report = lists.render({&cell, 1}, W, H, vertices, true, 1, false, room);
     CHECK(report.passes == 2);
     CHECK(report.fragments == static_cast<std::uint64_t>(layers * W * H));
-    CHECK(report.captured == room);
+    CHECK(report.fragments_captured == room);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H - 100));
     REQUIRE(report.cells.size() == 1);
-    CHECK(report.cells[0].captured == room);
+    CHECK(report.cells[0].fragments_captured == room);
     const auto pixels = lists.read_fragments();
     for (std::size_t p = 0; p < pixels.size(); ++p)
         REQUIRE(pixels[p].size() == (p < 100 ? layers : p == 100 ? 4u : 0u));
@@ -415,8 +415,8 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
     add_triangle(vertices, {-5, -5, 0.5}, {3 * W, -5, 0.5}, {-5, 3 * H, 0.5}, 0);
     const auto report = abuffer.render(View::cell(W, H, layers + 2.0), vertices, false, 16);
     CHECK(report.fragments == static_cast<std::uint64_t>(W) * H + layers * 8u);  // 8 pixel centres each
-    CHECK(report.max_count == static_cast<std::uint32_t>(layers + 1));
-    CHECK(report.captured == report.fragments);
+    CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers + 1));
+    CHECK(report.fragments_captured == report.fragments);
     const auto pixels = abuffer.read_fragments();
     const auto& corner = pixels[static_cast<std::size_t>(H - 2) * W + (W - 2)];  // one of the 8
     REQUIRE(corner.size() == static_cast<std::size_t>(layers + 1));

@@ -24,26 +24,26 @@
 using namespace abcd;
 using namespace abcd::detail;
 
-TEST_CASE("cells are packed into sheets without overlap, each exactly once", "[partition]")
+TEST_CASE("cells are packed into layouts without overlap, each exactly once", "[partition]")
 {
     std::mt19937 rng(7);
     std::uniform_int_distribution<int> side(1, 300);
-    for (const int sheet_side : {64, 256, 1024}) {
+    for (const int side_limit : {64, 256, 1024}) {
         std::vector<glm::ivec2> sizes;
         for (int i = 0; i < 200; ++i) sizes.emplace_back(side(rng), side(rng));
-        sizes.emplace_back(2000, 10);  // larger than every sheet: one of its own
-        const auto sheets = partition(sizes, sheet_side);
+        sizes.emplace_back(2000, 10);  // larger than every A-buffer: one of its own
+        const auto layouts = partition(sizes, side_limit);
         std::vector<int> placed(sizes.size(), 0);
-        for (const Sheet& sheet : sheets) {
-            REQUIRE(sheet.cells.size() == sheet.corners.size());
-            const bool alone = sheet.cells.size() == 1;
-            CHECK((alone || (sheet.width <= sheet_side && sheet.height <= sheet_side)));
-            for (std::size_t k = 0; k < sheet.cells.size(); ++k) {
-                const glm::ivec2 lo = sheet.corners[k], hi = lo + sizes[sheet.cells[k]];
-                ++placed[sheet.cells[k]];
-                CHECK((lo.x >= 0 && lo.y >= 0 && hi.x <= sheet.width && hi.y <= sheet.height));
+        for (const ABufferLayout& layout : layouts) {
+            REQUIRE(layout.cells.size() == layout.corners.size());
+            const bool alone = layout.cells.size() == 1;
+            CHECK((alone || (layout.width <= side_limit && layout.height <= side_limit)));
+            for (std::size_t k = 0; k < layout.cells.size(); ++k) {
+                const glm::ivec2 lo = layout.corners[k], hi = lo + sizes[layout.cells[k]];
+                ++placed[layout.cells[k]];
+                CHECK((lo.x >= 0 && lo.y >= 0 && hi.x <= layout.width && hi.y <= layout.height));
                 for (std::size_t m = 0; m < k; ++m) {
-                    const glm::ivec2 lo2 = sheet.corners[m], hi2 = lo2 + sizes[sheet.cells[m]];
+                    const glm::ivec2 lo2 = layout.corners[m], hi2 = lo2 + sizes[layout.cells[m]];
                     const bool apart = hi.x <= lo2.x || hi2.x <= lo.x || hi.y <= lo2.y || hi2.y <= lo.y;
                     CHECK(apart);
                 }
@@ -51,11 +51,11 @@ TEST_CASE("cells are packed into sheets without overlap, each exactly once", "[p
         }
         CHECK(std::all_of(placed.begin(), placed.end(), [](int n) { return n == 1; }));
         // The layout depends on the sizes alone.
-        const auto again = partition(sizes, sheet_side);
-        REQUIRE(again.size() == sheets.size());
-        for (std::size_t s = 0; s < sheets.size(); ++s) {
-            CHECK(again[s].cells == sheets[s].cells);
-            CHECK(again[s].corners == sheets[s].corners);
+        const auto again = partition(sizes, side_limit);
+        REQUIRE(again.size() == layouts.size());
+        for (std::size_t s = 0; s < layouts.size(); ++s) {
+            CHECK(again[s].cells == layouts[s].cells);
+            CHECK(again[s].corners == layouts[s].corners);
         }
     }
     CHECK(partition({}, 64).empty());
@@ -92,7 +92,7 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         REQUIRE(report.cells.size() == 4);
         for (const auto& cell : report.cells) {
             CHECK(cell.fragments == 3u * side * side);  // its own three triangles at each of its pixels
-            CHECK(cell.max_count == 3u);
+            CHECK(cell.max_depth_complexity == 3u);
         }
         const auto pixels = abuffer.read_fragments();
         std::size_t foreign = 0;
@@ -105,7 +105,7 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         CHECK(foreign == 0);
         const CellPairing pairing[4] = {{1.0f, {}}, {1.0f, {}}, {1.0f, {}}, {1.0f, {}}};
         std::vector<glm::uvec3> pcs;
-        reducer.reduce(abuffer.bind_for_reading(), report.max_count, pairing, test::options().reduction, pcs);
+        reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, pairing, test::options().reduction, pcs);
         CHECK(pcs.empty());
     }
 }
@@ -163,7 +163,7 @@ TEST_CASE("a frame in shared A-buffers finds what each pair finds alone", "[part
     }
 }
 
-TEST_CASE("small sheets and a small memory bound split the frame, and change no result", "[partition][world]")
+TEST_CASE("small layouts and a small memory bound split the frame, and change no result", "[partition][world]")
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const auto poses = bunny_row(bunny);
@@ -180,7 +180,7 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
     CHECK(one.stats.views == cells);
     REQUIRE(one.collisions.size() == 4);  // the bunny does not intersect itself
 
-    // Sheets of one cell each.
+    // A-buffers of one cell each.
     options.abuffer_side = 64;
     const Frame apart = world.collide(options);
     CHECK(apart.stats.abuffers == cells);
@@ -192,7 +192,7 @@ TEST_CASE("small sheets and a small memory bound split the frame, and change no 
         options.max_memory_mib = std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kListFragmentBytes / mib));
         REQUIRE(options.max_memory_mib * mib < double(one.stats.fragments) * gpu::kListFragmentBytes);
     } else {
-        // Memory for the layers of one 128 x 128 sheet but not of more: the
+        // Memory for the layers of one 128 x 128 cell but not of more: the
         // first render of all cells (each 64 x 64 at most) must split.
         options.max_memory_mib = 1 + static_cast<int>(128 * 128 * 4 * gpu::kFragmentBytes * 16 / mib);
     }

@@ -64,7 +64,7 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
             const auto report = abuffer.render(View::cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
-            const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_count, eps, reduction, gpu);
+            const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
             auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
@@ -98,9 +98,9 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
         vertices.push_back({-5, 3 * H, d, id});
     }
     const auto report = abuffer.render(View::cell(W, H, 1.0), vertices, false, 64);
-    REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
+    REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_count, 1.0f, reduction, gpu);
+    const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
     // The large variant: 512, or fewer where the GS output limits allow
     // fewer uvec3 points (llvmpipe: 1024 components / 3 = 341).
     GLint max_vertices = 0, max_components = 0;
@@ -139,9 +139,9 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
     }
     const auto report = lists.render(View::cell(W, H, 1.0), vertices, false, 1);
     REQUIRE(report.fragments == static_cast<std::uint64_t>(W * H * layers));
-    REQUIRE(report.max_count == static_cast<std::uint32_t>(layers));
+    REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced = reducer.reduce(lists.bind_for_reading(), report.max_count, 1.0f, reduction, gpu);
+    const auto reduced = reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
     CHECK(reduced.by_compute);  // asked for, or the lists are too deep for the geometry shader
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 300 * 300));
     auto cpu = cpu_reduce(lists.read_fragments(), 1.0f);

@@ -188,13 +188,13 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     const std::vector<gpu::Totals> totals = raster_.total_cells(false, counts_.id());
     report.cells.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
-        report.cells[c].max_count = totals[c].max_count;
-        report.cells[c].fragments = report.cells[c].captured = totals[c].fragments;
-        report.max_count = std::max(report.max_count, totals[c].max_count);
+        report.cells[c].max_depth_complexity = totals[c].max_depth_complexity;
+        report.cells[c].fragments = report.cells[c].fragments_captured = totals[c].fragments;
+        report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
         report.fragments += totals[c].fragments;
     }
 
-    report.needed_passes = std::max(1, static_cast<int>((report.max_count + samples_ - 1) / samples_));
+    report.needed_passes = std::max(1, static_cast<int>((report.max_depth_complexity + samples_ - 1) / samples_));
     passes_ = std::min(report.needed_passes, pass_limit);
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again (the
@@ -212,11 +212,11 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     check_errors("A-buffer surface passes");
 
-    report.captured = report.fragments;
-    if (report.max_count > capacity()) {
+    report.fragments_captured = report.fragments;
+    if (report.max_depth_complexity > capacity()) {
         // Rare path (the pass limit was reached): count what was lost, per cell.
-        report.captured = 0;
-        for (auto& cell : report.cells) cell.captured = 0;
+        report.fragments_captured = 0;
+        for (auto& cell : report.cells) cell.fragments_captured = 0;
         const auto counts = read_counts();
         for (std::size_t c = 0; c < cells.size(); ++c) {
             SurfaceReport::CellReport& out = report.cells[c];
@@ -224,10 +224,10 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
             for (int y = cell.y; y < cell.y + cell.view.height; ++y)
                 for (int x = cell.x; x < cell.x + cell.view.width; ++x) {
                     const std::uint32_t n = counts[static_cast<std::size_t>(y) * width_ + x];
-                    out.captured += std::min(n, capacity());
+                    out.fragments_captured += std::min(n, capacity());
                     out.overflowed_pixels += n > capacity() ? 1 : 0;
                 }
-            report.captured += out.captured;
+            report.fragments_captured += out.fragments_captured;
             report.overflowed_pixels += out.overflowed_pixels;
         }
     }

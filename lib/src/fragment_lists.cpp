@@ -117,12 +117,12 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
 
         const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
         report.cells.assign(cells.size(), {});
-        report.max_count = 0;
+        report.max_depth_complexity = 0;
         report.fragments = 0;
         for (std::size_t c = 0; c < cells.size(); ++c) {
-            report.cells[c].max_count = totals[c].max_count;
+            report.cells[c].max_depth_complexity = totals[c].max_depth_complexity;
             report.cells[c].fragments = totals[c].fragments;
-            report.max_count = std::max(report.max_count, totals[c].max_count);
+            report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
             report.fragments += totals[c].fragments;
         }
         if (report.fragments <= capacity_ || capacity_ >= most) break;
@@ -157,8 +157,8 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     check_errors("fragment list passes");
     held_ = std::min<std::uint64_t>(report.fragments, capacity_);
 
-    report.captured = report.fragments;
-    for (auto& cell : report.cells) cell.captured = cell.fragments;
+    report.fragments_captured = report.fragments;
+    for (auto& cell : report.cells) cell.fragments_captured = cell.fragments;
     if (short_of_memory) {
         // Rare path (a memory bound was reached): count what was lost, per
         // cell, walking the pixels in the runs' order (row-major).
@@ -168,7 +168,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
             for (int y = cells[c].y; y < cells[c].y + cells[c].view.height; ++y)
                 for (int x = cells[c].x; x < cells[c].x + cells[c].view.width; ++x)
                     owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(c);
-        for (auto& cell : report.cells) cell.captured = 0;
+        for (auto& cell : report.cells) cell.fragments_captured = 0;
         std::uint64_t first = 0;
         for (std::size_t p = 0; p < pixels; ++p) {
             const std::uint64_t n = counts[p];
@@ -176,12 +176,12 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
             first += n;
             if (owner[p] < 0 || n == 0) continue;
             SurfaceReport::CellReport& out = report.cells[static_cast<std::size_t>(owner[p])];
-            out.captured += kept;
+            out.fragments_captured += kept;
             out.overflowed_pixels += kept < n ? 1 : 0;
         }
-        report.captured = 0;
+        report.fragments_captured = 0;
         for (const auto& cell : report.cells) {
-            report.captured += cell.captured;
+            report.fragments_captured += cell.fragments_captured;
             report.overflowed_pixels += cell.overflowed_pixels;
         }
     }

@@ -26,7 +26,7 @@ public:
     /// width x height A-buffer holding `cells` (non-overlapping). At most
     /// `max_fragments` are kept (the memory bound): with `stop_if_short`
     /// the render ends after the recording pass when they do not all fit
-    /// (report.captured 0), so that the caller can split the cells;
+    /// (report.fragments_captured 0), so that the caller can split the cells;
     /// otherwise a second pass keeps the first max_fragments in the runs'
     /// order (row-major pixels) and every pixel that lost some is counted
     /// in overflowed_pixels. The record buffer keeps its size between

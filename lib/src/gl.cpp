@@ -128,11 +128,11 @@ VertexArray make_vertex_array(std::string_view name)
     return VertexArray(id);
 }
 
-Query make_query(GLenum target)
+GlQuery make_gl_query(GLenum target)
 {
     GLuint id = 0;
     glCreateQueries(target, 1, &id);
-    return Query(id);
+    return GlQuery(id);
 }
 
 Program link_program(std::string_view name, std::initializer_list<std::string_view> files,

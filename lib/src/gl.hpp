@@ -71,7 +71,7 @@ using Buffer = Handle<delete_buffer>;
 using Texture = Handle<delete_texture>;
 using Framebuffer = Handle<delete_framebuffer>;
 using VertexArray = Handle<delete_vertex_array>;
-using Query = Handle<delete_query>;
+using GlQuery = Handle<delete_query>;
 using Program = Handle<delete_program>;
 
 // Creation through DSA, with a KHR_debug label so debug output names the object.
@@ -79,7 +79,7 @@ Buffer make_buffer(std::string_view label);
 Texture make_texture(GLenum target, std::string_view label);
 Framebuffer make_framebuffer(std::string_view label);
 VertexArray make_vertex_array(std::string_view label);
-Query make_query(GLenum target);
+GlQuery make_gl_query(GLenum target);
 
 /// Links a program from embedded glsl/ files (stage from the extension:
 /// .vert .geom .frag .comp). Each file gets "#version 450 core", then

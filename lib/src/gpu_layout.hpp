@@ -37,7 +37,7 @@ struct Cell {
 static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
 
 struct Totals {
-    std::uint32_t max_count, fragments;
+    std::uint32_t max_depth_complexity, fragments;
 };
 static_assert(sizeof(Totals) == 8);
 

@@ -10,18 +10,18 @@
 
 namespace abcd::detail {
 
-/// One A-buffer of the partition: its size and the cells it holds.
-struct Sheet {
+/// Where the cells of one A-buffer lie: its size, and each cell's corner.
+struct ABufferLayout {
     int width = 0, height = 0;
     std::vector<std::size_t> cells;   ///< indices into the sizes given
     std::vector<glm::ivec2> corners;  ///< corners[k]: where cells[k] lies
 };
 
-/// Packs cells of `sizes` (width, height) into sheets no wider or higher
+/// Packs cells of `sizes` (width, height) into A-buffers no wider or higher
 /// than `side`, in shelves: cells sorted by height (ties by index, so the
 /// layout depends on nothing but the sizes), each shelf filled left to right,
-/// a new sheet when a shelf would pass `side`. A cell larger than `side` gets
-/// a sheet of its own size. Cells never overlap.
-std::vector<Sheet> partition(std::span<const glm::ivec2> sizes, int side);
+/// a new A-buffer when a shelf would pass `side`. A cell larger than `side`
+/// gets an A-buffer of its own size. Cells never overlap.
+std::vector<ABufferLayout> partition(std::span<const glm::ivec2> sizes, int side);
 
 } // namespace abcd::detail

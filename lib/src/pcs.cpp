@@ -50,8 +50,8 @@ PcsReducer::PcsReducer()
         throw Error("the PCS reduction needs " + std::to_string(kSmallRound) +
                     " geometry-shader output vertices; GL_MAX_GEOMETRY_OUTPUT_VERTICES is " +
                     std::to_string(max_vertices));
-    generated_ = make_query(GL_PRIMITIVES_GENERATED);
-    written_ = make_query(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
+    generated_ = make_gl_query(GL_PRIMITIVES_GENERATED);
+    written_ = make_gl_query(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN);
     // The surfaceless default framebuffer is incomplete and draws into it
     // fail even under rasterizer discard: an attachment-less one serves.
     framebuffer_ = make_framebuffer("abcd PCS reduction");
@@ -61,18 +61,18 @@ PcsReducer::PcsReducer()
     check_errors("PCS reduction set-up");
 }
 
-PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_count, float eps,
+PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps,
                                       Reduction reduction, std::vector<glm::uvec2>& out,
                                       std::span<const glm::uvec3> self_triangles)
 {
     const CellPairing cell{eps, self_triangles};
     one_cell_.clear();
-    const Report report = reduce(source, max_count, {&cell, 1}, reduction, one_cell_);
+    const Report report = reduce(source, max_depth_complexity, {&cell, 1}, reduction, one_cell_);
     for (const glm::uvec3& pcs : one_cell_) out.emplace_back(pcs.y, pcs.z);
     return report;
 }
 
-PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_count,
+PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity,
                                       std::span<const CellPairing> cells, Reduction reduction,
                                       std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
@@ -125,12 +125,12 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     // The geometry shader pairs a pixel's fragments in one invocation, which
     // llvmpipe cuts short past 65535 loop iterations: stencil routing's 252
     // fragments a pixel at most fit, deeper lists go to the compute shader.
-    if (reduction == Reduction::Compute || (source.lists && max_count > kFeedbackDepth)) {
-        report = reduce_by_compute(source, max_count, out, most_pcs);
+    if (reduction == Reduction::Compute || (source.lists && max_depth_complexity > kFeedbackDepth)) {
+        report = reduce_by_compute(source, max_depth_complexity, out, most_pcs);
         report.by_compute = true;
     } else {
         // Most pairs the deepest pixel can form (pcs_pairs.glsl's most_pairs).
-        const std::uint64_t n = source.lists ? max_count : std::min(max_count, source.capacity);
+        const std::uint64_t n = source.lists ? max_depth_complexity : std::min(max_depth_complexity, source.capacity);
         const std::uint64_t most = self ? n * (n > 0 ? n - 1 : 0) / 2 : (n / 2) * ((n + 1) / 2);
         report = reduce_by_feedback(source, most, out, most_pcs);
     }
@@ -204,7 +204,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
     return report;
 }
 
-PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::uint32_t max_count,
+PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, std::uint32_t max_depth_complexity,
                                                  std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
     Report report;
@@ -237,7 +237,7 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
             const std::uint64_t groups = std::max<std::uint64_t>((source.capacity + 7) / 8, 1);
             const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
             glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
-                              std::max<GLuint>(1, (max_count + 4095) / 4096));
+                              std::max<GLuint>(1, (max_depth_complexity + 4095) / 4096));
         } else {
             glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>(source.height), 1);
         }

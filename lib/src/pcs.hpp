@@ -47,23 +47,23 @@ public:
     /// by its bind_for_reading()), in GPU order (not de-duplicated), pairing
     /// each cell's fragments as `cells` (one per cell of the render) says; in
     /// a self-collision cell the PCSs are (cell, lower, higher) of triangles
-    /// that share no vertex index. `max_count` is the deepest pixel's
+    /// that share no vertex index. `max_depth_complexity` is the deepest pixel's
     /// fragment count from the render. The transform-feedback reduction
     /// takes fragment lists up to 256 fragments deep; deeper ones are
     /// reduced by the compute shader (Report::by_compute).
     /// The output buffer grows to at most `most_pcs` PCSs; past that the
     /// rest is dropped and counted (Report::dropped).
-    Report reduce(const FragmentSource& source, std::uint32_t max_count, std::span<const CellPairing> cells,
+    Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, std::span<const CellPairing> cells,
                   Reduction reduction, std::vector<glm::uvec3>& out, std::size_t most_pcs = kUnbounded);
 
     /// The same for a render of one cell, without the cell index.
-    Report reduce(const FragmentSource& source, std::uint32_t max_count, float eps, Reduction reduction,
+    Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps, Reduction reduction,
                   std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
 
 private:
     Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out,
                               std::size_t most_pcs);
-    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_count, std::vector<glm::uvec3>& out,
+    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_depth_complexity, std::vector<glm::uvec3>& out,
                              std::size_t most_pcs);
 
     ProgramCache programs_;
@@ -74,7 +74,7 @@ private:
     std::vector<glm::uvec3> one_cell_;
     std::size_t feedback_capacity_ = 0;  ///< PCSs the feedback buffer holds
     std::size_t appended_capacity_ = 0;  ///< PCSs the compute output holds
-    Query generated_, written_;
+    GlQuery generated_, written_;
     Framebuffer framebuffer_;
     VertexArray empty_array_;
 };

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -12,10 +11,8 @@
 
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
-#include "broadphase.hpp"
 #include "gpu_layout.hpp"
 #include "narrowphase.hpp"
-#include "partition.hpp"
 
 namespace abcd::detail {
 
@@ -28,9 +25,24 @@ double ms_since(Clock::time_point start)
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// How Options::max_memory_mib is shared out (options.hpp says why).
+struct MemoryBudget {
+    double abuffer;            // bytes for one render's layers or lists
+    std::size_t pcs;           // PCSs one reduction may return
+    double prepared;           // bytes of triangles prepared for the GPU before a batch is rendered
+
+    explicit MemoryBudget(const Options& options)
+    {
+        const double total = double(options.max_memory_mib) * 1024.0 * 1024.0;
+        abuffer = total * 5.0 / 8.0;
+        pcs = static_cast<std::size_t>(total / 8.0 / (3 * sizeof(std::uint32_t)));
+        prepared = total / 8.0;
+    }
+};
+
 // Resolution 0: the median longest edge of the triangles touching `roi`
 // (none: no triangle there, or only points).
-std::optional<double> median_edge(const Aabb& roi, const Task& task)
+std::optional<double> median_edge(const Aabb& roi, const Query& query)
 {
     std::vector<double> edges;
     auto collect = [&](std::span<const glm::uvec3> triangles, std::span<const glm::dvec3> world) {
@@ -41,8 +53,8 @@ std::optional<double> median_edge(const Aabb& roi, const Task& task)
                 edges.push_back(std::max({glm::length(q - p), glm::length(r - q), glm::length(p - r)}));
         }
     };
-    collect(task.triangles_a, task.world_a);
-    if (!task.self) collect(task.triangles_b, task.world_b);
+    collect(query.triangles_a, query.world_a);
+    if (!query.self) collect(query.triangles_b, query.world_b);
     if (edges.empty()) return std::nullopt;
     std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
     const double median = edges[edges.size() / 2];
@@ -52,10 +64,10 @@ std::optional<double> median_edge(const Aabb& roi, const Task& task)
 
 double longest_side(const glm::dvec3& extent) { return std::max({extent.x, extent.y, extent.z}); }
 
-// The size that sets a task's pixels: the ROI's longest side; for boxes that
-// only touch (a ROI that is a point, a segment or a flat box) a millionth of
-// the larger object, so that their contact still gets pixels that the
-// objects' coordinates resolve.
+// The size that sets a query's pixels: the ROI's longest side; for boxes
+// that only touch (a ROI that is a point, a segment or a flat box) a
+// millionth of the larger object, so that their contact still gets pixels
+// that the objects' coordinates resolve.
 double roi_scale(const Aabb& roi, const Aabb& box_a, const Aabb& box_b)
 {
     const double side = longest_side(roi.extent());
@@ -66,10 +78,11 @@ double roi_scale(const Aabb& roi, const Aabb& box_a, const Aabb& box_b)
     return std::max({std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z), 1e-300}) * 0x1p-40;
 }
 
-// The cell side of a view whose box around the ROI has `longest` as its
-// longest side. pixel_size and resolution 0 ask for a size of pixel, not of
-// cell: a skew view's box is larger than the ROI and gets more pixels.
-int cell_side(const Options& options, double longest, std::optional<double> median)
+// The resolution (cell side) of a view whose box around the ROI has
+// `longest` as its longest side. pixel_size and resolution 0 ask for a size
+// of pixel, not of cell: a skew view's box is larger than the ROI and gets
+// more pixels.
+int resolution_for(const Options& options, double longest, std::optional<double> median)
 {
     if (options.pixel_size) return static_cast<int>(std::clamp(std::ceil(longest / *options.pixel_size), 1.0, 4096.0));
     if (options.resolution > 0) return options.resolution;
@@ -81,48 +94,9 @@ int cell_side(const Options& options, double longest, std::optional<double> medi
 
 } // namespace
 
-std::string number(double x)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
-}
-
-void check_pose(const Pose& pose, const std::string& name)
-{
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r)
-            if (!std::isfinite(pose[c][r])) throw InputError("pose of " + name + " is not finite");
-    if (pose[0][3] != 0.0 || pose[1][3] != 0.0 || pose[2][3] != 0.0 || pose[3][3] != 1.0)
-        throw InputError("pose of " + name + " is not affine (projective last row)");
-}
-
-PackedTriangles::PackedTriangles(const TriangleArray& triangles) : view_(triangles.packed())
-{
-    if (!view_.empty() || triangles.size() == 0) return;
-    copy_.resize(triangles.size());
-    for (std::size_t i = 0; i < copy_.size(); ++i) copy_[i] = triangles[i];
-    view_ = copy_;
-}
-
-std::vector<glm::dvec3> to_world(const PositionArray& positions, const Pose& pose, const std::string& name)
-{
-    std::vector<glm::dvec3> world(positions.size());
-    for (std::size_t i = 0; i < world.size(); ++i) {
-        world[i] = glm::dvec3(pose * glm::dvec4(positions[i], 1.0));
-        const glm::dvec3& p = world[i];
-        // A finite pose can still overflow a position, and past the range the
-        // ROI's extents, squared in the narrow phase, leave doubles.
-        if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate))
-            throw InputError(name + ": vertex " + std::to_string(i) + " is at (" + number(p.x) + ", " + number(p.y) +
-                        ", " + number(p.z) + ") after its pose; abcd accepts coordinates within +-1e18");
-    }
-    return world;
-}
-
-/// One view of one task's ROI, with its triangles ready for the GPU.
+/// One view of one query's ROI, with its triangles ready for the GPU.
 struct Pipeline::CellJob {
-    std::size_t task;
+    std::size_t query;
     View view;
     float eps;
     std::span<const glm::uvec3> self_triangles;  ///< self-collision: the object's triangles
@@ -130,194 +104,146 @@ struct Pipeline::CellJob {
     std::size_t triangles_a, triangles_b;        ///< the bounds of the IDs that come back
 };
 
+/// A run's state between its steps.
+struct Pipeline::Work {
+    std::vector<CellJob> jobs;                   ///< cells prepared and not yet rendered
+    double prepared_bytes = 0.0;                 ///< their vertices' size
+    std::vector<Stats> shared;                   ///< per query: the A-buffer work its cells were in
+    std::vector<std::vector<glm::uvec2>> found;  ///< per query: its PCSs, distinct
+    Stats abuffers;                              ///< every A-buffer's work, once
+};
+
 Pipeline::Pipeline()
 {
-    for (auto& timer : timers_) timer = make_query(GL_TIMESTAMP);
+    for (auto& timer : timers_) timer = make_gl_query(GL_TIMESTAMP);
 }
 
-Pipeline::Run Pipeline::run(std::span<const Task> tasks, const Options& options)
+Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options)
 {
     const auto start = Clock::now();
-    Run run;
-    run.results.resize(tasks.size());
-    run.totals.samples = samples();
-    const bool conservative = options.mode == Mode::Conservative;
-
-    // Surface buffering and PCS reduction, one A-buffer per sheet of cells,
-    // for a batch of cells whose prepared triangles fit their memory share.
     const MemoryBudget budget(options);
-    std::vector<CellJob> jobs;
-    std::vector<std::vector<glm::uvec2>> found(tasks.size());
-    double prepared = 0.0;
-    auto render_jobs = [&] {
-        std::vector<glm::ivec2> sizes;
-        for (const CellJob& job : jobs) sizes.emplace_back(job.view.width, job.view.height);
-        for (const Sheet& sheet : partition(sizes, options.abuffer_side))
-            render(sheet.cells, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
-        jobs.clear();
-        prepared = 0.0;
-    };
+    Work work;
+    work.shared.resize(queries.size());
+    work.found.resize(queries.size());
+    std::vector<Stats> own(queries.size());  // each query's sizes and CPU times
 
-    // Broad phase per task: the ROI is where the world boxes overlap (for
-    // self-collision, the object's own box), then a cell per view.
-    for (std::size_t i = 0; i < tasks.size(); ++i) {
-        const auto task_start = Clock::now();
-        const Task& task = tasks[i];
-        Stats& stats = run.results[i].stats;
-        stats.samples = samples();
-        const Aabb box_a = bounds(task.world_a), box_b = bounds(task.world_b);
-        const auto roi0 = overlap(box_a, box_b);
-        if (!roi0) {
-            stats.broadphase_ms = ms_since(task_start);
-            continue;
-        }
-        const double scale = roi_scale(*roi0, box_a, box_b);
-        const std::optional<double> median =
-            options.resolution == 0 && !options.pixel_size ? median_edge(*roi0, task) : std::nullopt;
-        const int resolution = cell_side(options, scale, median);
-        stats.resolution = resolution;
-        const double pixel0 = scale / resolution;
-        const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
-        // Where two triangles meet lies in both boxes, so roi0 holds every
-        // intersection; a pixel's margin keeps fragments whose interval reaches
-        // just past its sides. Not eps: a large eps would coarsen the pixels.
-        const Aabb roi = roi0->grown(pixel0);
-        stats.eps = eps;
-        for (const Basis& basis : view_bases(roi, options.axis, options.views)) {
-            // For an axis view the box is roi0 itself, and the side `resolution`.
-            const int side = cell_side(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
-            const View view = make_view(roi, side, basis);
-            // The GPU compares depths in pixels.
-            CellJob job{i, view, static_cast<float>(eps / view.pixel),
-                        task.self ? task.triangles_a : std::span<const glm::uvec3>{}, {},
-                        task.triangles_a.size(), task.triangles_b.size()};
-            const std::size_t in_a = append_surface(task.world_a, task.triangles_a, roi, job.view, 0, job.vertices);
-            const std::size_t in_b =
-                task.self ? in_a
-                          : append_surface(task.world_b, task.triangles_b, roi, job.view, kObjectBit, job.vertices);
-            // No triangle of one mesh reaches into the ROI: nothing can collide.
-            if (in_a == 0 || in_b == 0 || (task.self && in_a < 2)) break;
-            if (stats.views++ == 0) {
-                stats.triangles_rendered = task.self ? in_a : in_a + in_b;
-                stats.width = job.view.width;
-                stats.height = job.view.height;
-                stats.axis = job.view.axis();
-                stats.pixel_size = job.view.pixel;
-            }
-            prepared += double(job.vertices.size() * sizeof(SurfaceVertex));
-            jobs.push_back(std::move(job));
-        }
-        stats.broadphase_ms = ms_since(task_start);
-        if (prepared > budget.prepared) render_jobs();
+    // Cells for a batch of queries whose prepared triangles fit their memory
+    // share, then the A-buffers that hold them.
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+        const auto query_start = Clock::now();
+        own[i].samples = samples();
+        add_cells(i, queries[i], options, own[i], work);
+        own[i].broadphase_ms = ms_since(query_start);
+        if (work.prepared_bytes > budget.prepared) render_prepared(options, work);
     }
-    render_jobs();
+    render_prepared(options, work);
 
-    for (std::size_t i = 0; i < tasks.size(); ++i) {
-        const Task& task = tasks[i];
+    Run run;
+    run.results.resize(queries.size());
+    run.totals.samples = samples();
+    run.totals.add(work.abuffers);
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+        const Query& q = queries[i];
         Result& result = run.results[i];
-        Stats& stats = result.stats;
         const auto narrow_start = Clock::now();
-        stats.pcs_unique = narrow_phase(found[i], task.world_a, task.triangles_a, task.world_b, task.triangles_b,
-                                        {options.first_contact, options.normals}, result);
-        stats.collisions = result.pairs.size();
-        stats.narrowphase_ms = ms_since(narrow_start);
-
-        Stats& totals = run.totals;
-        totals.views += stats.views;
-        totals.triangles_rendered += stats.triangles_rendered;
-        totals.pcs_unique += stats.pcs_unique;
-        totals.collisions += stats.collisions;
-        totals.broadphase_ms += stats.broadphase_ms;
-        totals.narrowphase_ms += stats.narrowphase_ms;
+        own[i].pcs_unique = narrow_phase(work.found[i], q.world_a, q.triangles_a, q.world_b, q.triangles_b,
+                                         {options.first_contact, options.normals}, result);
+        own[i].collisions = result.pairs.size();
+        own[i].narrowphase_ms = ms_since(narrow_start);
+        run.totals.add(own[i]);
+        result.stats = own[i];
+        result.stats.add(work.shared[i]);
     }
     run.totals.total_ms = ms_since(start);
     for (Result& result : run.results) result.stats.total_ms = run.totals.total_ms;
     return run;
 }
 
-void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::ivec2> corners, int width, int height,
-                      std::vector<CellJob>& jobs, const Options& options, Run& run,
-                      std::vector<std::vector<glm::uvec2>>& found)
+// Broad phase of one query: the ROI is where the world boxes overlap (for
+// self-collision, the object's own box), then a cell per view.
+void Pipeline::add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Work& work)
 {
+    const auto roi0 = overlap(q.box_a, q.box_b);
+    if (!roi0) return;
     const bool conservative = options.mode == Mode::Conservative;
-    std::vector<Cell> placed;
-    std::vector<CellPairing> pairings;
-    vertices_.clear();
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-        CellJob& job = jobs[cells[k]];
-        placed.push_back({corners[k].x, corners[k].y, job.view});
-        pairings.push_back({job.eps, job.self_triangles});
-        for (SurfaceVertex v : job.vertices) {
-            v.cell = static_cast<std::uint32_t>(k);
-            vertices_.push_back(v);
+    const double scale = roi_scale(*roi0, q.box_a, q.box_b);
+    const std::optional<double> median =
+        options.resolution == 0 && !options.pixel_size ? median_edge(*roi0, q) : std::nullopt;
+    const int resolution = resolution_for(options, scale, median);
+    stats.resolution = resolution;
+    const double pixel0 = scale / resolution;
+    const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
+    // Where two triangles meet lies in both boxes, so roi0 holds every
+    // intersection; a pixel's margin keeps fragments whose interval reaches
+    // just past its sides. Not eps: a large eps would coarsen the pixels.
+    const Aabb roi = roi0->grown(pixel0);
+    stats.eps = eps;
+    for (const Basis& basis : view_bases(roi, options.axis, options.views)) {
+        // For an axis view the box is roi0 itself, and the side `resolution`.
+        const int side = resolution_for(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
+        const View view = make_view(roi, side, basis);
+        // The GPU compares depths in pixels.
+        CellJob job{query, view, static_cast<float>(eps / view.pixel),
+                    q.self ? q.triangles_a : std::span<const glm::uvec3>{}, {},
+                    q.triangles_a.size(), q.triangles_b.size()};
+        const std::size_t in_a = append_surface(q.world_a, q.triangles_a, roi, job.view, 0, job.vertices);
+        const std::size_t in_b =
+            q.self ? in_a : append_surface(q.world_b, q.triangles_b, roi, job.view, kObjectBit, job.vertices);
+        // No triangle of one mesh reaches into the ROI: nothing can collide.
+        if (in_a == 0 || in_b == 0 || (q.self && in_a < 2)) break;
+        if (stats.views++ == 0) {
+            stats.triangles_rendered = q.self ? in_a : in_a + in_b;
+            stats.width = job.view.width;
+            stats.height = job.view.height;
+            stats.axis = job.view.axis();
+            stats.pixel_size = job.view.pixel;
         }
+        work.prepared_bytes += double(job.vertices.size() * sizeof(SurfaceVertex));
+        work.jobs.push_back(std::move(job));
     }
+}
 
-    const auto gpu_start = Clock::now();
-    const bool lists = options.abuffer == ABufferKind::Lists;
+// The prepared cells packed into A-buffers, each rendered and reduced.
+void Pipeline::render_prepared(const Options& options, Work& work)
+{
+    std::vector<glm::ivec2> sizes;
+    for (const CellJob& job : work.jobs) sizes.emplace_back(job.view.width, job.view.height);
+    for (const ABufferLayout& layout : partition(sizes, options.abuffer_side)) render(layout, options, work);
+    work.jobs.clear();
+    work.prepared_bytes = 0.0;
+}
+
+// One A-buffer: surface buffering and PCS reduction of the cells in
+// `layout` (indices into work.jobs), their PCSs given to their queries.
+void Pipeline::render(const ABufferLayout& layout, const Options& options, Work& work)
+{
     const MemoryBudget budget(options);
-    const double memory = budget.abuffer;
-    // Half of the cells at a time need less memory.
-    auto split = [&] {
-        const std::size_t half = cells.size() / 2;
-        for (const auto part : {cells.first(half), cells.subspan(half)}) {
-            std::vector<glm::ivec2> sizes;
-            for (const std::size_t c : part) sizes.emplace_back(jobs[c].view.width, jobs[c].view.height);
-            for (const Sheet& sheet : partition(sizes, std::max(width, height))) {
-                std::vector<std::size_t> ids;
-                for (const std::size_t s : sheet.cells) ids.push_back(part[s]);
-                render(ids, sheet.corners, sheet.width, sheet.height, jobs, options, run, found);
-            }
-        }
-    };
+    const bool lists = options.abuffer == ABufferKind::Lists;
     // What a render needs before its first fragment: the per-pixel counts and
     // heads of the lists, one layer of stencil routing.
-    const double least = lists ? double(width) * height * 2.0 * sizeof(std::uint32_t)
-                               : double(width) * height * samples() * gpu::kFragmentBytes;
-    if (least > memory) {
-        if (cells.size() > 1) return split();
-        Stats& stats = run.results[jobs[cells[0]].task].stats;
-        stats.cells_skipped += 1;
-        run.totals.cells_skipped += 1;
-        log(LogLevel::Warning, "a " + std::to_string(width) + "x" + std::to_string(height) + " cell needs " +
-                                   std::to_string(static_cast<long long>(least / (1024 * 1024))) +
-                                   " MiB before its first fragment, more than max_memory_mib's A-buffer share (" +
-                                   std::to_string(static_cast<long long>(memory / (1024 * 1024))) +
-                                   " MiB): not rendered, its pairs are missed");
-        return;
+    const double pixels = double(layout.width) * layout.height;
+    const double least = lists ? pixels * 2.0 * sizeof(std::uint32_t) : pixels * samples() * gpu::kFragmentBytes;
+    if (least > budget.abuffer) {
+        if (layout.cells.size() > 1) return split(layout, options, work);
+        return skip(layout, least, budget.abuffer, work);
     }
-    glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
-    ABuffer::Report surface;
-    bool short_of_memory = false;
-    if (lists) {
-        // The memory bound holds the per-pixel heads and counts and the fragments.
-        const double per_pixel = 2.0 * sizeof(std::uint32_t);
-        const double room = std::max(0.0, memory - double(width) * height * per_pixel);
-        const auto most = static_cast<std::uint64_t>(room / gpu::kListFragmentBytes);
-        surface = lists_.render(placed, width, height, vertices_, options.slope_aware, conservative, most,
-                                cells.size() > 1);
-        short_of_memory = surface.fragments > most && cells.size() > 1;
-    } else {
-        // The pass bound, lowered so that the layers fit max_memory_mib.
-        const double layer = double(width) * height * samples() * gpu::kFragmentBytes;
-        const int fit = static_cast<int>(memory / layer);
-        const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
-        const int passes = std::max(1, std::min(pass_bound, fit));
-        surface = abuffer_.render(placed, width, height, vertices_, options.slope_aware, passes, conservative);
-        short_of_memory = surface.needed_passes > passes && passes < pass_bound && cells.size() > 1;
-    }
-    glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
 
+    gather(layout, work);
+    const auto start = Clock::now();
+    glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
+    const std::optional<SurfaceReport> surface = render_surface(layout, options, budget.abuffer);
+    glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
     // Memory, not the pass bound, ran out for this many cells.
-    if (short_of_memory) return split();
-    if (surface.overflowed_pixels > 0)
-        log(LogLevel::Warning, std::to_string(surface.overflowed_pixels) +
+    if (!surface) return split(layout, options, work);
+    if (surface->overflowed_pixels > 0)
+        log(LogLevel::Warning, std::to_string(surface->overflowed_pixels) +
                                    " pixels lost fragments (max_passes or max_memory_mib reached): some PCSs may "
                                    "be missed");
 
     pcs_.clear();
     const FragmentSource source = lists ? lists_.bind_for_reading() : abuffer_.bind_for_reading();
-    const auto reduction = reducer_.reduce(source, surface.max_count, pairings, options.reduction, pcs_, budget.pcs);
+    const auto reduction =
+        reducer_.reduce(source, surface->max_depth_complexity, pairings_, options.reduction, pcs_, budget.pcs);
     if (reduction.dropped > 0)
         log(LogLevel::Warning, "the PCS buffer reached its share of max_memory_mib (" + std::to_string(budget.pcs) +
                                    " PCSs): " + std::to_string(reduction.dropped) +
@@ -326,61 +252,132 @@ void Pipeline::render(std::span<const std::size_t> cells, std::span<const glm::i
     glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
     GLuint64 t[3] = {0, 0, 0};
     for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
-    const double surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
-    const double pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
-    const double wall_ms = ms_since(gpu_start);
+    Stats times;
+    times.gpu_surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
+    times.gpu_pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
+    times.gpu_wall_ms = ms_since(start);
+    distribute(layout, *surface, reduction, times, work);
+}
 
+// Half of the cells at a time need less memory.
+void Pipeline::split(const ABufferLayout& layout, const Options& options, Work& work)
+{
+    const std::span<const std::size_t> cells = layout.cells;
+    const std::size_t half = cells.size() / 2;
+    for (const auto part : {cells.first(half), cells.subspan(half)}) {
+        std::vector<glm::ivec2> sizes;
+        for (const std::size_t c : part) sizes.emplace_back(work.jobs[c].view.width, work.jobs[c].view.height);
+        for (ABufferLayout piece : partition(sizes, std::max(layout.width, layout.height))) {
+            for (std::size_t& c : piece.cells) c = part[c];
+            render(piece, options, work);
+        }
+    }
+}
+
+// A single cell whose first layer or list header alone passes the budget.
+void Pipeline::skip(const ABufferLayout& layout, double least, double memory, Work& work)
+{
+    work.shared[work.jobs[layout.cells[0]].query].cells_skipped += 1;
+    work.abuffers.cells_skipped += 1;
+    log(LogLevel::Warning, "a " + std::to_string(layout.width) + "x" + std::to_string(layout.height) +
+                               " cell needs " + std::to_string(static_cast<long long>(least / (1024 * 1024))) +
+                               " MiB before its first fragment, more than max_memory_mib's A-buffer share (" +
+                               std::to_string(static_cast<long long>(memory / (1024 * 1024))) +
+                               " MiB): not rendered, its pairs are missed");
+}
+
+// The layout's cells, pairings and vertices as the GPU stages take them.
+void Pipeline::gather(const ABufferLayout& layout, const Work& work)
+{
+    cells_.clear();
+    pairings_.clear();
+    vertices_.clear();
+    for (std::size_t k = 0; k < layout.cells.size(); ++k) {
+        const CellJob& job = work.jobs[layout.cells[k]];
+        cells_.push_back({layout.corners[k].x, layout.corners[k].y, job.view});
+        pairings_.push_back({job.eps, job.self_triangles});
+        for (SurfaceVertex v : job.vertices) {
+            v.cell = static_cast<std::uint32_t>(k);
+            vertices_.push_back(v);
+        }
+    }
+}
+
+// Surface buffering of the gathered cells, within `memory` bytes; nullopt
+// when those bytes, not the pass bound, cost fragments and the layout has
+// cells to split.
+std::optional<SurfaceReport> Pipeline::render_surface(const ABufferLayout& layout, const Options& options,
+                                                      double memory)
+{
+    const bool conservative = options.mode == Mode::Conservative;
+    const bool many = layout.cells.size() > 1;
+    const int width = layout.width, height = layout.height;
+    if (options.abuffer == ABufferKind::Lists) {
+        // The memory bound holds the per-pixel heads and counts and the fragments.
+        const double per_pixel = 2.0 * sizeof(std::uint32_t);
+        const double room = std::max(0.0, memory - double(width) * height * per_pixel);
+        const auto most = static_cast<std::uint64_t>(room / gpu::kListFragmentBytes);
+        SurfaceReport surface =
+            lists_.render(cells_, width, height, vertices_, options.slope_aware, conservative, most, many);
+        if (surface.fragments > most && many) return std::nullopt;
+        return surface;
+    }
+    // The pass bound, lowered so that the layers fit max_memory_mib.
+    const double layer = double(width) * height * samples() * gpu::kFragmentBytes;
+    const int fit = static_cast<int>(memory / layer);
+    const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
+    const int passes = std::max(1, std::min(pass_bound, fit));
+    SurfaceReport surface = abuffer_.render(cells_, width, height, vertices_, options.slope_aware, passes, conservative);
+    if (surface.needed_passes > passes && passes < pass_bound && many) return std::nullopt;
+    return surface;
+}
+
+// Each PCS to its query; each query's cells' sizes, and the A-buffer's
+// passes, drops and times once per query that had a cell in it.
+void Pipeline::distribute(const ABufferLayout& layout, const SurfaceReport& surface,
+                          const PcsReducer::Report& reduction, const Stats& times, Work& work)
+{
     for (const glm::uvec3& pcs : pcs_) {
         // The narrow phase indexes the meshes with these: a GPU that returned
         // garbage must not make it read out of bounds.
-        if (pcs.x >= cells.size() || pcs.y >= jobs[cells[pcs.x]].triangles_a ||
-            pcs.z >= jobs[cells[pcs.x]].triangles_b)
+        if (pcs.x >= layout.cells.size() || pcs.y >= work.jobs[layout.cells[pcs.x]].triangles_a ||
+            pcs.z >= work.jobs[layout.cells[pcs.x]].triangles_b)
             throw Error("internal error: the GPU returned a PCS (cell " + std::to_string(pcs.x) + ", triangles " +
                         std::to_string(pcs.y) + ", " + std::to_string(pcs.z) + ") outside the query");
-        const std::size_t task = jobs[cells[pcs.x]].task;
-        found[task].emplace_back(pcs.y, pcs.z);
-        run.results[task].stats.pcs += 1;
+        const std::size_t query = work.jobs[layout.cells[pcs.x]].query;
+        work.found[query].emplace_back(pcs.y, pcs.z);
+        work.shared[query].pcs += 1;
     }
 
-    // Per task: its cells' sizes, and the sheet's passes and times once.
+    Stats once = times;
+    once.abuffers = 1;
+    once.passes = surface.passes;
+    once.pcs_dropped = reduction.dropped;
+    once.feedback_regrows = reduction.regrows;
     std::vector<std::size_t> seen;
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-        const std::size_t task = jobs[cells[k]].task;
-        Stats& stats = run.results[task].stats;
+    for (std::size_t k = 0; k < layout.cells.size(); ++k) {
+        const std::size_t query = work.jobs[layout.cells[k]].query;
         const SurfaceReport::CellReport& cell = surface.cells[k];
+        Stats& stats = work.shared[query];
         stats.fragments += cell.fragments;
-        stats.fragments_captured += cell.captured;
-        stats.max_depth_complexity = std::max(stats.max_depth_complexity, cell.max_count);
+        stats.fragments_captured += cell.fragments_captured;
+        stats.max_depth_complexity = std::max(stats.max_depth_complexity, cell.max_depth_complexity);
         stats.overflowed_pixels += cell.overflowed_pixels;
-        if (std::find(seen.begin(), seen.end(), task) != seen.end()) continue;
-        seen.push_back(task);
-        sort_unique(found[task]);  // only distinct pairs are kept from render to render
-        stats.pcs_dropped += reduction.dropped;
-        stats.abuffers += 1;
-        stats.passes += surface.passes;
-        stats.feedback_regrows += reduction.regrows;
-        stats.gpu_surface_ms += surface_ms;
-        stats.gpu_pcs_ms += pcs_ms;
-        stats.gpu_wall_ms += wall_ms;
+        if (std::find(seen.begin(), seen.end(), query) != seen.end()) continue;
+        seen.push_back(query);
+        sort_unique(work.found[query]);  // only distinct pairs are kept from render to render
+        stats.add(once);
     }
 
-    Stats& totals = run.totals;
-    totals.abuffers += 1;
-    totals.passes += surface.passes;
-    totals.fragments += surface.fragments;
-    totals.fragments_captured += surface.captured;
-    totals.max_depth_complexity = std::max(totals.max_depth_complexity, surface.max_count);
-    totals.overflowed_pixels += surface.overflowed_pixels;
-    totals.pcs += reduction.pcs;
-    totals.pcs_dropped += reduction.dropped;
-    totals.feedback_regrows += reduction.regrows;
-    totals.gpu_surface_ms += surface_ms;
-    totals.gpu_pcs_ms += pcs_ms;
-    totals.gpu_wall_ms += wall_ms;
-    if (totals.width == 0) {
-        totals.width = width;
-        totals.height = height;
-    }
+    Stats whole = once;
+    whole.width = layout.width;
+    whole.height = layout.height;
+    whole.fragments = surface.fragments;
+    whole.fragments_captured = surface.fragments_captured;
+    whole.max_depth_complexity = surface.max_depth_complexity;
+    whole.overflowed_pixels = surface.overflowed_pixels;
+    whole.pcs = reduction.pcs;
+    work.abuffers.add(whole);
 }
 
 } // namespace abcd::detail

@@ -8,89 +8,78 @@
 
 #include <glm/vec3.hpp>
 
-#include "abcd/detector.hpp"
+#include "abcd/options.hpp"
+#include "abcd/result.hpp"
 #include "abuffer.hpp"
+#include "broadphase.hpp"
 #include "fragment_lists.hpp"
 #include "gl.hpp"
+#include "partition.hpp"
 #include "pcs.hpp"
+#include "posed_mesh.hpp"
 
 namespace abcd::detail {
 
-/// One collision query: two meshes' triangles with their world-space
-/// positions, or (self) one mesh against itself, given as both.
-struct Task {
+/// One collision query: two posed meshes, or (self) one mesh against
+/// itself, given as both.
+struct Query {
     std::span<const glm::uvec3> triangles_a;
     std::span<const glm::dvec3> world_a;
+    Aabb box_a;
     std::span<const glm::uvec3> triangles_b;
     std::span<const glm::dvec3> world_b;
+    Aabb box_b;
     bool self = false;
-};
 
-/// A mesh's triangles as packed 32-bit indices, the layout the stages read:
-/// the caller's array itself when it is stored so, else one copy.
-class PackedTriangles {
-public:
-    explicit PackedTriangles(const TriangleArray& triangles);
-    std::span<const glm::uvec3> span() const { return view_; }
-    std::size_t bytes_copied() const { return copy_.size() * sizeof(glm::uvec3); }
-
-private:
-    std::vector<glm::uvec3> copy_;
-    std::span<const glm::uvec3> view_;
-};
-
-/// How Options::max_memory_mib is shared out (options.hpp says why).
-struct MemoryBudget {
-    double abuffer;            ///< bytes for one render's layers or lists
-    std::size_t pcs;           ///< PCSs one reduction may return
-    double prepared;           ///< bytes of triangles prepared for the GPU before a batch is rendered
-
-    explicit MemoryBudget(const Options& options)
+    static Query between(const PosedMesh& a, const PosedMesh& b)
     {
-        const double total = double(options.max_memory_mib) * 1024.0 * 1024.0;
-        abuffer = total * 5.0 / 8.0;
-        pcs = static_cast<std::size_t>(total / 8.0 / (3 * sizeof(std::uint32_t)));
-        prepared = total / 8.0;
+        return {a.triangles.span(), a.world, a.box, b.triangles.span(), b.world, b.box, false};
+    }
+    static Query self_of(const PosedMesh& mesh)
+    {
+        return {mesh.triangles.span(), mesh.world, mesh.box, mesh.triangles.span(), mesh.world, mesh.box, true};
     }
 };
-
-/// `x` as printf's %g writes it, for messages.
-std::string number(double x);
-
-/// Throws abcd::Error unless `pose` is finite and affine.
-void check_pose(const Pose& pose, const std::string& name);
-/// The mesh's positions posed, in doubles. Throws abcd::Error naming `name`
-/// and the vertex if one lies outside +-kMaxCoordinate.
-std::vector<glm::dvec3> to_world(const PositionArray& positions, const Pose& pose, const std::string& name);
 
 class Pipeline {
 public:
     Pipeline();
 
     struct Run {
-        std::vector<Result> results;  ///< results[i] answers tasks[i]
+        std::vector<Result> results;  ///< results[i] answers queries[i]
         Stats totals;                 ///< all the work, shared A-buffers counted once
     };
 
-    /// Runs every task with the same options. Every view of every task's ROI
-    /// becomes a cell; the cells are packed into A-buffers of at most
+    /// Runs every query with the same options. Every view of every query's
+    /// ROI becomes a cell; the cells are packed into A-buffers of at most
     /// options.abuffer_side pixels a side, each rendered and reduced once.
-    /// A task's stats hold its own sizes and the passes and GPU times of the
-    /// A-buffers its cells were in (shared with the other tasks there).
-    Run run(std::span<const Task> tasks, const Options& options);
+    /// A query's stats hold its own sizes and the passes and GPU times of the
+    /// A-buffers its cells were in (shared with the other queries there).
+    Run run(std::span<const Query> queries, const Options& options);
 
     int samples() const { return abuffer_.samples(); }
 
 private:
     struct CellJob;
-    void render(std::span<const std::size_t> cells, std::span<const glm::ivec2> corners, int width, int height,
-                std::vector<CellJob>& jobs, const Options& options, Run& run,
-                std::vector<std::vector<glm::uvec2>>& found);
+    struct Work;
+
+    void add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Work& work);
+    void render_prepared(const Options& options, Work& work);
+    void render(const ABufferLayout& layout, const Options& options, Work& work);
+    void split(const ABufferLayout& layout, const Options& options, Work& work);
+    void skip(const ABufferLayout& layout, double least, double memory, Work& work);
+    void gather(const ABufferLayout& layout, const Work& work);
+    std::optional<SurfaceReport> render_surface(const ABufferLayout& layout, const Options& options, double memory);
+    void distribute(const ABufferLayout& layout, const SurfaceReport& surface, const PcsReducer::Report& reduction,
+                    const Stats& times, Work& work);
 
     ABuffer abuffer_;
     FragmentLists lists_;
     PcsReducer reducer_;
-    Query timers_[3];
+    GlQuery timers_[3];
+    // Scratch of one render, kept for its storage.
+    std::vector<Cell> cells_;
+    std::vector<CellPairing> pairings_;
     std::vector<SurfaceVertex> vertices_;
     std::vector<glm::uvec3> pcs_;
 };

@@ -35,16 +35,16 @@ struct Fragment {
 /// What one render of either A-buffer received.
 struct SurfaceReport {
     struct CellReport {
-        std::uint32_t max_count = 0;      ///< deepest pixel's fragment count
+        std::uint32_t max_depth_complexity = 0;      ///< deepest pixel's fragment count
         std::uint64_t fragments = 0;
-        std::uint64_t captured = 0;       ///< of those, held in the A-buffer
+        std::uint64_t fragments_captured = 0;       ///< of those, held in the A-buffer
         std::uint64_t overflowed_pixels = 0;
     };
     int passes = 0;                       ///< geometry passes drawn (fragment lists: 2)
     int needed_passes = 0;                ///< what capturing every fragment needed (> passes: overflow)
-    std::uint32_t max_count = 0;          ///< deepest pixel's fragment count
+    std::uint32_t max_depth_complexity = 0;          ///< deepest pixel's fragment count
     std::uint64_t fragments = 0;          ///< all fragments in the A-buffer
-    std::uint64_t captured = 0;           ///< fragments held
+    std::uint64_t fragments_captured = 0;           ///< fragments held
     std::uint64_t overflowed_pixels = 0;  ///< pixels that lost fragments
     std::vector<CellReport> cells;        ///< per cell, in the order given
 };

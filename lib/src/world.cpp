@@ -162,6 +162,13 @@ void World::set_triangles(ObjectId id, std::span<const glm::uvec3> triangles)
     object.own(std::move(changed));
 }
 
+void World::set_mesh(ObjectId id, Mesh mesh)
+{
+    Object& object = impl_->find(id);
+    validate(mesh, "object " + std::to_string(id));
+    object.own(std::move(mesh));
+}
+
 void World::set_self_collision(ObjectId id, bool on) { impl_->find(id).self_collision = on; }
 
 void World::set_filter(ObjectId id, const CollisionFilter& filter) { impl_->find(id).filter = filter; }
@@ -196,8 +203,7 @@ Frame World::collide(const Options& options)
     // last frame: it is validated again.
     std::vector<ObjectId> ids;
     std::vector<const Object*> objects;
-    std::vector<std::vector<glm::dvec3>> world;
-    std::vector<detail::PackedTriangles> triangles;
+    std::vector<detail::PosedMesh> posed;
     std::vector<detail::Aabb> boxes;
     std::uint64_t bytes_copied = 0;
     for (const auto& [id, object] : impl_->objects) {
@@ -205,10 +211,9 @@ Frame World::collide(const Options& options)
         if (object.borrowed) validate(object.view, name);
         ids.push_back(id);
         objects.push_back(&object);
-        world.push_back(detail::to_world(object.view.positions, object.pose, name));
-        triangles.emplace_back(object.view.triangles);
-        boxes.push_back(detail::bounds(world.back()));
-        bytes_copied += world.back().size() * sizeof(glm::dvec3) + triangles.back().bytes_copied();
+        posed.emplace_back(object.view, object.pose, name);
+        boxes.push_back(posed.back().box);
+        bytes_copied += posed.back().bytes_copied();
     }
     // Options::max_queries: self-collisions first, then the pairs.
     const auto limit = static_cast<std::size_t>(options.max_queries);
@@ -229,29 +234,29 @@ Frame World::collide(const Options& options)
     std::size_t self_queries = 0;
 
     // Self-collision of object i sorts before its pairs (i, j > i).
-    std::vector<detail::Task> tasks;
+    std::vector<detail::Query> queries;
     std::vector<std::pair<ObjectId, ObjectId>> owners;
     std::size_t next_pair = 0;
     for (std::uint32_t i = 0; i < ids.size(); ++i) {
         if (objects[i]->self_collision && self_queries++ < limit) {
-            tasks.push_back({triangles[i].span(), world[i], triangles[i].span(), world[i], true});
+            queries.push_back(detail::Query::self_of(posed[i]));
             owners.emplace_back(ids[i], ids[i]);
         }
         for (; next_pair < overlapping.size() && overlapping[next_pair].first == i; ++next_pair) {
             const std::uint32_t j = overlapping[next_pair].second;
-            tasks.push_back({triangles[i].span(), world[i], triangles[j].span(), world[j], false});
+            queries.push_back(detail::Query::between(posed[i], posed[j]));
             owners.emplace_back(ids[i], ids[j]);
         }
     }
     frame.broadphase_ms = ms_since(start);
 
-    auto run = impl_->pipeline.run(tasks, options);
-    for (std::size_t t = 0; t < tasks.size(); ++t)
+    auto run = impl_->pipeline.run(queries, options);
+    for (std::size_t t = 0; t < queries.size(); ++t)
         if (!run.results[t].pairs.empty())
             frame.collisions.push_back({owners[t].first, owners[t].second, std::move(run.results[t])});
     frame.stats = run.totals;
     frame.stats.bytes_copied = bytes_copied;
-    frame.stats.queries_skipped = selves + box_pairs - tasks.size();
+    frame.stats.queries_skipped = selves + box_pairs - queries.size();
     if (frame.stats.queries_skipped > 0)
         log(LogLevel::Warning, std::to_string(frame.stats.queries_skipped) + " of " +
                                    std::to_string(selves + box_pairs) +

@@ -4,19 +4,13 @@
 
 #include <memory>
 
-#include <glm/mat4x4.hpp>
-
 #include "abcd/context.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
+#include "abcd/pose.hpp"
 #include "abcd/result.hpp"
 
 namespace abcd {
-
-/// A mesh's placement in the world: an affine map from its own frame (a
-/// rigid pose in practice; scale is allowed). Doubles, so that coordinates
-/// far from the origin keep their precision up to the narrow phase.
-using Pose = glm::dmat4;
 
 /// Runs the pipeline (broad phase, A-buffer, PCS reduction, narrow phase) on
 /// a context. Keeps its GL objects between calls and grows them on demand.

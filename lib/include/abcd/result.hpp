@@ -1,5 +1,6 @@
 // abcd: what a collision query returns.
 #pragma once
+#include "abcd/export.hpp"
 
 #include <compare>
 #include <cstdint>
@@ -32,13 +33,13 @@ struct ContactNormals {
     glm::dvec3 b{0.0};
 };
 
-struct Stats {
+struct ABCD_API Stats {
     // Sizes: every buffer that could fill up says how full it was.
     // With several views, sizes and times add up over them and width,
     // height and axis are the first view's. Queries of one World frame share
     // A-buffers: a query's passes and GPU times are those of the A-buffers
     // its cells were in; Frame::stats counts each A-buffer once.
-    int views = 0;                    ///< cells rendered, one per view of the ROI (0: no ROI, no GPU work)
+    int views = 0;                    ///< views rendered, each in its own cell (0: no ROI, no GPU work)
     int abuffers = 0;                 ///< A-buffer renders those cells were packed into
     int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it; a skew view chosen by pixel size gets more)
     int width = 0, height = 0;        ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
@@ -76,7 +77,51 @@ struct Stats {
     {
         return overflowed_pixels == 0 && cells_skipped == 0 && pcs_dropped == 0 && queries_skipped == 0;
     }
+
+    /// Adds `other`'s work to this one's: counts and times add up,
+    /// max_depth_complexity is the larger; the fields that describe one view
+    /// or A-buffer (resolution, width, height, axis, samples, eps,
+    /// pixel_size) keep this one's where it has them, else take `other`'s.
+    Stats& add(const Stats& other);
 };
+
+/// Calls f(name, value) for every field of `stats` in declaration order,
+/// then f("complete", stats.complete()): the names collide --json and the
+/// Python module give them, so that a new field needs no edit there.
+template <class F>
+void for_each_field(const Stats& s, F&& f)
+{
+    f("views", s.views);
+    f("abuffers", s.abuffers);
+    f("resolution", s.resolution);
+    f("width", s.width);
+    f("height", s.height);
+    f("axis", s.axis);
+    f("samples", s.samples);
+    f("passes", s.passes);
+    f("triangles_rendered", s.triangles_rendered);
+    f("fragments", s.fragments);
+    f("fragments_captured", s.fragments_captured);
+    f("max_depth_complexity", s.max_depth_complexity);
+    f("overflowed_pixels", s.overflowed_pixels);
+    f("cells_skipped", s.cells_skipped);
+    f("pcs", s.pcs);
+    f("pcs_dropped", s.pcs_dropped);
+    f("queries_skipped", s.queries_skipped);
+    f("pcs_unique", s.pcs_unique);
+    f("collisions", s.collisions);
+    f("feedback_regrows", s.feedback_regrows);
+    f("eps", s.eps);
+    f("pixel_size", s.pixel_size);
+    f("bytes_copied", s.bytes_copied);
+    f("broadphase_ms", s.broadphase_ms);
+    f("gpu_surface_ms", s.gpu_surface_ms);
+    f("gpu_pcs_ms", s.gpu_pcs_ms);
+    f("gpu_wall_ms", s.gpu_wall_ms);
+    f("narrowphase_ms", s.narrowphase_ms);
+    f("total_ms", s.total_ms);
+    f("complete", s.complete());
+}
 
 struct Result {
     std::vector<TrianglePair> pairs;  ///< sorted, distinct, every one intersecting

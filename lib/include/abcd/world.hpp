@@ -68,7 +68,8 @@ public:
     ~World();
 
     /// Adds an object; throws abcd::Error for an invalid mesh or pose (as
-    /// set_pose, set_positions and set_triangles do, leaving it unchanged).
+    /// set_pose, set_positions, set_triangles and set_mesh do, leaving it
+    /// unchanged).
     ObjectId add(Mesh mesh, const Pose& pose = Pose(1.0), bool self_collision = false);
     /// Adds an object whose mesh stays in caller memory, in any layout
     /// MeshArrays describes: nothing is copied in. The arrays are read at
@@ -87,6 +88,10 @@ public:
     void set_positions(ObjectId id, std::span<const glm::vec3> positions);
     /// Topology change (fracture, tearing): new triangles over the current positions.
     void set_triangles(ObjectId id, std::span<const glm::uvec3> triangles);
+    /// New positions and triangles at once, for a change where neither fits
+    /// the other's old version (a tear that adds vertices and retriangulates):
+    /// validated together, moved in; a view object becomes an owned one.
+    void set_mesh(ObjectId id, Mesh mesh);
     void set_self_collision(ObjectId id, bool on);
     void set_filter(ObjectId id, const CollisionFilter& filter);
     CollisionFilter filter(ObjectId id) const;
