@@ -40,6 +40,6 @@ void main()
         sum += n;
     }
     if (sum == 0u) return;
-    atomicMax(totals[c].max_count, most);
+    atomicMax(totals[c].max_depth_complexity, most);
     atomicAdd(totals[c].fragments, sum);
 }

@@ -42,7 +42,7 @@ struct Cell {
 };
 
 struct Totals {
-    uint max_count;      // deepest pixel's fragments
+    uint max_depth_complexity;      // deepest pixel's fragments
     uint fragments;
 };
 
