@@ -291,42 +291,13 @@ abcd::Options options_of(const std::optional<abcd::Options>& base, const py::kwa
 
 // --- results -----------------------------------------------------------------
 
-// The names and order of collide --json's "stats" (apps/collide/report.cpp).
+// The names of collide --json's "stats": both come from abcd::for_each_field.
 py::dict stats_dict(const abcd::Stats& s, const abcd::Options& o)
 {
     py::dict d;
     d["abuffer"] = abuffer_name(o.abuffer);
     d["reduction"] = reduction_name(o.reduction);
-    d["views"] = s.views;
-    d["abuffers"] = s.abuffers;
-    d["resolution"] = s.resolution;
-    d["width"] = s.width;
-    d["height"] = s.height;
-    d["axis"] = s.axis;
-    d["samples"] = s.samples;
-    d["passes"] = s.passes;
-    d["triangles_rendered"] = s.triangles_rendered;
-    d["fragments"] = s.fragments;
-    d["fragments_captured"] = s.fragments_captured;
-    d["max_depth_complexity"] = s.max_depth_complexity;
-    d["overflowed_pixels"] = s.overflowed_pixels;
-    d["cells_skipped"] = s.cells_skipped;
-    d["pcs_dropped"] = s.pcs_dropped;
-    d["queries_skipped"] = s.queries_skipped;
-    d["complete"] = s.complete();
-    d["pcs"] = s.pcs;
-    d["pcs_unique"] = s.pcs_unique;
-    d["collisions"] = s.collisions;
-    d["feedback_regrows"] = s.feedback_regrows;
-    d["eps"] = s.eps;
-    d["pixel_size"] = s.pixel_size;
-    d["broadphase_ms"] = s.broadphase_ms;
-    d["gpu_surface_ms"] = s.gpu_surface_ms;
-    d["gpu_pcs_ms"] = s.gpu_pcs_ms;
-    d["gpu_wall_ms"] = s.gpu_wall_ms;
-    d["narrowphase_ms"] = s.narrowphase_ms;
-    d["total_ms"] = s.total_ms;
-    d["bytes_copied"] = s.bytes_copied;
+    abcd::for_each_field(s, [&](const char* name, auto value) { d[name] = value; });
     return d;
 }
 

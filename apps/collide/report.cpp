@@ -18,20 +18,9 @@ const char* axis_name(abcd::Axis axis)
 
 nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
 {
-    return {
-        {"abuffer", abuffer_name(o.abuffer)}, {"reduction", reduction_name(o.reduction)},
-        {"views", s.views}, {"abuffers", s.abuffers}, {"resolution", s.resolution}, {"width", s.width},
-        {"height", s.height}, {"axis", s.axis}, {"samples", s.samples},
-        {"passes", s.passes}, {"triangles_rendered", s.triangles_rendered}, {"fragments", s.fragments},
-        {"fragments_captured", s.fragments_captured}, {"max_depth_complexity", s.max_depth_complexity},
-        {"overflowed_pixels", s.overflowed_pixels}, {"cells_skipped", s.cells_skipped},
-        {"pcs_dropped", s.pcs_dropped}, {"queries_skipped", s.queries_skipped}, {"complete", s.complete()},
-        {"pcs", s.pcs}, {"pcs_unique", s.pcs_unique}, {"collisions", s.collisions},
-        {"feedback_regrows", s.feedback_regrows}, {"eps", s.eps}, {"pixel_size", s.pixel_size},
-        {"broadphase_ms", s.broadphase_ms}, {"gpu_surface_ms", s.gpu_surface_ms}, {"gpu_pcs_ms", s.gpu_pcs_ms},
-        {"gpu_wall_ms", s.gpu_wall_ms}, {"narrowphase_ms", s.narrowphase_ms}, {"total_ms", s.total_ms},
-        {"bytes_copied", s.bytes_copied},
-    };
+    nlohmann::json out = {{"abuffer", abuffer_name(o.abuffer)}, {"reduction", reduction_name(o.reduction)}};
+    abcd::for_each_field(s, [&](const char* name, auto value) { out[name] = value; });
+    return out;
 }
 
 nlohmann::json options_json(const abcd::Options& o)
