@@ -1,7 +1,6 @@
 #include "abuffer.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cassert>
 #include <string>
 
@@ -41,8 +40,6 @@ ABuffer::ABuffer()
 
     stencil_program_ = link_program("abcd stencil init", {"fullscreen.vert", "stencil_init.frag"});
     cull_program_ = link_program("abcd pass culling", {"surface_cull.comp"});
-    dump_program_ = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
-    stencil_dump_program_ = link_program("abcd stencil dump", {"stencil_dump.comp"});
 
     framebuffer_ = make_framebuffer("abcd A-buffer");
     empty_array_ = make_vertex_array("abcd attribute-less draws");
@@ -121,13 +118,6 @@ void ABuffer::init_stencil(int pass)
     }
     glDisable(GL_SAMPLE_MASK);
     glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-}
-
-ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
-                                int max_passes, bool conservative)
-{
-    const Cell cell{0, 0, view};
-    return render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
 }
 
 ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int height,
@@ -248,61 +238,6 @@ std::vector<std::uint32_t> ABuffer::read_counts() const
                          static_cast<GLsizei>(counts.size() * sizeof(std::uint32_t)), counts.data());
     check_errors("reading fragment counts");
     return counts;
-}
-
-namespace {
-
-// Runs a dump compute shader over the cell into a fresh buffer and reads it.
-template <class T>
-std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
-{
-    Buffer out = make_buffer("abcd dump");
-    glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)),
-                         nullptr, 0);
-    glUseProgram(program);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
-    glDispatchCompute(static_cast<GLuint>((width + 7) / 8), static_cast<GLuint>((height + 7) / 8), 1);
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    std::vector<T> data(elements);
-    glGetNamedBufferSubData(out.id(), 0, static_cast<GLsizeiptr>(elements * sizeof(T)), data.data());
-    check_errors("A-buffer dump");
-    return data;
-}
-
-} // namespace
-
-std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
-{
-    const std::size_t per_pixel = capacity();
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
-    glProgramUniform2i(dump_program_.id(), uniform(dump_program_.id(), "u_cell"), width_, height_);
-    glProgramUniform1i(dump_program_.id(), uniform(dump_program_.id(), "u_samples"), samples_);
-    glProgramUniform1ui(dump_program_.id(), uniform(dump_program_.id(), "u_capacity"),
-                        static_cast<GLuint>(per_pixel));
-    glBindTextureUnit(0, colour_.id());
-    glBindTextureUnit(1, counts_.id());
-    const auto raw = dump<glm::uvec4>(dump_program_.id(), pixels * per_pixel, width_, height_);
-    const auto counts = read_counts();
-    std::vector<std::vector<Fragment>> pixels_out(pixels);
-    for (std::size_t p = 0; p < pixels; ++p) {
-        const std::size_t n = std::min<std::size_t>(counts[p], per_pixel);
-        for (std::size_t f = 0; f < n; ++f) {
-            const glm::uvec4& s = raw[p * per_pixel + f];
-            pixels_out[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
-        }
-    }
-    return pixels_out;
-}
-
-std::vector<std::uint8_t> ABuffer::read_stencil() const
-{
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
-    glProgramUniform2i(stencil_dump_program_.id(), uniform(stencil_dump_program_.id(), "u_cell"), width_,
-                       height_);
-    glProgramUniform1i(stencil_dump_program_.id(), uniform(stencil_dump_program_.id(), "u_samples"), samples_);
-    glBindTextureUnit(0, stencil_.id());
-    const auto raw = dump<std::uint32_t>(stencil_dump_program_.id(), pixels * samples_, width_, height_);
-    return {raw.begin(), raw.end()};
 }
 
 } // namespace abcd::detail

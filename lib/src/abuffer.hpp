@@ -39,10 +39,6 @@ public:
     Report render(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                   bool slope_aware, int max_passes, bool conservative = false);
 
-    /// One view alone, in a cell at the A-buffer's corner.
-    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
-                  int max_passes, bool conservative = false);
-
     int samples() const { return samples_; }
     /// Most passes the 8-bit routing stencil allows: 254 / K.
     int max_passes() const { return max_passes_hw_; }
@@ -54,14 +50,19 @@ public:
     /// (abuffer_read.glsl) and says how to read them.
     FragmentSource bind_for_reading() const;
 
-    /// Every pixel's captured fragments, row-major over the whole A-buffer,
-    /// in arrival order (for
-    /// tests and the CPU reference reduction: it stalls the pipeline).
-    std::vector<std::vector<Fragment>> read_fragments() const;
     /// Every pixel's fragment count, row-major, from the counter.
     std::vector<std::uint32_t> read_counts() const;
+
+    // For tests only, defined in tests/inspect.cpp and not part of libabcd:
+    // each stalls the pipeline.
+    /// One view alone, in a cell at the A-buffer's corner.
+    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
+                  int max_passes, bool conservative = false);
+    /// Every pixel's captured fragments, row-major over the whole A-buffer,
+    /// in arrival order.
+    std::vector<std::vector<Fragment>> read_fragments() const;
     /// The routing stencil of every pixel's samples after the last pass,
-    /// row-major, K values a pixel (tests only).
+    /// row-major, K values a pixel.
     std::vector<std::uint8_t> read_stencil() const;
 
 private:
@@ -74,7 +75,7 @@ private:
     int capacity_width_ = 0, capacity_height_ = 0, capacity_layers_ = 0;
 
     SurfaceRaster raster_;
-    Program stencil_program_, cull_program_, dump_program_, stencil_dump_program_;
+    Program stencil_program_, cull_program_;
     Texture colour_, counts_, stencil_;
     Framebuffer framebuffer_;
     Buffer drawn_;

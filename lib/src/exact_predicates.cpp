@@ -39,7 +39,12 @@ namespace abcd::detail {
 
 namespace {
 
+#ifdef ABCD_COUNT_PREDICATES
 std::atomic<std::uint64_t> g_o3d_exact{0}, g_o3d_gmp{0}, g_o2d_exact{0}, g_o2d_gmp{0}, g_crossing_exact{0};
+#define ABCD_COUNT(counter) counter.fetch_add(1, std::memory_order_relaxed)
+#else
+#define ABCD_COUNT(counter) ((void)0)
+#endif
 
 /// Knuth's TwoSum: s + e == a + b exactly, s = fl(a + b).
 inline void two_sum(double a, double b, double& s, double& e) {
@@ -190,7 +195,7 @@ inline bool fast_parameter(double dx, double ex, double dy, double ey, double& t
 
 /// The same, exactly from the exact values (rounded once at the end).
 double exact_parameter(const mpq_class& dx, const mpq_class& dy) {
-    g_crossing_exact.fetch_add(1, std::memory_order_relaxed);
+    ABCD_COUNT(g_crossing_exact);
     const mpq_class den = dx - dy;
     if (sgn(den) == 0) return 0.5; // not a crossing (callers exclude it)
     const mpq_class t = dx / den;
@@ -200,7 +205,7 @@ double exact_parameter(const mpq_class& dx, const mpq_class& dy) {
 } // namespace
 
 int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
-    g_o3d_exact.fetch_add(1, std::memory_order_relaxed);
+    ABCD_COUNT(g_o3d_exact);
     if (a == b || a == c || a == d || b == c || b == d || c == d) return 0;
     for (int k = 0; k < 3; ++k)
         if (a[k] == b[k] && a[k] == c[k] && a[k] == d[k]) return 0;
@@ -238,7 +243,7 @@ int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
         if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
-    g_o3d_gmp.fetch_add(1, std::memory_order_relaxed);
+    ABCD_COUNT(g_o3d_gmp);
     const double x[12] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z};
     mpz_class z[12];
     to_common_integers(x, z);
@@ -250,7 +255,7 @@ int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
 }
 
 int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
-    g_o2d_exact.fetch_add(1, std::memory_order_relaxed);
+    ABCD_COUNT(g_o2d_exact);
     if (a == b || a == c || b == c) return 0;
     if ((a.x == b.x && a.x == c.x) || (a.y == b.y && a.y == c.y)) return 0;
 
@@ -281,7 +286,7 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
         if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
-    g_o2d_gmp.fetch_add(1, std::memory_order_relaxed);
+    ABCD_COUNT(g_o2d_gmp);
     const double x[6] = {a.x, a.y, b.x, b.y, c.x, c.y};
     mpz_class z[6];
     to_common_integers(x, z);
@@ -305,6 +310,7 @@ double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2&
     return exact_parameter(det2(a, b, x), det2(a, b, y));
 }
 
+#ifdef ABCD_COUNT_PREDICATES
 PredicateStats predicate_stats() {
     PredicateStats s;
     s.orient3d_exact = g_o3d_exact.load(std::memory_order_relaxed);
@@ -314,5 +320,6 @@ PredicateStats predicate_stats() {
     s.crossing_exact = g_crossing_exact.load(std::memory_order_relaxed);
     return s;
 }
+#endif
 
 } // namespace abcd::detail

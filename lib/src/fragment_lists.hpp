@@ -40,10 +40,12 @@ public:
     /// Binds the last render's lists for a reduction (abuffer_read.glsl).
     FragmentSource bind_for_reading() const;
 
-    /// Every pixel's captured fragments, row-major (tests: it stalls).
-    std::vector<std::vector<Fragment>> read_fragments() const;
     /// Every pixel's fragment count, row-major.
     std::vector<std::uint32_t> read_counts() const;
+
+    /// For tests only (tests/inspect.cpp, not in libabcd; it stalls): every
+    /// pixel's captured fragments, row-major.
+    std::vector<std::vector<Fragment>> read_fragments() const;
 
 private:
     void reserve(std::uint64_t fragments);

@@ -61,17 +61,6 @@ PcsReducer::PcsReducer()
     check_errors("PCS reduction set-up");
 }
 
-PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps,
-                                      Reduction reduction, std::vector<glm::uvec2>& out,
-                                      std::span<const glm::uvec3> self_triangles)
-{
-    const CellPairing cell{eps, self_triangles};
-    one_cell_.clear();
-    const Report report = reduce(source, max_depth_complexity, {&cell, 1}, reduction, one_cell_);
-    for (const glm::uvec3& pcs : one_cell_) out.emplace_back(pcs.y, pcs.z);
-    return report;
-}
-
 PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity,
                                       std::span<const CellPairing> cells, Reduction reduction,
                                       std::vector<glm::uvec3>& out, std::size_t most_pcs)

@@ -56,7 +56,8 @@ public:
     Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, std::span<const CellPairing> cells,
                   Reduction reduction, std::vector<glm::uvec3>& out, std::size_t most_pcs = kUnbounded);
 
-    /// The same for a render of one cell, without the cell index.
+    /// The same for a render of one cell, without the cell index (for tests
+    /// only: tests/inspect.cpp, not in libabcd).
     Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps, Reduction reduction,
                   std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
 
@@ -71,7 +72,6 @@ private:
     Buffer feedback_, appended_, indices_, pairings_;
     std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
     std::size_t pairing_capacity_ = 0;
-    std::vector<glm::uvec3> one_cell_;
     std::size_t feedback_capacity_ = 0;  ///< PCSs the feedback buffer holds
     std::size_t appended_capacity_ = 0;  ///< PCSs the compute output holds
     GlQuery generated_, written_;

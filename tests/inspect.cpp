@@ -1,0 +1,120 @@
+// The A-buffers' and the reduction's inspection hooks, for tests only: the
+// member functions that lib/src headers declare "for tests only" are
+// defined here and linked into abcd-tests, never into libabcd. Each reads
+// GPU storage back and stalls the pipeline.
+#include <algorithm>
+#include <bit>
+
+#include <glm/vec4.hpp>
+
+#include "abuffer.hpp"
+#include "fragment_lists.hpp"
+#include "gl_state.hpp"
+#include "gpu_layout.hpp"
+#include "pcs.hpp"
+
+namespace abcd::detail {
+
+ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
+                                int max_passes, bool conservative)
+{
+    const Cell cell{0, 0, view};
+    return render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
+}
+
+namespace {
+
+// Runs a dump compute shader over the cell into a fresh buffer and reads it.
+template <class T>
+std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
+{
+    Buffer out = make_buffer("abcd dump");
+    glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)),
+                         nullptr, 0);
+    glUseProgram(program);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
+    glDispatchCompute(static_cast<GLuint>((width + 7) / 8), static_cast<GLuint>((height + 7) / 8), 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<T> data(elements);
+    glGetNamedBufferSubData(out.id(), 0, static_cast<GLsizeiptr>(elements * sizeof(T)), data.data());
+    check_errors("A-buffer dump");
+    return data;
+}
+
+} // namespace
+
+std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
+{
+    // The program is linked for this call and deleted after it: nothing may
+    // stay bound to it, or a later guard would restore a deleted name.
+    const GlStateGuard gl_state;
+    const std::size_t per_pixel = capacity();
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const Program program = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
+    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
+    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
+    glProgramUniform1ui(program.id(), uniform(program.id(), "u_capacity"), static_cast<GLuint>(per_pixel));
+    glBindTextureUnit(0, colour_.id());
+    glBindTextureUnit(1, counts_.id());
+    const auto raw = dump<glm::uvec4>(program.id(), pixels * per_pixel, width_, height_);
+    const auto counts = read_counts();
+    std::vector<std::vector<Fragment>> pixels_out(pixels);
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const std::size_t n = std::min<std::size_t>(counts[p], per_pixel);
+        for (std::size_t f = 0; f < n; ++f) {
+            const glm::uvec4& s = raw[p * per_pixel + f];
+            pixels_out[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
+        }
+    }
+    return pixels_out;
+}
+
+std::vector<std::uint8_t> ABuffer::read_stencil() const
+{
+    const GlStateGuard gl_state;  // as in read_fragments
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const Program program = link_program("abcd stencil dump", {"stencil_dump.comp"});
+    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
+    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
+    glBindTextureUnit(0, stencil_.id());
+    const auto raw = dump<std::uint32_t>(program.id(), pixels * samples_, width_, height_);
+    return {raw.begin(), raw.end()};
+}
+
+std::vector<std::vector<Fragment>> FragmentLists::read_fragments() const
+{
+    const auto counts = read_counts();
+    std::vector<std::uint32_t> heads(counts.size()), rows(static_cast<std::size_t>(height_) + 1), index(held_);
+    glGetNamedBufferSubData(heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
+                            heads.data());
+    glGetNamedBufferSubData(rows_.id(), 0, static_cast<GLsizeiptr>(rows.size() * sizeof(std::uint32_t)), rows.data());
+    std::vector<glm::uvec4> raw(held_);
+    if (held_ > 0) {
+        glGetNamedBufferSubData(fragments_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
+        glGetNamedBufferSubData(index_.id(), 0, static_cast<GLsizeiptr>(held_ * sizeof(std::uint32_t)), index.data());
+    }
+    check_errors("reading fragment lists");
+    std::vector<std::vector<Fragment>> pixels(counts.size());
+    for (std::size_t p = 0; p < counts.size(); ++p) {
+        const std::size_t y = p / static_cast<std::size_t>(width_);
+        const std::uint64_t first = std::uint64_t(rows[y]) + heads[p];
+        for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f) {
+            const glm::uvec4& s = raw[index[f]];
+            pixels[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
+        }
+    }
+    return pixels;
+}
+
+PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps,
+                                      Reduction reduction, std::vector<glm::uvec2>& out,
+                                      std::span<const glm::uvec3> self_triangles)
+{
+    const CellPairing cell{eps, self_triangles};
+    std::vector<glm::uvec3> found;
+    const Report report = reduce(source, max_depth_complexity, {&cell, 1}, reduction, found);
+    for (const glm::uvec3& pcs : found) out.emplace_back(pcs.y, pcs.z);
+    return report;
+}
+
+} // namespace abcd::detail
