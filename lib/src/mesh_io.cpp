@@ -154,6 +154,83 @@ OffHeader read_off_header(const fs::path& path)
     return h;
 }
 
+// assimp 5.2's text cursor as its OFF reader moves it (ParsingUtils.h) over
+// a NUL-terminated buffer: off_face_count_survives must stop where it stops.
+struct AssimpCursor {
+    const char* p;
+    const char* end;
+
+    static bool line_end(char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; }
+
+    void skip_spaces_and_line_ends()
+    {
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
+    }
+
+    void next_token() // skips blanks, line ends and # comment lines
+    {
+        skip_spaces_and_line_ends();
+        while (p < end && (*p == '#' || *p == '\n' || *p == '\r')) {
+            while (*p != '\r' && *p != '\n' && *p != '\0') ++p;
+            skip_spaces_and_line_ends();
+        }
+    }
+
+    // GetNextLine: a copy of 4096 characters at most, the rest is the next line.
+    bool next_line(std::string_view& out)
+    {
+        if (*p == '\0') return false;
+        const char* start = p;
+        for (std::size_t n = 0; !line_end(*p) && n < 4096; ++n) ++p;
+        out = std::string_view(start, std::size_t(p - start));
+        while (line_end(*p) && *p != '\0') ++p;
+        return true;
+    }
+};
+
+// strtoul10: 32-bit, wrapping, as assimp reads the counts.
+std::uint32_t strtoul10(const char*& q, const char* stop)
+{
+    std::uint32_t v = 0;
+    for (; q < stop && *q >= '0' && *q <= '9'; ++q) v = v * 10u + std::uint32_t(*q - '0');
+    return v;
+}
+
+struct OffCounts {
+    std::uint32_t vertices = 0;
+    std::uint32_t faces = 0;
+};
+
+// The header as assimp's OFF reader takes it, leaving the cursor on the
+// first vertex line.
+OffCounts skip_off_header(AssimpCursor& c)
+{
+    const char*& p = c.p;
+    const char* const end = c.end;
+    c.next_token();
+    if (p < end - 2 && p[0] == 'S' && p[1] == 'T') p += 2;
+    if (p < end - 1 && p[0] == 'C') ++p;
+    if (p < end - 1 && p[0] == 'N') ++p;
+    if (p < end - 1 && p[0] == '4') ++p;
+    bool dimension = false;
+    if (p < end - 1 && p[0] == 'n') dimension = true, ++p;
+    if (p < end - 3 && p[0] == 'O' && p[1] == 'F' && p[2] == 'F') p += 3;
+    c.next_token();
+    if (dimension) {
+        strtoul10(p, end);
+        c.next_token();
+    }
+    c.next_token();
+    OffCounts counts;
+    counts.vertices = strtoul10(p, end);
+    c.next_token();
+    counts.faces = strtoul10(p, end);
+    c.next_token();
+    strtoul10(p, end); // the edge count
+    c.next_token();
+    return counts;
+}
+
 // The face count assimp 5.2's OFF reader ends with. It skips a face line with
 // 0 or more than 9 corners by decrementing aiMesh::mNumFaces without counting
 // the line towards the header's count, so more such lines than the header
@@ -168,66 +245,20 @@ bool off_face_count_survives(const fs::path& path)
     std::ifstream in(path, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     text.push_back('\0'); // as assimp's TextFileToBuffer
-    const char* p = text.data();
-    const char* const end = p + text.size();
-    const auto line_end = [](char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; };
-    const auto skip_spaces_and_line_ends = [&] {
-        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
-    };
-    const auto next_token = [&] { // skips blanks, line ends and # comment lines
-        skip_spaces_and_line_ends();
-        while (p < end && (*p == '#' || *p == '\n' || *p == '\r')) {
-            while (*p != '\r' && *p != '\n' && *p != '\0') ++p;
-            skip_spaces_and_line_ends();
-        }
-    };
-    const auto number = [](const char*& q, const char* stop) { // strtoul10: 32-bit, wrapping
-        std::uint32_t v = 0;
-        for (; q < stop && *q >= '0' && *q <= '9'; ++q) v = v * 10u + std::uint32_t(*q - '0');
-        return v;
-    };
-    // GetNextLine: a copy of 4096 characters at most, the rest is the next line.
-    const auto next_line = [&](std::string_view& out) {
-        if (*p == '\0') return false;
-        const char* start = p;
-        for (std::size_t n = 0; !line_end(*p) && n < 4096; ++n) ++p;
-        out = std::string_view(start, std::size_t(p - start));
-        while (line_end(*p) && *p != '\0') ++p;
-        return true;
-    };
-
-    next_token();
-    if (p < end - 2 && p[0] == 'S' && p[1] == 'T') p += 2;
-    if (p < end - 1 && p[0] == 'C') ++p;
-    if (p < end - 1 && p[0] == 'N') ++p;
-    if (p < end - 1 && p[0] == '4') ++p;
-    bool dimension = false;
-    if (p < end - 1 && p[0] == 'n') dimension = true, ++p;
-    if (p < end - 3 && p[0] == 'O' && p[1] == 'F' && p[2] == 'F') p += 3;
-    next_token();
-    if (dimension) {
-        number(p, end);
-        next_token();
-    }
-    next_token();
-    const std::uint32_t vertices = number(p, end);
-    next_token();
-    const std::uint32_t faces = number(p, end);
-    next_token();
-    number(p, end); // the edge count
-    next_token();
+    AssimpCursor c{text.data(), text.data() + text.size()};
+    const OffCounts counts = skip_off_header(c);
 
     std::string_view line;
-    for (std::uint32_t v = 0; v < vertices && next_line(line); ++v) {
+    for (std::uint32_t v = 0; v < counts.vertices && c.next_line(line); ++v) {
     }
     std::uint64_t skipped = 0;
-    for (std::uint32_t f = 0; f < faces && next_line(line);) {
+    for (std::uint32_t f = 0; f < counts.faces && c.next_line(line);) {
         const char* q = line.data();
         const char* const stop = q + line.size();
         while (q < stop && (*q == ' ' || *q == '\t')) ++q;
-        const std::uint32_t corners = number(q, stop);
+        const std::uint32_t corners = strtoul10(q, stop);
         if (corners == 0 || corners > 9) {
-            if (++skipped > faces) return false;
+            if (++skipped > counts.faces) return false;
         } else {
             ++f;
         }
@@ -404,13 +435,21 @@ unsigned primitive_types(const aiMesh& mesh)
     return types;
 }
 
-} // namespace
+// --- the steps of load_mesh --------------------------------------------------
 
-Mesh load_mesh(const fs::path& path, LoadReport* report)
+// Every refusal names the file the same way.
+struct Fail {
+    const std::string& where;
+    InputError operator()(const std::string& why) const
+    {
+        return InputError("cannot load mesh '" + where + "': " + why);
+    }
+};
+
+// A missing file, a directory or an empty file gets its own message rather
+// than whatever assimp makes of it. Returns the file's size.
+std::uintmax_t checked_size(const fs::path& path, const Fail& fail)
 {
-    const std::string where = path.string();
-    const auto fail = [&](const std::string& why) { return InputError("cannot load mesh '" + where + "': " + why); };
-
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
     // status() fails with the reason (a directory on the way that cannot be
@@ -421,51 +460,70 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     const std::uintmax_t size = fs::file_size(path, ec);
     if (ec) throw fail("cannot read the file size: " + ec.message());
     if (size == 0) throw fail("the file is empty");
+    return size;
+}
 
-    // See "the OFF pre-check" above.
-    const std::string ext = lowercase_extension(path);
-    const OffHeader off = read_off_header(path);
-    if (ext == ".off" || off.keyword) {
-        const std::uint64_t lines = std::max(off.vertices.value_or(0), off.faces.value_or(0));
-        const std::uint64_t limit = std::min<std::uint64_t>(std::uint64_t(size / 2 + 1), UINT32_MAX);
-        if (lines > limit || off.vertices.value_or(0) + off.faces.value_or(0) > limit) {
-            throw fail("the OFF header declares " + std::to_string(off.vertices.value_or(0)) + " vertices and " +
-                       std::to_string(off.faces.value_or(0)) + " faces, more than a file of " +
-                       std::to_string(size) + " bytes can hold");
-        }
+// See "the OFF pre-check" above: the header's counts, before assimp
+// allocates for them.
+void check_off_counts(const OffHeader& off, std::uintmax_t size, const Fail& fail)
+{
+    const std::uint64_t lines = std::max(off.vertices.value_or(0), off.faces.value_or(0));
+    const std::uint64_t limit = std::min<std::uint64_t>(std::uint64_t(size / 2 + 1), UINT32_MAX);
+    if (lines > limit || off.vertices.value_or(0) + off.faces.value_or(0) > limit) {
+        throw fail("the OFF header declares " + std::to_string(off.vertices.value_or(0)) + " vertices and " +
+                   std::to_string(off.faces.value_or(0)) + " faces, more than a file of " +
+                   std::to_string(size) + " bytes can hold");
     }
+}
 
-    Assimp::Importer importer;
+// Two of assimp's defaults would change the meshes a file gives.
+void configure(Assimp::Importer& importer)
+{
     // Files without meshes (a skeleton, an animation) must not turn into a
     // mesh of bone sticks.
     importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
     // The file's axes: no rotation of Z-up Collada files to Y-up. (Its unit
     // is still applied: assimp 5.2 has no switch for that.)
     importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-    if ((ext == ".off" || (off.keyword && !importer.IsExtensionSupported(ext))) && !off_face_count_survives(path)) {
+}
+
+// The files that would make assimp's OFF reader crash or its PLY reader loop
+// for ever, refused before it sees them (see the pre-checks above); assimp
+// reads a file of another extension as PLY when it starts with "ply" and no
+// reader claims the extension.
+void check_reader_hazards(const fs::path& path, const std::string& ext, bool off_reader, bool unknown_extension,
+                          const Fail& fail)
+{
+    if (off_reader && !off_face_count_survives(path)) {
         throw fail("the OFF file has more faces with 0 or more than 9 corners than its header has faces "
                    "(assimp would skip them and crash)");
     }
-    // See "the PLY pre-check" above; assimp reads a file of another extension
-    // as PLY when it starts with "ply" and no reader claims the extension.
-    if ((ext == ".ply" || (!importer.IsExtensionSupported(ext) && starts_with_ply(path))) &&
-        !has_ply_end_header(path)) {
+    if ((ext == ".ply" || (unknown_extension && starts_with_ply(path))) && !has_ply_end_header(path)) {
         throw fail("the PLY header has no end_header line (truncated or malformed file)");
     }
-    const aiScene* scene = nullptr;
+}
+
+// assimp fails by a null scene or by an exception of its own (bad_alloc
+// included): either becomes an error that names the file.
+template <class Call>
+const aiScene* run_assimp(Assimp::Importer& importer, const Fail& fail, Call&& call)
+{
     try {
-        scene = importer.ReadFile(where, 0);
+        const aiScene* scene = call();
         if (!scene) throw fail(importer.GetErrorString());
+        return scene;
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
         throw fail(e.what());
     }
+}
 
-    // What assimp's OBJ, PLY and OFF readers misread without an error (see
-    // mesh_text.hpp); another look at the text, which they read once already.
-    const bool unknown_extension = !importer.IsExtensionSupported(ext);
-    const bool off_reader = ext == ".off" || (off.keyword && unknown_extension);
+// What assimp's OBJ, PLY and OFF readers misread without an error (see
+// mesh_text.hpp); another look at the text, which they read once already.
+void check_text(const fs::path& path, const std::string& ext, bool off_reader, bool unknown_extension,
+                const Fail& fail)
+{
     if (ext == ".obj" || ext == ".ply" || off_reader || unknown_extension) {
         const std::string text = read_text(path);
         std::optional<std::string> problem;
@@ -474,16 +532,18 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
         if (off_reader) problem = detail::off_problem(text);
         if (problem) throw fail(*problem);
     }
+}
 
-    // A scene assimp did not validate (no aiProcess_ValidateDataStructure: it
-    // also rejects things that do not matter here): check what is used below
-    // before anything dereferences it.
-    LoadReport r;
-    r.meshes = scene->mNumMeshes;
+// A scene assimp did not validate (no aiProcess_ValidateDataStructure: it
+// also rejects things that do not matter here): check what is used below
+// before anything dereferences it. Returns the vertices of all meshes, for
+// the message of a file without triangles.
+std::uint64_t check_scene(const aiScene& scene, const Fail& fail)
+{
     std::uint64_t file_vertices = 0;
-    if (r.meshes > 0 && !scene->mMeshes) throw fail("malformed scene (no mesh array)");
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh* mesh = scene->mMeshes[m];
+    if (scene.mNumMeshes > 0 && !scene.mMeshes) throw fail("malformed scene (no mesh array)");
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        const aiMesh* mesh = scene.mMeshes[m];
         if (!mesh) throw fail("malformed scene (mesh " + std::to_string(m) + " is missing)");
         file_vertices += mesh->mNumVertices;
         if (mesh->mNumFaces > 0 && !mesh->mFaces) throw fail("malformed mesh " + std::to_string(m) + " (no faces)");
@@ -505,29 +565,34 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
             }
         }
     }
+    return file_vertices;
+}
 
-    // assimp 5.2's OFF reader skips faces with 0 or more than 9 corners
-    // without an error; the header says how many there should be.
-    if (off_reader && off.keyword && off.faces && scene->mNumMeshes == 1 &&
-        scene->mMeshes[0]->mNumFaces != *off.faces) {
+// assimp 5.2's OFF reader skips faces with 0 or more than 9 corners
+// without an error; the header says how many there should be.
+void check_off_face_count(const aiScene& scene, const OffHeader& off, bool off_reader, const Fail& fail)
+{
+    if (off_reader && off.keyword && off.faces && scene.mNumMeshes == 1 && scene.mMeshes[0]->mNumFaces != *off.faces) {
         throw fail("the OFF header declares " + std::to_string(*off.faces) + " faces but assimp read " +
-                   std::to_string(scene->mMeshes[0]->mNumFaces) +
-                   " (it skips faces with 0 or more than 9 corners)");
+                   std::to_string(scene.mMeshes[0]->mNumFaces) + " (it skips faces with 0 or more than 9 corners)");
     }
+}
 
-    // Triangulate only meshes with polygons. TriangulateProcess trusts
-    // aiMesh::mPrimitiveTypes, so the types are set from the faces. Before it
-    // runs, a mesh with polygons is unshared: every face corner gets a vertex
-    // of its own (the OBJ reader does the same), so that each triangle it
-    // makes names the face it came from by its corners. Its output is then
-    // matched to the file's faces exactly, even where its ear cutting fails
-    // and it silently keeps fewer than k - 2 triangles of a k-gon. (It also
-    // rotates the corners of some triangles for its "NGON encoding"; the
-    // file's triangles are taken from the copies kept here instead.)
-    std::vector<std::optional<FaceList>> original(scene->mNumMeshes);
-    bool any_polygon = false;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        aiMesh* mesh = scene->mMeshes[m];
+// Triangulate only meshes with polygons. TriangulateProcess trusts
+// aiMesh::mPrimitiveTypes, so the types are set from the faces. Before it
+// runs, a mesh with polygons is unshared: every face corner gets a vertex
+// of its own (the OBJ reader does the same), so that each triangle it
+// makes names the face it came from by its corners. Its output is then
+// matched to the file's faces exactly, even where its ear cutting fails
+// and it silently keeps fewer than k - 2 triangles of a k-gon. (It also
+// rotates the corners of some triangles for its "NGON encoding"; the
+// file's triangles are taken from the copies kept here instead.) Returns
+// those copies, nullopt for each mesh without polygons.
+std::vector<std::optional<FaceList>> unshare_polygons(const aiScene& scene, const Fail& fail)
+{
+    std::vector<std::optional<FaceList>> original(scene.mNumMeshes);
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        aiMesh* mesh = scene.mMeshes[m];
         mesh->mPrimitiveTypes = primitive_types(*mesh);
         if (mesh->mPrimitiveTypes & aiPrimitiveType_POLYGON) {
             std::uint64_t corners = 0;
@@ -535,114 +600,157 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
             if (corners >= UINT32_MAX) throw fail("mesh " + std::to_string(m) + " has too many face corners");
             original[m] = copy_faces(*mesh);
             unshare_corners(*mesh, *original[m]);
-            any_polygon = true;
         }
     }
-    if (any_polygon) {
-        try {
-            scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
-            if (!scene) throw fail(importer.GetErrorString());
-        } catch (const Error&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw fail(e.what());
-        }
+    return original;
+}
+
+// Builds the output mesh, welding vertices by exact position across all the
+// file's meshes (in place of assimp's JoinIdenticalVertices, see the top of
+// this file); a position is numbered at its first use.
+class Welder {
+public:
+    Welder(Mesh& out, const Fail& fail) : out_(out), fail_(fail) {}
+
+    void start(const aiMesh& mesh, const Transform& transform)
+    {
+        mesh_ = &mesh;
+        transform_ = &transform;
+        remap_.assign(mesh.mNumVertices, unset);
     }
 
-    const std::vector<Transform> transforms = mesh_transforms(*scene);
+    void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c)
+    {
+        // One statement each: new positions are numbered in corner order.
+        const std::uint32_t va = vertex(a);
+        const std::uint32_t vb = vertex(b);
+        const std::uint32_t vc = vertex(c);
+        out_.triangles.emplace_back(va, vb, vc);
+    }
 
+private:
+    static constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+
+    std::uint32_t vertex(std::uint32_t v)
+    {
+        if (remap_[v] != unset) return remap_[v];
+        const glm::vec3 p = apply(*transform_, mesh_->mVertices[v]);
+        const auto [it, inserted] = welded_.try_emplace(key_of(p), std::uint32_t(out_.positions.size()));
+        if (inserted) {
+            if (out_.positions.size() == unset) throw fail_("more than 2^32 - 1 distinct vertices");
+            out_.positions.push_back(p);
+        }
+        return remap_[v] = it->second;
+    }
+
+    Mesh& out_;
+    const Fail& fail_;
+    std::unordered_map<PositionKey, std::uint32_t, PositionHash> welded_;
+    std::vector<std::uint32_t> remap_; // mesh vertex -> welded vertex, for the current mesh
+    const aiMesh* mesh_ = nullptr;
+    const Transform* transform_ = nullptr;
+};
+
+// A mesh untouched by assimp's post-processing: the file's faces.
+void add_file_faces(const aiMesh& mesh, Welder& weld, LoadReport& r)
+{
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices == 3) {
+            weld.triangle(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+        } else {
+            ++r.points_and_lines;
+        }
+    }
+}
+
+// One face of the file, from the `run` faces of assimp's output that came
+// from it (starting at `t`); false where they do not fit it.
+bool add_triangulated_face(const aiFace* t, std::size_t run, std::uint32_t first, std::uint32_t k, Welder& weld,
+                           LoadReport& r)
+{
+    if (k <= 3) {
+        if (run != 1 || t[0].mNumIndices != k) return false;
+        if (k == 3) {
+            weld.triangle(first, first + 1, first + 2); // the file's corner order
+        } else {
+            ++r.points_and_lines;
+        }
+        return true;
+    }
+    ++r.polygons_split;
+    if (run > k - 2) return false;
+    if (run == k - 2) {
+        for (std::size_t i = 0; i < run; ++i) {
+            if (t[i].mNumIndices != 3) return false;
+            weld.triangle(t[i].mIndices[0], t[i].mIndices[1], t[i].mIndices[2]);
+        }
+    } else {
+        for (std::uint32_t i = 1; i + 1 < k; ++i) {
+            weld.triangle(first, first + i, first + i + 1);
+        }
+    }
+    return true;
+}
+
+// Every face of assimp's output names its face of the file by its
+// first corner (see unshare_corners): a point, line or triangle is
+// one face, a k-gon a run of k - 2 triangles in its place (fewer where
+// assimp's ear cutting failed: such a polygon is fanned from its first
+// corner here instead, so that it keeps all its area).
+void add_triangulated_faces(const aiMesh& mesh, const FaceList& faces, unsigned m, Welder& weld, LoadReport& r,
+                            const Fail& fail)
+{
+    const std::size_t nfaces = faces.offsets.size() - 1;
+    const auto mismatch = [&]() {
+        return fail("assimp's triangulation of mesh " + std::to_string(m) + " does not match the file's faces");
+    };
+    const auto owner = [&](const aiFace& t) -> std::size_t {
+        const auto it = std::upper_bound(faces.offsets.begin(), faces.offsets.end(), t.mIndices[0]);
+        return std::size_t(it - faces.offsets.begin()) - 1;
+    };
+
+    std::size_t g = 0; // next face of assimp's output
+    for (std::size_t f = 0; f < nfaces; ++f) {
+        const std::uint32_t first = faces.offsets[f];
+        const std::uint32_t k = faces.offsets[f + 1] - first;
+        std::size_t run = 0;
+        while (g + run < mesh.mNumFaces && owner(mesh.mFaces[g + run]) == f) {
+            const aiFace& t = mesh.mFaces[g + run];
+            for (unsigned i = 0; i < t.mNumIndices; ++i) {
+                if (t.mIndices[i] < first || t.mIndices[i] >= first + k) throw mismatch();
+            }
+            ++run;
+        }
+        if (!add_triangulated_face(mesh.mFaces + g, run, first, k, weld, r)) throw mismatch();
+        g += run;
+    }
+    if (g != mesh.mNumFaces) throw mismatch();
+}
+
+// All meshes' triangles in file order, in the frame of the scene's root.
+Mesh gather(const aiScene& scene, const std::vector<std::optional<FaceList>>& original, LoadReport& r,
+            const Fail& fail)
+{
+    const std::vector<Transform> transforms = mesh_transforms(scene);
     Mesh out;
-    std::unordered_map<PositionKey, std::uint32_t, PositionHash> welded;
-    std::vector<std::uint32_t> remap; // mesh vertex -> welded vertex, per mesh
-    constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
-
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh& mesh = *scene->mMeshes[m];
-        remap.assign(mesh.mNumVertices, unset);
-        const auto vertex = [&](std::uint32_t v) -> std::uint32_t {
-            if (remap[v] != unset) return remap[v];
-            const glm::vec3 p = apply(transforms[m], mesh.mVertices[v]);
-            const auto [it, inserted] = welded.try_emplace(key_of(p), std::uint32_t(out.positions.size()));
-            if (inserted) {
-                if (out.positions.size() == unset) throw fail("more than 2^32 - 1 distinct vertices");
-                out.positions.push_back(p);
-            }
-            return remap[v] = it->second;
-        };
-        const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-            // One statement each: new positions are numbered in corner order.
-            const std::uint32_t va = vertex(a);
-            const std::uint32_t vb = vertex(b);
-            const std::uint32_t vc = vertex(c);
-            out.triangles.emplace_back(va, vb, vc);
-        };
-
-        if (!original[m]) { // untouched by assimp's post-processing: the file's faces
-            for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-                const aiFace& face = mesh.mFaces[f];
-                if (face.mNumIndices == 3) {
-                    emit(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
-                } else {
-                    ++r.points_and_lines;
-                }
-            }
-            continue;
+    Welder weld(out, fail);
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        const aiMesh& mesh = *scene.mMeshes[m];
+        weld.start(mesh, transforms[m]);
+        if (original[m]) {
+            add_triangulated_faces(mesh, *original[m], m, weld, r, fail);
+        } else {
+            add_file_faces(mesh, weld, r);
         }
-
-        // Every face of assimp's output names its face of the file by its
-        // first corner (see unshare_corners): a point, line or triangle is
-        // one face, a k-gon a run of k - 2 triangles in its place (fewer where
-        // assimp's ear cutting failed: such a polygon is fanned from its first
-        // corner here instead, so that it keeps all its area).
-        const FaceList& faces = *original[m];
-        const std::size_t nfaces = faces.offsets.size() - 1;
-        const auto mismatch = [&]() {
-            return fail("assimp's triangulation of mesh " + std::to_string(m) + " does not match the file's faces");
-        };
-        const auto owner = [&](const aiFace& t) -> std::size_t {
-            const auto it = std::upper_bound(faces.offsets.begin(), faces.offsets.end(), t.mIndices[0]);
-            return std::size_t(it - faces.offsets.begin()) - 1;
-        };
-
-        std::size_t g = 0; // next face of assimp's output
-        for (std::size_t f = 0; f < nfaces; ++f) {
-            const std::uint32_t first = faces.offsets[f];
-            const std::uint32_t k = faces.offsets[f + 1] - first;
-            std::size_t run = 0;
-            while (g + run < mesh.mNumFaces && owner(mesh.mFaces[g + run]) == f) {
-                const aiFace& t = mesh.mFaces[g + run];
-                for (unsigned i = 0; i < t.mNumIndices; ++i) {
-                    if (t.mIndices[i] < first || t.mIndices[i] >= first + k) throw mismatch();
-                }
-                ++run;
-            }
-            if (k <= 3) {
-                if (run != 1 || mesh.mFaces[g].mNumIndices != k) throw mismatch();
-                if (k == 3) {
-                    emit(first, first + 1, first + 2); // the file's corner order
-                } else {
-                    ++r.points_and_lines;
-                }
-            } else {
-                ++r.polygons_split;
-                if (run > k - 2) throw mismatch();
-                if (run == k - 2) {
-                    for (std::size_t i = 0; i < run; ++i) {
-                        const aiFace& t = mesh.mFaces[g + i];
-                        if (t.mNumIndices != 3) throw mismatch();
-                        emit(t.mIndices[0], t.mIndices[1], t.mIndices[2]);
-                    }
-                } else {
-                    for (std::uint32_t i = 1; i + 1 < k; ++i) {
-                        emit(first, first + i, first + i + 1);
-                    }
-                }
-            }
-            g += run;
-        }
-        if (g != mesh.mNumFaces) throw mismatch();
     }
+    return out;
+}
 
+// What validate() would refuse with a message that means less to the reader
+// of the file: no triangles at all, or a coordinate that is not finite.
+void check_triangles(const Mesh& out, const LoadReport& r, std::uint64_t file_vertices, const Fail& fail)
+{
     if (out.triangles.empty()) {
         throw fail("the file holds no triangles (" + std::to_string(r.meshes) + " meshes, " +
                    std::to_string(file_vertices) + " vertices, " + std::to_string(r.points_and_lines) +
@@ -661,9 +769,51 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
             }
         }
     }
-    for (const glm::uvec3& t : out.triangles) {
-        if (detail::zero_area(out.positions[t.x], out.positions[t.y], out.positions[t.z])) ++r.degenerate_triangles;
+}
+
+// For the report: zero-area triangles are kept, with their index, and counted.
+std::size_t count_degenerate(const Mesh& mesh)
+{
+    std::size_t n = 0;
+    for (const glm::uvec3& t : mesh.triangles) {
+        if (detail::zero_area(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z])) ++n;
     }
+    return n;
+}
+
+} // namespace
+
+Mesh load_mesh(const fs::path& path, LoadReport* report)
+{
+    const std::string where = path.string();
+    const Fail fail{where};
+    const std::uintmax_t size = checked_size(path, fail);
+
+    const std::string ext = lowercase_extension(path);
+    const OffHeader off = read_off_header(path);
+    if (ext == ".off" || off.keyword) check_off_counts(off, size, fail);
+
+    Assimp::Importer importer;
+    configure(importer);
+    const bool unknown_extension = !importer.IsExtensionSupported(ext);
+    const bool off_reader = ext == ".off" || (off.keyword && unknown_extension);
+    check_reader_hazards(path, ext, off_reader, unknown_extension, fail);
+    const aiScene* scene = run_assimp(importer, fail, [&] { return importer.ReadFile(where, 0); });
+    check_text(path, ext, off_reader, unknown_extension, fail);
+
+    LoadReport r;
+    r.meshes = scene->mNumMeshes;
+    const std::uint64_t file_vertices = check_scene(*scene, fail);
+    check_off_face_count(*scene, off, off_reader, fail);
+
+    const std::vector<std::optional<FaceList>> original = unshare_polygons(*scene, fail);
+    if (std::ranges::any_of(original, [](const auto& faces) { return faces.has_value(); })) {
+        scene = run_assimp(importer, fail, [&] { return importer.ApplyPostProcessing(aiProcess_Triangulate); });
+    }
+
+    Mesh out = gather(*scene, original, r, fail);
+    check_triangles(out, r, file_vertices, fail);
+    r.degenerate_triangles = count_degenerate(out);
     validate(out, where); // what is left: every triangle degenerate
     if (report) *report = r;
     return out;
