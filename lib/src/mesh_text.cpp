@@ -133,6 +133,181 @@ double fast_atof_reading(std::string_view t)
     return negative ? -value : value;
 }
 
+struct PlyProperty {
+    bool list = false;
+    std::string name;
+};
+
+struct PlyElement {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<PlyProperty> properties;
+};
+
+// Where ply_problem is in the file: the header's elements, then which
+// element's lines come next.
+struct PlyLayout {
+    std::vector<PlyElement> elements;
+    bool ascii = false, header = true;
+    std::size_t e = 0;           // element whose lines come next
+    std::uint64_t seen = 0;      // lines of it so far
+
+    // One header line; false once the header of a file that is not ASCII
+    // ends (nothing to check).
+    bool header_line(const std::vector<std::string_view>& words)
+    {
+        if (words.empty()) return true;
+        if (words[0] == "format") ascii = words.size() > 1 && words[1] == "ascii";
+        if (words[0] == "element" && words.size() >= 3)
+            elements.push_back({std::string(words[1]), full_count(words[2]).value_or(0), {}});
+        if (words[0] == "property" && !elements.empty())
+            elements.back().properties.push_back({words.size() > 1 && words[1] == "list",
+                                                  std::string(words.back())});
+        if (words[0] == "end_header") header = false;
+        return ascii || header;
+    }
+
+    // Past the elements whose lines are all there (and those of none).
+    void skip_complete()
+    {
+        while (e < elements.size() && seen == elements[e].count) {
+            ++e;
+            seen = 0;
+        }
+    }
+};
+
+// Line `seen` of `element`, without the "line N: " of the message: each
+// property takes a number, a list its length and as many entries.
+std::optional<std::string> element_line_problem(const PlyElement& element, std::uint64_t seen,
+                                                const std::vector<std::string_view>& words)
+{
+    const std::string entry = element.name + " " + std::to_string(seen);
+    std::size_t w = 0;
+    for (const PlyProperty& property : element.properties) {
+        if (w >= words.size())
+            return entry + " gives " + std::to_string(words.size()) + " numbers, fewer than its properties";
+        if (!property.list) {
+            ++w;
+            continue;
+        }
+        const auto n = full_count(words[w]);
+        if (!n) return entry + " has list length " + shown(words[w]);
+        if (words.size() - w - 1 < *n)
+            return entry + " declares " + std::to_string(*n) + " " + property.name + " but gives " +
+                   std::to_string(words.size() - w - 1);
+        w += 1 + static_cast<std::size_t>(*n);
+    }
+    return std::nullopt;
+}
+
+// assimp's OFF reader's view of the text: its tokens between header fields
+// and its lines, which off_problem must find as it does.
+struct OffText {
+    std::string_view text;
+    std::size_t pos = 0;
+
+    // Skips blanks, line ends and '#' lines.
+    void next_token()
+    {
+        for (;;) {
+            while (pos < text.size() && (is_blank(text[pos]) || is_line_end(text[pos]))) ++pos;
+            if (pos < text.size() && text[pos] == '#') {
+                while (pos < text.size() && !is_line_end(text[pos])) ++pos;
+                continue;
+            }
+            return;
+        }
+    }
+
+    // A header count, saturated rather than wrapping: a huge count stays huge.
+    std::uint64_t count()
+    {
+        std::uint64_t v = 0;
+        while (pos < text.size() && is_digit(text[pos]))
+            v = std::min<std::uint64_t>(v * 10 + std::uint64_t(text[pos++] - '0'), std::uint64_t(1) << 62);
+        return v;
+    }
+
+    // The rest of the line, then every line end after it (so empty lines are
+    // skipped, comment lines are not).
+    std::optional<std::string_view> next_line(std::size_t& start)
+    {
+        if (pos >= text.size()) return std::nullopt;
+        start = pos;
+        while (pos < text.size() && !is_line_end(text[pos])) ++pos;
+        const std::string_view line = text.substr(start, pos - start);
+        while (pos < text.size() && is_line_end(text[pos])) ++pos;
+        return line;
+    }
+};
+
+struct OffCounts {
+    std::uint64_t vertices = 0;
+    std::uint64_t faces = 0;
+};
+
+// The header as assimp reads it, leaving `off` on the first vertex line.
+OffCounts skip_off_header(OffText& off)
+{
+    const std::string_view text = off.text;
+    std::size_t& pos = off.pos;
+    off.next_token();
+    bool dimension = false;
+    if (text.substr(pos, 2) == "ST") pos += 2;
+    for (const char c : {'C', 'N', '4'})
+        if (pos < text.size() && text[pos] == c) ++pos;
+    if (pos < text.size() && text[pos] == 'n') {
+        dimension = true;
+        ++pos;
+    }
+    if (text.substr(pos, 3) == "OFF") pos += 3;
+    off.next_token();
+    if (dimension) {
+        off.count();
+        off.next_token();
+    }
+    OffCounts counts;
+    counts.vertices = off.count();
+    off.next_token();
+    counts.faces = off.count();
+    off.next_token();
+    off.count();  // edges
+    off.next_token();
+    return counts;
+}
+
+// One face line, without the "line N: " of the message: a face assimp keeps
+// (1..9 corners) must give that many vertex numbers below `vertices`.
+std::optional<std::string> face_line_problem(std::string_view line, std::uint64_t vertices)
+{
+    std::size_t i = 0;
+    const auto skip_blanks = [&] {
+        while (i < line.size() && is_blank(line[i])) ++i;
+    };
+    skip_blanks();
+    std::uint64_t corners = 0;
+    while (i < line.size() && is_digit(line[i])) corners = corners * 10 + std::uint64_t(line[i++] - '0');
+    if (corners == 0 || corners > 9) return std::nullopt;
+    for (std::uint64_t k = 0; k < corners; ++k) {
+        skip_blanks();
+        const std::size_t token = i;
+        while (i < line.size() && !is_blank(line[i])) ++i;
+        const std::string_view index = line.substr(token, i - token);
+        const auto value = full_count(index);
+        if (!value) {
+            return index.empty() || index[0] == '#'
+                       ? "a face declares " + std::to_string(corners) + " corners but gives " + std::to_string(k)
+                       : "face index " + shown(index) + " is not a vertex number (assimp reads " +
+                             (index[0] == '-' ? "a negative index as vertex 0)" : "its leading digits)");
+        }
+        if (*value >= vertices)
+            return "face index " + std::to_string(*value) + " is past the " + std::to_string(vertices) +
+                   " vertices of the header (assimp would use the last vertex)";
+    }
+    return std::nullopt;
+}
+
 } // namespace
 
 std::optional<std::string> obj_problem(std::string_view text)
@@ -181,164 +356,40 @@ std::optional<std::string> obj_problem(std::string_view text)
 
 std::optional<std::string> ply_problem(std::string_view text)
 {
-    struct Property {
-        bool list = false;
-        std::string name;
-    };
-    struct Element {
-        std::string name;
-        std::uint64_t count = 0;
-        std::vector<Property> properties;
-    };
-    std::vector<Element> elements;
-    bool ascii = false, header = true;
-    std::size_t e = 0;           // element whose lines come next
-    std::uint64_t seen = 0;      // lines of it so far
+    PlyLayout ply;
     std::optional<std::string> problem;
     for_each_line(text, [&](std::size_t start, std::string_view line) {
         const auto words = tokens(line);
-        if (header) {
-            if (words.empty()) return true;
-            if (words[0] == "format") ascii = words.size() > 1 && words[1] == "ascii";
-            if (words[0] == "element" && words.size() >= 3)
-                elements.push_back({std::string(words[1]), full_count(words[2]).value_or(0), {}});
-            if (words[0] == "property" && !elements.empty())
-                elements.back().properties.push_back({words.size() > 1 && words[1] == "list",
-                                                      std::string(words.back())});
-            if (words[0] == "end_header") header = false;
-            return ascii || header;
-        }
-        while (e < elements.size() && seen == elements[e].count) {
-            ++e;
-            seen = 0;
-        }
+        if (ply.header) return ply.header_line(words);
+        ply.skip_complete();
         if (words.empty()) return true;
-        if (e == elements.size()) return false;  // trailing text: not an element's
-        const Element& element = elements[e];
-        std::size_t w = 0;
-        for (const Property& property : element.properties) {
-            const std::string entry = element.name + " " + std::to_string(seen);
-            if (w >= words.size()) {
-                problem = at_line(text, start, entry + " gives " + std::to_string(words.size()) +
-                                                   " numbers, fewer than its properties");
-                return false;
-            }
-            if (!property.list) {
-                ++w;
-                continue;
-            }
-            const auto n = full_count(words[w]);
-            if (!n) {
-                problem = at_line(text, start, entry + " has list length " + shown(words[w]));
-                return false;
-            }
-            if (words.size() - w - 1 < *n) {
-                problem = at_line(text, start, entry + " declares " + std::to_string(*n) + " " + property.name +
-                                                   " but gives " + std::to_string(words.size() - w - 1));
-                return false;
-            }
-            w += 1 + static_cast<std::size_t>(*n);
+        if (ply.e == ply.elements.size()) return false;  // trailing text: not an element's
+        if (const auto p = element_line_problem(ply.elements[ply.e], ply.seen, words)) {
+            problem = at_line(text, start, *p);
+            return false;
         }
-        ++seen;
+        ++ply.seen;
         return true;
     });
-    if (problem || !ascii || header) return problem;
-    while (e < elements.size() && seen == elements[e].count) {
-        ++e;
-        seen = 0;
-    }
-    if (e < elements.size())
-        return "the header declares " + std::to_string(elements[e].count) + " " + elements[e].name +
-               " elements but the file ends after " + std::to_string(seen);
+    if (problem || !ply.ascii || ply.header) return problem;
+    ply.skip_complete();
+    if (ply.e < ply.elements.size())
+        return "the header declares " + std::to_string(ply.elements[ply.e].count) + " " + ply.elements[ply.e].name +
+               " elements but the file ends after " + std::to_string(ply.seen);
     return std::nullopt;
 }
 
 std::optional<std::string> off_problem(std::string_view text)
 {
-    // assimp's tokens between header fields: skip blanks, line ends and '#' lines.
-    std::size_t pos = 0;
-    const auto next_token = [&] {
-        for (;;) {
-            while (pos < text.size() && (is_blank(text[pos]) || is_line_end(text[pos]))) ++pos;
-            if (pos < text.size() && text[pos] == '#') {
-                while (pos < text.size() && !is_line_end(text[pos])) ++pos;
-                continue;
-            }
-            return;
-        }
-    };
-    const auto count = [&] {
-        std::uint64_t v = 0;
-        while (pos < text.size() && is_digit(text[pos]))
-            v = std::min<std::uint64_t>(v * 10 + std::uint64_t(text[pos++] - '0'), std::uint64_t(1) << 62);
-        return v;
-    };
-    // Its lines: the rest of the line, then every line end after it (so
-    // empty lines are skipped, comment lines are not).
-    const auto next_line = [&](std::size_t& start) -> std::optional<std::string_view> {
-        if (pos >= text.size()) return std::nullopt;
-        start = pos;
-        while (pos < text.size() && !is_line_end(text[pos])) ++pos;
-        const std::string_view line = text.substr(start, pos - start);
-        while (pos < text.size() && is_line_end(text[pos])) ++pos;
-        return line;
-    };
-
-    next_token();
-    bool dimension = false;
-    if (text.substr(pos, 2) == "ST") pos += 2;
-    for (const char c : {'C', 'N', '4'})
-        if (pos < text.size() && text[pos] == c) ++pos;
-    if (pos < text.size() && text[pos] == 'n') {
-        dimension = true;
-        ++pos;
-    }
-    if (text.substr(pos, 3) == "OFF") pos += 3;
-    next_token();
-    if (dimension) {
-        count();
-        next_token();
-    }
-    const std::uint64_t vertices = count();
-    next_token();
-    const std::uint64_t faces = count();
-    next_token();
-    count();  // edges
-    next_token();
-
+    OffText off{text};
+    const OffCounts counts = skip_off_header(off);
     std::size_t start = 0;
-    for (std::uint64_t v = 0; v < vertices; ++v)
-        if (!next_line(start)) return std::nullopt;  // assimp says so itself
-    for (std::uint64_t f = 0; f < faces; ++f) {
-        const auto line = next_line(start);
+    for (std::uint64_t v = 0; v < counts.vertices; ++v)
+        if (!off.next_line(start)) return std::nullopt;  // assimp says so itself
+    for (std::uint64_t f = 0; f < counts.faces; ++f) {
+        const auto line = off.next_line(start);
         if (!line) return std::nullopt;  // assimp refuses the file itself
-        std::size_t i = 0;
-        const auto skip_blanks = [&] {
-            while (i < line->size() && is_blank((*line)[i])) ++i;
-        };
-        skip_blanks();
-        std::uint64_t corners = 0;
-        while (i < line->size() && is_digit((*line)[i])) corners = corners * 10 + std::uint64_t((*line)[i++] - '0');
-        if (corners == 0 || corners > 9) continue;
-        for (std::uint64_t k = 0; k < corners; ++k) {
-            skip_blanks();
-            const std::size_t token = i;
-            while (i < line->size() && !is_blank((*line)[i])) ++i;
-            const std::string_view index = line->substr(token, i - token);
-            const auto value = full_count(index);
-            if (!value) {
-                return at_line(text, start,
-                               index.empty() || index[0] == '#'
-                                   ? "a face declares " + std::to_string(corners) + " corners but gives " +
-                                         std::to_string(k)
-                                   : "face index " + shown(index) + " is not a vertex number (assimp reads " +
-                                         (index[0] == '-' ? "a negative index as vertex 0)" : "its leading digits)"));
-            }
-            if (*value >= vertices)
-                return at_line(text, start, "face index " + std::to_string(*value) + " is past the " +
-                                                std::to_string(vertices) +
-                                                " vertices of the header (assimp would use the last vertex)");
-        }
+        if (const auto problem = face_line_problem(*line, counts.vertices)) return at_line(text, start, *problem);
     }
     return std::nullopt;
 }
