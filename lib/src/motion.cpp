@@ -61,8 +61,10 @@ Pose pose_at(const Motion& motion, const Placement& placement, double t)
                    },
                },
                motion.kind);
-    // The same sequence of glm calls as tests/poses.hpp's fit(), so that a
-    // scene can reproduce a test's pose bit for bit.
+    // One glm call per factor, in the order translate, rotate, scale,
+    // translate by -centre: the same product grouped otherwise rounds
+    // differently, and a scene's pose must equal bit for bit one built
+    // independently by these plain calls (tests compare the two exactly).
     Pose pose = glm::translate(Pose(1.0), position);
     if (spin_degrees != 0.0) pose = glm::rotate(pose, glm::radians(spin_degrees), spin_axis);
     if (const auto& r = placement.rotation) pose = glm::rotate(pose, glm::radians(r->x), glm::dvec3(r->y, r->z, r->w));

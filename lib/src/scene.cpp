@@ -352,8 +352,12 @@ detail::TearLine read_tear(Fields& f)
     return line;
 }
 
-// The mesh's bounding box, as tests/poses.hpp computes it (so that `size`
-// gives the tests' poses exactly).
+// `size` is the bounding box's diagonal and the box's centre goes to
+// `position`. The order of the computation (in doubles: per-coordinate min
+// and max, the scale as size over the diagonal's length, the centre as the
+// midpoint) is part of the contract: a scene's pose must equal, bit for bit,
+// one built independently from the same box by the same formulas, and tests
+// compare the two exactly.
 void fit(const Mesh& mesh, double size, detail::Placement& placement)
 {
     glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
