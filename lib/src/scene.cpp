@@ -187,7 +187,9 @@ struct Key {
     bool operator==(const Key&) const = default;
 };
 
-struct Object {
+// An object of the scene file over time: its rest mesh and placement, what
+// moves and changes it, and its mesh at the last frame evaluated.
+struct AnimatedObject {
     std::string name;
     std::shared_ptr<const Mesh> rest;  // its own frame; `size` is baked in where the object deforms or tears
     detail::Placement placement;
@@ -369,6 +371,96 @@ void fit(const Mesh& mesh, double size, detail::Placement& placement)
     placement.centre = (lo + hi) * 0.5;
 }
 
+// `size`, `position` and `rotation`; true where `size` scaled the mesh.
+bool read_placement(Fields& named, const Mesh& rest, detail::Placement& placement)
+{
+    const bool sized = named.find("size") != nullptr;
+    if (sized) fit(rest, named.number("size", std::nullopt, Sign::Positive), placement);
+    placement.position = named.vec3("position", glm::dvec3(0.0));
+    if (const auto r = named.numbers("rotation", 4)) {
+        const glm::dvec3 axis((*r)[1], (*r)[2], (*r)[3]);
+        if (glm::length(axis) == 0.0) named.fail("rotation", "the axis (the last three numbers) is zero");
+        const glm::dvec3 u = glm::normalize(axis);
+        placement.rotation = glm::dvec4((*r)[0], u.x, u.y, u.z);
+    }
+    return sized;
+}
+
+// `deform` is one deformation or an array of them; errors name the entry.
+std::vector<detail::Deformation> read_deformations(Fields& named)
+{
+    std::vector<detail::Deformation> out;
+    if (const Json* d = named.find("deform")) {
+        const std::vector<Json> list = d->is_array() ? d->get<std::vector<Json>>() : std::vector<Json>{*d};
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            std::string where = named.where("deform");
+            if (d->is_array()) where.append("[").append(std::to_string(k)).append("]");
+            Fields f(list[k], where);
+            out.push_back(read_deformation(f));
+        }
+    }
+    return out;
+}
+
+// An entry's `copies`: each copy is `step` further on and starts `delay`
+// later than the one before.
+struct Copies {
+    int count = 1;
+    glm::dvec3 step{0.0};
+    double delay = 0.0;
+};
+
+// `objects` is how many the scene has so far, which kMaxObjects bounds.
+Copies read_copies(Fields& named, std::size_t objects)
+{
+    Copies copies;
+    if (const Json* c = named.find("copies")) {
+        Fields f(*c, named.where("copies"));
+        if (!f.find("count")) f.fail("count", "is required");
+        copies.count = f.integer("count", 1, 1);
+        if (objects + static_cast<std::size_t>(copies.count) > kMaxObjects)
+            f.fail("count", std::to_string(copies.count) + " copies would make more than " +
+                                std::to_string(kMaxObjects) + " objects in the scene");
+        copies.step = f.vec3("step", copies.step);
+        copies.delay = f.number("delay", copies.delay);
+        f.done();
+    }
+    return copies;
+}
+
+// A deforming or tearing object moves its own vertices: `size` goes
+// into them so that amplitudes and lines are in metres.
+void bake_size(AnimatedObject& object)
+{
+    Mesh baked = *object.rest;
+    for (auto& p : baked.positions)
+        p = glm::vec3((glm::dvec3(p) - object.placement.centre) * object.placement.scale);
+    object.rest = std::make_shared<const Mesh>(std::move(baked));
+    object.placement.scale = 1.0;
+    object.placement.centre = glm::dvec3(0.0);
+}
+
+// The entry's objects: one, or `copies.count` named name[i]; a tear is made
+// for each copy's own start.
+void add_copies(const AnimatedObject& object, const std::optional<detail::TearLine>& tear, const Copies& copies,
+                std::vector<AnimatedObject>& out)
+{
+    for (int i = 0; i < copies.count; ++i) {
+        AnimatedObject copy = object;
+        if (copies.count > 1) copy.name.append("[").append(std::to_string(i)).append("]");
+        copy.placement.position += copies.step * double(i);
+        const double later = copies.delay * i;
+        copy.motion.start += later;
+        for (auto& d : copy.deformations) d.start += later;
+        if (tear) {
+            detail::TearLine line = *tear;
+            line.start += later;
+            copy.tear.emplace(*copy.rest, line);
+        }
+        out.push_back(std::move(copy));
+    }
+}
+
 struct Loader {
     std::filesystem::path directory;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> files;
@@ -391,92 +483,44 @@ struct Loader {
         return cached;
     }
 
-    /// One object entry: one object, or `copies.count` of them.
-    void read(const Json& json, std::size_t index, std::vector<Object>& out)
+    // An object is made of a mesh file or of a shape, never both.
+    std::shared_ptr<const Mesh> rest_mesh(Fields& named)
     {
-        Fields named(json, "objects[" + std::to_string(index) + "]");
-        Object object;
-        object.name = named.text("name", "object " + std::to_string(index));
-        named.label(object.name);
         const Json* mesh = named.find("mesh");
         const Json* shape = named.find("shape");
         if (mesh && shape) named.fail("has both a mesh and a shape: one of them");
         if (!mesh && !shape) named.fail("needs a mesh (a file) or a shape");
-        if (mesh) {
-            object.rest = mesh_file(named, named.text("mesh", std::nullopt));
-        } else {
-            Fields s(*shape, named.where("shape"));
-            object.rest = std::make_shared<const Mesh>(read_shape(s));
-        }
-        const bool sized = named.find("size") != nullptr;
-        if (sized) fit(*object.rest, named.number("size", std::nullopt, Sign::Positive), object.placement);
-        object.placement.position = named.vec3("position", glm::dvec3(0.0));
-        if (const auto r = named.numbers("rotation", 4)) {
-            const glm::dvec3 axis((*r)[1], (*r)[2], (*r)[3]);
-            if (glm::length(axis) == 0.0) named.fail("rotation", "the axis (the last three numbers) is zero");
-            const glm::dvec3 u = glm::normalize(axis);
-            object.placement.rotation = glm::dvec4((*r)[0], u.x, u.y, u.z);
-        }
+        if (mesh) return mesh_file(named, named.text("mesh", std::nullopt));
+        Fields s(*shape, named.where("shape"));
+        return std::make_shared<const Mesh>(read_shape(s));
+    }
+
+    /// One object entry: one object, or `copies.count` of them.
+    void read(const Json& json, std::size_t index, std::vector<AnimatedObject>& out)
+    {
+        Fields named(json, "objects[" + std::to_string(index) + "]");
+        AnimatedObject object;
+        object.name = named.text("name", "object " + std::to_string(index));
+        named.label(object.name);
+        object.rest = rest_mesh(named);
+        const bool sized = read_placement(named, *object.rest, object.placement);
         object.self_collision = named.boolean("self_collision", false);
         if (const Json* m = named.find("motion")) {
             Fields f(*m, named.where("motion"));
             object.motion = read_motion(f);
         }
-        if (const Json* d = named.find("deform")) {
-            const std::vector<Json> list = d->is_array() ? d->get<std::vector<Json>>() : std::vector<Json>{*d};
-            for (std::size_t k = 0; k < list.size(); ++k) {
-                std::string where = named.where("deform");
-                if (d->is_array()) where.append("[").append(std::to_string(k)).append("]");
-                Fields f(list[k], where);
-                object.deformations.push_back(read_deformation(f));
-            }
-        }
+        object.deformations = read_deformations(named);
         std::optional<detail::TearLine> tear;
         if (const Json* t = named.find("tear")) {
             Fields f(*t, named.where("tear"));
             tear = read_tear(f);
         }
-        int count = 1;
-        glm::dvec3 step(0.0);
-        double delay = 0.0;
-        if (const Json* c = named.find("copies")) {
-            Fields f(*c, named.where("copies"));
-            if (!f.find("count")) f.fail("count", "is required");
-            count = f.integer("count", 1, 1);
-            if (out.size() + static_cast<std::size_t>(count) > kMaxObjects)
-                f.fail("count", std::to_string(count) + " copies would make more than " +
-                                    std::to_string(kMaxObjects) + " objects in the scene");
-            step = f.vec3("step", step);
-            delay = f.number("delay", delay);
-            f.done();
-        }
+        const Copies copies = read_copies(named, out.size());
         named.done();
 
-        // A deforming or tearing object moves its own vertices: `size` goes
-        // into them so that amplitudes and lines are in metres.
-        if ((!object.deformations.empty() || tear) && sized) {
-            Mesh baked = *object.rest;
-            for (auto& p : baked.positions)
-                p = glm::vec3((glm::dvec3(p) - object.placement.centre) * object.placement.scale);
-            object.rest = std::make_shared<const Mesh>(std::move(baked));
-            object.placement.scale = 1.0;
-            object.placement.centre = glm::dvec3(0.0);
-        }
+        if ((!object.deformations.empty() || tear) && sized) bake_size(object);
         object.current.triangles = object.rest->triangles;
-        for (int i = 0; i < count; ++i) {
-            Object copy = object;
-            if (count > 1) copy.name.append("[").append(std::to_string(i)).append("]");
-            copy.placement.position += step * double(i);
-            const double later = delay * i;
-            copy.motion.start += later;
-            for (auto& d : copy.deformations) d.start += later;
-            if (tear) {
-                detail::TearLine line = *tear;
-                line.start += later;
-                copy.tear.emplace(*copy.rest, line);
-            }
-            out.push_back(std::move(copy));
-        }
+        add_copies(object, tear, copies, out);
     }
 };
 
@@ -486,7 +530,7 @@ struct Scene::Impl {
     std::string name, description;
     int frames = 60;
     double dt = 1.0 / 60.0;
-    std::vector<Object> objects;
+    std::vector<AnimatedObject> objects;
     std::vector<SceneObject> current;
 
     // What apply() last gave `world`.
@@ -500,7 +544,7 @@ struct Scene::Impl {
         if (f < 0) throw InputError("scene '" + name + "': frame " + std::to_string(f) + " is negative");
         const double t = f * dt, before = (f - 1) * dt;
         for (std::size_t i = 0; i < objects.size(); ++i) {
-            Object& o = objects[i];
+            AnimatedObject& o = objects[i];
             SceneObject& out = current[i];
             out.pose = detail::pose_at(o.motion, o.placement, t);
             if (o.changes()) {
