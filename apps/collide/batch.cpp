@@ -215,6 +215,31 @@ private:
     std::map<std::string, abcd::Mesh> meshes_;
 };
 
+// The mesh at `path`, and its entry in `inputs`: only the cache knows an
+// entry's "loaded" (docs/batch.md), so both meshes of a query come through here.
+const abcd::Mesh& input(Meshes& meshes, const std::string& path, json& inputs)
+{
+    const auto [mesh, loaded] = meshes.get(path);
+    inputs.push_back(input_json(path, *mesh));
+    inputs.back()["loaded"] = loaded;
+    return *mesh;
+}
+
+// All a query can throw comes through one call: the loop makes any abcd::Error the line's error record.
+json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const abcd::Context& context)
+{
+    json inputs = json::array();
+    const abcd::Mesh& a = input(meshes, q.a, inputs);
+    abcd::Result result;
+    if (q.self) {
+        result = detector.collide_self(a, q.pose_a, q.options);
+    } else {
+        const abcd::Mesh& b = input(meshes, q.b, inputs);
+        result = detector.collide(a, q.pose_a, b, q.pose_b, q.options);
+    }
+    return result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
+}
+
 } // namespace
 
 int run_batch(const std::string& path, const abcd::Options& defaults)
@@ -258,20 +283,7 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
             out["error"] = message;
         };
         try {
-            const Query q = query_of(text, folder, defaults);
-            const auto [a, a_loaded] = meshes.get(q.a);
-            json inputs = json::array({input_json(q.a, *a)});
-            inputs[0]["loaded"] = a_loaded;
-            abcd::Result result;
-            if (q.self) {
-                result = detector->collide_self(*a, q.pose_a, q.options);
-            } else {
-                const auto [b, b_loaded] = meshes.get(q.b);
-                inputs.push_back(input_json(q.b, *b));
-                inputs[1]["loaded"] = b_loaded;
-                result = detector->collide(*a, q.pose_a, *b, q.pose_b, q.options);
-            }
-            out.update(result_json(*context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result));
+            out.update(run_query(query_of(text, folder, defaults), meshes, *detector, *context));
         } catch (const abcd::Error& e) {
             fail(e.what());
             (error_status(e) == kUsage ? bad_input : cannot_run) = true;

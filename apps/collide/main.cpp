@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,22 @@ int usage(const std::string& message)
     return kUsage;
 }
 
+// The exit status where the command line ends the run (--help, --version, a
+// bad option); none where it goes on.
+std::optional<int> parse(CLI::App& app, int argc, char** argv)
+{
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {  // --help, --version
+        return app.exit(e);
+    } catch (const CLI::ExtrasError&) {
+        return usage(unexpected(app, app.remaining()));
+    } catch (const CLI::ParseError& e) {
+        return usage(e.what());
+    }
+    return std::nullopt;
+}
+
 // Which combinations of arguments make sense; empty when they do.
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
@@ -218,15 +235,7 @@ int main(int argc, char** argv)
     CLI::App app{"collide: the colliding triangle pairs of two meshes, by A-buffer collision detection"};
     Arguments args;
     add_options(app, args);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::Success& e) {  // --help, --version
-        return app.exit(e);
-    } catch (const CLI::ExtrasError&) {
-        return usage(unexpected(app, app.remaining()));
-    } catch (const CLI::ParseError& e) {
-        return usage(e.what());
-    }
+    if (const std::optional<int> status = parse(app, argc, argv)) return *status;
     if (const std::string wrong = misuse(app, args); !wrong.empty()) return usage(wrong);
     const abcd::Options options = to_options(args);
     try {
