@@ -406,6 +406,54 @@ struct SpherePair {
     }
 };
 
+// (i) Pareto: median ms per frame against hit ratio, one panel per scene; a
+// method with no true pair to find has no point (no hit ratio, an empty
+// field), a scene without one a panel that says so (gnuplot refuses a log
+// axis over no point at all).
+void pareto_chart(std::ostream& g, const std::vector<std::string>& scenes, const std::vector<Summary>& summary,
+                  const std::string& layout, const std::string& machine)
+{
+    g << "set output 'pareto.png'\nset multiplot layout " << layout
+      << " title 'median time per frame against hit ratio (" << machine
+      << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
+      << "set yrange [0:105]\nset key off\n";
+    // A point per method in its colour; the names in a key of their own
+    // in the layout's free slot (labels beside the points overlap where
+    // many methods reach 100%), else beside the last panel.
+    const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+        g << "set title '" << scenes[k] << "'\n"
+          << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "");
+        const bool truth = std::any_of(summary.begin(), summary.end(),
+                                       [&](const Summary& s) { return s.scene == scenes[k] && s.truth > 0; });
+        if (truth)
+            g << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
+              << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
+        else
+            g << "unset logscale\nset xrange [0:1]\nset label 1 'no true pair in these frames: no hit ratio' at "
+                 "graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\nset xrange [*:*]\nset logscale x\n";
+    }
+    if (slots > scenes.size())
+        g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
+             "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
+             "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
+             "set border\nset tics\nset xrange [*:*]\n";
+    g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
+}
+
+// (ii) time per frame through each scene (the paper's Fig. 11).
+void frames_chart(std::ostream& g, const std::vector<std::string>& scenes, const std::string& layout,
+                  const std::string& machine)
+{
+    g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
+      << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
+    for (std::size_t k = 0; k < scenes.size(); ++k)
+        g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
+          << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
+          << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
+    g << "unset multiplot\n";
+}
+
 // Writes charts.gnuplot for the data this run wrote: no scene, no scene
 // charts; no sweep (--no-scaling), no scaling chart (gnuplot stops at a
 // missing file and leaves an empty PNG, and an old scaling-summary.csv in the
@@ -428,46 +476,10 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
     const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());
     if (!scenes.empty()) {
-        // (i) Pareto: median ms per frame against hit ratio, one panel per
-        // scene; a method with no true pair to find has no point (no hit
-        // ratio, an empty field), a scene without one a panel that says so
-        // (gnuplot refuses a log axis over no point at all).
         charts.push_back("pareto.png");
-        g << "set output 'pareto.png'\nset multiplot layout " << layout
-          << " title 'median time per frame against hit ratio (" << machine
-          << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
-          << "set yrange [0:105]\nset key off\n";
-        // A point per method in its colour; the names in a key of their own
-        // in the layout's free slot (labels beside the points overlap where
-        // many methods reach 100%), else beside the last panel.
-        const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
-        for (std::size_t k = 0; k < scenes.size(); ++k) {
-            g << "set title '" << scenes[k] << "'\n"
-              << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "");
-            const bool truth = std::any_of(summary.begin(), summary.end(),
-                                           [&](const Summary& s) { return s.scene == scenes[k] && s.truth > 0; });
-            if (truth)
-                g << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
-                  << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
-            else
-                g << "unset logscale\nset xrange [0:1]\nset label 1 'no true pair in these frames: no hit ratio' at "
-                     "graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\nset xrange [*:*]\nset logscale x\n";
-        }
-        if (slots > scenes.size())
-            g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
-                 "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
-                 "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
-                 "set border\nset tics\nset xrange [*:*]\n";
-        g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
-        // (ii) time per frame through each scene (the paper's Fig. 11).
+        pareto_chart(g, scenes, summary, layout, machine);
         charts.push_back("frames.png");
-        g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
-          << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
-        for (std::size_t k = 0; k < scenes.size(); ++k)
-            g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
-              << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
-              << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
-        g << "unset multiplot\n";
+        frames_chart(g, scenes, layout, machine);
     }
     g << "set key outside right\n";
     if (scaling) {
@@ -491,21 +503,25 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
     return charts;
 }
 
-} // namespace
-
-int main(int argc, char** argv)
-{
-    CLI::App app{"abcd-bench: abcd against FCL, Bullet and the exact CGAL reference, frame by frame"};
+// What the command line asks for.
+struct Settings {
     std::vector<std::string> scene_files;
     std::string out_dir;
     bool quick = false, charts = true, scaling = true;
     int frames = 0;
-    app.add_option("scenes", scene_files, "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
-    app.add_flag("--quick", quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");
-    app.add_option("--frames", frames, "frames per scene (default: the scene's own count)")->check(CLI::PositiveNumber);
-    app.add_option("--out", out_dir, "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
-    app.add_flag("!--no-charts", charts, "skip running gnuplot");
-    app.add_flag("!--no-scaling", scaling, "skip the triangle-count sweep");
+};
+
+// The exit status where the command line ends the run (--help, a bad
+// option); none where the run goes on.
+std::optional<int> parse(int argc, char** argv, Settings& s)
+{
+    CLI::App app{"abcd-bench: abcd against FCL, Bullet and the exact CGAL reference, frame by frame"};
+    app.add_option("scenes", s.scene_files, "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
+    app.add_flag("--quick", s.quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");
+    app.add_option("--frames", s.frames, "frames per scene (default: the scene's own count)")->check(CLI::PositiveNumber);
+    app.add_option("--out", s.out_dir, "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
+    app.add_flag("!--no-charts", s.charts, "skip running gnuplot");
+    app.add_flag("!--no-scaling", s.scaling, "skip the triangle-count sweep");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -514,168 +530,274 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "abcd-bench: %s\n", e.what());
         return 2;
     }
-    try {
-        if (scene_files.empty()) {
-            for (const auto& entry : fs::directory_iterator(bench::data_dir() / "scenes"))
-                if (entry.path().extension() == ".json") scene_files.push_back(entry.path().string());
-            std::sort(scene_files.begin(), scene_files.end());
+    return std::nullopt;
+}
+
+// The defaults that need a look at the disk or at --quick: the bundled
+// scenes when none are named, 2 frames a scene for a smoke run.
+void fill_defaults(Settings& s)
+{
+    if (s.scene_files.empty()) {
+        for (const auto& entry : fs::directory_iterator(bench::data_dir() / "scenes"))
+            if (entry.path().extension() == ".json") s.scene_files.push_back(entry.path().string());
+        std::sort(s.scene_files.begin(), s.scene_files.end());
+    }
+    if (s.quick && s.frames == 0) s.frames = 2;
+}
+
+// Names the results folder, so that runs on different machines and
+// renderers sit side by side.
+std::string machine_name(const std::string& renderer)
+{
+    return slug(cpu_model()) + "-" + std::to_string(std::thread::hardware_concurrency()) + "c-" +
+           slug(renderer.substr(0, renderer.find(' ')));
+}
+
+// --out, else a folder that a smoke run cannot mix into the published results.
+fs::path out_folder(const Settings& s, const std::string& machine)
+{
+    return !s.out_dir.empty() ? fs::path(s.out_dir)
+           : s.quick         ? fs::path("build/bench-quick")
+                             : fs::path("docs/results") / machine;
+}
+
+// The same count for the progress bar as for the run: --frames, else the scene's own.
+int frames_of(const abcd::Scene& scene, int frames) { return frames > 0 ? frames : scene.frames(); }
+
+// The sweep's sizes (triangles per sphere) and frames, one place for the run and the progress bar's count.
+std::vector<std::uint64_t> sweep_sizes(bool quick)
+{
+    return quick ? std::vector<std::uint64_t>{1000, 4000} : std::vector<std::uint64_t>{1000, 4000, 16000, 64000, 200000};
+}
+constexpr int kSweepFrames = 3;
+
+// All scenes load before any runs: a bad file fails the run at once, not
+// after the scenes before it.
+std::vector<abcd::Scene> load_scenes(const std::vector<std::string>& files)
+{
+    std::vector<abcd::Scene> scenes;
+    for (const auto& file : files) scenes.push_back(abcd::Scene::load(file));
+    return scenes;
+}
+
+// The progress bar's length: a step a frame, of the scenes and of the sweep.
+std::size_t steps(const std::vector<abcd::Scene>& scenes, const Settings& s)
+{
+    std::size_t n = 0;
+    for (const abcd::Scene& scene : scenes) n += static_cast<std::size_t>(frames_of(scene, s.frames));
+    if (s.scaling) n += sweep_sizes(s.quick).size() * kSweepFrames;
+    return n;
+}
+
+// The charts name their panels after the scenes.
+std::vector<std::string> names_of(const std::vector<abcd::Scene>& scenes)
+{
+    std::vector<std::string> names;
+    for (const abcd::Scene& scene : scenes) names.push_back(scene.name());
+    return names;
+}
+
+// A scene at a time, each with fresh peers (run_frames): no method carries
+// state from one scene into the next.
+std::vector<Row> run_scenes(std::vector<abcd::Scene>& scenes, int frames, const std::vector<Method>& list,
+                            Progress& progress)
+{
+    std::vector<Row> rows;
+    for (abcd::Scene& scene : scenes) {
+        auto more = run_frames(scene.name(), frames_of(scene, frames),
+                               [&](int f) { return objects_of(scene.frame(f)); }, list, progress);
+        rows.insert(rows.end(), more.begin(), more.end());
+    }
+    return rows;
+}
+
+// Rigid spheres of growing size: how each method's time grows with the
+// triangle count, apart from what the scenes' motions cost.
+std::vector<Row> run_sweep(const std::vector<Method>& list, bool quick, Progress& progress)
+{
+    // Fewer settings for the sweep: at 200K triangles a fixed side of 64
+    // or 128 buries each pixel under hundreds of fragments, past the
+    // pass bound, for minutes a frame; one fixed side shows that, and
+    // the per-ROI side is what a user would take there.
+    std::vector<Method> sweep;
+    for (const Method& m : list)
+        if (quick || !m.abcd || m.label == "abcd fast 128" || m.label.ends_with(" auto")) sweep.push_back(m);
+    std::vector<Row> rows;
+    for (const std::uint64_t n : sweep_sizes(quick)) {
+        const SpherePair pair(n);
+        auto more = run_frames("spheres", kSweepFrames, [&](int f) { return pair.at(f); }, sweep, progress,
+                               pair.a.triangles.size());
+        rows.insert(rows.end(), more.begin(), more.end());
+    }
+    return rows;
+}
+
+// A method's colour in summary.csv and the charts is its place here: the
+// methods in their order, then the exact reference.
+std::vector<std::string> colour_labels(const std::vector<Method>& list)
+{
+    std::vector<std::string> labels;
+    for (const Method& m : list) labels.push_back(m.label);
+    labels.push_back("CGAL exact");
+    return labels;
+}
+
+// summary.csv and the table both compare each method with FCL in its scene;
+// 0 where FCL took no time.
+double ratio_to_fcl(const std::vector<Summary>& summary, const Summary& s)
+{
+    double fcl = 0;
+    for (const Summary& t : summary)
+        if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
+    return fcl > 0 ? s.median_ms / fcl : 0.0;
+}
+
+// summary.csv: scene, method, colour index, median ms, median GPU ms, frames, hit %, false positives.
+void write_summary(const fs::path& file, const std::vector<Summary>& summary, const std::vector<std::string>& labels)
+{
+    auto colour = [&](const std::string& label) {
+        return static_cast<int>(std::find(labels.begin(), labels.end(), label) - labels.begin()) + 1;
+    };
+    std::ofstream out(file);
+    out << "scene,method,colour,median_ms,median_gpu_ms,frames,hit_percent,false_positives,true_pairs,complete,"
+           "ratio_to_fcl\n";
+    for (const Summary& s : summary)
+        out << s.scene << ',' << s.method << ',' << colour(s.method) << ',' << s.median_ms << ',' << s.median_gpu_ms
+            << ',' << s.frames << ',' << csv_percent(hit_percent(s.found, s.truth)) << ',' << s.false_positives << ','
+            << s.truth << ',' << (s.complete ? 1 : 0) << ',' << ratio_to_fcl(summary, s) << '\n';
+}
+
+// stages.csv: abcd's median frame per scene split into stages.
+void write_stages(const fs::path& file, const std::vector<Summary>& summary, const std::vector<Row>& rows)
+{
+    std::ofstream out(file);
+    out << "scene,method,cpu_broad_ms,gpu_surface_ms,gpu_pcs_ms,cpu_narrow_ms,other_ms\n";
+    for (const Summary& s : summary) {
+        if (s.method.rfind("abcd", 0) != 0 || (s.method.find(" 128") == std::string::npos)) continue;
+        std::vector<const Row*> mine;
+        for (const Row& r : rows)
+            if (r.scene == s.scene && r.method == s.method) mine.push_back(&r);
+        std::sort(mine.begin(), mine.end(), [](const Row* l, const Row* r) { return l->ms < r->ms; });
+        const Row& m = *mine[mine.size() / 2];
+        const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_surface_ms - m.gpu_pcs_ms - m.narrow_ms);
+        out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ',' << m.gpu_pcs_ms
+            << ',' << m.narrow_ms << ',' << other << '\n';
+    }
+}
+
+// scaling-summary.csv: per method and size, the first frame apart from the
+// later ones, since it builds what they only move.
+void write_scaling_summary(const fs::path& file, const std::vector<Row>& scale_rows)
+{
+    std::ofstream out(file);
+    out << "triangles,method,median_ms_after_first,first_frame_ms,hit_percent,false_positives,complete\n";
+    // By method, then size: a method's points on consecutive rows make its line.
+    std::map<std::pair<std::string, std::uint64_t>, std::vector<const Row*>> groups;
+    for (const Row& r : scale_rows) groups[{r.method, r.triangles}].push_back(&r);
+    for (const auto& [key, group] : groups) {
+        std::vector<double> later;
+        Score total;
+        bool complete = true;
+        for (const Row* r : group) {
+            complete = complete && r->complete;
+            if (r->frame > 0) later.push_back(r->ms);
+            total.truth += r->score.truth;
+            total.found += r->score.found;
+            total.false_positives += r->score.false_positives;
         }
-        if (quick && frames == 0) frames = 2;
+        out << key.second << ',' << key.first << ',' << median(later) << ',' << group.front()->ms << ','
+            << csv_percent(hit_percent(total.found, total.truth)) << ',' << total.false_positives << ','
+            << (complete ? 1 : 0) << '\n';
+    }
+}
+
+// run.json: what the numbers beside it were measured on and with.
+void write_run_json(const fs::path& file, const abcd::Context& context, const std::string& machine,
+                    const Settings& s, const std::vector<Method>& list)
+{
+    nlohmann::json meta = {{"machine", machine}, {"cpu", cpu_model()},
+                           {"cores", std::thread::hardware_concurrency()}, {"renderer", context.renderer()},
+                           {"gl", context.version()}, {"platform", context.platform()},
+                           {"quick", s.quick}, {"scenes", s.scene_files}};
+    std::vector<std::string> peer_names;
+    for (const Method& m : list) peer_names.push_back(m.make()->name());
+    meta["methods"] = peer_names;
+    std::ofstream(file) << meta.dump(2) << '\n';
+}
+
+// The table a reader wants first: median ms per frame and hit ratio per scene and method.
+void print_table(const std::vector<Summary>& summary, const fs::path& dir, const std::string& renderer)
+{
+    std::printf("%-16s %-30s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
+    bool no_truth = false;
+    for (const Summary& s : summary) {
+        const std::optional<double> hit = hit_percent(s.found, s.truth);
+        no_truth = no_truth || !hit;
+        char hit_text[16];
+        std::snprintf(hit_text, sizeof hit_text, hit ? "%.1f" : "-", hit.value_or(0.0));
+        std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
+                    hit_text, s.false_positives, ratio_to_fcl(summary, s), s.complete ? "" : "  (fragments lost)");
+    }
+    if (no_truth)
+        std::printf("hit %% -: no true pair in these frames, so no hit ratio (empty hit_percent in summary.csv)\n");
+    std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(),
+                cpu_model().c_str());
+}
+
+// Runs gnuplot on the charts it is given; abcd-bench's exit status: 1 where
+// gnuplot failed, with the charts it did not draw.
+int draw_charts(const fs::path& dir, const std::vector<std::string>& scenes, const std::vector<Summary>& summary,
+                const std::vector<std::string>& labels, const std::string& machine, bool scaling)
+{
+    const auto drawn = write_charts(dir, scenes, summary, labels, machine, scaling);
+    const std::string command = "cd '" + dir.string() + "' && gnuplot charts.gnuplot";
+    if (std::system(command.c_str()) == 0) return 0;
+    // gnuplot opens a chart's file before it reads the data: an
+    // empty PNG is a chart it did not draw.
+    std::string missing;
+    for (const std::string& png : drawn)
+        if (std::error_code e; !fs::exists(dir / png) || fs::file_size(dir / png, e) == 0) {
+            fs::remove(dir / png, e);
+            missing += " " + png;
+        }
+    std::fprintf(stderr, "abcd-bench: gnuplot failed (%s, its message above); not drawn:%s; the CSV "
+                         "files are there\n", command.c_str(), missing.empty() ? " none" : missing.c_str());
+    return 1;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    Settings settings;
+    if (const std::optional<int> status = parse(argc, argv, settings)) return *status;
+    try {
+        fill_defaults(settings);
         abcd::Context context = abcd::Context::create();
         const std::string renderer = context.renderer();
-        const std::string machine = slug(cpu_model()) + "-" + std::to_string(std::thread::hardware_concurrency()) +
-                                    "c-" + slug(renderer.substr(0, renderer.find(' ')));
-        const fs::path dir = !out_dir.empty() ? fs::path(out_dir)
-                             : quick         ? fs::path("build/bench-quick")
-                                             : fs::path("docs/results") / machine;
+        const std::string machine = machine_name(renderer);
+        const fs::path dir = out_folder(settings, machine);
         fs::create_directories(dir);
-        const auto list = methods(context, quick);
+        const auto list = methods(context, settings.quick);
+        std::vector<abcd::Scene> scenes = load_scenes(settings.scene_files);
+        Progress progress(steps(scenes, settings));
 
-        std::vector<abcd::Scene> scenes;
-        std::size_t steps = 0;
-        for (const auto& file : scene_files) {
-            scenes.push_back(abcd::Scene::load(file));
-            steps += static_cast<std::size_t>(frames > 0 ? frames : scenes.back().frames());
-        }
-        const std::vector<std::uint64_t> sizes =
-            quick ? std::vector<std::uint64_t>{1000, 4000}
-                  : std::vector<std::uint64_t>{1000, 4000, 16000, 64000, 200000};
-        const int scaling_frames = 3;
-        if (scaling) steps += sizes.size() * scaling_frames;
-        Progress progress(steps);
-
-        std::vector<Row> rows;
-        std::vector<std::string> names;
-        for (abcd::Scene& scene : scenes) {
-            const int n = frames > 0 ? frames : scene.frames();
-            names.push_back(scene.name());
-            auto more = run_frames(scene.name(), n, [&](int f) { return objects_of(scene.frame(f)); }, list, progress);
-            rows.insert(rows.end(), more.begin(), more.end());
-        }
+        const std::vector<Row> rows = run_scenes(scenes, settings.frames, list, progress);
         write_rows(dir / "frames.csv", rows, false);
         const auto summary = summarise(rows);
+        const std::vector<Row> scale_rows = settings.scaling ? run_sweep(list, settings.quick, progress) : std::vector<Row>();
 
-        std::vector<Row> scale_rows;
-        // Fewer settings for the sweep: at 200K triangles a fixed side of 64
-        // or 128 buries each pixel under hundreds of fragments, past the
-        // pass bound, for minutes a frame; one fixed side shows that, and
-        // the per-ROI side is what a user would take there.
-        std::vector<Method> sweep;
-        for (const Method& m : list)
-            if (quick || !m.abcd || m.label == "abcd fast 128" || m.label.ends_with(" auto")) sweep.push_back(m);
-        if (scaling)
-            for (const std::uint64_t n : sizes) {
-                const SpherePair pair(n);
-                auto more = run_frames("spheres", scaling_frames, [&](int f) { return pair.at(f); }, sweep, progress,
-                                       pair.a.triangles.size());
-                scale_rows.insert(scale_rows.end(), more.begin(), more.end());
-            }
-
-        // summary.csv: scene, method, family index, median ms, median GPU ms, frames, hit %, false positives.
-        std::vector<std::string> families;
-        for (const Method& m : list) families.push_back(m.label);
-        families.push_back("CGAL exact");
-        auto family_index = [&](const std::string& label) {
-            return static_cast<int>(std::find(families.begin(), families.end(), label) - families.begin()) + 1;
-        };
-        {
-            std::ofstream out(dir / "summary.csv");
-            out << "scene,method,colour,median_ms,median_gpu_ms,frames,hit_percent,false_positives,true_pairs,complete,"
-                   "ratio_to_fcl\n";
-            for (const Summary& s : summary) {
-                double fcl = 0;
-                for (const Summary& t : summary)
-                    if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
-                out << s.scene << ',' << s.method << ',' << family_index(s.method) << ',' << s.median_ms << ','
-                    << s.median_gpu_ms << ',' << s.frames << ',' << csv_percent(hit_percent(s.found, s.truth)) << ','
-                    << s.false_positives << ',' << s.truth << ',' << (s.complete ? 1 : 0) << ',' << (fcl > 0 ? s.median_ms / fcl : 0.0) << '\n';
-            }
-        }
-        // stages.csv: abcd's median frame per scene split into stages.
-        {
-            std::ofstream out(dir / "stages.csv");
-            out << "scene,method,cpu_broad_ms,gpu_surface_ms,gpu_pcs_ms,cpu_narrow_ms,other_ms\n";
-            for (const Summary& s : summary) {
-                if (s.method.rfind("abcd", 0) != 0 || (s.method.find(" 128") == std::string::npos)) continue;
-                std::vector<const Row*> mine;
-                for (const Row& r : rows)
-                    if (r.scene == s.scene && r.method == s.method) mine.push_back(&r);
-                std::sort(mine.begin(), mine.end(), [](const Row* l, const Row* r) { return l->ms < r->ms; });
-                const Row& m = *mine[mine.size() / 2];
-                const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_surface_ms - m.gpu_pcs_ms - m.narrow_ms);
-                out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ','
-                    << m.gpu_pcs_ms << ',' << m.narrow_ms << ',' << other << '\n';
-            }
-        }
-        if (scaling) {
+        const std::vector<std::string> labels = colour_labels(list);
+        write_summary(dir / "summary.csv", summary, labels);
+        write_stages(dir / "stages.csv", summary, rows);
+        if (settings.scaling) {
             write_rows(dir / "scaling.csv", scale_rows, true);
-            std::ofstream out(dir / "scaling-summary.csv");
-            out << "triangles,method,median_ms_after_first,first_frame_ms,hit_percent,false_positives,complete\n";
-            // By method, then size: a method's points on consecutive rows make its line.
-            std::map<std::pair<std::string, std::uint64_t>, std::vector<const Row*>> groups;
-            for (const Row& r : scale_rows) groups[{r.method, r.triangles}].push_back(&r);
-            for (const auto& [key, group] : groups) {
-                std::vector<double> later;
-                Score total;
-                bool complete = true;
-                for (const Row* r : group) {
-                    complete = complete && r->complete;
-                    if (r->frame > 0) later.push_back(r->ms);
-                    total.truth += r->score.truth;
-                    total.found += r->score.found;
-                    total.false_positives += r->score.false_positives;
-                }
-                out << key.second << ',' << key.first << ',' << median(later) << ',' << group.front()->ms << ','
-                    << csv_percent(hit_percent(total.found, total.truth)) << ','
-                    << total.false_positives << ',' << (complete ? 1 : 0) << '\n';
-            }
+            write_scaling_summary(dir / "scaling-summary.csv", scale_rows);
         }
-        nlohmann::json meta = {{"machine", machine}, {"cpu", cpu_model()},
-                               {"cores", std::thread::hardware_concurrency()}, {"renderer", renderer},
-                               {"gl", context.version()}, {"platform", context.platform()},
-                               {"quick", quick}, {"scenes", scene_files}};
-        std::vector<std::string> peer_names;
-        for (const Method& m : list) peer_names.push_back(m.make()->name());
-        meta["methods"] = peer_names;
-        std::ofstream(dir / "run.json") << meta.dump(2) << '\n';
-
-        // The table a reader wants first: median ms per frame and hit ratio per scene and method.
-        std::printf("%-16s %-30s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
-        bool no_truth = false;
-        for (const Summary& s : summary) {
-            double fcl = 0;
-            for (const Summary& t : summary)
-                if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
-            const std::optional<double> hit = hit_percent(s.found, s.truth);
-            no_truth = no_truth || !hit;
-            char hit_text[16];
-            std::snprintf(hit_text, sizeof hit_text, hit ? "%.1f" : "-", hit.value_or(0.0));
-            std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
-                        hit_text, s.false_positives, fcl > 0 ? s.median_ms / fcl : 0.0,
-                        s.complete ? "" : "  (fragments lost)");
-        }
-        if (no_truth)
-            std::printf("hit %% -: no true pair in these frames, so no hit ratio (empty hit_percent in summary.csv)\n");
-        std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(),
-                    cpu_model().c_str());
-
-        if (charts) {
-            const auto drawn = write_charts(dir, names, summary, families, machine, scaling);
-            const std::string command = "cd '" + dir.string() + "' && gnuplot charts.gnuplot";
-            if (std::system(command.c_str()) != 0) {
-                // gnuplot opens a chart's file before it reads the data: an
-                // empty PNG is a chart it did not draw.
-                std::string missing;
-                for (const std::string& png : drawn)
-                    if (std::error_code e; !fs::exists(dir / png) || fs::file_size(dir / png, e) == 0) {
-                        fs::remove(dir / png, e);
-                        missing += " " + png;
-                    }
-                std::fprintf(stderr, "abcd-bench: gnuplot failed (%s, its message above); not drawn:%s; the CSV "
-                                     "files are there\n", command.c_str(), missing.empty() ? " none" : missing.c_str());
-                return 1;
-            }
-        }
+        write_run_json(dir / "run.json", context, machine, settings, list);
+        print_table(summary, dir, renderer);
+        if (settings.charts)
+            return draw_charts(dir, names_of(scenes), summary, labels, machine, settings.scaling);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "abcd-bench: %s\n", e.what());
         return 2;
