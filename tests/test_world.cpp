@@ -90,6 +90,40 @@ TEST_CASE("a world follows deforming vertices and changing triangles with no reb
     CHECK(world.collide(options).collisions.at(0).result.pairs == fractured_truth);
 }
 
+TEST_CASE("set_mesh changes positions and triangles at once, where neither alone leaves a valid mesh", "[world]")
+{
+    // Two triangles over four vertices, crossing a third triangle of object b.
+    const Mesh before{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2}, {1, 3, 2}}};
+    const Mesh cross{{{0.2f, 0.2f, -0.5f}, {0.3f, 0.3f, 0.5f}, {0.2f, 0.4f, 0.5f}}, {{0, 1, 2}}};
+    // The new mesh's first four vertices lie on one line, so the old
+    // triangles over them have no area, and its triangle needs a fifth vertex.
+    const Mesh after{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {0.25f, 1, 0}}, {{0, 1, 4}}};
+    World world(test::context());
+    const ObjectId a = world.add(before);
+    world.add(cross);
+    const Options options = test::options();
+    REQUIRE(world.collide(options).collisions.size() == 1);
+
+    // Either order of the two single-array calls is refused midway...
+    CHECK_THROWS_AS(world.set_positions(a, after.positions), abcd::InputError);
+    CHECK_THROWS_AS(world.set_triangles(a, after.triangles), abcd::InputError);
+    CHECK(world.mesh(a).positions.size() == 4);
+    // ...where set_mesh takes both together.
+    world.set_mesh(a, after);
+    REQUIRE(world.mesh(a).positions.size() == 5);
+    REQUIRE(world.mesh(a).triangles.size() == 1);
+    const Frame frame = world.collide(options);
+    REQUIRE(frame.collisions.size() == 1);
+    CHECK(frame.collisions[0].result.pairs == test::exact_pairs(after, Pose(1.0), cross, Pose(1.0)));
+    CHECK(frame.collisions[0].result.pairs.size() == 1);
+
+    // A bad mesh is refused as a whole and leaves the object as it was.
+    Mesh broken = after;
+    broken.triangles[0].z = 5;
+    CHECK_THROWS_AS(world.set_mesh(a, broken), abcd::InputError);
+    CHECK(world.mesh(a).positions.size() == 5);
+}
+
 TEST_CASE("a world reports self-collision for the objects marked for it", "[world]")
 {
     const Mesh cloth = test::folded_cloth(22);

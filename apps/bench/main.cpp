@@ -60,12 +60,11 @@ public:
             for (std::size_t i = 0; i < objects.size(); ++i) {
                 const auto& o = objects[i];
                 world_->set_pose(ids_[i], o.pose);
-                // Each change is checked against the mesh as it stands: a tear
-                // that adds vertices needs them before its triangles.
-                const bool grows = o.mesh.positions.size() >= world_->mesh(ids_[i]).positions.size();
-                if (o.deformed && grows) world_->set_positions(ids_[i], o.mesh.positions);
-                if (o.retopologized) world_->set_triangles(ids_[i], o.mesh.triangles);
-                if (o.deformed && !grows) world_->set_positions(ids_[i], o.mesh.positions);
+                if (o.retopologized)
+                    world_->set_mesh(ids_[i], abcd::Mesh{{o.mesh.positions.begin(), o.mesh.positions.end()},
+                                                         {o.mesh.triangles.begin(), o.mesh.triangles.end()}});
+                else if (o.deformed)
+                    world_->set_positions(ids_[i], o.mesh.positions);
             }
         }
         const auto update_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();

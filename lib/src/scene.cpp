@@ -646,16 +646,8 @@ void Scene::apply(int f, World& world)
         if (o.pose != s.poses[i]) world.set_pose(id, o.pose);
         Key key = s.objects[i].key(t);
         if (key.topology != s.keys[i].topology) {
-            // Each call must leave a valid mesh: with more vertices the old
-            // triangles still index the new positions, with fewer the new
-            // triangles index the old ones.
-            if (o.mesh.positions.size() >= world.mesh(id).positions.size()) {
-                world.set_positions(id, o.mesh.positions);
-                world.set_triangles(id, o.mesh.triangles);
-            } else {
-                world.set_triangles(id, o.mesh.triangles);
-                world.set_positions(id, o.mesh.positions);
-            }
+            world.set_mesh(id, Mesh{{o.mesh.positions.begin(), o.mesh.positions.end()},
+                                    {o.mesh.triangles.begin(), o.mesh.triangles.end()}});
         } else if (key.shape != s.keys[i].shape) {
             world.set_positions(id, o.mesh.positions);
         }
