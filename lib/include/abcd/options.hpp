@@ -80,19 +80,16 @@ struct ABCD_API Options {
     /// The shared A-buffer's largest side in pixels: the cells of all ROIs
     /// of a query or World frame (each view of each ROI is one cell) are
     /// packed side by side into A-buffers this big, rendered and reduced
-    /// once each; a larger cell gets one of its own. 1024: 64 cells of 128
-    /// pixels in one render, 64 MiB a pass at K = 4, so that max_memory_mib
-    /// still holds 16 passes. Range 16 to 4096.
+    /// once each; a larger cell gets one of its own. Range 16 to 4096
+    /// (docs/settings.md, "The defaults", says why 1024).
     int abuffer_side = 1024;
 
     /// With resolution 0: pixels the median longest triangle edge in the ROI
-    /// should span. 6: on the deep interpenetration of docs/fig16.png it picks
-    /// about 135, near the conservative mode's fastest side (128).
+    /// should span.
     double edge_pixels = 6.0;
 
     /// With resolution 0: most pixels a cell may have (side at most its
-    /// square root, and at least 16). 512 x 512: on llvmpipe a pass costs
-    /// mostly per triangle, little per pixel, up to about that size.
+    /// square root, and at least 16).
     int pixel_budget = 512 * 512;
 
     /// Depth threshold in world units: two fragments of one pixel form a PCS
@@ -121,43 +118,37 @@ struct ABCD_API Options {
     int max_passes = 64;
 
     /// Upper bound on the memory of a query or World frame, in MiB, shared
-    /// out as: 5/8 the A-buffer (stencil routing: 16 bytes a fragment, K a
-    /// pixel, one layer a pass, which caps the passes too; fragment lists:
-    /// 28 bytes a fragment and 8 a pixel), 1/8 the PCS buffer on the GPU
-    /// (12 bytes a PCS), 1/8 its copy on the CPU and 1/8 the triangles
-    /// prepared for the GPU (60 bytes a triangle a view), a batch of cells
-    /// at a time. A frame whose cells do not fit is split into renders that
+    /// out as: 5/8 the A-buffer (stencil routing's layers, which caps the
+    /// passes too, or fragment lists), 1/8 the PCS buffer on the GPU, 1/8
+    /// its copy on the CPU and 1/8 the triangles prepared for the GPU, a
+    /// batch of cells at a time (docs/settings.md, "The defaults", has the
+    /// bytes of each). A frame whose cells do not fit is split into renders that
     /// do; a single cell that does not fit keeps what fits and reports the
     /// pixels that lost fragments (Stats::overflowed_pixels), and one whose
     /// single layer or list header does not fit is not rendered
     /// (Stats::cells_skipped). PCSs past their share are dropped and counted
     /// (Stats::pcs_dropped). Every such loss makes Stats::complete() false.
-    /// 1024 holds 40 passes of a 512 x 512 cell at K = 4, or 23 million
-    /// listed fragments, and 11 million PCSs a render.
     int max_memory_mib = 1024;
 
     /// World: at most this many queries a frame (overlapping object pairs and
     /// self-colliding objects): self-collisions first, then the first pairs
     /// that the sweep over the boxes meets (the same on every run); the rest
-    /// are counted in Stats::queries_skipped. Bounds a frame's work where thousands of
-    /// objects overlap (n objects: up to n(n-1)/2 pairs): 10,000 queries of
-    /// 128-pixel cells take about a minute on llvmpipe (2,000 overlapping
-    /// spheres make 1.2 million box pairs). Range 1 to 10^7.
+    /// are counted in Stats::queries_skipped. Bounds a frame's work where
+    /// thousands of objects overlap (n objects: up to n(n-1)/2 pairs).
+    /// Range 1 to 10^7.
     int max_queries = 10000;
 
-    /// Fragment lists by default: on llvmpipe, with the compute reduction,
-    /// they cost 0.15 to 0.40 times the paper's pipeline in conservative mode
-    /// and 0.34 to 0.75 times in fast mode on the bundled scenes, for the
-    /// same PCSs (docs/bench.md). Stencil routing stays for the paper's
-    /// method and for GPUs where fixed-function routing may win; both are
-    /// tested alike.
+    /// Fragment lists by default: the same PCSs as the paper's stencil
+    /// routing, in less time on llvmpipe (docs/bench.md). Stencil routing
+    /// stays for the paper's method and for GPUs where fixed-function
+    /// routing may win; both are tested alike.
     ABufferKind abuffer = ABufferKind::Lists;
 
-    /// The compute reduction by default: llvmpipe runs geometry shaders on
-    /// its main thread only, compute shaders on every core (on the bundled
-    /// scenes the PCS stage took 0.3 to 0.9 times as long). Transform
-    /// feedback takes fragment lists up to 256 fragments deep; deeper ones go
-    /// to the compute shader (docs/architecture.md, llvmpipe's loop budget).
+    /// The compute reduction by default: the same PCSs, and on llvmpipe,
+    /// which runs geometry shaders on one thread only, in less time
+    /// (docs/bench.md). Transform feedback takes fragment lists up to 256
+    /// fragments deep; deeper ones go to the compute shader
+    /// (docs/architecture.md, llvmpipe's loop budget).
     Reduction reduction = Reduction::Compute;
 
     /// View direction of the A-buffer. With views == 3 only Axis::Skew
