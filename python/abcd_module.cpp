@@ -210,7 +210,10 @@ std::optional<double> optional_of(py::handle value)
 {
     return value.is_none() ? std::nullopt : std::optional<double>(value.cast<double>());
 }
-py::object optional_out(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
+py::object optional_out(const std::optional<double>& v)
+{
+    return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
 
 // Every option by its C++ (and collide --json) name: how to set it from a
 // Python value and how to read it back.
@@ -225,24 +228,33 @@ const std::map<std::string, OptionField>& option_fields()
     static const char* const axes[] = {"auto", "x", "y", "z", "skew"};
     static const char* const abuffers[] = {"stencil", "lists"};
     static const char* const reductions[] = {"feedback", "compute"};
-#define ABCD_NUMBER(field, type)                                                                                   \
-    {#field, {[](abcd::Options& o, py::handle v) { o.field = v.cast<type>(); },                                    \
-              [](const abcd::Options& o) -> py::object { return py::cast(o.field); }}}
+#define ABCD_NUMBER(field, type)                                                                                       \
+    {                                                                                                                  \
+#field,                                                                                                        \
+        {                                                                                                              \
+            [](abcd::Options& o, py::handle v) { o.field = v.cast<type>(); },                                          \
+                [](const abcd::Options& o) -> py::object { return py::cast(o.field); }                                 \
+        }                                                                                                              \
+    }
     static const std::map<std::string, OptionField> fields = {
-        {"mode", {[](abcd::Options& o, py::handle v) { o.mode = enum_of<abcd::Mode>(v, "mode", modes); },
-                  [](const abcd::Options& o) -> py::object { return py::str(mode_name(o.mode)); }}},
-        {"axis", {[](abcd::Options& o, py::handle v) { o.axis = enum_of<abcd::Axis>(v, "axis", axes); },
-                  [](const abcd::Options& o) -> py::object { return py::str(axis_name(o.axis)); }}},
+        {"mode",
+         {[](abcd::Options& o, py::handle v) { o.mode = enum_of<abcd::Mode>(v, "mode", modes); },
+          [](const abcd::Options& o) -> py::object { return py::str(mode_name(o.mode)); }}},
+        {"axis",
+         {[](abcd::Options& o, py::handle v) { o.axis = enum_of<abcd::Axis>(v, "axis", axes); },
+          [](const abcd::Options& o) -> py::object { return py::str(axis_name(o.axis)); }}},
         {"abuffer",
          {[](abcd::Options& o, py::handle v) { o.abuffer = enum_of<abcd::ABufferKind>(v, "abuffer", abuffers); },
           [](const abcd::Options& o) -> py::object { return py::str(abuffer_name(o.abuffer)); }}},
         {"reduction",
          {[](abcd::Options& o, py::handle v) { o.reduction = enum_of<abcd::Reduction>(v, "reduction", reductions); },
           [](const abcd::Options& o) -> py::object { return py::str(reduction_name(o.reduction)); }}},
-        {"pixel_size", {[](abcd::Options& o, py::handle v) { o.pixel_size = optional_of(v); },
-                        [](const abcd::Options& o) { return optional_out(o.pixel_size); }}},
-        {"eps", {[](abcd::Options& o, py::handle v) { o.eps = optional_of(v); },
-                 [](const abcd::Options& o) { return optional_out(o.eps); }}},
+        {"pixel_size",
+         {[](abcd::Options& o, py::handle v) { o.pixel_size = optional_of(v); },
+          [](const abcd::Options& o) { return optional_out(o.pixel_size); }}},
+        {"eps",
+         {[](abcd::Options& o, py::handle v) { o.eps = optional_of(v); },
+          [](const abcd::Options& o) { return optional_out(o.eps); }}},
         ABCD_NUMBER(resolution, int),
         ABCD_NUMBER(abuffer_side, int),
         ABCD_NUMBER(edge_pixels, double),
@@ -270,8 +282,7 @@ void set_option(abcd::Options& options, const std::string& name, py::handle valu
 {
     const auto& fields = option_fields();
     const auto it = fields.find(name);
-    if (it == fields.end())
-        throw py::type_error("unknown option '" + name + "' (the options: " + option_names() + ")");
+    if (it == fields.end()) throw py::type_error("unknown option '" + name + "' (the options: " + option_names() + ")");
     try {
         it->second.set(options, value);
     } catch (const py::cast_error&) {
@@ -312,7 +323,7 @@ struct PyResult {
 
 template <typename T>
 py::array view_of(const std::shared_ptr<abcd::Result>& owner, const T* data, std::vector<py::ssize_t> shape,
-                   std::vector<py::ssize_t> strides, const py::dtype& dtype)
+                  std::vector<py::ssize_t> strides, const py::dtype& dtype)
 {
     if (shape[0] == 0) return py::array(dtype, shape);  // no data to point at
     // The capsule holds a reference to the shared Result for the array's life.
@@ -404,7 +415,7 @@ struct PyMesh {
     abcd::LoadReport report;
 };
 
-} // namespace
+}  // namespace
 
 PYBIND11_MODULE(abcd, m)
 {
@@ -434,9 +445,12 @@ PYBIND11_MODULE(abcd, m)
                               "the Detectors and Worlds made on it from that thread only.")
         .def(py::init([](const std::string& platform, int device, std::optional<bool> debug) {
                  abcd::ContextOptions o;
-                 if (platform == "auto") o.platform = abcd::Platform::Auto;
-                 else if (platform == "device") o.platform = abcd::Platform::Device;
-                 else if (platform == "surfaceless") o.platform = abcd::Platform::Surfaceless;
+                 if (platform == "auto")
+                     o.platform = abcd::Platform::Auto;
+                 else if (platform == "device")
+                     o.platform = abcd::Platform::Device;
+                 else if (platform == "surfaceless")
+                     o.platform = abcd::Platform::Surfaceless;
                  else
                      throw abcd::InputError("platform='" + platform +
                                             "' is not one of 'auto', 'device', 'surfaceless'");
@@ -449,10 +463,11 @@ PYBIND11_MODULE(abcd, m)
         .def_property_readonly("renderer", &abcd::Context::renderer)
         .def_property_readonly("version", &abcd::Context::version)
         .def_property_readonly("platform", &abcd::Context::platform)
-        .def("__repr__", [](const abcd::Context& c) { return "<abcd.Context " + c.platform() + ": " + c.renderer() + ">"; });
+        .def("__repr__",
+             [](const abcd::Context& c) { return "<abcd.Context " + c.platform() + ": " + c.renderer() + ">"; });
 
-    py::class_<abcd::Options>(m, "Options",
-                              "Query options by keyword, with the C++ names and defaults (lib/include/abcd/options.hpp).")
+    py::class_<abcd::Options>(
+        m, "Options", "Query options by keyword, with the C++ names and defaults (lib/include/abcd/options.hpp).")
         .def(py::init([](const py::kwargs& kwargs) { return options_of(std::nullopt, kwargs); }))
         .def("__getattr__",
              [](const abcd::Options& o, const std::string& name) {
@@ -492,9 +507,8 @@ PYBIND11_MODULE(abcd, m)
                       "else (0, 2, 3))")
         .def_readonly("stats", &PyResult::stats, "dict: the names of collide --json's stats")
         .def("__len__", [](const PyResult& r) { return r.pairs.shape(0); })
-        .def("__repr__", [](const PyResult& r) {
-            return "<abcd.Result " + std::to_string(r.pairs.shape(0)) + " pairs>";
-        });
+        .def("__repr__",
+             [](const PyResult& r) { return "<abcd.Result " + std::to_string(r.pairs.shape(0)) + " pairs>"; });
 
     const char* collide_doc =
         "collide(vertices_a, triangles_a, pose_a, vertices_b, triangles_b, pose_b, options=None, **options)\n"
@@ -565,16 +579,15 @@ PYBIND11_MODULE(abcd, m)
             },
             py::arg("a"), py::arg("b"), "The ObjectResult of objects a and b (either order), or None");
 
-    py::class_<PyWorld>(m, "World",
-                        "Many posed objects collided once a frame; use it on the Context's thread.")
+    py::class_<PyWorld>(m, "World", "Many posed objects collided once a frame; use it on the Context's thread.")
         .def(py::init<const abcd::Context&>(), py::arg("context"), py::keep_alive<1, 2>())
         .def(
             "add",
             [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
                 return w.world.add(owned_mesh(v, t), pose_of(pose, "pose"), self_collision);
             },
-            py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(),
-            py::arg("self_collision") = false, "Adds an object, its mesh copied in; returns its id.")
+            py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("self_collision") = false,
+            "Adds an object, its mesh copied in; returns its id.")
         .def(
             "add_view",
             [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
@@ -583,8 +596,7 @@ PYBIND11_MODULE(abcd, m)
                 w.views.insert_or_assign(id, std::move(in));
                 return id;
             },
-            py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(),
-            py::arg("self_collision") = false,
+            py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("self_collision") = false,
             "Adds an object read in place from the arrays at every collide() (kept referenced by the world): "
             "writing into them deforms it. Converted once here where the layout does not fit.")
         .def(
@@ -604,7 +616,8 @@ PYBIND11_MODULE(abcd, m)
             },
             py::arg("id"))
         .def(
-            "set_pose", [](PyWorld& w, abcd::ObjectId id, py::handle pose) { w.world.set_pose(id, pose_of(pose, "pose")); },
+            "set_pose",
+            [](PyWorld& w, abcd::ObjectId id, py::handle pose) { w.world.set_pose(id, pose_of(pose, "pose")); },
             py::arg("id"), py::arg("pose"))
         .def(
             "set_positions",
@@ -673,8 +686,10 @@ PYBIND11_MODULE(abcd, m)
             "set_user_data",
             [](PyWorld& w, abcd::ObjectId id, py::object data) {
                 (void)w.world.filter(id);  // throws abcd.Error for an unknown id
-                if (data.is_none()) w.user_data.erase(id);
-                else w.user_data.insert_or_assign(id, std::move(data));
+                if (data.is_none())
+                    w.user_data.erase(id);
+                else
+                    w.user_data.insert_or_assign(id, std::move(data));
             },
             py::arg("id"), py::arg("data"), "Any Python object, kept for the object and handed back by user_data")
         .def(
@@ -692,16 +707,16 @@ PYBIND11_MODULE(abcd, m)
                 const abcd::MeshArrays mesh = w.world.mesh(id);
                 const abcd::PositionArray p = mesh.positions;
                 const abcd::TriangleArray t = mesh.triangles;
-                py::array positions =
-                    p.type == abcd::CoordinateType::Float32
-                        ? copy_rows<float>(p.size(), [&](float* row, std::size_t i) {
-                              const glm::vec3 v(p[i]);
-                              row[0] = v.x, row[1] = v.y, row[2] = v.z;
-                          })
-                        : copy_rows<double>(p.size(), [&](double* row, std::size_t i) {
-                              const glm::dvec3 v = p[i];
-                              row[0] = v.x, row[1] = v.y, row[2] = v.z;
-                          });
+                py::array positions = p.type == abcd::CoordinateType::Float32
+                                          ? copy_rows<float>(p.size(),
+                                                             [&](float* row, std::size_t i) {
+                                                                 const glm::vec3 v(p[i]);
+                                                                 row[0] = v.x, row[1] = v.y, row[2] = v.z;
+                                                             })
+                                          : copy_rows<double>(p.size(), [&](double* row, std::size_t i) {
+                                                const glm::dvec3 v = p[i];
+                                                row[0] = v.x, row[1] = v.y, row[2] = v.z;
+                                            });
                 py::array triangles = copy_rows<std::uint32_t>(t.size(), [&](std::uint32_t* row, std::size_t i) {
                     const glm::uvec3 v = t[i];
                     row[0] = v.x, row[1] = v.y, row[2] = v.z;
@@ -741,10 +756,9 @@ PYBIND11_MODULE(abcd, m)
         .def_property_readonly("positions",
                                [](py::object self) {
                                    const PyMesh& pm = self.cast<const PyMesh&>();
-                                   return py::array_t<float>({static_cast<py::ssize_t>(pm.mesh->positions.size()),
-                                                              py::ssize_t(3)},
-                                                             reinterpret_cast<const float*>(pm.mesh->positions.data()),
-                                                             self);
+                                   return py::array_t<float>(
+                                       {static_cast<py::ssize_t>(pm.mesh->positions.size()), py::ssize_t(3)},
+                                       reinterpret_cast<const float*>(pm.mesh->positions.data()), self);
                                })
         .def_property_readonly("triangles",
                                [](py::object self) {

@@ -55,4 +55,4 @@ private:
     detail::FragmentLists lists_;
 };
 
-} // namespace abcd::test
+}  // namespace abcd::test

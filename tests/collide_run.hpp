@@ -54,4 +54,4 @@ inline Run collide(const std::string& arguments, const std::string& environment 
     return run;
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

@@ -11,4 +11,4 @@ inline Context& context()
     return instance;
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

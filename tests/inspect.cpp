@@ -29,8 +29,7 @@ template <class T>
 std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
 {
     Buffer out = make_buffer("abcd dump");
-    glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)),
-                         nullptr, 0);
+    glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)), nullptr, 0);
     glUseProgram(program);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
     glDispatchCompute(static_cast<GLuint>((width + 7) / 8), static_cast<GLuint>((height + 7) / 8), 1);
@@ -41,7 +40,7 @@ std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
     return data;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
 {
@@ -117,4 +116,4 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     return report;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

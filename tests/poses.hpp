@@ -66,4 +66,4 @@ inline MeshPair deep_interpenetration()
     return {bunny, wuson, fit(bunny, 2.0, {0, 0, 0}), fit(wuson, 2.0, {0.05, 0.0, 0.0}, 90.0)};
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

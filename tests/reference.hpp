@@ -44,8 +44,14 @@ inline bool cgal_intersect(const glm::dvec3 p[3], const glm::dvec3 q[3])
         const P pts[3] = {a, b, c};
         int i0 = 0, i1 = 1;
         auto d = [&](int i, int j) { return CGAL::squared_distance(pts[i], pts[j]); };
-        if (d(0, 2) > d(i0, i1)) { i0 = 0; i1 = 2; }
-        if (d(1, 2) > d(i0, i1)) { i0 = 1; i1 = 2; }
+        if (d(0, 2) > d(i0, i1)) {
+            i0 = 0;
+            i1 = 2;
+        }
+        if (d(1, 2) > d(i0, i1)) {
+            i0 = 1;
+            i1 = 2;
+        }
         return Shape{1, pts[i0], pts[i1], pts[i1]};
     };
     const Shape s = shape(p), t = shape(q);
@@ -117,8 +123,7 @@ inline std::vector<TrianglePair> exact_self_pairs(MeshView mesh, const Pose& pos
                     if (s[i] == t[j]) return;  // adjacent: left out by definition
             const glm::dvec3 p[3] = {w[s[0]], w[s[1]], w[s[2]]};
             const glm::dvec3 q[3] = {w[t[0]], w[t[1]], w[t[2]]};
-            if (cgal_intersect(p, q))
-                pairs.push_back({std::min(x.info(), y.info()), std::max(x.info(), y.info())});
+            if (cgal_intersect(p, q)) pairs.push_back({std::min(x.info(), y.info()), std::max(x.info(), y.info())});
         },
         std::ptrdiff_t(10), CGAL::Box_intersection_d::CLOSED);
     std::sort(pairs.begin(), pairs.end());
@@ -143,10 +148,12 @@ inline Accuracy accuracy(const std::vector<TrianglePair>& reported, const std::v
     Accuracy acc;
     acc.truth = truth.size();
     for (const auto& pair : reported) {
-        if (std::binary_search(truth.begin(), truth.end(), pair)) ++acc.found;
-        else ++acc.false_positives;
+        if (std::binary_search(truth.begin(), truth.end(), pair))
+            ++acc.found;
+        else
+            ++acc.false_positives;
     }
     return acc;
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

@@ -72,8 +72,10 @@ inline Mesh folded_cloth(unsigned n)
         for (unsigned j = 0; j < n; ++j) {
             const float u = static_cast<float>(i) / static_cast<float>(n - 1);
             const float v = static_cast<float>(j) / static_cast<float>(n - 1);
-            if (u < 0.5f) m.positions.push_back({u, v + 0.1f * u, 0.0f});
-            else m.positions.push_back({1.05f - u, v + 0.1f * u, 0.4f * (0.75f - u)});
+            if (u < 0.5f)
+                m.positions.push_back({u, v + 0.1f * u, 0.0f});
+            else
+                m.positions.push_back({1.05f - u, v + 0.1f * u, 0.4f * (0.75f - u)});
         }
     for (unsigned i = 0; i + 1 < n; ++i)
         for (unsigned j = 0; j + 1 < n; ++j) {
@@ -84,4 +86,4 @@ inline Mesh folded_cloth(unsigned n)
     return m;
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

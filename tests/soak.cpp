@@ -61,7 +61,7 @@ bool same_pairs(const abcd::Frame& x, const abcd::Frame& y)
     return true;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -74,9 +74,12 @@ int main(int argc, char** argv)
     for (int i = 2; i + 1 < argc; i += 2) {
         const std::string flag = argv[i];
         const long value = std::atol(argv[i + 1]);
-        if (flag == "--frames") frames = static_cast<int>(value);
-        else if (flag == "--every") every = static_cast<int>(value);
-        else if (flag == "--max-growth-kib") max_growth = value;
+        if (flag == "--frames")
+            frames = static_cast<int>(value);
+        else if (flag == "--every")
+            every = static_cast<int>(value);
+        else if (flag == "--max-growth-kib")
+            max_growth = value;
         else {
             std::fprintf(stderr, "abcd-soak: unknown option %s\n", flag.c_str());
             return 2;
@@ -108,8 +111,8 @@ int main(int argc, char** argv)
                         ++failures;
                     }
                     if (objects != objects_100) {
-                        std::fprintf(stderr, "abcd-soak: frame %d: %d GL objects live, %d at frame 100\n", f,
-                                     objects, objects_100);
+                        std::fprintf(stderr, "abcd-soak: frame %d: %d GL objects live, %d at frame 100\n", f, objects,
+                                     objects_100);
                         ++failures;
                     }
                 }

@@ -190,14 +190,14 @@ struct BunnyPair {
 BunnyPair bunny_pair()
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
-    const Pose pose_b = test::fit(bunny, test::box(bunny).diagonal(),
-                                  test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
+    const Pose pose_b =
+        test::fit(bunny, test::box(bunny).diagonal(), test::box(bunny).centre() + glm::dvec3(0.3, 0.05, 0.1), 40.0);
     BunnyPair pair{test::world_positions(bunny, Pose(1.0)), test::world_positions(bunny, pose_b), {}};
     pair.roi = *overlap(bounds(pair.a), bounds(pair.b));
     return pair;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over passes", "[abuffer]")
 {
@@ -206,7 +206,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
     const int K = abuffer.samples();
     REQUIRE(K >= 2);
     const int W = 37, H = 23;
-    const int layers = 3 * K + 1; // depth complexity above three times K: four passes
+    const int layers = 3 * K + 1;  // depth complexity above three times K: four passes
     std::vector<SurfaceVertex> vertices;
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
@@ -227,8 +227,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
             continue;
         }
         for (int n = 0; n < layers; ++n)
-            if ((fragments[n].id & ~kObjectBit) != static_cast<std::uint32_t>(n) ||
-                fragments[n].lo != Approx(n + 0.5))
+            if ((fragments[n].id & ~kObjectBit) != static_cast<std::uint32_t>(n) || fragments[n].lo != Approx(n + 0.5))
                 ++wrong;
     }
     CHECK(wrong == 0);
@@ -285,8 +284,8 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
         const glm::dvec3 a{pos(rng), pos(rng), z(rng)};
         glm::dvec3 b = a + glm::dvec3(s * (size(rng) - 0.5) * 2, s * (size(rng) - 0.5) * 2, z(rng) - a.z);
         glm::dvec3 c = a + glm::dvec3(s * (size(rng) - 0.5) * 2, s * (size(rng) - 0.5) * 2, z(rng) - a.z);
-        if (t % 7 == 0) c = a + (b - a) * 0.5 + glm::dvec3(0.01, -0.02, 0.3); // sliver
-        if (t % 13 == 0) { // vertices on pixel centres and edges
+        if (t % 7 == 0) c = a + (b - a) * 0.5 + glm::dvec3(0.01, -0.02, 0.3);  // sliver
+        if (t % 13 == 0) {                                                     // vertices on pixel centres and edges
             b = glm::dvec3(std::floor(b.x) + 0.5, std::floor(b.y), b.z);
             c = glm::dvec3(std::floor(c.x), std::floor(c.y) + 0.5, c.z);
         }
@@ -304,8 +303,8 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
     }
     for (bool conservative : {false, true}) {
         const auto check = against_cpu(abuffer, View::cell(W, H, depth), vertices, conservative);
-        INFO((conservative ? "conservative" : "fast") << ": pixels with fragments " << check.covered
-                                                       << ", with a centre on an edge " << check.ambiguous);
+        INFO((conservative ? "conservative" : "fast")
+             << ": pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
         CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
         CHECK(check.mismatched == 0);
     }
@@ -329,16 +328,17 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
                             << check.passes);
             // Stencil routing: the deepest pixel needs more than K; lists: one
             // pass, or two where the first render outgrew the record buffer.
-            if (kind == ABufferKind::Stencil) CHECK(check.passes >= 2);
-            else CHECK(check.passes <= 2);
+            if (kind == ABufferKind::Stencil)
+                CHECK(check.passes >= 2);
+            else
+                CHECK(check.passes <= 2);
             CHECK(check.covered > static_cast<std::size_t>(view.width * view.height / 3));
             CHECK(check.mismatched == 0);
         }
     }
 }
 
-TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take one pass at any depth",
-          "[abuffer]")
+TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take one pass at any depth", "[abuffer]")
 {
     test::context();
     test::AnyABuffer stencil(ABufferKind::Stencil), lists(ABufferKind::Lists);

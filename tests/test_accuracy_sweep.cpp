@@ -13,9 +13,9 @@
 #include "abuffer.hpp"
 #include "broadphase.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
@@ -58,20 +58,21 @@ std::size_t seen_by_centres(const std::vector<TrianglePair>& truth, MeshView a, 
     return seen;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][sweep]")
 {
     Detector detector(test::context());
     const auto deep = test::deep_interpenetration();
     const auto truth = test::exact_pairs(deep);
-    std::printf("%zu x %zu triangles, %zu colliding pairs (CGAL)\n", deep.a.triangles.size(),
-                deep.b.triangles.size(), truth.size());
+    std::printf("%zu x %zu triangles, %zu colliding pairs (CGAL)\n", deep.a.triangles.size(), deep.b.triangles.size(),
+                truth.size());
 
     const auto wa = test::world_positions(deep.a, deep.pose_a);
     const auto wb = test::world_positions(deep.b, deep.pose_b);
     const auto roi = *detail::overlap(detail::bounds(wa), detail::bounds(wb));
-    std::printf("\n| resolution | pairs some pixel centre sees, view along x | y | z | skew |\n|---|---|---|---|---|\n");
+    std::printf(
+        "\n| resolution | pairs some pixel centre sees, view along x | y | z | skew |\n|---|---|---|---|---|\n");
     for (int resolution : {64, 128, 256}) {
         std::printf("| %d |", resolution);
         for (Axis axis : {Axis::X, Axis::Y, Axis::Z, Axis::Skew}) {

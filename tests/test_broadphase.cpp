@@ -18,7 +18,7 @@ TEST_CASE("sort and sweep finds exactly the overlapping box pairs of brute force
             std::vector<Aabb> boxes(n);
             for (std::size_t i = 0; i < n; ++i) {
                 glm::dvec3 lo{where(rng), where(rng), where(rng)};
-                if (layout == 1) lo.y = lo.z = 0.0;                   // all along one line
+                if (layout == 1) lo.y = lo.z = 0.0;                  // all along one line
                 if (layout == 2) lo = glm::round(lo / 10.0) * 10.0;  // touching and coincident boxes
                 const glm::dvec3 extent = layout == 2 ? glm::dvec3(10.0) : glm::dvec3(size(rng), size(rng), size(rng));
                 boxes[i] = {lo, lo + extent};

@@ -42,8 +42,7 @@ const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
 // A folder of its own for a batch file and the meshes it names relatively.
 struct Folder {
     std::filesystem::path path;
-    Folder()
-        : path(std::filesystem::temp_directory_path() / ("abcd-batch-test-" + std::to_string(getpid())))
+    Folder() : path(std::filesystem::temp_directory_path() / ("abcd-batch-test-" + std::to_string(getpid())))
     {
         std::filesystem::create_directories(path);
     }
@@ -55,7 +54,7 @@ struct Folder {
     }
 };
 
-} // namespace
+}  // namespace
 
 TEST_CASE("collide --batch: each line gives the pairs of a separate collide --json run", "[cli][batch]")
 {
@@ -69,16 +68,19 @@ TEST_CASE("collide --batch: each line gives the pairs of a separate collide --js
     }
     const std::string cloth_path = (folder.path / "cloth.obj").string();
     const std::string batch = folder.write(
-        "queries.jsonl",
-        "# line 1: a comment; line 3 is blank\n"
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny +
-            "\", \"pose_b\": {\"rotate\": [40, 0, 1, 0], \"translate\": [0.4, 0.05, 0.1]}}\n"
-        "\n"
-        "{\"a\": \"cloth.obj\", \"self\": true, \"options\": {\"mode\": \"conservative\"}}\n"
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"translate\": [30, 0, 0]}}\n"
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny +
-            "\", \"pose_b\": [1, 0, 0, 0.3, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "
-            "\"options\": {\"resolution\": 64, \"axis\": \"x\", \"eps\": null}}\n");
+        "queries.jsonl", "# line 1: a comment; line 3 is blank\n"
+                         "{\"a\": \"" +
+                             bunny + "\", \"b\": \"" + bunny +
+                             "\", \"pose_b\": {\"rotate\": [40, 0, 1, 0], \"translate\": [0.4, 0.05, 0.1]}}\n"
+                             "\n"
+                             "{\"a\": \"cloth.obj\", \"self\": true, \"options\": {\"mode\": \"conservative\"}}\n"
+                             "{\"a\": \"" +
+                             bunny + "\", \"b\": \"" + bunny +
+                             "\", \"pose_b\": {\"translate\": [30, 0, 0]}}\n"
+                             "{\"a\": \"" +
+                             bunny + "\", \"b\": \"" + bunny +
+                             "\", \"pose_b\": [1, 0, 0, 0.3, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "
+                             "\"options\": {\"resolution\": 64, \"axis\": \"x\", \"eps\": null}}\n");
     // The same queries, a process each.
     const std::vector<std::string> separate = {
         bunny + " " + bunny + " --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1",
@@ -131,8 +133,10 @@ TEST_CASE("collide --batch: each line gives the pairs of a separate collide --js
 TEST_CASE("collide --batch: the command line's options are each line's defaults", "[cli][batch]")
 {
     const Folder folder;
-    const std::string pair = "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"translate\": [0.4, 0, 0]}";
-    const std::string batch = folder.write("defaults.jsonl", pair + "}\n" + pair + ", \"options\": {\"resolution\": 32}}\n");
+    const std::string pair =
+        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"translate\": [0.4, 0, 0]}";
+    const std::string batch =
+        folder.write("defaults.jsonl", pair + "}\n" + pair + ", \"options\": {\"resolution\": 32}}\n");
     const Run run = collide("--batch " + batch + " --mode conservative --resolution 48");
     REQUIRE(run.status == 0);
     const auto lines = json_lines(run.out);
@@ -152,18 +156,32 @@ TEST_CASE("collide --batch: the command line's options are each line's defaults"
 TEST_CASE("collide --batch: a bad line is named with its line number and the others still run", "[cli][batch]")
 {
     const Folder folder;
-    const std::string good = "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"translate\": [0.4, 0, 0]}}";
-    const std::string batch = folder.write(
-        "bad.jsonl",
-        good + "\n"
-        "{\"a\": \"" + bunny + "\", \"b\": \n"                                           // 2: not JSON
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_c\": [1]}\n"        // 3: a mistyped key
-        "{\"a\": \"missing.obj\", \"b\": \"" + bunny + "\"}\n"                          // 4: no such file
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"options\": {\"resolution\": 5000}}\n"  // 5
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"options\": {\"resolutoin\": 64}}\n"    // 6
-        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"rotate\": [40, 0, 0, 0]}}\n"  // 7
-        "{\"a\": \"" + bunny + "\", \"self\": true, \"b\": \"" + bunny + "\"}\n"          // 8
-        + good + "\n");
+    const std::string good =
+        "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\", \"pose_b\": {\"translate\": [0.4, 0, 0]}}";
+    const std::string batch = folder.write("bad.jsonl",
+                                           good +
+                                               "\n"
+                                               "{\"a\": \"" +
+                                               bunny +
+                                               "\", \"b\": \n"  // 2: not JSON
+                                               "{\"a\": \"" +
+                                               bunny + "\", \"b\": \"" + bunny +
+                                               "\", \"pose_c\": [1]}\n"  // 3: a mistyped key
+                                               "{\"a\": \"missing.obj\", \"b\": \"" +
+                                               bunny +
+                                               "\"}\n"  // 4: no such file
+                                               "{\"a\": \"" +
+                                               bunny + "\", \"b\": \"" + bunny +
+                                               "\", \"options\": {\"resolution\": 5000}}\n"  // 5
+                                               "{\"a\": \"" +
+                                               bunny + "\", \"b\": \"" + bunny +
+                                               "\", \"options\": {\"resolutoin\": 64}}\n"  // 6
+                                               "{\"a\": \"" +
+                                               bunny + "\", \"b\": \"" + bunny +
+                                               "\", \"pose_b\": {\"rotate\": [40, 0, 0, 0]}}\n"  // 7
+                                               "{\"a\": \"" +
+                                               bunny + "\", \"self\": true, \"b\": \"" + bunny + "\"}\n"  // 8
+                                               + good + "\n");
     const Run run = collide("--batch " + batch);
     CHECK(run.status == 2);
     const auto lines = json_lines(run.out);
@@ -172,9 +190,13 @@ TEST_CASE("collide --batch: a bad line is named with its line number and the oth
         CHECK(lines[q].at("query") == q);
         CHECK(lines[q].at("line") == q + 1);
     }
-    const std::vector<std::string> reasons = {"not JSON", "unknown key 'pose_c'", "missing.obj': no such file",
-                                              "resolution=5000", "unknown key 'resolutoin' in options",
-                                              "pose_b.rotate: the axis is zero", "takes one mesh"};
+    const std::vector<std::string> reasons = {"not JSON",
+                                              "unknown key 'pose_c'",
+                                              "missing.obj': no such file",
+                                              "resolution=5000",
+                                              "unknown key 'resolutoin' in options",
+                                              "pose_b.rotate: the axis is zero",
+                                              "takes one mesh"};
     for (std::size_t k = 0; k < reasons.size(); ++k) {
         const auto& line = lines[k + 1];
         INFO("line " << k + 2);
@@ -209,8 +231,7 @@ TEST_CASE("collide --batch: refuses what a batch does not take, and a file it ca
 TEST_CASE("collide --batch: a machine without OpenGL 4.5 exits 1 before any line", "[cli][batch]")
 {
     const Folder folder;
-    const std::string batch =
-        folder.write("gl.jsonl", "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\"}\n");
+    const std::string batch = folder.write("gl.jsonl", "{\"a\": \"" + bunny + "\", \"b\": \"" + bunny + "\"}\n");
     // Mesa caps the version it offers to what this variable says.
     const Run old = collide("--batch " + batch, "/dev/null", "MESA_GL_VERSION_OVERRIDE=4.1 ABCD_PLATFORM=surfaceless");
     CHECK(old.status == 1);

@@ -41,7 +41,7 @@ bool reason_line(const std::string& text)
     return one_line(pointer ? text.substr(0, text.size() - see_help.size()) : text);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("collide --json prints pairs, segments and stats that match the library", "[cli]")
 {
@@ -66,8 +66,8 @@ TEST_CASE("collide --json prints pairs, segments and stats that match the librar
 
     // The same query through the API gives the same pairs.
     const abcd::Mesh mesh = abcd::load_mesh(bunny);
-    const abcd::Pose pose_b = glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0),
-                                          glm::dvec3(0, 1, 0));
+    const abcd::Pose pose_b =
+        glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
     abcd::Detector detector(abcd::test::context());
     const auto result = detector.collide(mesh, abcd::Pose(1.0), mesh, pose_b);
     CHECK(result.pairs == listed);
@@ -86,8 +86,8 @@ TEST_CASE("collide --abuffer and --reduction: both A-buffers and both reductions
             outs.push_back(nlohmann::json::parse(run.out));
         }
         CHECK(outs[0].at("pairs").size() > 100);
-        CHECK(outs[0].at("stats").at("passes") == 1);   // lists: every fragment in one pass
-        CHECK(outs[1].at("stats").at("passes") > 1);    // stencil routing: a pass per 4 of the deepest pixel
+        CHECK(outs[0].at("stats").at("passes") == 1);  // lists: every fragment in one pass
+        CHECK(outs[1].at("stats").at("passes") > 1);   // stencil routing: a pass per 4 of the deepest pixel
         for (const auto& out : outs) {
             CHECK(out.at("pairs") == outs[0].at("pairs"));
             CHECK(out.at("stats").at("pcs") == outs[0].at("stats").at("pcs"));
@@ -103,7 +103,8 @@ TEST_CASE("collide without --json prints a readable summary", "[cli]")
     CHECK_THAT(run.out, Catch::Contains("colliding triangle pairs") && Catch::Contains("A-buffer"));
     // Fast mode (the default) says it can miss pairs, and how to find them all.
     CHECK_THAT(run.out, Catch::Contains("--mode conservative finds every one"));
-    const Run conservative = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --mode conservative");
+    const Run conservative =
+        collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --mode conservative");
     REQUIRE(conservative.status == 0);
     CHECK_THAT(conservative.out, !Catch::Contains("--mode conservative finds every one"));
     const Run apart = collide(bunny + " " + bunny + " --translate-b 100,0,0");
@@ -125,10 +126,11 @@ TEST_CASE("collide --axis skew: the summary says skew, --json gives axis 3 and t
     const auto json = nlohmann::json::parse(run.out);
     CHECK(json.at("stats").at("axis") == 3);
     std::vector<abcd::TrianglePair> listed;
-    for (const auto& pair : json.at("pairs")) listed.push_back({pair.at(0).get<std::uint32_t>(), pair.at(1).get<std::uint32_t>()});
+    for (const auto& pair : json.at("pairs"))
+        listed.push_back({pair.at(0).get<std::uint32_t>(), pair.at(1).get<std::uint32_t>()});
     const abcd::Mesh mesh = abcd::load_mesh(bunny);
-    const abcd::Pose pose_b = glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0),
-                                          glm::dvec3(0, 1, 0));
+    const abcd::Pose pose_b =
+        glm::rotate(glm::translate(abcd::Pose(1.0), {0.4, 0.05, 0.1}), glm::radians(40.0), glm::dvec3(0, 1, 0));
     abcd::Detector detector(abcd::test::context());
     abcd::Options options;
     options.axis = abcd::Axis::Skew;
@@ -187,7 +189,7 @@ void check_refused(const Refusal (&cases)[N])
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("collide: bad input and usage exit 2 with a one-line reason", "[cli]")
 {
@@ -237,8 +239,8 @@ TEST_CASE("collide --version, usage errors point to --help, a mistyped option ge
     const Run far = collide(bunny + " " + bunny + " --quux");
     CHECK(far.err == "collide: unknown option '--quux'\n" + see_help);
     const Run extra = collide(bunny + " " + bunny + " " + bunny);
-    CHECK_THAT(extra.err, Catch::StartsWith("collide: unexpected argument '" + bunny + "'") &&
-                              Catch::EndsWith(see_help));
+    CHECK_THAT(extra.err,
+               Catch::StartsWith("collide: unexpected argument '" + bunny + "'") && Catch::EndsWith(see_help));
     const Run missing = collide("");
     CHECK(missing.err == "collide: A is required (or --scene FILE)\n" + see_help);
     // Bad input in a file is not a usage error: no pointer to --help.
@@ -249,8 +251,9 @@ TEST_CASE("collide --version, usage errors point to --help, a mistyped option ge
 
 TEST_CASE("collide --json records what produced it: version, mode, options, inputs", "[cli]")
 {
-    const Run run = collide(bunny + " " + bunny + " --translate-b 0.4,0.05,0.1 --json --mode conservative "
-                                                  "--pixel-size 0.05 --abuffer stencil --max-passes 7");
+    const Run run = collide(bunny + " " + bunny +
+                            " --translate-b 0.4,0.05,0.1 --json --mode conservative "
+                            "--pixel-size 0.05 --abuffer stencil --max-passes 7");
     REQUIRE(run.status == 0);
     const auto j = nlohmann::json::parse(run.out);
     CHECK(j.at("version") == ABCD_VERSION_STRING);
@@ -309,7 +312,8 @@ TEST_CASE("collide: warns when a mesh loads with degenerate triangles (far from 
     const Run run = collide(far + " " + bunny);
     std::remove(far.c_str());
     CHECK(run.status == 0);
-    CHECK_THAT(run.err, Catch::Contains(far + ": ") && Catch::Contains(" of 3674 triangles are degenerate (zero area)") &&
+    CHECK_THAT(run.err, Catch::Contains(far + ": ") &&
+                            Catch::Contains(" of 3674 triangles are degenerate (zero area)") &&
                             Catch::Contains("far from the origin"));
     CHECK(collide(bunny + " " + bunny + " --translate-b 0.4,0,0").err.empty());
 }

@@ -87,7 +87,7 @@ bool close_to(const aiColor4D& c, const glm::vec3& want)
     return std::abs(c.r - want.r) < 0.005f && std::abs(c.g - want.g) < 0.005f && std::abs(c.b - want.b) < 0.005f;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("collide --picture draws both meshes, their colliding triangles and the segments", "[cli][picture]")
 {
@@ -112,7 +112,7 @@ TEST_CASE("collide --picture of meshes far apart highlights nothing", "[cli][pic
 {
     const std::string png = scratch(".png");
     const Run run = run_collide(bunny + " " + bunny + " --translate-b 20,0,0 --picture " + png +
-                            " --picture-size 400,200 --picture-view 0,10");
+                                " --picture-size 400,200 --picture-view 0,10");
     REQUIRE(run.status == 0);
     CHECK(run.err.find("(400x200, --picture-view 0,10)") != std::string::npos);
     const Image image = read_png(png);

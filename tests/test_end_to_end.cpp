@@ -13,17 +13,17 @@
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 using test::box;
 using test::Box;
+using test::data;
 using test::fit;
 using test::mesh;
-using test::data;
 using test::model;
 
 namespace {
@@ -45,21 +45,21 @@ std::vector<Case> cases()
         {"bunny x rotated, moved bunny", data("bunny.obj"), data("bunny.obj"), Pose(1.0),
          fit(bunny, bunny_box.diagonal(), bunny_box.centre() + bunny_box.diagonal() * glm::dvec3(0.2, 0.03, 0.05),
              40.0)},
-        {"Wuson.off x spider.obj", model("OFF/Wuson.off"), model("OBJ/spider.obj"),
-         fit(wuson, 2.0, {0, 0, 0}), fit(spider, 2.0, {0.6, 0.2, 0.0}, 30.0, {1, 1, 0})},
-        {"Wuson.ply x bunny", model("PLY/Wuson.ply"), data("bunny.obj"),
-         fit(wuson_ply, 2.0, {0, 0, 0}, 0.0), fit(bunny, 2.0, {0.0, 0.5, 0.4}, 75.0, {0, 0, 1})},
+        {"Wuson.off x spider.obj", model("OFF/Wuson.off"), model("OBJ/spider.obj"), fit(wuson, 2.0, {0, 0, 0}),
+         fit(spider, 2.0, {0.6, 0.2, 0.0}, 30.0, {1, 1, 0})},
+        {"Wuson.ply x bunny", model("PLY/Wuson.ply"), data("bunny.obj"), fit(wuson_ply, 2.0, {0, 0, 0}, 0.0),
+         fit(bunny, 2.0, {0.0, 0.5, 0.4}, 75.0, {0, 0, 1})},
     };
 }
 
 void print_accuracy(const char* name, int resolution, const test::Accuracy& acc, const Stats& stats)
 {
-    std::printf("[accuracy] %-40s %4d px: %5zu / %5zu true pairs = %5.1f%%, %llu PCSs, %d passes\n", name,
-                resolution, acc.found, acc.truth, 100.0 * acc.hit_ratio(),
-                static_cast<unsigned long long>(stats.pcs_unique), stats.passes);
+    std::printf("[accuracy] %-40s %4d px: %5zu / %5zu true pairs = %5.1f%%, %llu PCSs, %d passes\n", name, resolution,
+                acc.found, acc.truth, 100.0 * acc.hit_ratio(), static_cast<unsigned long long>(stats.pcs_unique),
+                stats.passes);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, hit ratio grows with resolution",
           "[e2e]")
@@ -173,14 +173,19 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
         options.mode = Mode::Conservative;
         const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
         REQUIRE(full.stats.complete());
-        if (lists) REQUIRE(full.stats.passes <= 2);
-        else REQUIRE(full.stats.passes > 2);
+        if (lists)
+            REQUIRE(full.stats.passes <= 2);
+        else
+            REQUIRE(full.stats.passes > 2);
         CHECK(warnings.empty());
 
         for (int limit : {0, 1}) {
             Options capped = options;
-            if (limit == 0) capped.max_passes = 2;
-            else capped.max_memory_mib = 2;  // its A-buffer share, 1.25 MiB: under two 128 x 128 layers of 4 samples, and 42K fragments
+            if (limit == 0)
+                capped.max_passes = 2;
+            else
+                capped.max_memory_mib =
+                    2;  // its A-buffer share, 1.25 MiB: under two 128 x 128 layers of 4 samples, and 42K fragments
             const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
             INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 2"));
             CHECK(result.stats.passes <= 2);
@@ -240,7 +245,8 @@ TEST_CASE("self-collision: a folded cloth against the exact reference, adjacent 
             options.resolution = resolution;
             const Result r = detector.collide_self(cloth, tilt, options);
             const auto acc = test::accuracy(r.pairs, truth);
-            print_accuracy(mode == Mode::Fast ? "self: folded cloth 22x22, fast" : "self: folded cloth 22x22, conservative",
+            print_accuracy(mode == Mode::Fast ? "self: folded cloth 22x22, fast"
+                                              : "self: folded cloth 22x22, conservative",
                            resolution, acc, r.stats);
             CHECK(acc.false_positives == 0);
             for (const auto& pair : r.pairs) CHECK(pair.a < pair.b);
@@ -280,7 +286,8 @@ TEST_CASE("boxes apart: no GPU work and no pairs; boxes overlapping but surfaces
 {
     Detector detector(test::context());
     const Mesh& bunny = mesh(data("bunny.obj"));
-    const Result apart = detector.collide(bunny, Pose(1.0), bunny, glm::translate(Pose(1.0), {100.0, 0, 0}), test::options());
+    const Result apart =
+        detector.collide(bunny, Pose(1.0), bunny, glm::translate(Pose(1.0), {100.0, 0, 0}), test::options());
     CHECK(apart.pairs.empty());
     CHECK(apart.stats.views == 0);
     CHECK(apart.stats.width == 0);

@@ -10,9 +10,9 @@
 
 #include "abcd/detector.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
@@ -34,8 +34,8 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
         Mode mode;
         int views;
     };
-    const Method methods[] = {{"fast-1-view", Mode::Fast, 1}, {"fast-3-views", Mode::Fast, 3},
-                              {"conservative", Mode::Conservative, 1}};
+    const Method methods[] = {
+        {"fast-1-view", Mode::Fast, 1}, {"fast-3-views", Mode::Fast, 3}, {"conservative", Mode::Conservative, 1}};
     for (const Method& m : methods)
         for (int side : {0, 32, 64, 128, 256, 512, 1024}) {
             Options options = test::options();
@@ -51,9 +51,9 @@ TEST_CASE("Fig. 16: miss ratio and time against A-buffer side", "[.][fig16]")
             const Result& r = runs[2];
             const auto acc = test::accuracy(r.pairs, truth);
             CHECK(acc.false_positives == 0);
-            csv << m.name << (side == 0 ? "-auto" : "") << ',' << r.stats.resolution << ','
-                << 1.0 - acc.hit_ratio() << ',' << acc.hit_ratio() << ',' << r.stats.total_ms << ','
-                << r.stats.gpu_surface_ms << ',' << r.stats.gpu_pcs_ms << ',' << r.stats.pcs_unique << ','
-                << r.stats.passes << ',' << (r.stats.complete() ? 1 : 0) << '\n';
+            csv << m.name << (side == 0 ? "-auto" : "") << ',' << r.stats.resolution << ',' << 1.0 - acc.hit_ratio()
+                << ',' << acc.hit_ratio() << ',' << r.stats.total_ms << ',' << r.stats.gpu_surface_ms << ','
+                << r.stats.gpu_pcs_ms << ',' << r.stats.pcs_unique << ',' << r.stats.passes << ','
+                << (r.stats.complete() ? 1 : 0) << '\n';
         }
 }

@@ -32,7 +32,7 @@ bool loads(const fs::path& path)
     return false;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("fuzz_mesh regressions load or throw abcd::Error", "[fuzz][mesh]")
 {

@@ -38,10 +38,7 @@ void put_indexed(State& state, const std::string& name, GLenum pname, GLuint ind
     state[name + "[" + std::to_string(index) + "]"].assign(values.begin(), values.begin() + count);
 }
 
-void put_enabled(State& state, const std::string& name, GLenum capability)
-{
-    state[name] = {glIsEnabled(capability)};
-}
+void put_enabled(State& state, const std::string& name, GLenum capability) { state[name] = {glIsEnabled(capability)}; }
 
 void put_enabled(State& state, const std::string& name, GLenum capability, GLuint index)
 {
@@ -349,10 +346,9 @@ std::vector<Pipeline> pipelines()
             Options options;
             options.abuffer = abuffer;
             options.reduction = reduction;
-            all.push_back({abuffer == ABufferKind::Lists ? (reduction == Reduction::Compute ? "lists + compute"
-                                                                                            : "lists + feedback")
-                                                         : (reduction == Reduction::Compute ? "stencil + compute"
-                                                                                            : "stencil + feedback"),
+            all.push_back({abuffer == ABufferKind::Lists
+                               ? (reduction == Reduction::Compute ? "lists + compute" : "lists + feedback")
+                               : (reduction == Reduction::Compute ? "stencil + compute" : "stencil + feedback"),
                            options});
         }
     return all;
@@ -388,7 +384,7 @@ Found run_queries(const Context& context, const Options& options, const CallerSt
     return found;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("queries on an adopted context leave every piece of its GL state as found", "[gl-state]")
 {
@@ -412,7 +408,8 @@ TEST_CASE("queries on an adopted context leave every piece of its GL state as fo
             CHECK(found.pair == clean.pair);
             CHECK(found.self == clean.self);
             REQUIRE(found.world.size() == clean.world.size());
-            for (std::size_t i = 0; i < found.world.size(); ++i) CHECK(found.world[i].result.pairs == clean.world[i].result.pairs);
+            for (std::size_t i = 0; i < found.world.size(); ++i)
+                CHECK(found.world[i].result.pairs == clean.world[i].result.pairs);
         }
         test::context().make_current();
     }

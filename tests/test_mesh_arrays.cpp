@@ -57,7 +57,7 @@ struct Scene {
     }
 };
 
-} // namespace
+}  // namespace
 
 TEST_CASE("raw arrays of every layout give the pairs of the packed path", "[arrays]")
 {
@@ -89,15 +89,15 @@ TEST_CASE("raw arrays of every layout give the pairs of the packed path", "[arra
     };
     const Layout layouts[] = {
         {"packed doubles", {PositionArray(std::span<const glm::dvec3>(doubles)), u32}, 0},
-        {"floats in an interleaved vertex",
-         {PositionArray(floats32[0].position, n, sizeof(Vertex<float>)), u32}, 0},
-        {"doubles in an interleaved vertex",
-         {PositionArray(doubles64[0].position, n, sizeof(Vertex<double>)), u32}, 0},
+        {"floats in an interleaved vertex", {PositionArray(floats32[0].position, n, sizeof(Vertex<float>)), u32}, 0},
+        {"doubles in an interleaved vertex", {PositionArray(doubles64[0].position, n, sizeof(Vertex<double>)), u32}, 0},
         {"packed 16-bit indices", {PositionArray(bunny.positions), TriangleArray(u16.data(), t)}, t * 12},
         {"strided 16-bit indices",
-         {PositionArray(bunny.positions), TriangleArray(u16_padded.data(), t, 4 * sizeof(std::uint16_t))}, t * 12},
+         {PositionArray(bunny.positions), TriangleArray(u16_padded.data(), t, 4 * sizeof(std::uint16_t))},
+         t * 12},
         {"strided 32-bit indices",
-         {PositionArray(bunny.positions), TriangleArray(u32_padded.data(), t, 5 * sizeof(std::uint32_t))}, t * 12},
+         {PositionArray(bunny.positions), TriangleArray(u32_padded.data(), t, 5 * sizeof(std::uint32_t))},
+         t * 12},
     };
     for (const Layout& layout : layouts) {
         INFO(layout.name);
@@ -160,7 +160,9 @@ TEST_CASE("first_contact stops at the first pair; normals are the triangles' pla
     REQUIRE(r.normals.size() == r.pairs.size());
     for (std::size_t k = 0; k < r.pairs.size(); ++k) {
         const glm::uvec3 ta = s.bunny.triangles[r.pairs[k].a], tb = s.bunny.triangles[r.pairs[k].b];
-        const auto world_b = [&](std::uint32_t i) { return glm::dvec3(s.near * glm::dvec4(glm::dvec3(s.bunny.positions[i]), 1.0)); };
+        const auto world_b = [&](std::uint32_t i) {
+            return glm::dvec3(s.near * glm::dvec4(glm::dvec3(s.bunny.positions[i]), 1.0));
+        };
         const glm::dvec3 a0(s.bunny.positions[ta.x]), a1(s.bunny.positions[ta.y]), a2(s.bunny.positions[ta.z]);
         const glm::dvec3 na = glm::normalize(glm::cross(a1 - a0, a2 - a0));
         const glm::dvec3 nb = glm::normalize(glm::cross(world_b(tb.y) - world_b(tb.x), world_b(tb.z) - world_b(tb.x)));

@@ -77,10 +77,7 @@ bool near(const glm::vec3& a, const glm::vec3& b, float rel = 1e-6f)
     return true;
 }
 
-bool same_corners(const Tri& a, const Tri& b)
-{
-    return near(a[0], b[0]) && near(a[1], b[1]) && near(a[2], b[2]);
-}
+bool same_corners(const Tri& a, const Tri& b) { return near(a[0], b[0]) && near(a[1], b[1]) && near(a[2], b[2]); }
 
 double area(const Tri& t)
 {
@@ -99,8 +96,8 @@ float to_float(const std::string& s)
 // An OBJ reader for 'v' and 'f' lines: every face as its list of positions.
 struct ObjFile {
     std::vector<glm::vec3> vertices;
-    std::vector<std::string> vertex_text; // "x y z" as written
-    std::vector<std::vector<int>> faces;  // 0-based indices into vertices
+    std::vector<std::string> vertex_text;  // "x y z" as written
+    std::vector<std::vector<int>> faces;   // 0-based indices into vertices
 };
 
 ObjFile parse_obj(const fs::path& path)
@@ -159,7 +156,7 @@ abcd::Mesh make_mesh(std::vector<glm::vec3> positions, std::vector<glm::uvec3> t
     return m;
 }
 
-} // namespace
+}  // namespace
 
 // --- (a) face order ----------------------------------------------------------
 
@@ -179,8 +176,7 @@ TEST_CASE("load_mesh keeps the face order and corner order of an OBJ file", "[me
     std::size_t mismatches = 0, first_mismatch = 0;
     for (std::size_t i = 0; i < obj.faces.size(); ++i) {
         REQUIRE(obj.faces[i].size() == 3);
-        const Tri want = {obj.vertices.at(std::size_t(obj.faces[i][0])),
-                          obj.vertices.at(std::size_t(obj.faces[i][1])),
+        const Tri want = {obj.vertices.at(std::size_t(obj.faces[i][0])), obj.vertices.at(std::size_t(obj.faces[i][1])),
                           obj.vertices.at(std::size_t(obj.faces[i][2]))};
         if (!same_corners(triangle(mesh, i), want)) {
             if (mismatches++ == 0) first_mismatch = i;
@@ -311,7 +307,7 @@ TEST_CASE("every file in models/invalid either loads a valid mesh or throws abcd
             CHECK_NOTHROW(abcd::validate(mesh, name));
             loaded.insert(name);
         } catch (const abcd::Error& e) {
-            CHECK(std::string(e.what()).find(name) != std::string::npos); // the message names the file
+            CHECK(std::string(e.what()).find(name) != std::string::npos);  // the message names the file
             threw.insert(name);
         } catch (const std::exception& e) {
             FAIL("not an abcd::Error: " << e.what());
@@ -321,9 +317,9 @@ TEST_CASE("every file in models/invalid either loads a valid mesh or throws abcd
     // The empty files, the out-of-range indices, the file without a mesh, and
     // the header that claims 353535235358 vertices (see mesh_io.cpp: assimp
     // would allocate 16 GB for it) must all be refused.
-    for (const char* name : {"empty.3ds", "empty.ase", "empty.lwo", "empty.md5mesh", "empty.obj", "empty.off",
-                             "empty.ply", "empty.raw", "empty.smd", "empty.x", "emptyIrrMesh.xml",
-                             "malformed.obj", "OutOfMemory.off"}) {
+    for (const char* name :
+         {"empty.3ds", "empty.ase", "empty.lwo", "empty.md5mesh", "empty.obj", "empty.off", "empty.ply", "empty.raw",
+          "empty.smd", "empty.x", "emptyIrrMesh.xml", "malformed.obj", "OutOfMemory.off"}) {
         INFO(name);
         CHECK(threw.count(name) == 1);
     }
@@ -447,8 +443,8 @@ TEST_CASE("degenerate triangles keep their index and are counted", "[mesh]")
     const abcd::Mesh mesh = abcd::load_mesh(path, &report);
     REQUIRE(mesh.triangles.size() == 4);
     CHECK(report.degenerate_triangles == 2);
-    CHECK(triangle(mesh, 1) == Tri{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(2, 0, 0)}); // collinear
-    CHECK(mesh.triangles[2].x == mesh.triangles[2].y);                                           // repeated corner
+    CHECK(triangle(mesh, 1) == Tri{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(2, 0, 0)});  // collinear
+    CHECK(mesh.triangles[2].x == mesh.triangles[2].y);                                            // repeated corner
     CHECK(triangle(mesh, 3) == Tri{glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 0)});
 
     // Only degenerate triangles: nothing to collide with.
@@ -534,8 +530,8 @@ TEST_CASE("points and lines are counted, not kept", "[mesh]")
     abcd::LoadReport report;
     const abcd::Mesh mesh = abcd::load_mesh(path, &report);
     REQUIRE(mesh.triangles.size() == 1);
-    CHECK(report.points_and_lines == 4); // one point, three line segments
-    CHECK(mesh.positions.size() == 3);   // the point's vertex is not among them
+    CHECK(report.points_and_lines == 4);  // one point, three line segments
+    CHECK(mesh.positions.size() == 3);    // the point's vertex is not among them
 }
 
 TEST_CASE("welding merges +0 and -0 and identical positions only", "[mesh]")
@@ -545,7 +541,7 @@ TEST_CASE("welding merges +0 and -0 and identical positions only", "[mesh]")
                                                  "v 1 0 0.0000001\nf 1 3 4\nf 2 5 3\nf 2 6 5\n");
     const abcd::Mesh mesh = abcd::load_mesh(path);
     REQUIRE(mesh.triangles.size() == 3);
-    CHECK(mesh.positions.size() == 5); // -0 joins 0; 1 0 1e-7 stays apart from 1 0 0
+    CHECK(mesh.positions.size() == 5);  // -0 joins 0; 1 0 1e-7 stays apart from 1 0 0
     CHECK(mesh.triangles[0].x == mesh.triangles[1].x);
     CHECK(mesh.triangles[0].y == mesh.triangles[1].z);
     CHECK(mesh.triangles[2].y != mesh.triangles[0].y);

@@ -32,4 +32,4 @@ inline Options options()
     return chosen;
 }
 
-} // namespace abcd::test
+}  // namespace abcd::test

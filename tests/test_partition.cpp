@@ -14,12 +14,12 @@
 #include "abuffer.hpp"
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "gpu_layout.hpp"
 #include "partition.hpp"
 #include "pcs.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -61,8 +61,7 @@ TEST_CASE("cells are packed into layouts without overlap, each exactly once", "[
     CHECK(partition({}, 64).empty());
 }
 
-TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leave no fragment next door",
-          "[partition]")
+TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leave no fragment next door", "[partition]")
 {
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
@@ -105,7 +104,8 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         CHECK(foreign == 0);
         const CellPairing pairing[4] = {{1.0f, {}}, {1.0f, {}}, {1.0f, {}}, {1.0f, {}}};
         std::vector<glm::uvec3> pcs;
-        reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, pairing, test::options().reduction, pcs);
+        reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, pairing, test::options().reduction,
+                       pcs);
         CHECK(pcs.empty());
     }
 }
@@ -120,13 +120,13 @@ std::vector<Pose> bunny_row(const Mesh& bunny)
     const test::Box box = test::box(bunny);
     std::vector<Pose> poses;
     for (int i = 0; i < 5; ++i)
-        poses.push_back(test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.3 * i, 0.02 * i, 0.0),
-                                  25.0 * i));
+        poses.push_back(test::fit(bunny, box.diagonal(),
+                                  box.centre() + box.diagonal() * glm::dvec3(0.3 * i, 0.02 * i, 0.0), 25.0 * i));
     poses.push_back(glm::translate(Pose(1.0), {100.0, 0.0, 0.0}));
     return poses;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("a frame in shared A-buffers finds what each pair finds alone", "[partition][world]")
 {
@@ -189,7 +189,8 @@ TEST_CASE("small layouts and a small memory bound split the frame, and change no
     if (options.abuffer == ABufferKind::Lists) {
         // Memory for at most three quarters of the frame's fragments: the first render
         // of all cells must split.
-        options.max_memory_mib = std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kListFragmentBytes / mib));
+        options.max_memory_mib =
+            std::max(1, static_cast<int>(0.75 * double(one.stats.fragments) * gpu::kListFragmentBytes / mib));
         REQUIRE(options.max_memory_mib * mib < double(one.stats.fragments) * gpu::kListFragmentBytes);
     } else {
         // Memory for the layers of one 128 x 128 cell but not of more: the

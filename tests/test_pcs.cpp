@@ -37,7 +37,7 @@ void sort_pairs(std::vector<glm::uvec2>& pairs)
               [](const glm::uvec2& l, const glm::uvec2& r) { return l.x != r.x ? l.x < r.x : l.y < r.y; });
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[pcs]")
 {
@@ -64,7 +64,8 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
             const auto report = abuffer.render(View::cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
-            const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
+            const auto reduced =
+                reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
             auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
@@ -78,8 +79,7 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
     }
 }
 
-TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output buffer, lose nothing",
-          "[pcs]")
+TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output buffer, lose nothing", "[pcs]")
 {
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);

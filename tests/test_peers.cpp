@@ -100,11 +100,12 @@ Pose turned_pose()
 // Bullet take into their vertices.
 Pose cloth_through_bunnies()
 {
-    return glm::scale(glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}), glm::radians(30.0), glm::dvec3(1, 0, 0)),
-                      glm::dvec3(12.0));
+    return glm::scale(
+        glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}), glm::radians(30.0), glm::dvec3(1, 0, 0)),
+        glm::dvec3(12.0));
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("peers on the bunny pair: the exact peer is the reference, FCL and Bullet are measured against it", "[peers]")
 {
@@ -180,7 +181,8 @@ TEST_CASE("peers over three objects: after deformation and tearing, refit and re
 
     std::vector<std::vector<bench::Object>> frames{
         {{bunny, Pose(1.0)}, {bunny, turned}, {cloth, cloth_pose, true, true, true}},
-        {{bunny, Pose(1.0), false, false}, {waved, glm::translate(Pose(1.0), {0.05, 0.0, 0.0}) * turned, true, false},
+        {{bunny, Pose(1.0), false, false},
+         {waved, glm::translate(Pose(1.0), {0.05, 0.0, 0.0}) * turned, true, false},
          {deeper, cloth_pose, true, false, true}},
         {{bunny, Pose(1.0), false, false}, {bunny, turned, true, false}, {torn, cloth_pose, false, true, true}},
     };
@@ -198,8 +200,9 @@ TEST_CASE("peers over three objects: after deformation and tearing, refit and re
         for (std::uint32_t a = 0; a < objects.size(); ++a)
             for (std::uint32_t b = a; b < objects.size(); ++b) {
                 if (a == b && !objects[a].self_collision) continue;
-                auto pairs = a == b ? test::exact_self_pairs(objects[a].mesh, objects[a].pose)
-                                    : test::exact_pairs(objects[a].mesh, objects[a].pose, objects[b].mesh, objects[b].pose);
+                auto pairs =
+                    a == b ? test::exact_self_pairs(objects[a].mesh, objects[a].pose)
+                           : test::exact_pairs(objects[a].mesh, objects[a].pose, objects[b].mesh, objects[b].pose);
                 REQUIRE(!pairs.empty());  // every object pair and the cloth itself collide: all paths are exercised
                 expected.push_back({a, b, std::move(pairs)});
             }
@@ -267,8 +270,7 @@ TEST_CASE("a scaled object that turns is moved, not refitted, and answers as a f
             const Pose pose = glm::scale(glm::rotate(glm::translate(Pose(1.0), {-3.0, -2.0, 0.0}),
                                                      glm::radians(30.0 + 7.0 * f), glm::dvec3(1, 2, 0.5)),
                                          glm::dvec3(12.0));
-            const std::vector<bench::Object> objects{{bunny, Pose(1.0), f == 0, f == 0},
-                                                     {cloth, pose, f == 0, f == 0}};
+            const std::vector<bench::Object> objects{{bunny, Pose(1.0), f == 0, f == 0}, {cloth, pose, f == 0, f == 0}};
             const bench::FrameResult r = peer->frame(objects);
             CHECK(r.builds == (f == 0 ? 2u : 0u));
             CHECK(r.refits == 0);

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -36,7 +36,7 @@ Result scaled(Detector& detector, const BunnyPair& pair, int k, Options options)
     return detector.collide(pair.mesh, scale, pair.mesh, scale * pair.b, options);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("a scene scaled by powers of two, to the ends of the accepted range, gives the same pairs", "[robustness]")
 {
@@ -122,8 +122,7 @@ TEST_CASE("a detector on a context that is not current, or is gone, throws inste
 
     {
         Context own = Context::create();  // current now, instead of the shared one
-        CHECK_THROWS_WITH(detector.collide(pair.mesh, Pose(1.0), pair.mesh, pair.b),
-                          Catch::Contains("not current"));
+        CHECK_THROWS_WITH(detector.collide(pair.mesh, Pose(1.0), pair.mesh, pair.b), Catch::Contains("not current"));
         Detector mine(own);
         CHECK_FALSE(mine.collide(pair.mesh, Pose(1.0), pair.mesh, pair.b, test::options()).pairs.empty());
         test::context().make_current();
@@ -180,9 +179,8 @@ TEST_CASE("the PCS buffer stops at its memory share, counts what it dropped, and
     CHECK(bounded.stats.pcs_dropped > 0);
     CHECK_FALSE(bounded.stats.complete());
     CHECK(std::includes(full.pairs.begin(), full.pairs.end(), bounded.pairs.begin(), bounded.pairs.end()));
-    CHECK(std::count_if(warnings.begin(), warnings.end(), [](const std::string& w) {
-              return w.find("PCSs dropped") != std::string::npos;
-          }) == 1);
+    CHECK(std::count_if(warnings.begin(), warnings.end(),
+                        [](const std::string& w) { return w.find("PCSs dropped") != std::string::npos; }) == 1);
 }
 
 TEST_CASE("a cell whose first layer alone passes max_memory_mib is not rendered, and says so", "[robustness]")

@@ -21,18 +21,18 @@
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
 namespace {
 
 struct Edges {
-    std::size_t boundary = 0;     // edges of one triangle
-    std::size_t shared = 0;       // edges of two triangles, one each way round
-    std::size_t bad = 0;          // more than two triangles, or two the same way round
+    std::size_t boundary = 0;  // edges of one triangle
+    std::size_t shared = 0;    // edges of two triangles, one each way round
+    std::size_t bad = 0;       // more than two triangles, or two the same way round
 };
 
 Edges edges(const Mesh& m)
@@ -44,9 +44,12 @@ Edges edges(const Mesh& m)
     for (const auto& [edge, count] : directed) {
         const auto back = directed.find({edge.second, edge.first});
         const int reverse = back == directed.end() ? 0 : back->second;
-        if (count != 1 || reverse > 1) ++e.bad;
-        else if (reverse == 0) ++e.boundary;
-        else if (edge.first < edge.second) ++e.shared;
+        if (count != 1 || reverse > 1)
+            ++e.bad;
+        else if (reverse == 0)
+            ++e.boundary;
+        else if (edge.first < edge.second)
+            ++e.shared;
     }
     return e;
 }
@@ -57,7 +60,8 @@ double volume(const Mesh& m)
     double v = 0.0;
     for (const auto& t : m.triangles)
         v += glm::dot(glm::dvec3(m.positions[t.x]),
-                      glm::cross(glm::dvec3(m.positions[t.y]), glm::dvec3(m.positions[t.z]))) / 6.0;
+                      glm::cross(glm::dvec3(m.positions[t.y]), glm::dvec3(m.positions[t.z]))) /
+             6.0;
     return v;
 }
 
@@ -79,8 +83,8 @@ Mesh copy(const MeshArrays& v)
 
 // Scene files written for one test, removed with it.
 struct TempScenes {
-    std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                ("abcd-scene-test-" + std::to_string(getpid()));
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("abcd-scene-test-" + std::to_string(getpid()));
     TempScenes() { std::filesystem::create_directories(dir); }
     ~TempScenes() { std::filesystem::remove_all(dir); }
     std::string write(const std::string& name, const std::string& text) const
@@ -99,7 +103,7 @@ std::string one_object(const std::string& object, const std::string& top = "\"fr
 const std::string scenes = std::string(ABCD_DATA_DIR) + "/scenes/";
 const char* bundled[] = {"a_bunnies.json", "b_deforming.json", "c_torn_cloth.json", "d_cloth_self.json", "e_deep.json"};
 
-} // namespace
+}  // namespace
 
 TEST_CASE("shapes: the paper's triangle counts, closed shapes closed and facing out", "[scene]")
 {
@@ -181,7 +185,8 @@ TEST_CASE("bad scene files are refused with the file's name and the reason", "[s
         {"position.json", one_object("{" + shape + ", \"position\": \"up\"}"), "position: must be an array of 3"},
         {"rotation-axis.json", one_object("{" + shape + ", \"rotation\": [30, 0, 0, 0]}"), "axis"},
         {"size.json", one_object("{" + shape + ", \"size\": -2}"), "size: -2 must be positive"},
-        {"copies.json", one_object("{" + shape + ", \"copies\": {\"count\": 0}}"), "copies.count: 0 must be at least 1"},
+        {"copies.json", one_object("{" + shape + ", \"copies\": {\"count\": 0}}"),
+         "copies.count: 0 must be at least 1"},
         {"sine.json", one_object("{" + shape + ", \"deform\": {\"type\": \"sine\", \"amplitude\": 0.1}}"),
          "deform.wavelength: is required"},
         {"deform-type.json", one_object("{" + shape + ", \"deform\": [{\"type\": \"melt\"}]}"),
@@ -202,7 +207,8 @@ TEST_CASE("bad scene files are refused with the file's name and the reason", "[s
         CHECK_THROWS_AS(Scene::load(path), abcd::Error);
         CHECK_THROWS_WITH(Scene::load(path), Catch::Contains("scene '" + path + "'") && Catch::Contains(c.reason));
     }
-    CHECK_THROWS_WITH(Scene::load(temp.dir / "absent.json"), Catch::Contains("absent.json") && Catch::Contains("cannot open"));
+    CHECK_THROWS_WITH(Scene::load(temp.dir / "absent.json"),
+                      Catch::Contains("absent.json") && Catch::Contains("cannot open"));
     CHECK_THROWS_WITH(Scene::load(temp.dir), Catch::Contains("is a directory"));
     // The object's index and name say which one is wrong.
     const std::string two = temp.write("second.json", "{\"objects\": [{" + shape + "}, {\"name\": \"odd\", " + shape +
@@ -245,7 +251,7 @@ TEST_CASE("motions give the poses of their formulas at each frame", "[scene]")
     CHECK(moved(at(3)[1].pose, o).y == Approx(1.5 - 0.5 * 10 * 0.2 * 0.2));
     CHECK(moved(at(3)[1].pose, x).x == Approx(std::cos(glm::radians(18.0))));
     CHECK(moved(at(3)[1].pose, x).z == Approx(-std::sin(glm::radians(18.0))));  // counter-clockwise about +y
-    CHECK(moved(at(10)[1].pose, o).y == 0.5);                                    // at rest, exactly
+    CHECK(moved(at(10)[1].pose, o).y == 0.5);                                   // at rest, exactly
     const double landed = 90.0 * std::sqrt(0.2);
     CHECK(moved(at(10)[1].pose, x).x == Approx(std::cos(glm::radians(landed))));
 
@@ -267,7 +273,7 @@ TEST_CASE("motions give the poses of their formulas at each frame", "[scene]")
     CHECK(row[6].name == "row[2]");
     CHECK(moved(row[4].pose, o) == glm::dvec3(0.0, 3.0, 0.0));  // landed after 0.2 s
     CHECK(moved(row[5].pose, o).x == 1.0);
-    CHECK(moved(row[5].pose, o).y == Approx(3.2));              // not started
+    CHECK(moved(row[5].pose, o).y == Approx(3.2));  // not started
     CHECK(moved(row[6].pose, o).x == 2.0);
     CHECK_THROWS_AS(scene.frame(-1), abcd::Error);
 }
@@ -387,8 +393,8 @@ TEST_CASE("tearing: the cut follows the front, vertices split, the sheet stays v
     for (unsigned i = 0; i < group.size(); ++i) halves += root(i) == i;
     CHECK(halves == 2);
     for (std::size_t k = 0; k < 9; ++k) {
-        const glm::vec3 a = torn.positions[4 + 9 * k];                     // the row's vertex in the rest numbering
-        const glm::vec3 b = torn.positions[rest.positions.size() + k];     // its copy
+        const glm::vec3 a = torn.positions[4 + 9 * k];                  // the row's vertex in the rest numbering
+        const glm::vec3 b = torn.positions[rest.positions.size() + k];  // its copy
         CHECK(a.x == b.x);
         CHECK(std::abs(a.z - b.z) == Approx(0.1).margin(1e-6));
     }
@@ -457,9 +463,8 @@ TEST_CASE("every bundled scene loads with the paper's counts and runs its first 
         CHECK_FALSE(scene.description().empty());
         std::size_t self = 0;
         for (const auto& object : scene.frame(0)) {
-            const auto it = std::find_if(e.triangles.begin(), e.triangles.end(), [&](const auto& named) {
-                return object.name.rfind(named.first, 0) == 0;
-            });
+            const auto it = std::find_if(e.triangles.begin(), e.triangles.end(),
+                                         [&](const auto& named) { return object.name.rfind(named.first, 0) == 0; });
             REQUIRE(it != e.triangles.end());
             CHECK(object.mesh.triangles.size() == it->second);
             self += object.self_collision;
@@ -480,7 +485,7 @@ TEST_CASE("conservative mode on the bundled scenes: every colliding pair, no fal
     // A few frames spread over each run; each must hold collisions, so that
     // the comparison is not empty.
     const std::map<std::string, std::vector<int>> frames = {
-        {"a_bunnies.json", {20, 45, 79}}, {"b_deforming.json", {10, 50, 89}}, {"c_torn_cloth.json", {15, 40, 70}},
+        {"a_bunnies.json", {20, 45, 79}},    {"b_deforming.json", {10, 50, 89}}, {"c_torn_cloth.json", {15, 40, 70}},
         {"d_cloth_self.json", {20, 40, 59}}, {"e_deep.json", {0, 30, 59}},
     };
     Options options = test::options();

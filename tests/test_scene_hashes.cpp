@@ -63,7 +63,7 @@ std::map<std::string, std::string> scene_hashes(const std::string& path, std::st
     return out;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("every frame of every bundled scene gives the committed pairs, with both A-buffers", "[determinism][slow]")
 {

@@ -13,10 +13,10 @@
 
 #include "abcd/detector.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
@@ -51,13 +51,13 @@ Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const 
         options.axis = axis;
         options.views = views;
         Result r = detector.collide(a, pose_a, b, pose_b, options);
-        INFO((mode == Mode::Fast ? "fast" : "conservative") << ", " << views << " view(s), axis "
-                                                            << static_cast<int>(axis));
+        INFO((mode == Mode::Fast ? "fast" : "conservative")
+             << ", " << views << " view(s), axis " << static_cast<int>(axis));
         CHECK(test::accuracy(r.pairs, truth).false_positives == 0);
         if (mode == Mode::Conservative) {
             // Only stencil routing has a depth bound: fragment lists hold any depth.
-            const bool may_overflow = axis == Axis::Skew && skew_bound == SkewBound::MayOverflow &&
-                                      options.abuffer == ABufferKind::Stencil;
+            const bool may_overflow =
+                axis == Axis::Skew && skew_bound == SkewBound::MayOverflow && options.abuffer == ABufferKind::Stencil;
             CHECK((r.stats.complete() || may_overflow));
             if (r.stats.complete()) CHECK(test::accuracy(r.pairs, truth).found == truth.size());
         }
@@ -77,8 +77,8 @@ Outcome run(const char* name, MeshView a, const Pose& pose_a, MeshView b, const 
                 name, resolution, truth.size(), 100.0 * out.fast.hit_ratio(), 100.0 * out.fast_three.hit_ratio(),
                 100.0 * out.fast_skew.hit_ratio(), 100.0 * out.fast_skew_three.hit_ratio(),
                 100.0 * out.conservative.hit_ratio(), out.conservative_result.stats.passes,
-                out.conservative_result.stats.total_ms, skew.stats.passes, skew.stats.total_ms,
-                skew_three.stats.passes, skew_three.stats.total_ms);
+                out.conservative_result.stats.total_ms, skew.stats.passes, skew.stats.total_ms, skew_three.stats.passes,
+                skew_three.stats.total_ms);
     return out;
 }
 
@@ -87,7 +87,7 @@ Pose turn(double degrees, glm::dvec3 axis, glm::dvec3 move = {0, 0, 0})
     return glm::rotate(glm::translate(Pose(1.0), move), glm::radians(degrees), glm::normalize(axis));
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("stability: triangles edge-on to the view axis", "[stability]")
 {
@@ -96,7 +96,7 @@ TEST_CASE("stability: triangles edge-on to the view axis", "[stability]")
     const Mesh a = test::box_mesh({0, 0, 0}, {1, 1, 1});
     const Mesh b = test::box_mesh({0.3f, 0.2f, 0.6f}, {1.4f, 1.3f, 1.5f});
     const auto out = run("edge-on side faces (two boxes)", a, Pose(1.0), b, Pose(1.0));
-    CHECK(out.fast.hit_ratio() < 1.0);  // the point-sampled view cannot see edge-on faces
+    CHECK(out.fast.hit_ratio() < 1.0);                        // the point-sampled view cannot see edge-on faces
     CHECK(out.fast_skew.hit_ratio() > out.fast.hit_ratio());  // a skew view sees no face edge-on
 }
 
@@ -144,7 +144,8 @@ TEST_CASE("stability: sub-pixel triangles", "[stability][slow-stencil]")
     const Mesh a = test::sphere_mesh({0, 0, 0}, 1.0f, 100, 200);  // 39,800 triangles
     const Mesh b = test::sphere_mesh({1.5f, 0.2f, 0.1f}, 1.0f, 100, 200);
     // The skew views' coarser pixels hold more than 63 passes of fragments here.
-    const auto out = run("sub-pixel triangles (two fine spheres)", a, Pose(1.0), b, Pose(1.0), 32, SkewBound::MayOverflow);
+    const auto out =
+        run("sub-pixel triangles (two fine spheres)", a, Pose(1.0), b, Pose(1.0), 32, SkewBound::MayOverflow);
     CHECK(out.fast.hit_ratio() < 0.5);
 }
 
@@ -155,11 +156,14 @@ TEST_CASE("stability: depth complexity above three times K", "[stability]")
     const Mesh b = test::sheets_mesh(0, 0, 2.0f, -0.5f, 0.1f, 20);
     const Pose tilt = turn(80.0, {1, 0, 0}, {0.0, 0.0, 0.5});
     const auto out = run("depth complexity > 3K (crossed sheet stacks)", a, Pose(1.0), b, tilt);
-    CHECK(out.conservative_result.stats.max_depth_complexity > 3u * static_cast<unsigned>(out.conservative_result.stats.samples));
+    CHECK(out.conservative_result.stats.max_depth_complexity >
+          3u * static_cast<unsigned>(out.conservative_result.stats.samples));
     // Stencil routing needs a pass per K fragments of the deepest pixel;
     // lists one, and one more where the record buffer had to grow.
-    if (test::options().abuffer == ABufferKind::Stencil) CHECK(out.conservative_result.stats.passes > 3);
-    else CHECK(out.conservative_result.stats.passes <= 2);
+    if (test::options().abuffer == ABufferKind::Stencil)
+        CHECK(out.conservative_result.stats.passes > 3);
+    else
+        CHECK(out.conservative_result.stats.passes <= 2);
 }
 
 TEST_CASE("stability: deep interpenetration", "[stability]")

@@ -57,13 +57,14 @@ void check_orthonormal(const Basis& b)
     CHECK(glm::length(glm::cross(b.u, b.v) - b.w) < 1e-15);  // right-handed
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("axis views pick coordinates exactly: origin, size and every vertex as by axis index", "[views]")
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const test::Box box = test::box(bunny);
-    const Pose pose_b = test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
+    const Pose pose_b =
+        test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
     // Far from the origin too, where a rounded origin would show.
     for (const Pose& place : {Pose(1.0), glm::translate(Pose(1.0), glm::dvec3(1e5, -3e4, 7.0))}) {
         const auto wa = test::world_positions(bunny, place);
@@ -184,13 +185,15 @@ TEST_CASE("pixel_size and resolution 0 keep their pixel size in a skew view", "[
     const auto deep = test::deep_interpenetration();
     for (bool by_size : {true, false}) {
         Options options;
-        if (by_size) options.pixel_size = 0.05;
-        else options.resolution = 0;
+        if (by_size)
+            options.pixel_size = 0.05;
+        else
+            options.resolution = 0;
         const Result axis = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
         options.axis = Axis::Skew;
         const Result skew = detector.collide(deep.a, deep.pose_a, deep.b, deep.pose_b, options);
-        INFO((by_size ? "pixel_size" : "resolution 0") << ": axis view " << axis.stats.pixel_size << ", skew "
-                                                       << skew.stats.pixel_size);
+        INFO((by_size ? "pixel_size" : "resolution 0")
+             << ": axis view " << axis.stats.pixel_size << ", skew " << skew.stats.pixel_size);
         // The skew cell is larger instead: within a pixel's rounding of the ROI's.
         CHECK(skew.stats.pixel_size <= axis.stats.pixel_size * 1.05);
         CHECK(std::max(skew.stats.width, skew.stats.height) > std::max(axis.stats.width, axis.stats.height));

@@ -6,10 +6,10 @@
 #include "abcd/error.hpp"
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
-#include "test_options.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "shapes.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
@@ -17,7 +17,8 @@ TEST_CASE("a world collides every overlapping object pair, as the pair API does"
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const test::Box box = test::box(bunny);
-    const Pose near = test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
+    const Pose near =
+        test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
     const Pose far = glm::translate(Pose(1.0), {100.0, 0.0, 0.0});
 
     World world(test::context());
@@ -47,7 +48,8 @@ TEST_CASE("a world follows deforming vertices and changing triangles with no reb
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));
     const test::Box box = test::box(bunny);
-    const Pose near = test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
+    const Pose near =
+        test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.2, 0.03, 0.05), 40.0);
     World world(test::context());
     const ObjectId a = world.add(bunny);
     const ObjectId b = world.add(bunny, near);

@@ -71,4 +71,4 @@ std::vector<ObjectPairs> PairCollector::finish(std::span<const Object> objects) 
     return out;  // std::map iterates in (a, b) order
 }
 
-} // namespace bench
+}  // namespace bench

@@ -22,4 +22,4 @@ inline std::filesystem::path data_dir()
     return ABCD_SOURCE_DATA_DIR;
 }
 
-} // namespace bench
+}  // namespace bench

@@ -50,7 +50,8 @@ std::optional<int> parse(int argc, char** argv, Settings& s)
     app.add_option("scenes", s.files, "scene files (default: the bundled scenes)");
     app.add_option("--frames", s.frames, "frames a scene (default: the scene's count)")->check(CLI::PositiveNumber);
     app.add_option("--repeat", s.repeat, "queries a frame and variant, alternating (median kept)")
-        ->capture_default_str()->check(CLI::Range(1, 1000));
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
     app.add_option("--out", s.out, "the CSV file")->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     return std::nullopt;
@@ -125,8 +126,7 @@ bool compare(const abcd::Context& context, const std::string& file, abcd::Mode m
         first_ms.push_back(t.first_ms);
         ratios.push_back(first_ms.back() / full_ms.back());
         csv << scene.name() << ',' << mode_name << ',' << f << ',' << a.collisions.size() << ',' << pairs << ','
-            << full_ms.back() << ',' << first_ms.back() << ',' << t.full_narrow_ms << ',' << t.first_narrow_ms
-            << '\n';
+            << full_ms.back() << ',' << first_ms.back() << ',' << t.full_narrow_ms << ',' << t.first_narrow_ms << '\n';
     }
     std::printf("%-14s %-14s %7zu %10.2f %10.2f %7.3f\n", scene.name().c_str(), mode_name, full_ms.size(),
                 median(full_ms), median(first_ms), median(ratios));
@@ -134,7 +134,7 @@ bool compare(const abcd::Context& context, const std::string& file, abcd::Mode m
     return true;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -148,7 +148,8 @@ int main(int argc, char** argv)
         }
         abcd::Context context = abcd::Context::create();
         std::ofstream csv(settings.out);
-        csv << "scene,mode,frame,object_pairs,full_pairs,full_ms,first_contact_ms,full_narrow_ms,first_contact_narrow_ms\n";
+        csv << "scene,mode,frame,object_pairs,full_pairs,full_ms,first_contact_ms,full_narrow_ms,first_contact_narrow_"
+               "ms\n";
         std::printf("%-14s %-14s %7s %10s %10s %7s\n", "scene", "mode", "frames", "full ms", "first ms", "ratio");
         for (const auto& file : settings.files)
             for (const abcd::Mode mode : {abcd::Mode::Fast, abcd::Mode::Conservative})

@@ -6,13 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -43,8 +43,7 @@ class AbcdPeer final : public bench::Peer {
 public:
     AbcdPeer(const abcd::Context& context, std::string label, const abcd::Options& options)
         : context_(context), label_(std::move(label)), options_(options)
-    {
-    }
+    {}
     std::string name() const override { return label_; }
 
     bench::FrameResult frame(std::span<const bench::Object> objects) override
@@ -113,12 +112,13 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
         }
         if (skew) options.axis = abcd::Axis::Skew;
         const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
-                                   (views == 3 ? (skew ? " 3 skew views" : " 3 views") : skew ? " skew" : "") +
+                                   (views == 3 ? (skew ? " 3 skew views" : " 3 views")
+                                    : skew     ? " skew"
+                                               : "") +
                                    (paper ? " stencil" : "");
         const std::string label = family + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
-        list.push_back({label, family, [&context, label, options] {
-                            return std::make_unique<AbcdPeer>(context, label, options);
-                        },
+        list.push_back({label, family,
+                        [&context, label, options] { return std::make_unique<AbcdPeer>(context, label, options); },
                         true});
     };
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 256})
@@ -284,8 +284,8 @@ void write_rows(const fs::path& file, std::vector<Row> rows, bool with_triangles
             out << r.scene;
         out << ',' << r.frame << ',' << r.method << ',' << r.family << ',' << r.ms << ',' << r.update_ms << ','
             << r.broad_ms << ',' << r.narrow_ms << ',' << r.gpu_surface_ms << ',' << r.gpu_pcs_ms << ','
-            << r.gpu_wall_ms << ',' << r.pcs << ',' << r.passes << ',' << (r.complete ? 1 : 0) << ','
-            << r.score.truth << ',' << r.score.found << ',' << r.score.false_positives << '\n';
+            << r.gpu_wall_ms << ',' << r.pcs << ',' << r.passes << ',' << (r.complete ? 1 : 0) << ',' << r.score.truth
+            << ',' << r.score.found << ',' << r.score.false_positives << '\n';
     }
 }
 
@@ -294,8 +294,8 @@ void write_rows(const fs::path& file, std::vector<Row> rows, bool with_triangles
 // each frame, after the exact reference. A warm-up frame 0 first (llvmpipe
 // compiles its pipelines at their first draw).
 template <class Objects>
-std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& objects_at,
-                            const std::vector<Method>& list, Progress& progress, std::uint64_t triangles = 0)
+std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& objects_at, const std::vector<Method>& list,
+                            Progress& progress, std::uint64_t triangles = 0)
 {
     std::vector<std::unique_ptr<bench::Peer>> peers;
     for (const Method& m : list) peers.push_back(m.make());
@@ -447,7 +447,8 @@ void frames_chart(std::ostream& g, const std::vector<std::string>& scenes, const
     g << "set output 'frames.png'\nset multiplot layout " << layout << " title 'time per frame (" << machine
       << ")'\nset logscale y\nset xlabel 'frame'\nset ylabel 'ms'\n";
     for (std::size_t k = 0; k < scenes.size(); ++k)
-        g << "set title '" << scenes[k] << "'\n" << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
+        g << "set title '" << scenes[k] << "'\n"
+          << (k + 1 == scenes.size() ? "set key outside right\n" : "unset key\n")
           << "plot for [i=1:|M|] 'frames.csv' using (strcol(1) eq '" << scenes[k]
           << "' && strcol(3) eq M[i] ? $2 : 1/0):5 with lines lt i title M[i]\n";
     g << "unset multiplot\n";
@@ -466,14 +467,16 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
     g << "# Written by abcd-bench; run in this folder: gnuplot charts.gnuplot\n"
       << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,950 font ',10'\nset grid\n";
     // A colour per method (gnuplot's default cycle repeats after 8).
-    const char* colours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2", "#e51e10",
-                             "#000000", "#8b4513", "#ff69b4", "#708090", "#2e8b57", "#4b0082", "#b8860b",
-                             "#00ced1", "#dc143c", "#556b2f", "#1e90ff"};
+    const char* colours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2",
+                             "#e51e10", "#000000", "#8b4513", "#ff69b4", "#708090", "#2e8b57",
+                             "#4b0082", "#b8860b", "#00ced1", "#dc143c", "#556b2f", "#1e90ff"};
     for (std::size_t i = 0; i < std::size(colours); ++i)
         g << "set linetype " << i + 1 << " lc rgb '" << colours[i] << "' lw 1.5\n";
     g << "array M[" << labels.size() << "]\n";
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
-    const std::string layout = scenes.size() > 4 ? "2,3" : scenes.size() > 2 ? "2,2" : "1," + std::to_string(scenes.size());
+    const std::string layout = scenes.size() > 4   ? "2,3"
+                               : scenes.size() > 2 ? "2,2"
+                                                   : "1," + std::to_string(scenes.size());
     if (!scenes.empty()) {
         charts.push_back("pareto.png");
         pareto_chart(g, scenes, summary, layout, machine);
@@ -485,7 +488,8 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
         // (iii) time against triangle count.
         charts.push_back("scaling.png");
         g << "set output 'scaling.png'\nset title 'two overlapping spheres in rigid motion: median ms per frame after "
-             "the first (" << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
+             "the first ("
+          << machine << ")'\nset logscale xy\nset xlabel 'triangles per object'\nset ylabel 'ms'\n"
           << "plot for [i=1:|M|] 'scaling-summary.csv' using (strcol(2) eq M[i] ? $1 : 1/0):3 with linespoints "
              "lt i title M[i]\n";
     }
@@ -515,10 +519,13 @@ struct Settings {
 std::optional<int> parse(int argc, char** argv, Settings& s)
 {
     CLI::App app{"abcd-bench: abcd against FCL, Bullet and the exact CGAL reference, frame by frame"};
-    app.add_option("scenes", s.scene_files, "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
+    app.add_option("scenes", s.scene_files,
+                   "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
     app.add_flag("--quick", s.quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");
-    app.add_option("--frames", s.frames, "frames per scene (default: the scene's own count)")->check(CLI::PositiveNumber);
-    app.add_option("--out", s.out_dir, "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
+    app.add_option("--frames", s.frames, "frames per scene (default: the scene's own count)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--out", s.out_dir,
+                   "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
     app.add_flag("!--no-charts", s.charts, "skip running gnuplot");
     app.add_flag("!--no-scaling", s.scaling, "skip the triangle-count sweep");
     try {
@@ -556,8 +563,8 @@ std::string machine_name(const std::string& renderer)
 fs::path out_folder(const Settings& s, const std::string& machine)
 {
     return !s.out_dir.empty() ? fs::path(s.out_dir)
-           : s.quick         ? fs::path("build/bench-quick")
-                             : fs::path("docs/results") / machine;
+           : s.quick          ? fs::path("build/bench-quick")
+                              : fs::path("docs/results") / machine;
 }
 
 // The same count for the progress bar as for the run: --frames, else the scene's own.
@@ -566,7 +573,8 @@ int frames_of(const abcd::Scene& scene, int frames) { return frames > 0 ? frames
 // The sweep's sizes (triangles per sphere) and frames, one place for the run and the progress bar's count.
 std::vector<std::uint64_t> sweep_sizes(bool quick)
 {
-    return quick ? std::vector<std::uint64_t>{1000, 4000} : std::vector<std::uint64_t>{1000, 4000, 16000, 64000, 200000};
+    return quick ? std::vector<std::uint64_t>{1000, 4000}
+                 : std::vector<std::uint64_t>{1000, 4000, 16000, 64000, 200000};
 }
 constexpr int kSweepFrames = 3;
 
@@ -603,8 +611,8 @@ std::vector<Row> run_scenes(std::vector<abcd::Scene>& scenes, int frames, const 
 {
     std::vector<Row> rows;
     for (abcd::Scene& scene : scenes) {
-        auto more = run_frames(scene.name(), frames_of(scene, frames),
-                               [&](int f) { return objects_of(scene.frame(f)); }, list, progress);
+        auto more = run_frames(
+            scene.name(), frames_of(scene, frames), [&](int f) { return objects_of(scene.frame(f)); }, list, progress);
         rows.insert(rows.end(), more.begin(), more.end());
     }
     return rows;
@@ -624,8 +632,8 @@ std::vector<Row> run_sweep(const std::vector<Method>& list, bool quick, Progress
     std::vector<Row> rows;
     for (const std::uint64_t n : sweep_sizes(quick)) {
         const SpherePair pair(n);
-        auto more = run_frames("spheres", kSweepFrames, [&](int f) { return pair.at(f); }, sweep, progress,
-                               pair.a.triangles.size());
+        auto more = run_frames(
+            "spheres", kSweepFrames, [&](int f) { return pair.at(f); }, sweep, progress, pair.a.triangles.size());
         rows.insert(rows.end(), more.begin(), more.end());
     }
     return rows;
@@ -679,8 +687,8 @@ void write_stages(const fs::path& file, const std::vector<Summary>& summary, con
         std::sort(mine.begin(), mine.end(), [](const Row* l, const Row* r) { return l->ms < r->ms; });
         const Row& m = *mine[mine.size() / 2];
         const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_surface_ms - m.gpu_pcs_ms - m.narrow_ms);
-        out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ',' << m.gpu_pcs_ms
-            << ',' << m.narrow_ms << ',' << other << '\n';
+        out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ',' << m.gpu_pcs_ms << ','
+            << m.narrow_ms << ',' << other << '\n';
     }
 }
 
@@ -711,13 +719,17 @@ void write_scaling_summary(const fs::path& file, const std::vector<Row>& scale_r
 }
 
 // run.json: what the numbers beside it were measured on and with.
-void write_run_json(const fs::path& file, const abcd::Context& context, const std::string& machine,
-                    const Settings& s, const std::vector<Method>& list)
+void write_run_json(const fs::path& file, const abcd::Context& context, const std::string& machine, const Settings& s,
+                    const std::vector<Method>& list)
 {
-    nlohmann::json meta = {{"machine", machine}, {"cpu", cpu_model()},
-                           {"cores", std::thread::hardware_concurrency()}, {"renderer", context.renderer()},
-                           {"gl", context.version()}, {"platform", context.platform()},
-                           {"quick", s.quick}, {"scenes", s.scene_files}};
+    nlohmann::json meta = {{"machine", machine},
+                           {"cpu", cpu_model()},
+                           {"cores", std::thread::hardware_concurrency()},
+                           {"renderer", context.renderer()},
+                           {"gl", context.version()},
+                           {"platform", context.platform()},
+                           {"quick", s.quick},
+                           {"scenes", s.scene_files}};
     std::vector<std::string> peer_names;
     for (const Method& m : list) peer_names.push_back(m.make()->name());
     meta["methods"] = peer_names;
@@ -734,13 +746,12 @@ void print_table(const std::vector<Summary>& summary, const fs::path& dir, const
         no_truth = no_truth || !hit;
         char hit_text[16];
         std::snprintf(hit_text, sizeof hit_text, hit ? "%.1f" : "-", hit.value_or(0.0));
-        std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms,
-                    hit_text, s.false_positives, ratio_to_fcl(summary, s), s.complete ? "" : "  (fragments lost)");
+        std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms, hit_text,
+                    s.false_positives, ratio_to_fcl(summary, s), s.complete ? "" : "  (fragments lost)");
     }
     if (no_truth)
         std::printf("hit %% -: no true pair in these frames, so no hit ratio (empty hit_percent in summary.csv)\n");
-    std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(),
-                cpu_model().c_str());
+    std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(), cpu_model().c_str());
 }
 
 // Runs gnuplot on the charts it is given; abcd-bench's exit status: 1 where
@@ -759,12 +770,14 @@ int draw_charts(const fs::path& dir, const std::vector<std::string>& scenes, con
             fs::remove(dir / png, e);
             missing += " " + png;
         }
-    std::fprintf(stderr, "abcd-bench: gnuplot failed (%s, its message above); not drawn:%s; the CSV "
-                         "files are there\n", command.c_str(), missing.empty() ? " none" : missing.c_str());
+    std::fprintf(stderr,
+                 "abcd-bench: gnuplot failed (%s, its message above); not drawn:%s; the CSV "
+                 "files are there\n",
+                 command.c_str(), missing.empty() ? " none" : missing.c_str());
     return 1;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -784,7 +797,8 @@ int main(int argc, char** argv)
         const std::vector<Row> rows = run_scenes(scenes, settings.frames, list, progress);
         write_rows(dir / "frames.csv", rows, false);
         const auto summary = summarise(rows);
-        const std::vector<Row> scale_rows = settings.scaling ? run_sweep(list, settings.quick, progress) : std::vector<Row>();
+        const std::vector<Row> scale_rows =
+            settings.scaling ? run_sweep(list, settings.quick, progress) : std::vector<Row>();
 
         const std::vector<std::string> labels = colour_labels(list);
         write_summary(dir / "summary.csv", summary, labels);
@@ -795,8 +809,7 @@ int main(int argc, char** argv)
         }
         write_run_json(dir / "run.json", context, machine, settings, list);
         print_table(summary, dir, renderer);
-        if (settings.charts)
-            return draw_charts(dir, names_of(scenes), summary, labels, machine, settings.scaling);
+        if (settings.charts) return draw_charts(dir, names_of(scenes), summary, labels, machine, settings.scaling);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "abcd-bench: %s\n", e.what());
         return 2;

@@ -17,11 +17,11 @@ namespace bench {
 /// One object of a scene in one frame. The peer reads the mesh during
 /// frame() only and copies what it keeps.
 struct Object {
-    abcd::MeshView mesh;            ///< in the object's own frame
-    abcd::Pose pose{1.0};           ///< a rotation and a translation, optionally times a uniform scale
-    bool deformed = true;           ///< positions changed since the previous frame (true on the first)
-    bool retopologized = true;      ///< triangles changed since the previous frame (true on the first)
-    bool self_collision = false;    ///< also report this object's own intersecting triangles
+    abcd::MeshView mesh;          ///< in the object's own frame
+    abcd::Pose pose{1.0};         ///< a rotation and a translation, optionally times a uniform scale
+    bool deformed = true;         ///< positions changed since the previous frame (true on the first)
+    bool retopologized = true;    ///< triangles changed since the previous frame (true on the first)
+    bool self_collision = false;  ///< also report this object's own intersecting triangles
 };
 
 /// The colliding triangles of objects a < b (triangle of a first), or of one
@@ -37,11 +37,12 @@ struct ObjectPairs {
 struct FrameResult {
     std::vector<ObjectPairs> collisions;  ///< object pairs with at least one pair, sorted by (a, b)
     double ms = 0.0;                      ///< the whole frame()
-    double update_ms = 0.0;               ///< bringing the peer's structures up to date: poses, refits, builds (0 for the exact peer, which keeps none)
-    double broad_ms = 0.0;                ///< object pairs whose bounds overlap
-    double narrow_ms = 0.0;               ///< triangle pairs of those object pairs and of self-colliding objects
-    std::size_t builds = 0;               ///< objects whose hierarchy was built this frame (first frame, topology change)
-    std::size_t refits = 0;               ///< objects whose hierarchy was refitted this frame (deformation)
+    double update_ms = 0.0;  ///< bringing the peer's structures up to date: poses, refits, builds (0 for the exact
+                             ///< peer, which keeps none)
+    double broad_ms = 0.0;   ///< object pairs whose bounds overlap
+    double narrow_ms = 0.0;  ///< triangle pairs of those object pairs and of self-colliding objects
+    std::size_t builds = 0;  ///< objects whose hierarchy was built this frame (first frame, topology change)
+    std::size_t refits = 0;  ///< objects whose hierarchy was refitted this frame (deformation)
 };
 
 class Peer {
@@ -76,4 +77,4 @@ std::unique_ptr<Peer> make_bullet();
 /// CGAL's exact predicates (tests/reference.hpp).
 std::unique_ptr<Peer> make_exact();
 
-} // namespace bench
+}  // namespace bench

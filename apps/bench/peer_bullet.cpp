@@ -32,9 +32,9 @@
 #include <utility>
 #include <vector>
 
-#include <btBulletCollisionCommon.h>
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
+#include <btBulletCollisionCommon.h>
 
 #include "collect.hpp"
 #include "peer.hpp"
@@ -125,9 +125,9 @@ public:
                                     btScalar(rigid.rotation[1][1]), btScalar(rigid.rotation[2][1]),
                                     btScalar(rigid.rotation[0][2]), btScalar(rigid.rotation[1][2]),
                                     btScalar(rigid.rotation[2][2]));  // row by row
-            body.object->setWorldTransform(btTransform(
-                basis, btVector3(btScalar(rigid.translation.x), btScalar(rigid.translation.y),
-                                 btScalar(rigid.translation.z))));
+            body.object->setWorldTransform(
+                btTransform(basis, btVector3(btScalar(rigid.translation.x), btScalar(rigid.translation.y),
+                                             btScalar(rigid.translation.z))));
         }
         world_.updateAabbs();
         out.update_ms = ms_since(start);
@@ -176,7 +176,7 @@ private:
         if (in_world) {
             // The pair cache holds algorithms made for the old shape.
             broadphase_.getOverlappingPairCache()->cleanProxyFromPairs(body.object->getBroadphaseHandle(),
-                                                                      &dispatcher_);
+                                                                       &dispatcher_);
             fresh.object = std::move(body.object);
         } else {
             fresh.object = std::make_unique<btCollisionObject>();
@@ -217,8 +217,8 @@ private:
     btCollisionWorld world_{&dispatcher_, &broadphase_, &configuration_};
 };
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<Peer> make_bullet() { return std::make_unique<BulletPeer>(); }
 
-} // namespace bench
+}  // namespace bench

@@ -67,8 +67,8 @@ public:
     }
 };
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<Peer> make_exact() { return std::make_unique<ExactPeer>(); }
 
-} // namespace bench
+}  // namespace bench

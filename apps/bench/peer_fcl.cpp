@@ -122,8 +122,8 @@ public:
             fcl::Matrix3d rotation;
             for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c) rotation(r, c) = rigid.rotation[c][r];
-            body.object->setTransform(rotation, fcl::Vector3d(rigid.translation.x, rigid.translation.y,
-                                                              rigid.translation.z));
+            body.object->setTransform(rotation,
+                                      fcl::Vector3d(rigid.translation.x, rigid.translation.y, rigid.translation.z));
             body.object->computeAABB();
         }
         if (first) {
@@ -187,8 +187,8 @@ private:
     fcl::DynamicAABBTreeCollisionManagerd manager_;
 };
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<Peer> make_fcl() { return std::make_unique<FclPeer>(); }
 
-} // namespace bench
+}  // namespace bench

@@ -72,8 +72,7 @@ int whole(const json& value, const std::string& key)
 std::vector<double> numbers_of(const json& value, std::size_t count, const std::string& key)
 {
     if (!value.is_array() || value.size() != count)
-        throw abcd::InputError(key + " must be an array of " + std::to_string(count) + " numbers, not " +
-                               value.dump());
+        throw abcd::InputError(key + " must be an array of " + std::to_string(count) + " numbers, not " + value.dump());
     std::vector<double> out;
     for (const json& x : value) out.push_back(finite(x, key));
     return out;
@@ -103,8 +102,10 @@ abcd::Pose pose_of(const json& value, const std::string& key)
         return pose;
     }
     if (!value.is_object())
-        throw abcd::InputError(key + " must be 16 numbers (row-major) or {\"rotate\": [deg, x, y, z], "
-                               "\"translate\": [x, y, z]}, not " + value.dump());
+        throw abcd::InputError(key +
+                               " must be 16 numbers (row-major) or {\"rotate\": [deg, x, y, z], "
+                               "\"translate\": [x, y, z]}, not " +
+                               value.dump());
     only_known(value, {"rotate", "translate"}, " in " + key);
     const std::vector<double> t =
         value.contains("translate") ? numbers_of(value["translate"], 3, key + ".translate") : std::vector<double>();
@@ -136,29 +137,43 @@ abcd::Options options_of(const json& value, abcd::Options o)
     for (const auto& item : value.items()) {
         const std::string& key = item.key();
         const json& v = item.value();
-        if (key == "mode") o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, mode_name);
-        else if (key == "resolution") o.resolution = whole(v, key);
-        else if (key == "pixel_size") o.pixel_size = optional(v, key);
-        else if (key == "abuffer_side") o.abuffer_side = whole(v, key);
-        else if (key == "edge_pixels") o.edge_pixels = finite(v, key);
-        else if (key == "pixel_budget") o.pixel_budget = whole(v, key);
-        else if (key == "eps") o.eps = optional(v, key);
-        else if (key == "slope_aware") o.slope_aware = flag(v, key);
-        else if (key == "first_contact") o.first_contact = flag(v, key);
-        else if (key == "normals") o.normals = flag(v, key);
-        else if (key == "max_passes") o.max_passes = whole(v, key);
-        else if (key == "max_memory_mib") o.max_memory_mib = whole(v, key);
-        else if (key == "max_queries") o.max_queries = whole(v, key);
+        if (key == "mode")
+            o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, mode_name);
+        else if (key == "resolution")
+            o.resolution = whole(v, key);
+        else if (key == "pixel_size")
+            o.pixel_size = optional(v, key);
+        else if (key == "abuffer_side")
+            o.abuffer_side = whole(v, key);
+        else if (key == "edge_pixels")
+            o.edge_pixels = finite(v, key);
+        else if (key == "pixel_budget")
+            o.pixel_budget = whole(v, key);
+        else if (key == "eps")
+            o.eps = optional(v, key);
+        else if (key == "slope_aware")
+            o.slope_aware = flag(v, key);
+        else if (key == "first_contact")
+            o.first_contact = flag(v, key);
+        else if (key == "normals")
+            o.normals = flag(v, key);
+        else if (key == "max_passes")
+            o.max_passes = whole(v, key);
+        else if (key == "max_memory_mib")
+            o.max_memory_mib = whole(v, key);
+        else if (key == "max_queries")
+            o.max_queries = whole(v, key);
         else if (key == "abuffer")
             o.abuffer = named(v, key, std::array{abcd::ABufferKind::Lists, abcd::ABufferKind::Stencil}, abuffer_name);
         else if (key == "reduction")
-            o.reduction = named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback},
-                                reduction_name);
+            o.reduction =
+                named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback}, reduction_name);
         else if (key == "axis")
-            o.axis = named(v, key, std::array{abcd::Axis::Auto, abcd::Axis::X, abcd::Axis::Y, abcd::Axis::Z,
-                                              abcd::Axis::Skew},
+            o.axis = named(v, key,
+                           std::array{abcd::Axis::Auto, abcd::Axis::X, abcd::Axis::Y, abcd::Axis::Z, abcd::Axis::Skew},
                            axis_name);
-        else if (key == "views") o.views = whole(v, key);
+        else if (key == "views")
+            o.views = whole(v, key);
     }
     o.validate();
     return o;
@@ -184,7 +199,8 @@ Query query_of(const std::string& text, const std::filesystem::path& folder, con
     only_known(line, {"a", "b", "self", "pose_a", "pose_b", "options"}, "");
     Query q;
     if (line.contains("self")) {
-        if (!line["self"].is_boolean()) throw abcd::InputError("self must be true or false, not " + line["self"].dump());
+        if (!line["self"].is_boolean())
+            throw abcd::InputError("self must be true or false, not " + line["self"].dump());
         q.self = line["self"].get<bool>();
     }
     if (!line.contains("a")) throw abcd::InputError("\"a\" (a mesh file) is required");
@@ -240,7 +256,7 @@ json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const a
     return result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
 }
 
-} // namespace
+}  // namespace
 
 int run_batch(const std::string& path, const abcd::Options& defaults)
 {
@@ -255,7 +271,8 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
     std::istream& in = path == "-" ? std::cin : file;
     const std::string name = path == "-" ? "stdin" : path;
     // Standard input's relative paths are the working directory's.
-    const std::filesystem::path folder = path == "-" ? std::filesystem::path() : std::filesystem::path(path).parent_path();
+    const std::filesystem::path folder =
+        path == "-" ? std::filesystem::path() : std::filesystem::path(path).parent_path();
 
     std::optional<abcd::Context> context;
     std::optional<abcd::Detector> detector;
@@ -299,4 +316,4 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
     return cannot_run ? kCannotRun : bad_input ? kUsage : 0;
 }
 
-} // namespace collide
+}  // namespace collide

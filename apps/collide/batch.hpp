@@ -15,4 +15,4 @@ namespace collide {
 /// any line was bad input (or the file cannot be read), else 0.
 int run_batch(const std::string& path, const abcd::Options& defaults);
 
-} // namespace collide
+}  // namespace collide

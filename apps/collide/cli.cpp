@@ -22,7 +22,7 @@ std::string plain(double x)
     std::snprintf(text, sizeof text, "%.10g", x);
     return text;
 }
-} // namespace
+}  // namespace
 
 CLI::Validator number_in(double lo, double hi, bool whole, bool above)
 {
@@ -46,8 +46,8 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
     std::stringstream in(text);
     std::string item;
     const auto refuse = [&] {
-        return CLI::ValidationError(option, "'" + text + "' is not " + std::to_string(count) +
-                                                " comma-separated numbers");
+        return CLI::ValidationError(option,
+                                    "'" + text + "' is not " + std::to_string(count) + " comma-separated numbers");
     };
     while (std::getline(in, item, ',')) {
         std::size_t used = 0;
@@ -67,7 +67,8 @@ std::vector<double> numbers(const std::string& text, std::size_t count, const ch
 abcd::Pose turn_then_move(const std::vector<double>& translate, const std::vector<double>& rotate)
 {
     abcd::Pose pose(1.0);
-    if (!translate.empty()) pose = glm::translate(glm::dmat4(1.0), glm::dvec3(translate[0], translate[1], translate[2]));
+    if (!translate.empty())
+        pose = glm::translate(glm::dmat4(1.0), glm::dvec3(translate[0], translate[1], translate[2]));
     if (!rotate.empty()) {
         glm::dvec3 around(rotate[1], rotate[2], rotate[3]);
         // Scaled first, so that an axis of huge components has a finite length.
@@ -96,7 +97,7 @@ std::size_t edit_distance(const std::string& x, const std::string& y)
     }
     return row[y.size()];
 }
-} // namespace
+}  // namespace
 
 std::string unexpected(const CLI::App& app, const std::vector<std::string>& extras)
 {
@@ -122,4 +123,4 @@ std::string unexpected(const CLI::App& app, const std::vector<std::string>& extr
            " (A and B are the only positional arguments)";
 }
 
-} // namespace collide
+}  // namespace collide

@@ -11,8 +11,8 @@
 
 namespace collide {
 
-constexpr int kUsage = 2;        // bad input or usage
-constexpr int kCannotRun = 1;    // no EGL display, no OpenGL 4.5, a GL failure
+constexpr int kUsage = 2;          // bad input or usage
+constexpr int kCannotRun = 1;      // no EGL display, no OpenGL 4.5, a GL failure
 constexpr int kInterrupted = 130;  // the shell's 128 + SIGINT
 
 /// An abcd::Error from a query: the input's fault (2) or the machine's (1).
@@ -38,4 +38,4 @@ abcd::Pose turn_then_move(const std::vector<double>& translate, const std::vecto
 /// --resolution?)"), a word left over is named.
 std::string unexpected(const CLI::App& app, const std::vector<std::string>& extras);
 
-} // namespace collide
+}  // namespace collide

@@ -47,7 +47,7 @@ aiMesh* coloured_mesh(const Object& o, std::size_t index)
     return mesh.release();
 }
 
-} // namespace
+}  // namespace
 
 void write_export(std::span<const Object> objects, const std::string& path)
 {
@@ -79,7 +79,7 @@ void write_export(std::span<const Object> objects, const std::string& path)
     scene.mMeshes = new aiMesh*[objects.size()];
     for (std::size_t i = 0; i < objects.size(); ++i) scene.mMeshes[i] = coloured_mesh(objects[i], i);
     scene.mNumMaterials = 1;
-    scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene.mRootNode = new aiNode("collide");
     scene.mRootNode->mNumMeshes = scene.mNumMeshes;
     scene.mRootNode->mMeshes = new unsigned[scene.mNumMeshes];
@@ -88,4 +88,4 @@ void write_export(std::span<const Object> objects, const std::string& path)
         throw abcd::InputError("cannot write '" + path + "': " + exporter.GetErrorString());
 }
 
-} // namespace collide
+}  // namespace collide

@@ -44,25 +44,28 @@ struct Arguments {
     int repeat = 1, frames = 0;
     bool self = false, json = false;
     PictureArguments picture;  // --picture, --picture-dir, --export
-    abcd::Options options;  // the fields that map one to one
+    abcd::Options options;     // the fields that map one to one
 };
 
 void add_options(CLI::App& app, Arguments& args)
 {
     abcd::Options& options = args.options;
-    app.set_version_flag("--version", std::string("collide ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")");
+    app.set_version_flag("--version",
+                         std::string("collide ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")");
     app.add_option("A", args.path_a, "first mesh file (any format assimp reads)");
     app.add_option("B", args.path_b, "second mesh file (not with --self)");
     app.add_flag("--self", args.self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
     app.add_option("--resolution", options.resolution,
                    "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
-        ->capture_default_str()->check(number_in(0, 4096, true));
+        ->capture_default_str()
+        ->check(number_in(0, 4096, true));
     app.add_option("--pixel-size", args.pixel_size,
                    "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
         ->check(number_in(0, abcd::kMaxCoordinate, false, true));
     app.add_option("--abuffer-side", options.abuffer_side,
                    "largest side of the A-buffers that the cells of all ROIs are packed into")
-        ->capture_default_str()->check(number_in(16, 4096, true));
+        ->capture_default_str()
+        ->check(number_in(16, 4096, true));
     app.add_option("--eps", args.eps, "depth threshold in world units (default: one pixel)")
         ->check(number_in(0, abcd::kMaxCoordinate, false));
     app.add_option("--mode", args.mode,
@@ -71,10 +74,13 @@ void add_options(CLI::App& app, Arguments& args)
         ->check(CLI::IsMember({"fast", "conservative"}));
     app.add_option("--axis", args.axis,
                    "view axis: auto, x, y, z or skew (an oblique one that sees no axis-aligned face edge-on)")
-        ->capture_default_str()->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
+        ->capture_default_str()
+        ->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
     app.add_option("--views", options.views,
                    "1: one view (along --axis); 3: along x, y and z (--axis skew: a skew orthogonal triple)")
-        ->capture_default_str()->check(number_in(1, 3, true))->check(CLI::IsMember({1, 3}));
+        ->capture_default_str()
+        ->check(number_in(1, 3, true))
+        ->check(CLI::IsMember({1, 3}));
     app.add_option("--abuffer", args.abuffer,
                    "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's "
                    "stencil routing, K fragments a pixel a pass)")
@@ -86,18 +92,22 @@ void add_options(CLI::App& app, Arguments& args)
         ->capture_default_str()
         ->check(CLI::IsMember({"compute", "feedback"}));
     app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
-        ->capture_default_str()->check(number_in(1, 1 << 20, true));
+        ->capture_default_str()
+        ->check(number_in(1, 1 << 20, true));
     app.add_option("--max-memory-mib", options.max_memory_mib,
                    "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
                    "reported)")
-        ->capture_default_str()->check(number_in(1, 1 << 20, true));
+        ->capture_default_str()
+        ->check(number_in(1, 1 << 20, true));
     app.add_option("--max-queries", options.max_queries, "with --scene: bound on the queries a frame runs")
-        ->capture_default_str()->check(number_in(1, 10000000, true));
+        ->capture_default_str()
+        ->check(number_in(1, 10000000, true));
     app.add_option("--translate-b", args.translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", args.rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
     app.add_option("--repeat", args.repeat,
                    "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
-        ->capture_default_str()->check(number_in(1, 100000, true));
+        ->capture_default_str()
+        ->check(number_in(1, 100000, true));
     app.add_option("--scene", args.scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
     app.add_option("--frames", args.frames, "with --scene: how many frames to run (default: the file's count)")
         ->check(number_in(1, kMaxFrames, true));
@@ -120,11 +130,13 @@ abcd::Options to_options(const Arguments& args)
     options.mode = args.mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
     if (args.eps >= 0.0) options.eps = args.eps;
     options.abuffer = args.abuffer == "stencil" ? abcd::ABufferKind::Stencil : abcd::ABufferKind::Lists;
-    options.reduction =
-        args.reduction == "feedback" ? abcd::Reduction::TransformFeedback : abcd::Reduction::Compute;
+    options.reduction = args.reduction == "feedback" ? abcd::Reduction::TransformFeedback : abcd::Reduction::Compute;
     if (args.pixel_size > 0.0) options.pixel_size = args.pixel_size;
-    options.axis = args.axis == "x" ? abcd::Axis::X : args.axis == "y" ? abcd::Axis::Y
-                   : args.axis == "z" ? abcd::Axis::Z : args.axis == "skew" ? abcd::Axis::Skew : abcd::Axis::Auto;
+    options.axis = args.axis == "x"      ? abcd::Axis::X
+                   : args.axis == "y"    ? abcd::Axis::Y
+                   : args.axis == "z"    ? abcd::Axis::Z
+                   : args.axis == "skew" ? abcd::Axis::Skew
+                                         : abcd::Axis::Auto;
     return options;
 }
 
@@ -167,20 +179,29 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv)
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
     if (!args.batch.empty()) {
-        const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
-                            : !args.scene.empty() ? "--scene" : args.frames > 0 ? "--frames"
-                            : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
-                            : app.count("--repeat") ? "--repeat"
-                            : !args.picture.picture.empty() || !args.picture.picture_dir.empty() || !args.picture.view.empty() || !args.picture.size.empty() ? "--picture"
-                            : !args.picture.export_path.empty() ? "--export" : nullptr;
+        const char* other = !args.path_a.empty()      ? "mesh files"
+                            : args.self               ? "--self"
+                            : !args.scene.empty()     ? "--scene"
+                            : args.frames > 0         ? "--frames"
+                            : !args.translate.empty() ? "--translate-b"
+                            : !args.rotate.empty()    ? "--rotate-b"
+                            : app.count("--repeat")   ? "--repeat"
+                            : !args.picture.picture.empty() || !args.picture.picture_dir.empty() ||
+                                    !args.picture.view.empty() || !args.picture.size.empty()
+                                ? "--picture"
+                            : !args.picture.export_path.empty() ? "--export"
+                                                                : nullptr;
         if (other) return std::string("--batch takes no ") + other + " (each line says what to run)";
         return {};
     }
     if (std::string wrong = picture_misuse(args.picture, !args.scene.empty()); !wrong.empty()) return wrong;
     if (!args.scene.empty()) {
-        const char* other = !args.path_a.empty() ? "mesh files" : args.self ? "--self"
-                            : !args.translate.empty() ? "--translate-b" : !args.rotate.empty() ? "--rotate-b"
-                            : app.count("--repeat") ? "--repeat" : nullptr;
+        const char* other = !args.path_a.empty()      ? "mesh files"
+                            : args.self               ? "--self"
+                            : !args.translate.empty() ? "--translate-b"
+                            : !args.rotate.empty()    ? "--rotate-b"
+                            : app.count("--repeat")   ? "--repeat"
+                                                      : nullptr;
         if (other) return std::string("--scene takes no ") + other + " (the scene file says what there is)";
         return {};
     }
@@ -214,8 +235,9 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
         if (args.json) {
             nlohmann::json inputs = nlohmann::json::array({input_json(args.path_a, a)});
             if (!args.self) inputs.push_back(input_json(args.path_b, b));
-            std::cout << result_json(context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b, result).dump()
-                      << '\n';
+            std::cout
+                << result_json(context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b, result).dump()
+                << '\n';
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
@@ -228,7 +250,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
     return 0;
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {

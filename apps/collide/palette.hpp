@@ -16,6 +16,6 @@ inline constexpr glm::vec3 kHighlightA{0.90f, 0.12f, 0.10f};  // red
 inline constexpr glm::vec3 kHighlightB{0.10f, 0.70f, 0.20f};  // green
 inline constexpr glm::vec3 kSegment{0.05f, 0.05f, 0.05f};     // near black, over both highlights
 inline constexpr float kAmbient = 0.35f;
-} // namespace palette
+}  // namespace palette
 
-} // namespace collide
+}  // namespace collide

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -272,8 +272,8 @@ Camera camera(double azimuth, double elevation, int width, int height, double re
     const double fovx = 2.0 * std::atan(std::tan(fovy / 2.0) * aspect);
     const double distance = 1.0 / std::sin(std::min(fovx, fovy) / 2.0);
     // Straight down or up, y cannot be up: the image's up is then -z or +z.
-    const glm::dvec3 up = std::abs(elevation) > 89.0 ? glm::dvec3(0.0, 0.0, elevation > 0 ? -1.0 : 1.0)
-                                                     : glm::dvec3(0.0, 1.0, 0.0);
+    const glm::dvec3 up =
+        std::abs(elevation) > 89.0 ? glm::dvec3(0.0, 0.0, elevation > 0 ? -1.0 : 1.0) : glm::dvec3(0.0, 1.0, 0.0);
     const double far = distance + reach, near = std::max(far * 1e-3, distance - reach);
     return {glm::lookAt(from * distance, glm::dvec3(0.0), up), glm::perspective(fovy, aspect, near, far)};
 }
@@ -309,8 +309,7 @@ public:
     Renderer(const Geometry& g) : geometry_(g)
     {
         // What the query left is not the picture's (bounded: a lost context repeats its error).
-        for (int k = 0; k < 16 && glGetError() != GL_NO_ERROR; ++k) {
-        }
+        for (int k = 0; k < 16 && glGetError() != GL_NO_ERROR; ++k) {}
         glNamedBufferData(triangles_.id, static_cast<GLsizeiptr>(g.triangles.size() * sizeof(Vertex)),
                           g.triangles.data(), GL_STATIC_DRAW);
         glVertexArrayVertexBuffer(array_.id, 0, triangles_.id, 0, sizeof(Vertex));
@@ -445,11 +444,11 @@ void write_png(const std::vector<std::uint8_t>& pixels, int width, int height, c
     const bool written = png_image_write_to_stdio(&image, file, 0, pixels.data(), -width * 3, nullptr) != 0;
     const bool closed = std::fclose(file) == 0;
     if (!written || !closed)
-        throw abcd::InputError("cannot write picture '" + path + "': " +
-                               (!written ? std::string(image.message) : std::string(std::strerror(errno))));
+        throw abcd::InputError("cannot write picture '" + path +
+                               "': " + (!written ? std::string(image.message) : std::string(std::strerror(errno))));
 }
 
-} // namespace
+}  // namespace
 
 View write_picture(std::span<const Object> objects, std::span<const abcd::Segment> segments, const View& view,
                    bool frame_contact, const std::string& path)
@@ -471,10 +470,10 @@ View write_picture(std::span<const Object> objects, std::span<const abcd::Segmen
         for (const double elevation : {25.0, 60.0})
             for (int k = 0; any && k < 8; ++k) {
                 const double azimuth = 30.0 + 45.0 * k;
-                const std::size_t seen = highlight_pixels(
-                    renderer.render(camera(azimuth, elevation, probe_w, probe_h, g.reach), probe_w, probe_h, 0,
-                                    false, false),
-                    objects);
+                const std::size_t seen =
+                    highlight_pixels(renderer.render(camera(azimuth, elevation, probe_w, probe_h, g.reach), probe_w,
+                                                     probe_h, 0, false, false),
+                                     objects);
                 if (seen > best) best = seen, used.azimuth = azimuth, used.elevation = elevation;
             }
     }
@@ -486,14 +485,13 @@ View write_picture(std::span<const Object> objects, std::span<const abcd::Segmen
     return used;
 }
 
-
 void write_pair_outputs(const PictureArguments& args, const View& view, abcd::MeshView a, abcd::MeshView b,
                         const abcd::Pose& pose_b, const abcd::Result& result, bool self)
 {
     if (args.picture.empty() && args.export_path.empty()) return;
     std::vector<Object> objects;
-    objects.push_back({a, abcd::Pose(1.0), std::vector<bool>(a.triangles.size()), palette::kBaseA,
-                       palette::kHighlightA});
+    objects.push_back(
+        {a, abcd::Pose(1.0), std::vector<bool>(a.triangles.size()), palette::kBaseA, palette::kHighlightA});
     if (!self)
         objects.push_back({b, pose_b, std::vector<bool>(b.triangles.size()), palette::kBaseB, palette::kHighlightB});
     Object& second = objects.back();  // A itself for --self: both triangles of a pair are A's
@@ -514,8 +512,8 @@ void make_picture_dir(const std::string& dir)
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error || !std::filesystem::is_directory(dir))
-        throw abcd::InputError("--picture-dir '" + dir + "': " +
-                               (error ? error.message() : std::string("not a directory")));
+        throw abcd::InputError("--picture-dir '" + dir +
+                               "': " + (error ? error.message() : std::string("not a directory")));
 }
 
 void write_frame_picture(const std::string& dir, int f, const View& view, std::span<const abcd::SceneObject> objects,
@@ -542,4 +540,4 @@ void write_frame_picture(const std::string& dir, int f, const View& view, std::s
     write_picture(drawn, segments, fixed, false, (std::filesystem::path(dir) / name).string());
 }
 
-} // namespace collide
+}  // namespace collide

@@ -23,8 +23,8 @@ namespace collide {
 /// The options that ask for pictures and exports, as the command line gave them.
 struct PictureArguments {
     std::string picture, picture_dir, export_path;
-    std::string view;           // "AZ,EL" degrees; empty: chosen to show the contact
-    std::string size;           // "W,H"; empty: View's default
+    std::string view;  // "AZ,EL" degrees; empty: chosen to show the contact
+    std::string size;  // "W,H"; empty: View's default
 };
 
 /// Registers --picture, --picture-dir, --picture-view, --picture-size and --export.
@@ -80,4 +80,4 @@ View write_picture(std::span<const Object> objects, std::span<const abcd::Segmen
 /// Throws abcd::InputError for an unknown extension or an unwritable file.
 void write_export(std::span<const Object> objects, const std::string& path);
 
-} // namespace collide
+}  // namespace collide

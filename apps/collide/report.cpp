@@ -27,12 +27,23 @@ nlohmann::json options_json(const abcd::Options& o)
 {
     const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
     return {
-        {"mode", mode_name(o.mode)}, {"resolution", o.resolution}, {"pixel_size", optional(o.pixel_size)},
-        {"abuffer_side", o.abuffer_side}, {"edge_pixels", o.edge_pixels}, {"pixel_budget", o.pixel_budget},
-        {"eps", optional(o.eps)}, {"slope_aware", o.slope_aware}, {"max_passes", o.max_passes},
-        {"max_memory_mib", o.max_memory_mib}, {"max_queries", o.max_queries}, {"abuffer", abuffer_name(o.abuffer)},
-        {"reduction", reduction_name(o.reduction)}, {"axis", axis_name(o.axis)}, {"views", o.views},
-        {"first_contact", o.first_contact}, {"normals", o.normals},
+        {"mode", mode_name(o.mode)},
+        {"resolution", o.resolution},
+        {"pixel_size", optional(o.pixel_size)},
+        {"abuffer_side", o.abuffer_side},
+        {"edge_pixels", o.edge_pixels},
+        {"pixel_budget", o.pixel_budget},
+        {"eps", optional(o.eps)},
+        {"slope_aware", o.slope_aware},
+        {"max_passes", o.max_passes},
+        {"max_memory_mib", o.max_memory_mib},
+        {"max_queries", o.max_queries},
+        {"abuffer", abuffer_name(o.abuffer)},
+        {"reduction", reduction_name(o.reduction)},
+        {"axis", axis_name(o.axis)},
+        {"views", o.views},
+        {"first_contact", o.first_contact},
+        {"normals", o.normals},
     };
 }
 
@@ -58,8 +69,8 @@ nlohmann::json pose_json(const abcd::Pose& pose)
     return out;
 }
 
-nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs,
-                           bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result)
+nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs, bool self,
+                           const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result)
 {
     nlohmann::json out = provenance_json(context);
     out["mode"] = mode_name(options.mode);
@@ -117,11 +128,13 @@ std::string losses(const abcd::Stats& s)
 std::string describe(const abcd::Options& o)
 {
     char eps[64];
-    if (o.eps) std::snprintf(eps, sizeof eps, "%g", *o.eps);
-    else std::snprintf(eps, sizeof eps, "%s", o.mode == abcd::Mode::Conservative ? "1e-4 of the ROI" : "one pixel");
+    if (o.eps)
+        std::snprintf(eps, sizeof eps, "%g", *o.eps);
+    else
+        std::snprintf(eps, sizeof eps, "%s", o.mode == abcd::Mode::Conservative ? "1e-4 of the ROI" : "one pixel");
     char pixel[64];
     if (o.pixel_size) std::snprintf(pixel, sizeof pixel, "pixel size %g", *o.pixel_size);
-    const std::string cells = o.pixel_size ? std::string(pixel)
+    const std::string cells = o.pixel_size        ? std::string(pixel)
                               : o.resolution == 0 ? std::string("resolution chosen per ROI")
                                                   : "resolution " + std::to_string(o.resolution);
     const std::string views = o.views == 3 ? (o.axis == abcd::Axis::Skew ? "3 skew views" : "3 views")
@@ -153,9 +166,8 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
                 s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], passes,
                 static_cast<unsigned long long>(s.fragments), s.max_depth_complexity);
     if (!s.complete()) std::printf("INCOMPLETE: %s; pairs may be missed\n", losses(s).c_str());
-    std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n",
-                static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.pcs_unique),
-                static_cast<unsigned long long>(s.collisions));
+    std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n", static_cast<unsigned long long>(s.pcs),
+                static_cast<unsigned long long>(s.pcs_unique), static_cast<unsigned long long>(s.collisions));
     std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS (%s) %.2f ms, narrow phase %.2f ms, "
                 "total %.2f ms\n",
                 s.broadphase_ms, s.gpu_surface_ms, reduction_name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
@@ -166,7 +178,8 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     const std::size_t shown = std::min<std::size_t>(result.pairs.size(), 8);
     for (std::size_t k = 0; k < shown; ++k)
         std::printf("  triangle %u x triangle %u\n", result.pairs[k].a, result.pairs[k].b);
-    if (shown < result.pairs.size()) std::printf("  ... and %zu more (--json lists all)\n", result.pairs.size() - shown);
+    if (shown < result.pairs.size())
+        std::printf("  ... and %zu more (--json lists all)\n", result.pairs.size() - shown);
 }
 
-} // namespace collide
+}  // namespace collide

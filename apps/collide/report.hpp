@@ -37,8 +37,8 @@ nlohmann::json pose_json(const abcd::Pose& pose);
 /// One query as collide --json prints it: provenance, mode, options,
 /// `inputs` (from input_json), self, pose_a and pose_b, pairs, segments
 /// (world coordinates) and stats. collide A B and each line of --batch.
-nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs,
-                           bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result);
+nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs, bool self,
+                           const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result);
 
 /// load_mesh, with a warning on stderr when the mesh has degenerate
 /// triangles. Throws abcd::Error as load_mesh does.
@@ -53,4 +53,4 @@ std::string describe(const abcd::Options& o);
 void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b, const abcd::Mesh& b,
                    const abcd::Result& result, const abcd::Context& context, const abcd::Options& options);
 
-} // namespace collide
+}  // namespace collide

@@ -45,8 +45,11 @@ nlohmann::json run_json(const SceneRun& run, std::size_t triangles, int count)
     nlohmann::json out = provenance_json(run.context);
     out["mode"] = mode_name(run.options.mode);
     out["options"] = options_json(run.options);
-    out["scene"] = {{"path", run.path}, {"name", run.scene.name()}, {"objects", run.scene.size()},
-                    {"triangles_at_frame_0", triangles}, {"frames", count}};
+    out["scene"] = {{"path", run.path},
+                    {"name", run.scene.name()},
+                    {"objects", run.scene.size()},
+                    {"triangles_at_frame_0", triangles},
+                    {"frames", count}};
     return out;
 }
 
@@ -103,7 +106,9 @@ nlohmann::json frame_json(const SceneRun& run, int f, const abcd::Frame& frame, 
     out["collisions"] = s.collisions;
     out["object_pairs"] = nlohmann::json::array();
     for (const auto& c : frame.collisions)
-        out["object_pairs"].push_back({{"a", c.a}, {"b", c.b}, {"names", {run.names[c.a], run.names[c.b]}},
+        out["object_pairs"].push_back({{"a", c.a},
+                                       {"b", c.b},
+                                       {"names", {run.names[c.a], run.names[c.b]}},
                                        {"collisions", c.result.pairs.size()}});
     out["gpu_ms"] = gpu_ms(s);
     out["cpu_ms"] = cpu_ms(s);
@@ -152,20 +157,21 @@ struct Tally {
 
     void print(int done) const
     {
-        const std::string left_out =
-            first_gpu < 0 || done == 1 ? std::string()
-                                        : " over all frames but " + std::to_string(first_gpu) + ", the first to use the GPU (it compiles shaders)";
+        const std::string left_out = first_gpu < 0 || done == 1
+                                         ? std::string()
+                                         : " over all frames but " + std::to_string(first_gpu) +
+                                               ", the first to use the GPU (it compiles shaders)";
         std::printf("\n%d frame%s: %.0f to %.0f PCSs, %.0f to %.0f colliding triangle pairs; total %.2f to %.2f ms "
                     "(mean %.2f)%s\n",
-                    done, done == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi, total.sum / measured,
-                    left_out.c_str());
+                    done, done == 1 ? "" : "s", pcs.lo, pcs.hi, collisions.lo, collisions.hi, total.lo, total.hi,
+                    total.sum / measured, left_out.c_str());
         if (incomplete > 0)
             std::printf("%d frames reached a bound (passes, memory or queries; --json says which): pairs may be "
                         "missed there\n",
                         incomplete);
     }
 };
-} // namespace
+}  // namespace
 
 // Timed as the paper's Table 1: GPU (surface buffering and PCS reduction)
 // and CPU (broad and narrow phase).
@@ -223,4 +229,4 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
     return interrupted ? kInterrupted : 0;
 }
 
-} // namespace collide
+}  // namespace collide

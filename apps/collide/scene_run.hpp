@@ -14,4 +14,4 @@ namespace collide {
 int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
               const std::string& picture_dir, const View& view);
 
-} // namespace collide
+}  // namespace collide

@@ -27,12 +27,11 @@ int gl_integer(GLenum name)
     return value;
 }
 
-} // namespace
+}  // namespace
 
 ABuffer::ABuffer()
 {
-    samples_ = std::min({gl_integer(GL_MAX_INTEGER_SAMPLES), gl_integer(GL_MAX_DEPTH_TEXTURE_SAMPLES),
-                         kMaxSamples});
+    samples_ = std::min({gl_integer(GL_MAX_INTEGER_SAMPLES), gl_integer(GL_MAX_DEPTH_TEXTURE_SAMPLES), kMaxSamples});
     if (samples_ < 2)
         throw Error("stencil routing needs a multisample integer texture; GL_MAX_INTEGER_SAMPLES is " +
                     std::to_string(samples_));
@@ -73,19 +72,19 @@ void ABuffer::reserve(int width, int height, int layers, int most_layers)
     }
 
     colour_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE_ARRAY, "abcd A-buffer fragments");
-    glTextureStorage3DMultisample(colour_.id(), samples_, GL_RGBA32UI, capacity_width_,
-                                  capacity_height_, capacity_layers_, GL_TRUE);
+    glTextureStorage3DMultisample(colour_.id(), samples_, GL_RGBA32UI, capacity_width_, capacity_height_,
+                                  capacity_layers_, GL_TRUE);
     check_errors("allocating the A-buffer (" + std::to_string(width) + " x " + std::to_string(height) + " x " +
                  std::to_string(layers) + " layers of " + std::to_string(samples_) + " samples)");
     GLint allocated = 0;
     glGetTextureLevelParameteriv(colour_.id(), 0, GL_TEXTURE_SAMPLES, &allocated);
     if (allocated != samples_)
-        throw Error("the driver allocated " + std::to_string(allocated) + " samples for " +
-                    std::to_string(samples_) + " requested: stencil routing needs them equal");
+        throw Error("the driver allocated " + std::to_string(allocated) + " samples for " + std::to_string(samples_) +
+                    " requested: stencil routing needs them equal");
 
     stencil_ = make_texture(GL_TEXTURE_2D_MULTISAMPLE, "abcd routing stencil");
-    glTextureStorage2DMultisample(stencil_.id(), samples_, GL_DEPTH24_STENCIL8, capacity_width_,
-                                  capacity_height_, GL_TRUE);
+    glTextureStorage2DMultisample(stencil_.id(), samples_, GL_DEPTH24_STENCIL8, capacity_width_, capacity_height_,
+                                  GL_TRUE);
     glTextureParameteri(stencil_.id(), GL_DEPTH_STENCIL_TEXTURE_MODE, GL_STENCIL_INDEX);
 
     counts_ = make_texture(GL_TEXTURE_2D, "abcd fragment counts");
@@ -173,8 +172,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
 
     Report report;
     draw_pass(0);
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
-                    GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     const std::vector<gpu::Totals> totals = raster_.total_cells(false, counts_.id());
     report.cells.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -240,4 +238,4 @@ std::vector<std::uint32_t> ABuffer::read_counts() const
     return counts;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -56,8 +56,8 @@ public:
     // For tests only, defined in tests/inspect.cpp and not part of libabcd:
     // each stalls the pipeline.
     /// One view alone, in a cell at the A-buffer's corner.
-    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
-                  int max_passes, bool conservative = false);
+    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                  bool conservative = false);
     /// Every pixel's captured fragments, row-major over the whole A-buffer,
     /// in arrival order.
     std::vector<std::vector<Fragment>> read_fragments() const;
@@ -83,4 +83,4 @@ private:
     VertexArray empty_array_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

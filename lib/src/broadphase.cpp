@@ -29,9 +29,9 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b)
     return both;
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(
-    std::span<const Aabb> boxes, std::size_t most, std::size_t* total,
-    const std::function<bool(std::uint32_t, std::uint32_t)>& accept, std::size_t* rejected)
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+overlapping_pairs(std::span<const Aabb> boxes, std::size_t most, std::size_t* total,
+                  const std::function<bool(std::uint32_t, std::uint32_t)>& accept, std::size_t* rejected)
 {
     std::size_t count = 0, refused = 0;
     if (rejected) *rejected = 0;
@@ -73,4 +73,4 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(
     return pairs;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <utility>
@@ -36,8 +36,9 @@ std::optional<Aabb> overlap(const Aabb& a, const Aabb& b);
 /// Only the first `most` pairs the sweep meets are kept (the same on every
 /// run); `total`, if given, gets the count of all of them. With `accept`,
 /// only the pairs (i < j) it accepts count; `rejected` gets the others'.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(
-    std::span<const Aabb> boxes, std::size_t most = SIZE_MAX, std::size_t* total = nullptr,
-    const std::function<bool(std::uint32_t, std::uint32_t)>& accept = {}, std::size_t* rejected = nullptr);
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+overlapping_pairs(std::span<const Aabb> boxes, std::size_t most = SIZE_MAX, std::size_t* total = nullptr,
+                  const std::function<bool(std::uint32_t, std::uint32_t)>& accept = {},
+                  std::size_t* rejected = nullptr);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

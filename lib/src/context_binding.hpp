@@ -28,4 +28,4 @@ private:
     void* egl_context_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

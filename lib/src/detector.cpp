@@ -75,4 +75,4 @@ Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Op
     return result;
 }
 
-} // namespace abcd
+}  // namespace abcd

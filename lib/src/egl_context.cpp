@@ -64,8 +64,7 @@ Platform platform_from_environment()
     if (value == nullptr || *value == '\0' || std::strcmp(value, "auto") == 0) return Platform::Auto;
     if (std::strcmp(value, "device") == 0) return Platform::Device;
     if (std::strcmp(value, "surfaceless") == 0) return Platform::Surfaceless;
-    throw Error(std::string("ABCD_PLATFORM='") + value +
-                "' is not one of auto, device, surfaceless");
+    throw Error(std::string("ABCD_PLATFORM='") + value + "' is not one of auto, device, surfaceless");
 }
 
 // Mesa marks llvmpipe's EGL device with EGL_MESA_device_software; any other is hardware.
@@ -77,8 +76,7 @@ bool is_software_device(EGLDeviceEXT device)
 std::vector<EGLDeviceEXT> egl_devices()
 {
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!has_extension(client, "EGL_EXT_platform_device") ||
-        !has_extension(client, "EGL_EXT_device_enumeration"))
+    if (!has_extension(client, "EGL_EXT_platform_device") || !has_extension(client, "EGL_EXT_device_enumeration"))
         return {};
     EGLint count = 0;
     if (!eglQueryDevicesEXT(0, nullptr, &count) || count <= 0) return {};
@@ -117,7 +115,7 @@ void require_gl45(const std::string& where)
                     (version != nullptr ? version : "no version string"));
 }
 
-} // namespace
+}  // namespace
 
 Context::Context(std::unique_ptr<State> state) : state_(std::move(state)) {}
 Context::Context(Context&&) noexcept = default;
@@ -142,16 +140,15 @@ Context Context::create(const ContextOptions& options)
             throw Error("EGL device " + std::to_string(chosen) + " requested but there are " +
                         std::to_string(devices.size()));
         if (chosen >= 0) {
-            state->display = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT,
-                                                      devices[static_cast<std::size_t>(chosen)], nullptr);
+            state->display =
+                eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[static_cast<std::size_t>(chosen)], nullptr);
             state->platform = "device " + std::to_string(chosen);
         } else if (platform == Platform::Device) {
             throw Error("no EGL device found (EGL_EXT_platform_device); try ABCD_PLATFORM=surfaceless");
         }
     }
     if (state->display == EGL_NO_DISPLAY) {
-        if (!has_extension(eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS),
-                           "EGL_MESA_platform_surfaceless"))
+        if (!has_extension(eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS), "EGL_MESA_platform_surfaceless"))
             throw Error("no EGL display: neither a hardware EGL device nor Mesa's surfaceless "
                         "platform is available (is Mesa's libegl-mesa0 installed?)");
         state->display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
@@ -170,10 +167,14 @@ Context Context::create(const ContextOptions& options)
         throw Error("the EGL " + state->platform + " display has no desktop OpenGL: " + egl_error_text());
 
     const EGLint attributes[] = {
-        EGL_CONTEXT_MAJOR_VERSION, 4,
-        EGL_CONTEXT_MINOR_VERSION, 5,
-        EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-        EGL_CONTEXT_OPENGL_DEBUG, options.debug ? EGL_TRUE : EGL_FALSE,
+        EGL_CONTEXT_MAJOR_VERSION,
+        4,
+        EGL_CONTEXT_MINOR_VERSION,
+        5,
+        EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+        EGL_CONTEXT_OPENGL_DEBUG,
+        options.debug ? EGL_TRUE : EGL_FALSE,
         EGL_NONE,
     };
     state->context = eglCreateContext(state->display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
@@ -193,8 +194,7 @@ Context Context::adopt_current()
 {
     // Only an EGL context can be detected safely: GL calls without any
     // context are undefined, so a GLX one is refused rather than guessed at.
-    if (eglGetCurrentContext() == EGL_NO_CONTEXT)
-        throw Error("no EGL context is current on this thread");
+    if (eglGetCurrentContext() == EGL_NO_CONTEXT) throw Error("no EGL context is current on this thread");
     auto state = std::make_unique<State>();
     state->platform = "adopted";
     state->display = eglGetCurrentDisplay();
@@ -246,6 +246,6 @@ void ContextBinding::require_current(const char* call) const
                     "its own Context and Detector)");
 }
 
-} // namespace detail
+}  // namespace detail
 
-} // namespace abcd
+}  // namespace abcd

@@ -47,7 +47,8 @@ std::atomic<std::uint64_t> g_o3d_exact{0}, g_o3d_gmp{0}, g_o2d_exact{0}, g_o2d_g
 #endif
 
 /// Knuth's TwoSum: s + e == a + b exactly, s = fl(a + b).
-inline void two_sum(double a, double b, double& s, double& e) {
+inline void two_sum(double a, double b, double& s, double& e)
+{
     s = a + b;
     const double bv = s - a;
     const double av = s - bv;
@@ -55,7 +56,8 @@ inline void two_sum(double a, double b, double& s, double& e) {
 }
 
 /// TwoProduct: p + e == a * b exactly (no overflow, no underflow).
-inline void two_product(double a, double b, double& p, double& e) {
+inline void two_product(double a, double b, double& p, double& e)
+{
     p = a * b;
 #if defined(__FMA__) || defined(__FP_FAST_FMA)
     e = std::fma(a, b, -p);
@@ -63,7 +65,7 @@ inline void two_product(double a, double b, double& p, double& e) {
     // Dekker's product with Veltkamp's split into 26-bit halves. All partial
     // products are exact, so fma contraction cannot change them (and without
     // an fma instruction the compiler cannot contract the split).
-    constexpr double splitter = 134217729.0; // 2^27 + 1
+    constexpr double splitter = 134217729.0;  // 2^27 + 1
     const double ca = splitter * a, cb = splitter * b;
     const double ahi = ca - (ca - a), alo = a - ahi;
     const double bhi = cb - (cb - b), blo = b - bhi;
@@ -77,7 +79,8 @@ inline void two_product(double a, double b, double& p, double& e) {
 /// Adds b to the expansion e[0..n) (nonoverlapping, increasing magnitude, no
 /// zeros) in place (Shewchuk's Grow-Expansion with zero elimination); returns
 /// the new length, at most n + 1.
-inline int grow_expansion(double* e, int n, double b) {
+inline int grow_expansion(double* e, int n, double b)
+{
     double q = b;
     int m = 0;
     for (int i = 0; i < n; ++i) {
@@ -95,7 +98,8 @@ inline int expansion_sign(const double* e, int n) { return n == 0 ? 0 : (e[n - 1
 
 /// b - a as its rounded value d and exact tail t (b - a == d + t); whether d
 /// is zero or within [2^-250, 2^250] (the expansions' range).
-inline bool split_difference(double b, double a, double& d, double& t) {
+inline bool split_difference(double b, double a, double& d, double& t)
+{
     two_sum(b, -a, d, t);
     const double m = std::fabs(d);
     return d == 0.0 || (m >= 0x1p-250 && m <= 0x1p250);
@@ -119,7 +123,8 @@ inline bool tail_ok(double t) { return t == 0.0 || std::fabs(t) >= 0x1p-300; }
 inline constexpr double kStageCBound = 0x1p-100;
 
 /// Adds the exact product sign * x * y * z to the expansion.
-inline int add_triple(double* e, int n, double x, double y, double z, bool negate) {
+inline int add_triple(double* e, int n, double x, double y, double z, bool negate)
+{
     if (x == 0.0 || y == 0.0 || z == 0.0) return n;
     double h, l;
     two_product(y, z, h, l);
@@ -136,7 +141,8 @@ inline int add_triple(double* e, int n, double x, double y, double z, bool negat
     return n;
 }
 
-[[maybe_unused]] inline bool finite(const glm::dvec3& p) {
+[[maybe_unused]] inline bool finite(const glm::dvec3& p)
+{
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 [[maybe_unused]] inline bool finite(const glm::dvec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
@@ -146,7 +152,8 @@ inline int add_triple(double* e, int n, double x, double y, double z, bool negat
 /// determinants are homogeneous, so their sign is that of the integer ones, and
 /// integer arithmetic avoids the gcds of rationals.
 template <int N>
-void to_common_integers(const double (&x)[N], mpz_class (&z)[N]) {
+void to_common_integers(const double (&x)[N], mpz_class (&z)[N])
+{
     double m[N];
     int e[N];
     int emin = std::numeric_limits<int>::max();
@@ -155,18 +162,19 @@ void to_common_integers(const double (&x)[N], mpz_class (&z)[N]) {
         e[i] = 0;
         m[i] = 0.0;
         if (x[i] == 0.0) continue;
-        m[i] = std::ldexp(std::frexp(x[i], &e[i]), 53); // an integer, |m| < 2^53
+        m[i] = std::ldexp(std::frexp(x[i], &e[i]), 53);  // an integer, |m| < 2^53
         e[i] -= 53;
         emin = std::min(emin, e[i]);
     }
     for (int i = 0; i < N; ++i) {
-        z[i] = m[i]; // exact: m[i] is an integer-valued double
+        z[i] = m[i];  // exact: m[i] is an integer-valued double
         if (m[i] != 0.0) mpz_mul_2exp(z[i].get_mpz_t(), z[i].get_mpz_t(), static_cast<mp_bitcnt_t>(e[i] - emin));
     }
 }
 
 /// det(b - a, c - a, d - a) in rationals: doubles convert exactly, nothing rounds.
-mpq_class det3(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
+mpq_class det3(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
+{
     assert(finite(a) && finite(b) && finite(c) && finite(d) && "orient3d needs finite coordinates");
     const mpq_class ax(a.x), ay(a.y), az(a.z);
     const mpq_class ux = mpq_class(b.x) - ax, uy = mpq_class(b.y) - ay, uz = mpq_class(b.z) - az;
@@ -176,7 +184,8 @@ mpq_class det3(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, co
 }
 
 /// det(b - a, c - a) in rationals.
-mpq_class det2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+mpq_class det2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c)
+{
     assert(finite(a) && finite(b) && finite(c) && "orient2d needs finite coordinates");
     const mpq_class ax(a.x), ay(a.y);
     return (mpq_class(b.x) - ax) * (mpq_class(c.y) - ay) - (mpq_class(b.y) - ay) * (mpq_class(c.x) - ax);
@@ -186,25 +195,28 @@ mpq_class det2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
 /// exact signs, from their double values dx, dy and filter thresholds ex, ey,
 /// when its error is below about 2^-40: with |dx - Dx| <= 2 ex and
 /// |dy - Dy| <= 2 ey, |t - T| <= 2 (ex + ey) / (|Dx| + |Dy|).
-inline bool fast_parameter(double dx, double ex, double dy, double ey, double& t) {
+inline bool fast_parameter(double dx, double ex, double dy, double ey, double& t)
+{
     const double den = std::fabs(dx) + std::fabs(dy);
-    if (!(2.0 * (ex + ey) <= 0x1p-40 * den)) return false; // also false for inf / NaN
+    if (!(2.0 * (ex + ey) <= 0x1p-40 * den)) return false;  // also false for inf / NaN
     t = std::fabs(dx) / den;
     return true;
 }
 
 /// The same, exactly from the exact values (rounded once at the end).
-double exact_parameter(const mpq_class& dx, const mpq_class& dy) {
+double exact_parameter(const mpq_class& dx, const mpq_class& dy)
+{
     ABCD_COUNT(g_crossing_exact);
     const mpq_class den = dx - dy;
-    if (sgn(den) == 0) return 0.5; // not a crossing (callers exclude it)
+    if (sgn(den) == 0) return 0.5;  // not a crossing (callers exclude it)
     const mpq_class t = dx / den;
     return t.get_d();
 }
 
-} // namespace
+}  // namespace
 
-int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
+int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
+{
     ABCD_COUNT(g_o3d_exact);
     if (a == b || a == c || a == d || b == c || b == d || c == d) return 0;
     for (int k = 0; k < 3; ++k)
@@ -254,7 +266,8 @@ int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
     return sgn(det) > 0 ? 1 : (sgn(det) < 0 ? -1 : 0);
 }
 
-int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c)
+{
     ABCD_COUNT(g_o2d_exact);
     if (a == b || a == c || b == c) return 0;
     if ((a.x == b.x && a.x == c.x) || (a.y == b.y && a.y == c.y)) return 0;
@@ -294,7 +307,8 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
     return sgn(det) > 0 ? 1 : (sgn(det) < 0 ? -1 : 0);
 }
 
-double PlaneOrient::crossing(const glm::dvec3& x, const glm::dvec3& y) const {
+double PlaneOrient::crossing(const glm::dvec3& x, const glm::dvec3& y) const
+{
     double ex, ey;
     const double dx = value(x, ex), dy = value(y, ey);
     double t;
@@ -302,7 +316,8 @@ double PlaneOrient::crossing(const glm::dvec3& x, const glm::dvec3& y) const {
     return exact_parameter(det3(a_, b_, c_, x), det3(a_, b_, c_, y));
 }
 
-double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& x, const glm::dvec2& y) {
+double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& x, const glm::dvec2& y)
+{
     double ex, ey;
     const double dx = orient2d_value(a, b, x, ex), dy = orient2d_value(a, b, y, ey);
     double t;
@@ -311,7 +326,8 @@ double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2&
 }
 
 #ifdef ABCD_COUNT_PREDICATES
-PredicateStats predicate_stats() {
+PredicateStats predicate_stats()
+{
     PredicateStats s;
     s.orient3d_exact = g_o3d_exact.load(std::memory_order_relaxed);
     s.orient3d_gmp = g_o3d_gmp.load(std::memory_order_relaxed);
@@ -322,4 +338,4 @@ PredicateStats predicate_stats() {
 }
 #endif
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -76,11 +76,11 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
 /// path it was built for: compiled only into the tests' copy of
 /// exact_predicates.cpp (tests/CMakeLists.txt), never into libabcd.
 struct PredicateStats {
-    std::uint64_t orient3d_exact = 0; ///< orient3d calls the filter could not decide
-    std::uint64_t orient3d_gmp = 0;   ///< ... of which the expansions could not decide either (GMP)
+    std::uint64_t orient3d_exact = 0;  ///< orient3d calls the filter could not decide
+    std::uint64_t orient3d_gmp = 0;    ///< ... of which the expansions could not decide either (GMP)
     std::uint64_t orient2d_exact = 0;
     std::uint64_t orient2d_gmp = 0;
-    std::uint64_t crossing_exact = 0; ///< crossing parameters computed exactly (ill-conditioned)
+    std::uint64_t crossing_exact = 0;  ///< crossing parameters computed exactly (ill-conditioned)
 };
 PredicateStats predicate_stats();
 #endif
@@ -91,20 +91,20 @@ PredicateStats predicate_stats();
 /// those of orient3d(a, b, c, d) (orient3d is this class; both are exact).
 class PlaneOrient {
 public:
-    PlaneOrient(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
-        : a_(a), b_(b), c_(c) {
+    PlaneOrient(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) : a_(a), b_(b), c_(c)
+    {
         const glm::dvec3 u = b - a, v = c - a;
         const double t0 = u.y * v.z, t1 = u.z * v.y;
         const double t2 = u.z * v.x, t3 = u.x * v.z;
         const double t4 = u.x * v.y, t5 = u.y * v.x;
         m_ = {t0 - t1, t2 - t3, t4 - t5};
-        mabs_ = {std::fabs(t0) + std::fabs(t1), std::fabs(t2) + std::fabs(t3),
-                 std::fabs(t4) + std::fabs(t5)};
+        mabs_ = {std::fabs(t0) + std::fabs(t1), std::fabs(t2) + std::fabs(t3), std::fabs(t4) + std::fabs(t5)};
     }
 
     /// Exact sign of det(b - a, c - a, d - a): +1 when d lies on the side the
     /// normal (b - a) x (c - a) points to, -1 on the other side, 0 on the plane.
-    int operator()(const glm::dvec3& d) const {
+    int operator()(const glm::dvec3& d) const
+    {
         double err;
         const double det = value(d, err);
         if (det > err) return 1;
@@ -115,7 +115,8 @@ public:
     /// The filter's double value of det(b - a, c - a, d - a) and in `err` its
     /// threshold: |value| > err certifies the sign, and |value - det| <= 2 err
     /// always (the final rounding adds at most u |value| to the bound above).
-    double value(const glm::dvec3& d, double& err) const {
+    double value(const glm::dvec3& d, double& err) const
+    {
         const glm::dvec3 w = d - a_;
         const double det = w.x * m_.x + w.y * m_.y + w.z * m_.z;
         const double ax = std::fabs(w.x), ay = std::fabs(w.y), az = std::fabs(w.z);
@@ -134,21 +135,23 @@ public:
 
 private:
     glm::dvec3 a_, b_, c_;
-    glm::dvec3 m_;    // minors of (b - a, c - a): the normal
-    glm::dvec3 mabs_; // their permanents
+    glm::dvec3 m_;     // minors of (b - a, c - a): the normal
+    glm::dvec3 mabs_;  // their permanents
 };
 
 /// Exact sign of det(b - a, c - a, d - a) (CGAL's orientation(a, b, c, d)):
 /// +1 when d is on the positive side of the plane a, b, c (where
 /// (b - a) x (c - a) points), i.e. a, b, c appear counterclockwise seen from d.
 /// Note: Shewchuk's orient3d has the opposite sign.
-inline int orient3d(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
+inline int orient3d(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
+{
     return PlaneOrient(a, b, c)(d);
 }
 
 /// The filter's double value of det(b - a, c - a) and in `err` its threshold:
 /// |value| > err certifies the sign, and |value - det| <= 2 err always.
-inline double orient2d_value(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, double& err) {
+inline double orient2d_value(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, double& err)
+{
     const double acx = a.x - c.x, bcx = b.x - c.x;
     const double acy = a.y - c.y, bcy = b.y - c.y;
     const double l = acx * bcy, r = acy * bcx;
@@ -157,7 +160,8 @@ inline double orient2d_value(const glm::dvec2& a, const glm::dvec2& b, const glm
 }
 
 /// Exact sign of det(b - a, c - a): +1 when a, b, c turn counterclockwise.
-inline int orient2d(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+inline int orient2d(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c)
+{
     double err;
     const double det = orient2d_value(a, b, c, err);
     if (det > err) return 1;
@@ -170,4 +174,4 @@ inline int orient2d(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& 
 /// accurate to 2^-40, exactly (then rounded) when not.
 double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& x, const glm::dvec2& y);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

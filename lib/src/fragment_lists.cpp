@@ -26,7 +26,7 @@ Buffer storage(std::string_view label, std::size_t bytes)
 // so that few first renders draw twice.
 constexpr std::uint64_t kFragmentsPerTriangle = 16;
 
-} // namespace
+}  // namespace
 
 FragmentLists::FragmentLists()
 {
@@ -99,8 +99,8 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     for (;;) {
         glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
                                   GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-        glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER,
-                                  GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER, GL_UNSIGNED_INT,
+                                  &zero);
         bind_buffers();
         draw(SurfaceTarget::ListRecord);
 
@@ -214,4 +214,4 @@ std::vector<std::uint32_t> FragmentLists::read_counts() const
     return counts;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

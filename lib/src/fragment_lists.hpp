@@ -57,10 +57,10 @@ private:
     Buffer counts_, heads_, rows_, recorded_;
     Buffer fragments_, pixels_of_, index_;  ///< per record: fragment, (pixel, rank); per run slot: the record
     std::size_t pixel_capacity_ = 0, row_capacity_ = 0;
-    std::uint64_t capacity_ = 0;            ///< records the buffers hold
+    std::uint64_t capacity_ = 0;  ///< records the buffers hold
     int width_ = 0, height_ = 0;
     int framebuffer_width_ = 0, framebuffer_height_ = 0;
-    std::uint64_t held_ = 0;   ///< fragments the last render's buffer holds
+    std::uint64_t held_ = 0;  ///< fragments the last render's buffer holds
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

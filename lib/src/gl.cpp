@@ -18,12 +18,30 @@ thread_local bool g_orphaned = false;
 OrphanedObjects::OrphanedObjects() : previous_(g_orphaned) { g_orphaned = true; }
 OrphanedObjects::~OrphanedObjects() { g_orphaned = previous_; }
 
-void delete_buffer(GLuint id) { if (!g_orphaned) glDeleteBuffers(1, &id); }
-void delete_texture(GLuint id) { if (!g_orphaned) glDeleteTextures(1, &id); }
-void delete_framebuffer(GLuint id) { if (!g_orphaned) glDeleteFramebuffers(1, &id); }
-void delete_vertex_array(GLuint id) { if (!g_orphaned) glDeleteVertexArrays(1, &id); }
-void delete_query(GLuint id) { if (!g_orphaned) glDeleteQueries(1, &id); }
-void delete_program(GLuint id) { if (!g_orphaned) glDeleteProgram(id); }
+void delete_buffer(GLuint id)
+{
+    if (!g_orphaned) glDeleteBuffers(1, &id);
+}
+void delete_texture(GLuint id)
+{
+    if (!g_orphaned) glDeleteTextures(1, &id);
+}
+void delete_framebuffer(GLuint id)
+{
+    if (!g_orphaned) glDeleteFramebuffers(1, &id);
+}
+void delete_vertex_array(GLuint id)
+{
+    if (!g_orphaned) glDeleteVertexArrays(1, &id);
+}
+void delete_query(GLuint id)
+{
+    if (!g_orphaned) glDeleteQueries(1, &id);
+}
+void delete_program(GLuint id)
+{
+    if (!g_orphaned) glDeleteProgram(id);
+}
 
 namespace {
 
@@ -94,7 +112,7 @@ std::string program_log(GLuint program)
     return text.c_str();
 }
 
-} // namespace
+}  // namespace
 
 Buffer make_buffer(std::string_view name)
 {
@@ -135,8 +153,7 @@ GlQuery make_gl_query(GLenum target)
     return GlQuery(id);
 }
 
-Program link_program(std::string_view name, std::initializer_list<std::string_view> files,
-                     std::string_view defines)
+Program link_program(std::string_view name, std::initializer_list<std::string_view> files, std::string_view defines)
 {
     Program program(glCreateProgram());
     label(GL_PROGRAM, program.id(), name);
@@ -157,8 +174,8 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
         GLint ok = GL_FALSE;
         glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
         if (ok != GL_TRUE) {
-            const std::string message = "shader glsl/" + std::string(file) +
-                                        " failed to compile:\n" + shader_log(shader);
+            const std::string message =
+                "shader glsl/" + std::string(file) + " failed to compile:\n" + shader_log(shader);
             release();
             throw Error(message);
         }
@@ -168,9 +185,7 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
     release();
     GLint ok = GL_FALSE;
     glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
-    if (ok != GL_TRUE)
-        throw Error("program '" + std::string(name) + "' failed to link:\n" +
-                    program_log(program.id()));
+    if (ok != GL_TRUE) throw Error("program '" + std::string(name) + "' failed to link:\n" + program_log(program.id()));
     return program;
 }
 
@@ -190,13 +205,26 @@ void check_framebuffer(GLuint framebuffer, std::string_view what)
     if (status == GL_FRAMEBUFFER_COMPLETE) return;
     const char* reason = "unknown";
     switch (status) {
-    case GL_FRAMEBUFFER_UNDEFINED: reason = "undefined"; break;
-    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: reason = "incomplete attachment"; break;
-    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: reason = "missing attachment"; break;
-    case GL_FRAMEBUFFER_UNSUPPORTED: reason = "unsupported format combination"; break;
-    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: reason = "sample counts differ"; break;
-    case GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS: reason = "layer targets differ"; break;
-    default: break;
+    case GL_FRAMEBUFFER_UNDEFINED:
+        reason = "undefined";
+        break;
+    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT:
+        reason = "incomplete attachment";
+        break;
+    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT:
+        reason = "missing attachment";
+        break;
+    case GL_FRAMEBUFFER_UNSUPPORTED:
+        reason = "unsupported format combination";
+        break;
+    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE:
+        reason = "sample counts differ";
+        break;
+    case GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS:
+        reason = "layer targets differ";
+        break;
+    default:
+        break;
     }
     throw Error("framebuffer '" + std::string(what) + "' is incomplete: " + reason);
 }
@@ -205,16 +233,26 @@ void check_errors(std::string_view where)
 {
     GLenum first = glGetError();
     if (first == GL_NO_ERROR) return;
-    while (glGetError() != GL_NO_ERROR) {
-    }
+    while (glGetError() != GL_NO_ERROR) {}
     const char* name = "error";
     switch (first) {
-    case GL_INVALID_ENUM: name = "GL_INVALID_ENUM"; break;
-    case GL_INVALID_VALUE: name = "GL_INVALID_VALUE"; break;
-    case GL_INVALID_OPERATION: name = "GL_INVALID_OPERATION"; break;
-    case GL_INVALID_FRAMEBUFFER_OPERATION: name = "GL_INVALID_FRAMEBUFFER_OPERATION"; break;
-    case GL_OUT_OF_MEMORY: name = "GL_OUT_OF_MEMORY"; break;
-    default: break;
+    case GL_INVALID_ENUM:
+        name = "GL_INVALID_ENUM";
+        break;
+    case GL_INVALID_VALUE:
+        name = "GL_INVALID_VALUE";
+        break;
+    case GL_INVALID_OPERATION:
+        name = "GL_INVALID_OPERATION";
+        break;
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+        name = "GL_INVALID_FRAMEBUFFER_OPERATION";
+        break;
+    case GL_OUT_OF_MEMORY:
+        name = "GL_OUT_OF_MEMORY";
+        break;
+    default:
+        break;
     }
     throw Error(std::string(name) + " in " + std::string(where));
 }
@@ -228,8 +266,8 @@ GLint uniform(GLuint program, const char* name)
 
 namespace {
 
-void GLAPIENTRY on_debug_message(GLenum, GLenum type, GLuint, GLenum severity, GLsizei length,
-                                 const GLchar* message, const void*)
+void GLAPIENTRY on_debug_message(GLenum, GLenum type, GLuint, GLenum severity, GLsizei length, const GLchar* message,
+                                 const void*)
 {
     LogLevel level = LogLevel::Debug;
     if (type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH)
@@ -241,7 +279,7 @@ void GLAPIENTRY on_debug_message(GLenum, GLenum type, GLuint, GLenum severity, G
     log(level, "GL: " + std::string(message, static_cast<std::size_t>(length)));
 }
 
-} // namespace
+}  // namespace
 
 void install_debug_callback()
 {
@@ -250,4 +288,4 @@ void install_debug_callback()
     glDebugMessageCallback(on_debug_message, nullptr);
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

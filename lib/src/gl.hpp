@@ -114,4 +114,4 @@ GLint uniform(GLuint program, const char* name);
 /// Routes KHR_debug output to abcd::log (debug contexts only).
 void install_debug_callback();
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

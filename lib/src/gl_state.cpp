@@ -80,7 +80,7 @@ void set_enabled(GLenum capability, GLuint index, GLboolean on)
         glDisablei(capability, index);
 }
 
-} // namespace
+}  // namespace
 
 GlStateGuard::GlStateGuard()
 {
@@ -114,8 +114,7 @@ GlStateGuard::GlStateGuard()
     active_texture_ = get(GL_ACTIVE_TEXTURE);
     for (int u = 0; u < kTextureUnits; ++u) {
         glActiveTexture(GL_TEXTURE0 + u);
-        for (std::size_t t = 0; t < std::size(kTextureBindings); ++t)
-            units_[u].textures[t] = get(kTextureBindings[t]);
+        for (std::size_t t = 0; t < std::size(kTextureBindings); ++t) units_[u].textures[t] = get(kTextureBindings[t]);
         units_[u].sampler = get(GL_SAMPLER_BINDING);
     }
     glActiveTexture(static_cast<GLenum>(active_texture_));
@@ -206,8 +205,8 @@ GlStateGuard::~GlStateGuard()
     for (int f = 0; f < 2; ++f) {
         glStencilFuncSeparate(faces[f], static_cast<GLenum>(stencil_func_[f]), stencil_ref_[f],
                               static_cast<GLuint>(stencil_value_mask_[f]));
-        glStencilOpSeparate(faces[f], static_cast<GLenum>(stencil_fail_[f]), static_cast<GLenum>(stencil_depth_fail_[f]),
-                            static_cast<GLenum>(stencil_depth_pass_[f]));
+        glStencilOpSeparate(faces[f], static_cast<GLenum>(stencil_fail_[f]),
+                            static_cast<GLenum>(stencil_depth_fail_[f]), static_cast<GLenum>(stencil_depth_pass_[f]));
         glStencilMaskSeparate(faces[f], static_cast<GLuint>(stencil_writemask_[f]));
     }
     glColorMaski(0, colour_mask_[0], colour_mask_[1], colour_mask_[2], colour_mask_[3]);
@@ -216,4 +215,4 @@ GlStateGuard::~GlStateGuard()
     glClipControl(static_cast<GLenum>(clip_origin_), static_cast<GLenum>(clip_depth_));
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

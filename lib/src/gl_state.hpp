@@ -75,14 +75,14 @@ private:
     std::vector<Range> storage_;
     Image image_;
     std::array<Unit, kTextureUnits> units_;
-    std::vector<GLboolean> enabled_;          // kCapabilities, in order
+    std::vector<GLboolean> enabled_;               // kCapabilities, in order
     std::vector<GLboolean> scissor_test_, blend_;  // per viewport, per draw buffer
-    std::vector<GLfloat> viewports_;          // x, y, width, height per viewport
-    std::vector<GLint> scissors_;             // x, y, width, height per viewport
+    std::vector<GLfloat> viewports_;               // x, y, width, height per viewport
+    std::vector<GLint> scissors_;                  // x, y, width, height per viewport
     std::array<GLint, 2> stencil_func_{}, stencil_ref_{}, stencil_value_mask_{}, stencil_writemask_{};
     std::array<GLint, 2> stencil_fail_{}, stencil_depth_fail_{}, stencil_depth_pass_{};  // front, back
     std::array<GLboolean, 4> colour_mask_{};
     GLint sample_mask_ = 0, polygon_mode_ = 0, clip_origin_ = 0, clip_depth_ = 0;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -57,4 +57,4 @@ constexpr std::size_t kFragmentBytes = 16;
 // there, and its place in the pixel's run.
 constexpr std::size_t kListFragmentBytes = kFragmentBytes + 3 * sizeof(std::uint32_t);
 
-} // namespace abcd::detail::gpu
+}  // namespace abcd::detail::gpu

@@ -20,10 +20,10 @@ LogHandler& handler()
     return current;
 }
 
-} // namespace
+}  // namespace
 
 void set_log_handler(LogHandler h) { handler() = h ? std::move(h) : LogHandler(default_handler); }
 
 void log(LogLevel level, std::string_view message) { handler()(level, message); }
 
-} // namespace abcd
+}  // namespace abcd

@@ -25,7 +25,7 @@ std::string coord(double v)
     return v > 0 ? "inf" : "-inf";
 }
 
-} // namespace
+}  // namespace
 
 std::span<const glm::uvec3> TriangleArray::packed() const
 {
@@ -38,8 +38,7 @@ std::span<const glm::uvec3> TriangleArray::packed() const
 void validate(const MeshArrays& mesh, std::string_view name)
 {
     if (mesh.triangles.size() == 0) {
-        throw InputError(prefix(name) + " has no triangles (" + std::to_string(mesh.positions.size()) +
-                    " positions)");
+        throw InputError(prefix(name) + " has no triangles (" + std::to_string(mesh.positions.size()) + " positions)");
     }
     if (mesh.positions.data == nullptr || mesh.triangles.data == nullptr)
         throw InputError(prefix(name) + ": a null array pointer with a non-zero count");
@@ -49,7 +48,7 @@ void validate(const MeshArrays& mesh, std::string_view name)
         for (int k = 0; k < 3; ++k) {
             if (std::size_t(tri[k]) >= n) {
                 throw InputError(prefix(name) + ": triangle " + std::to_string(t) + " has index " +
-                            std::to_string(tri[k]) + " but there are " + std::to_string(n) + " vertices");
+                                 std::to_string(tri[k]) + " but there are " + std::to_string(n) + " vertices");
             }
         }
     }
@@ -59,8 +58,7 @@ void validate(const MeshArrays& mesh, std::string_view name)
         for (int k = 0; k < 3; ++k) {
             if (!std::isfinite(p[k])) {
                 throw InputError(prefix(name) + ": position " + std::to_string(i) + " is " +
-                            (std::isnan(p[k]) ? "NaN" : "infinite") + " (" + axis[k] + " = " + coord(p[k]) +
-                            ")");
+                                 (std::isnan(p[k]) ? "NaN" : "infinite") + " (" + axis[k] + " = " + coord(p[k]) + ")");
             }
         }
     }
@@ -68,11 +66,12 @@ void validate(const MeshArrays& mesh, std::string_view name)
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const glm::uvec3 tri = mesh.triangles[t];
         const glm::dvec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
-        const bool zero = floats ? detail::zero_area(glm::vec3(a), glm::vec3(b), glm::vec3(c)) : detail::zero_area(a, b, c);
+        const bool zero =
+            floats ? detail::zero_area(glm::vec3(a), glm::vec3(b), glm::vec3(c)) : detail::zero_area(a, b, c);
         if (!zero) return;
     }
     throw InputError(prefix(name) + ": every triangle is degenerate (zero area), all " +
-                std::to_string(mesh.triangles.size()) + " of them");
+                     std::to_string(mesh.triangles.size()) + " of them");
 }
 
-} // namespace abcd
+}  // namespace abcd

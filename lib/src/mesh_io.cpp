@@ -55,7 +55,7 @@ PositionKey key_of(const glm::vec3& p)
     for (int i = 0; i < 3; ++i) {
         std::uint32_t b = 0;
         std::memcpy(&b, &p[i], sizeof b);
-        if (b == 0x80000000u) b = 0; // -0 and +0 are the same position
+        if (b == 0x80000000u) b = 0;  // -0 and +0 are the same position
         k.bits[std::size_t(i)] = b;
     }
     return k;
@@ -88,8 +88,8 @@ struct PositionHash {
 // load_mesh notice that.
 
 struct OffHeader {
-    bool keyword = false;                  ///< the file starts with an [ST][C][N][4][n]OFF keyword
-    std::optional<std::uint64_t> vertices; ///< declared counts, saturated
+    bool keyword = false;                   ///< the file starts with an [ST][C][N][4][n]OFF keyword
+    std::optional<std::uint64_t> vertices;  ///< declared counts, saturated
     std::optional<std::uint64_t> faces;
 };
 
@@ -146,7 +146,7 @@ OffHeader read_off_header(const fs::path& path)
     std::string_view t = next_token();
     if (is_off_keyword(t)) {
         h.keyword = true;
-        if (t.find('n') != std::string_view::npos) next_token(); // the dimension
+        if (t.find('n') != std::string_view::npos) next_token();  // the dimension
         t = next_token();
     }
     h.vertices = parse_count(t);
@@ -167,7 +167,7 @@ struct AssimpCursor {
         while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
     }
 
-    void next_token() // skips blanks, line ends and # comment lines
+    void next_token()  // skips blanks, line ends and # comment lines
     {
         skip_spaces_and_line_ends();
         while (p < end && (*p == '#' || *p == '\n' || *p == '\r')) {
@@ -226,7 +226,7 @@ OffCounts skip_off_header(AssimpCursor& c)
     c.next_token();
     counts.faces = strtoul10(p, end);
     c.next_token();
-    strtoul10(p, end); // the edge count
+    strtoul10(p, end);  // the edge count
     c.next_token();
     return counts;
 }
@@ -244,13 +244,12 @@ bool off_face_count_survives(const fs::path& path)
 {
     std::ifstream in(path, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    text.push_back('\0'); // as assimp's TextFileToBuffer
+    text.push_back('\0');  // as assimp's TextFileToBuffer
     AssimpCursor c{text.data(), text.data() + text.size()};
     const OffCounts counts = skip_off_header(c);
 
     std::string_view line;
-    for (std::uint32_t v = 0; v < counts.vertices && c.next_line(line); ++v) {
-    }
+    for (std::uint32_t v = 0; v < counts.vertices && c.next_line(line); ++v) {}
     std::uint64_t skipped = 0;
     for (std::uint32_t f = 0; f < counts.faces && c.next_line(line);) {
         const char* q = line.data();
@@ -320,14 +319,13 @@ std::string lowercase_extension(const fs::path& path)
 
 struct Transform {
     bool identity = true;
-    std::array<double, 12> m{}; // rows a, b, c of the aiMatrix4x4 (affine part)
+    std::array<double, 12> m{};  // rows a, b, c of the aiMatrix4x4 (affine part)
 };
 
 bool is_identity(const aiMatrix4x4& m)
 {
-    return m.a1 == 1 && m.a2 == 0 && m.a3 == 0 && m.a4 == 0 && m.b1 == 0 && m.b2 == 1 && m.b3 == 0 &&
-           m.b4 == 0 && m.c1 == 0 && m.c2 == 0 && m.c3 == 1 && m.c4 == 0 && m.d1 == 0 && m.d2 == 0 &&
-           m.d3 == 0 && m.d4 == 1;
+    return m.a1 == 1 && m.a2 == 0 && m.a3 == 0 && m.a4 == 0 && m.b1 == 0 && m.b2 == 1 && m.b3 == 0 && m.b4 == 0 &&
+           m.c1 == 0 && m.c2 == 0 && m.c3 == 1 && m.c4 == 0 && m.d1 == 0 && m.d2 == 0 && m.d3 == 0 && m.d4 == 1;
 }
 
 // The global transform of the first node (depth first, parents before
@@ -344,7 +342,7 @@ std::vector<Transform> mesh_transforms(const aiScene& scene)
         aiMatrix4x4 parent;
     };
     std::vector<Item> stack{{scene.mRootNode, aiMatrix4x4()}};
-    std::unordered_set<const aiNode*> visited; // a malformed graph with a cycle must not hang
+    std::unordered_set<const aiNode*> visited;  // a malformed graph with a cycle must not hang
     while (!stack.empty()) {
         const Item item = stack.back();
         stack.pop_back();
@@ -377,7 +375,7 @@ glm::vec3 apply(const Transform& t, const aiVector3D& v)
 
 // The faces of one mesh as the file gave them, before triangulation.
 struct FaceList {
-    std::vector<std::uint32_t> offsets{0}; // face f: indices[offsets[f], offsets[f + 1])
+    std::vector<std::uint32_t> offsets{0};  // face f: indices[offsets[f], offsets[f + 1])
     std::vector<std::uint32_t> indices;
 };
 
@@ -471,8 +469,8 @@ void check_off_counts(const OffHeader& off, std::uintmax_t size, const Fail& fai
     const std::uint64_t limit = std::min<std::uint64_t>(std::uint64_t(size / 2 + 1), UINT32_MAX);
     if (lines > limit || off.vertices.value_or(0) + off.faces.value_or(0) > limit) {
         throw fail("the OFF header declares " + std::to_string(off.vertices.value_or(0)) + " vertices and " +
-                   std::to_string(off.faces.value_or(0)) + " faces, more than a file of " +
-                   std::to_string(size) + " bytes can hold");
+                   std::to_string(off.faces.value_or(0)) + " faces, more than a file of " + std::to_string(size) +
+                   " bytes can hold");
     }
 }
 
@@ -521,8 +519,7 @@ const aiScene* run_assimp(Assimp::Importer& importer, const Fail& fail, Call&& c
 
 // What assimp's OBJ, PLY and OFF readers misread without an error (see
 // mesh_text.hpp); another look at the text, which they read once already.
-void check_text(const fs::path& path, const std::string& ext, bool off_reader, bool unknown_extension,
-                const Fail& fail)
+void check_text(const fs::path& path, const std::string& ext, bool off_reader, bool unknown_extension, const Fail& fail)
 {
     if (ext == ".obj" || ext == ".ply" || off_reader || unknown_extension) {
         const std::string text = read_text(path);
@@ -646,7 +643,7 @@ private:
     Mesh& out_;
     const Fail& fail_;
     std::unordered_map<PositionKey, std::uint32_t, PositionHash> welded_;
-    std::vector<std::uint32_t> remap_; // mesh vertex -> welded vertex, for the current mesh
+    std::vector<std::uint32_t> remap_;  // mesh vertex -> welded vertex, for the current mesh
     const aiMesh* mesh_ = nullptr;
     const Transform* transform_ = nullptr;
 };
@@ -672,7 +669,7 @@ bool add_triangulated_face(const aiFace* t, std::size_t run, std::uint32_t first
     if (k <= 3) {
         if (run != 1 || t[0].mNumIndices != k) return false;
         if (k == 3) {
-            weld.triangle(first, first + 1, first + 2); // the file's corner order
+            weld.triangle(first, first + 1, first + 2);  // the file's corner order
         } else {
             ++r.points_and_lines;
         }
@@ -710,7 +707,7 @@ void add_triangulated_faces(const aiMesh& mesh, const FaceList& faces, unsigned 
         return std::size_t(it - faces.offsets.begin()) - 1;
     };
 
-    std::size_t g = 0; // next face of assimp's output
+    std::size_t g = 0;  // next face of assimp's output
     for (std::size_t f = 0; f < nfaces; ++f) {
         const std::uint32_t first = faces.offsets[f];
         const std::uint32_t k = faces.offsets[f + 1] - first;
@@ -729,8 +726,7 @@ void add_triangulated_faces(const aiMesh& mesh, const FaceList& faces, unsigned 
 }
 
 // All meshes' triangles in file order, in the frame of the scene's root.
-Mesh gather(const aiScene& scene, const std::vector<std::optional<FaceList>>& original, LoadReport& r,
-            const Fail& fail)
+Mesh gather(const aiScene& scene, const std::vector<std::optional<FaceList>>& original, LoadReport& r, const Fail& fail)
 {
     const std::vector<Transform> transforms = mesh_transforms(scene);
     Mesh out;
@@ -763,9 +759,8 @@ void check_triangles(const Mesh& out, const LoadReport& r, std::uint64_t file_ve
             const glm::vec3& p = out.positions[out.triangles[t][k]];
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
                 const bool nan = std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z);
-                throw fail("triangle " + std::to_string(t) + " has a corner with " +
-                           (nan ? "a NaN" : "an infinite") + " coordinate (" + number(p.x) + ", " + number(p.y) +
-                           ", " + number(p.z) + ")");
+                throw fail("triangle " + std::to_string(t) + " has a corner with " + (nan ? "a NaN" : "an infinite") +
+                           " coordinate (" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")");
             }
         }
     }
@@ -781,7 +776,7 @@ std::size_t count_degenerate(const Mesh& mesh)
     return n;
 }
 
-} // namespace
+}  // namespace
 
 Mesh load_mesh(const fs::path& path, LoadReport* report)
 {
@@ -814,9 +809,9 @@ Mesh load_mesh(const fs::path& path, LoadReport* report)
     Mesh out = gather(*scene, original, r, fail);
     check_triangles(out, r, file_vertices, fail);
     r.degenerate_triangles = count_degenerate(out);
-    validate(out, where); // what is left: every triangle degenerate
+    validate(out, where);  // what is left: every triangle degenerate
     if (report) *report = r;
     return out;
 }
 
-} // namespace abcd
+}  // namespace abcd

@@ -17,7 +17,8 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 std::size_t line_of(std::string_view text, std::size_t pos)
 {
-    return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+    return 1 +
+           static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
 
 std::string at_line(std::string_view text, std::size_t pos, const std::string& what)
@@ -149,8 +150,8 @@ struct PlyElement {
 struct PlyLayout {
     std::vector<PlyElement> elements;
     bool ascii = false, header = true;
-    std::size_t e = 0;           // element whose lines come next
-    std::uint64_t seen = 0;      // lines of it so far
+    std::size_t e = 0;       // element whose lines come next
+    std::uint64_t seen = 0;  // lines of it so far
 
     // One header line; false once the header of a file that is not ASCII
     // ends (nothing to check).
@@ -161,8 +162,7 @@ struct PlyLayout {
         if (words[0] == "element" && words.size() >= 3)
             elements.push_back({std::string(words[1]), full_count(words[2]).value_or(0), {}});
         if (words[0] == "property" && !elements.empty())
-            elements.back().properties.push_back({words.size() > 1 && words[1] == "list",
-                                                  std::string(words.back())});
+            elements.back().properties.push_back({words.size() > 1 && words[1] == "list", std::string(words.back())});
         if (words[0] == "end_header") header = false;
         return ascii || header;
     }
@@ -308,7 +308,7 @@ std::optional<std::string> face_line_problem(std::string_view line, std::uint64_
     return std::nullopt;
 }
 
-} // namespace
+}  // namespace
 
 std::optional<std::string> obj_problem(std::string_view text)
 {
@@ -327,8 +327,8 @@ std::optional<std::string> obj_problem(std::string_view text)
                 return false;
             }
             if (std::isnan(*v) || std::isinf(*v)) {
-                problem = at_line(text, start, "coordinate " + shown(values[k]) + " is " +
-                                                   (std::isnan(*v) ? "a NaN" : "infinite"));
+                problem = at_line(text, start,
+                                  "coordinate " + shown(values[k]) + " is " + (std::isnan(*v) ? "a NaN" : "infinite"));
                 return false;
             }
             // A difference below 1e-15 is fast_atof's (harmless) truncation
@@ -336,8 +336,9 @@ std::optional<std::string> obj_problem(std::string_view text)
             // adds in float) hides it.
             const double assimp = fast_atof_reading(values[k]);
             if (std::abs(assimp - *v) > std::max(1e-6 * std::abs(*v), 1e-15)) {
-                problem = at_line(text, start, "coordinate " + shown(values[k]) + " is " + number(*v) +
-                                                   " but assimp reads it as " + number(assimp));
+                problem = at_line(text, start,
+                                  "coordinate " + shown(values[k]) + " is " + number(*v) + " but assimp reads it as " +
+                                      number(assimp));
                 return false;
             }
             read[k] = *v;
@@ -345,7 +346,8 @@ std::optional<std::string> obj_problem(std::string_view text)
         for (std::size_t k = 0; k < std::min<std::size_t>(count, 3); ++k) {
             const double position = read[k] / read[3];
             if (!(std::abs(position) <= kMaxCoordinate)) {
-                problem = at_line(text, start, "coordinate " + shown(values[k]) + " is outside +-1e18, the range abcd accepts");
+                problem = at_line(text, start,
+                                  "coordinate " + shown(values[k]) + " is outside +-1e18, the range abcd accepts");
                 return false;
             }
         }
@@ -394,4 +396,4 @@ std::optional<std::string> off_problem(std::string_view text)
     return std::nullopt;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

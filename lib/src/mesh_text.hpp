@@ -30,4 +30,4 @@ std::optional<std::string> ply_problem(std::string_view text);
 /// vertex. Follows assimp's OFF reader in finding the lines.
 std::optional<std::string> off_problem(std::string_view text);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -14,4 +14,4 @@ inline std::string number(double x)
     return text;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

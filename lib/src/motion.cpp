@@ -28,7 +28,7 @@ double fold_angle(const Fold& fold, double tau)
     return fold.from + (fold.to >= fold.from ? travel : -travel);
 }
 
-} // namespace
+}  // namespace
 
 Pose pose_at(const Motion& motion, const Placement& placement, double t)
 {
@@ -82,14 +82,15 @@ void deform(const Deformation& deformation, double t, std::span<glm::vec3> posit
                        const double shift = s.speed * tau;
                        for (auto& p : positions) {
                            const glm::dvec3 q(p);
-                           p = glm::vec3(q + s.along * (s.amplitude * std::sin(k * (glm::dot(q, s.direction) - shift))));
+                           p = glm::vec3(q +
+                                         s.along * (s.amplitude * std::sin(k * (glm::dot(q, s.direction) - shift))));
                        }
                    },
                    [&](const Fold& f) {
                        const double theta = glm::radians(fold_angle(f, tau));
                        const glm::dvec3 up(0.0, 1.0, 0.0);
                        const glm::dvec3 u(f.towards.x, 0.0, f.towards.y);  // across the line, into the flap
-                       const glm::dvec3 w = glm::cross(u, up);            // along the line
+                       const glm::dvec3 w = glm::cross(u, up);             // along the line
                        const glm::dvec3 origin(f.point.x, 0.0, f.point.y);
                        const double arc = f.radius * theta;
                        for (auto& p : positions) {
@@ -119,4 +120,4 @@ double deformation_state(const Deformation& deformation, double t)
                       deformation.kind);
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

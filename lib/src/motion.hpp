@@ -34,9 +34,9 @@ struct Static {};
 /// stops there, spinning about `spin_axis` (world, through the object's
 /// position) until it lands.
 struct Falling {
-    double height = 1.0;       ///< metres above the rest position at tau = 0
-    double gravity = 9.81;     ///< metres / second^2
-    double spin = 0.0;         ///< degrees / second while falling
+    double height = 1.0;                  ///< metres above the rest position at tau = 0
+    double gravity = 9.81;                ///< metres / second^2
+    double spin = 0.0;                    ///< degrees / second while falling
     glm::dvec3 spin_axis{0.0, 1.0, 0.0};  ///< unit
 };
 
@@ -64,9 +64,9 @@ Pose pose_at(const Motion& motion, const Placement& placement, double t);
 /// A travelling sine wave in the object's frame: every vertex p moves along
 /// `along` by amplitude sin(2 pi (dot(p, direction) - speed tau) / wavelength).
 struct Sine {
-    double amplitude = 0.0;   ///< metres
-    double wavelength = 1.0;  ///< metres
-    double speed = 0.0;       ///< metres / second along `direction`
+    double amplitude = 0.0;               ///< metres
+    double wavelength = 1.0;              ///< metres
+    double speed = 0.0;                   ///< metres / second along `direction`
     glm::dvec3 direction{1.0, 0.0, 0.0};  ///< unit: the wave travels along it
     glm::dvec3 along{0.0, 1.0, 0.0};      ///< unit: the vertices move along it
 };
@@ -77,11 +77,11 @@ struct Sine {
 /// degrees a second; past 180 degrees it comes down through the rest. Height
 /// off the plane (an earlier deformation) follows the bent surface's normal.
 struct Fold {
-    glm::dvec2 point{0.0};               ///< on the fold line, (x, z)
-    glm::dvec2 towards{1.0, 0.0};        ///< unit (x, z), into the part that folds
-    double radius = 0.05;                ///< metres (0: a sharp crease)
-    double from = 0.0, to = 180.0;       ///< degrees
-    double speed = 90.0;                 ///< degrees / second (positive)
+    glm::dvec2 point{0.0};          ///< on the fold line, (x, z)
+    glm::dvec2 towards{1.0, 0.0};   ///< unit (x, z), into the part that folds
+    double radius = 0.05;           ///< metres (0: a sharp crease)
+    double from = 0.0, to = 180.0;  ///< degrees
+    double speed = 90.0;            ///< degrees / second (positive)
 };
 
 struct Deformation {
@@ -96,4 +96,4 @@ void deform(const Deformation& deformation, double t, std::span<glm::vec3> posit
 /// moves the vertices differently at them (the sine's phase, the fold's angle).
 double deformation_state(const Deformation& deformation, double t);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -10,9 +10,8 @@ namespace abcd::detail {
 
 void sort_unique(std::vector<glm::uvec2>& pcs)
 {
-    std::sort(pcs.begin(), pcs.end(), [](const glm::uvec2& l, const glm::uvec2& r) {
-        return l.x != r.x ? l.x < r.x : l.y < r.y;
-    });
+    std::sort(pcs.begin(), pcs.end(),
+              [](const glm::uvec2& l, const glm::uvec2& r) { return l.x != r.x ? l.x < r.x : l.y < r.y; });
     pcs.erase(std::unique(pcs.begin(), pcs.end()), pcs.end());
 }
 
@@ -25,7 +24,7 @@ std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec
     // The plane normal of a triangle that intersects another: it has an area
     // (zero-area triangles never intersect as surfaces), so the cross
     // product is not zero.
-    const auto normal = [](const glm::dvec3 (&t)[3]) { return glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0])); };
+    const auto normal = [](const glm::dvec3(&t)[3]) { return glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0])); };
     std::size_t tested = 0;
     for (const glm::uvec2& pair : pcs) {
         ++tested;
@@ -44,4 +43,4 @@ std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec
     return tested;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -30,4 +30,4 @@ std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec
                          std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
                          std::span<const glm::uvec3> triangles_b, const NarrowOptions& options, Result& result);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -40,4 +40,4 @@ void Options::validate() const
         throw InputError("option abuffer_side=" + std::to_string(abuffer_side) + " is outside 16..4096");
 }
 
-} // namespace abcd
+}  // namespace abcd

@@ -9,8 +9,7 @@ std::vector<ABufferLayout> partition(std::span<const glm::ivec2> sizes, int side
 {
     std::vector<std::size_t> order(sizes.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t l, std::size_t r) { return sizes[l].y > sizes[r].y; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return sizes[l].y > sizes[r].y; });
 
     std::vector<ABufferLayout> layouts;
     ABufferLayout layout;
@@ -42,4 +41,4 @@ std::vector<ABufferLayout> partition(std::span<const glm::ivec2> sizes, int side
     return layouts;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -24,4 +24,4 @@ struct ABufferLayout {
 /// gets an A-buffer of its own size. Cells never overlap.
 std::vector<ABufferLayout> partition(std::span<const glm::ivec2> sizes, int side);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -37,7 +37,7 @@ void set_source_uniforms(GLuint program, const FragmentSource& source, bool per_
     if (!source.lists) glProgramUniform1i(program, uniform(program, "u_samples"), source.samples);
 }
 
-} // namespace
+}  // namespace
 
 PcsReducer::PcsReducer()
 {
@@ -93,8 +93,8 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     if (index_need > index_capacity_) {
         index_capacity_ = std::max(index_need, 2 * index_capacity_);
         indices_ = make_buffer("abcd self-collision indices");
-        glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(index_capacity_ * sizeof(glm::uvec3)),
-                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+        glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(index_capacity_ * sizeof(glm::uvec3)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
     }
     if (!indices.empty())
         glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(indices.size() * sizeof(glm::uvec3)),
@@ -102,8 +102,8 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
     if (pairings.size() > pairing_capacity_) {
         pairing_capacity_ = std::max(pairings.size(), 2 * pairing_capacity_);
         pairings_ = make_buffer("abcd cell pairings");
-        glNamedBufferStorage(pairings_.id(), static_cast<GLsizeiptr>(pairing_capacity_ * sizeof(gpu::Pairing)),
-                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+        glNamedBufferStorage(pairings_.id(), static_cast<GLsizeiptr>(pairing_capacity_ * sizeof(gpu::Pairing)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
     }
     glNamedBufferSubData(pairings_.id(), 0, static_cast<GLsizeiptr>(pairings.size() * sizeof(gpu::Pairing)),
                          pairings.data());
@@ -131,8 +131,8 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
                                                   std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
     Report report;
-    report.per_round = most > static_cast<std::uint64_t>(kSmallRound) ? std::min(most_per_round_, kLargeRound)
-                                                                      : kSmallRound;
+    report.per_round =
+        most > static_cast<std::uint64_t>(kSmallRound) ? std::min(most_per_round_, kLargeRound) : kSmallRound;
     report.rounds = static_cast<int>(std::max<std::uint64_t>(1, (most + report.per_round - 1) / report.per_round));
     const GLuint program =
         programs_
@@ -174,8 +174,8 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
         ++report.regrows;
         feedback_capacity_ = std::min(std::bit_ceil(static_cast<std::size_t>(generated)), most_pcs);
         feedback_ = make_buffer("abcd PCS feedback");
-        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
-                             nullptr, 0);
+        glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)), nullptr,
+                             0);
     }
     glDisable(GL_RASTERIZER_DISCARD);
     glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
@@ -214,8 +214,8 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
             appended_capacity_ = std::min(kInitialCapacity, most_pcs);
             appended_ = make_buffer("abcd PCS output");
             glNamedBufferStorage(appended_.id(),
-                                 static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)),
-                                 nullptr, GL_DYNAMIC_STORAGE_BIT);
+                                 static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)), nullptr,
+                                 GL_DYNAMIC_STORAGE_BIT);
         }
         glClearNamedBufferSubData(appended_.id(), GL_RG32UI, 0, kHeader, GL_RG_INTEGER, GL_UNSIGNED_INT, zeros);
         glProgramUniform1ui(program, uniform(program, "u_pcs_capacity"), static_cast<GLuint>(appended_capacity_));
@@ -244,8 +244,7 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
         ++report.regrows;
         appended_capacity_ = std::min(std::bit_ceil(2 * appended_capacity_ + 4 * std::size_t(header[1])), most_pcs);
         appended_ = make_buffer("abcd PCS output");
-        glNamedBufferStorage(appended_.id(),
-                             static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)),
+        glNamedBufferStorage(appended_.id(), static_cast<GLsizeiptr>(kHeader + appended_capacity_ * sizeof(glm::uvec3)),
                              nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
     const std::uint32_t written = std::min<std::uint32_t>(header[0], static_cast<std::uint32_t>(appended_capacity_));
@@ -258,4 +257,4 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
     return report;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -31,15 +31,15 @@ public:
     PcsReducer();
 
     struct Report {
-        std::uint64_t pcs = 0;   ///< PCSs written (duplicates included)
+        std::uint64_t pcs = 0;  ///< PCSs written (duplicates included)
         /// PCSs lost to the output bound: transform feedback, exactly those
         /// generated past it; compute, the invocations that stopped at it
         /// (each lost one PCS or more). 0: every PCS came back.
         std::uint64_t dropped = 0;
-        int regrows = 0;         ///< times the output buffer was too small and the reduction ran again
-        int rounds = 0;          ///< geometry shader: instances drawn (see pcs_reduce.geom); compute: 1
-        int per_round = 0;       ///< geometry shader: PCSs one invocation may emit
-        bool by_compute = false; ///< run by the compute shader (asked for, or lists too deep for the other)
+        int regrows = 0;          ///< times the output buffer was too small and the reduction ran again
+        int rounds = 0;           ///< geometry shader: instances drawn (see pcs_reduce.geom); compute: 1
+        int per_round = 0;        ///< geometry shader: PCSs one invocation may emit
+        bool by_compute = false;  ///< run by the compute shader (asked for, or lists too deep for the other)
     };
 
     /// Appends to `out` one (cell, triangle of object 0, triangle of object
@@ -64,11 +64,11 @@ public:
 private:
     Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out,
                               std::size_t most_pcs);
-    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_depth_complexity, std::vector<glm::uvec3>& out,
-                             std::size_t most_pcs);
+    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_depth_complexity,
+                             std::vector<glm::uvec3>& out, std::size_t most_pcs);
 
     ProgramCache programs_;
-    int most_per_round_ = 0;          ///< geometry-shader output limit, in PCSs
+    int most_per_round_ = 0;  ///< geometry-shader output limit, in PCSs
     Buffer feedback_, appended_, indices_, pairings_;
     std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
     std::size_t pairing_capacity_ = 0;
@@ -79,4 +79,4 @@ private:
     VertexArray empty_array_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

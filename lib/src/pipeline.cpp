@@ -27,9 +27,9 @@ double ms_since(Clock::time_point start)
 
 // How Options::max_memory_mib is shared out (options.hpp says why).
 struct MemoryBudget {
-    double abuffer;            // bytes for one render's layers or lists
-    std::size_t pcs;           // PCSs one reduction may return
-    double prepared;           // bytes of triangles prepared for the GPU before a batch is rendered
+    double abuffer;   // bytes for one render's layers or lists
+    std::size_t pcs;  // PCSs one reduction may return
+    double prepared;  // bytes of triangles prepared for the GPU before a batch is rendered
 
     explicit MemoryBudget(const Options& options)
     {
@@ -92,7 +92,7 @@ int resolution_for(const Options& options, double longest, std::optional<double>
     return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)), 16, std::min(most, 4096));
 }
 
-} // namespace
+}  // namespace
 
 /// One view of one query's ROI, with its triangles ready for the GPU.
 struct Pipeline::CellJob {
@@ -101,7 +101,7 @@ struct Pipeline::CellJob {
     float eps;
     std::span<const glm::uvec3> self_triangles;  ///< self-collision: the object's triangles
     std::vector<SurfaceVertex> vertices;
-    std::size_t triangles_a, triangles_b;        ///< the bounds of the IDs that come back
+    std::size_t triangles_a, triangles_b;  ///< the bounds of the IDs that come back
 };
 
 /// A run's state between its steps.
@@ -183,9 +183,13 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
         const int side = resolution_for(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
         const View view = make_view(roi, side, basis);
         // The GPU compares depths in pixels.
-        CellJob job{query, view, static_cast<float>(eps / view.pixel),
-                    q.self ? q.triangles_a : std::span<const glm::uvec3>{}, {},
-                    q.triangles_a.size(), q.triangles_b.size()};
+        CellJob job{query,
+                    view,
+                    static_cast<float>(eps / view.pixel),
+                    q.self ? q.triangles_a : std::span<const glm::uvec3>{},
+                    {},
+                    q.triangles_a.size(),
+                    q.triangles_b.size()};
         const std::size_t in_a = append_surface(q.world_a, q.triangles_a, roi, job.view, 0, job.vertices);
         const std::size_t in_b =
             q.self ? in_a : append_surface(q.world_b, q.triangles_b, roi, job.view, kObjectBit, job.vertices);
@@ -279,8 +283,8 @@ void Pipeline::skip(const ABufferLayout& layout, double least, double memory, Wo
 {
     work.shared[work.jobs[layout.cells[0]].query].cells_skipped += 1;
     work.abuffers.cells_skipped += 1;
-    log(LogLevel::Warning, "a " + std::to_string(layout.width) + "x" + std::to_string(layout.height) +
-                               " cell needs " + std::to_string(static_cast<long long>(least / (1024 * 1024))) +
+    log(LogLevel::Warning, "a " + std::to_string(layout.width) + "x" + std::to_string(layout.height) + " cell needs " +
+                               std::to_string(static_cast<long long>(least / (1024 * 1024))) +
                                " MiB before its first fragment, more than max_memory_mib's A-buffer share (" +
                                std::to_string(static_cast<long long>(memory / (1024 * 1024))) +
                                " MiB): not rendered, its pairs are missed");
@@ -327,7 +331,8 @@ std::optional<SurfaceReport> Pipeline::render_surface(const ABufferLayout& layou
     const int fit = static_cast<int>(memory / layer);
     const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
     const int passes = std::max(1, std::min(pass_bound, fit));
-    SurfaceReport surface = abuffer_.render(cells_, width, height, vertices_, options.slope_aware, passes, conservative);
+    SurfaceReport surface =
+        abuffer_.render(cells_, width, height, vertices_, options.slope_aware, passes, conservative);
     if (surface.needed_passes > passes && passes < pass_bound && many) return std::nullopt;
     return surface;
 }
@@ -380,4 +385,4 @@ void Pipeline::distribute(const ABufferLayout& layout, const SurfaceReport& surf
     work.abuffers.add(whole);
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -84,4 +84,4 @@ private:
     std::vector<glm::uvec3> pcs_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

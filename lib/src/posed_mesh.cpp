@@ -41,7 +41,6 @@ PackedTriangles::PackedTriangles(const TriangleArray& triangles) : view_(triangl
 
 PosedMesh::PosedMesh(const MeshArrays& mesh, const Pose& pose, const std::string& name)
     : world(to_world(mesh.positions, pose, name)), triangles(mesh.triangles), box(bounds(world))
-{
-}
+{}
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

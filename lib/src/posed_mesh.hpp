@@ -49,4 +49,4 @@ struct PosedMesh {
     std::uint64_t bytes_copied() const { return world.size() * sizeof(glm::dvec3) + triangles.bytes_copied(); }
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -50,7 +50,10 @@ public:
     std::string where(const std::string& key) const { return where_ + "." + key; }
 
     [[noreturn]] void fail(const std::string& why) const { throw InputError(where_ + ": " + why); }
-    [[noreturn]] void fail(const std::string& key, const std::string& why) const { throw InputError(where(key) + ": " + why); }
+    [[noreturn]] void fail(const std::string& key, const std::string& why) const
+    {
+        throw InputError(where(key) + ": " + why);
+    }
 
     const Json* find(const std::string& key)
     {
@@ -130,8 +133,10 @@ public:
     V unit(const std::string& key, V fallback)
     {
         V v;
-        if constexpr (V::length() == 3) v = vec3(key, fallback);
-        else v = vec2(key, fallback);
+        if constexpr (V::length() == 3)
+            v = vec3(key, fallback);
+        else
+            v = vec2(key, fallback);
         if (glm::length(v) == 0.0) fail(key, "is a direction and must not be zero");
         return glm::normalize(v);
     }
@@ -214,8 +219,10 @@ struct AnimatedObject {
 
     void evaluate(double t)
     {
-        if (tear) tear->torn(t, current);
-        else current.positions = rest->positions;
+        if (tear)
+            tear->torn(t, current);
+        else
+            current.positions = rest->positions;
         for (const auto& d : deformations) detail::deform(d, t, current.positions);
     }
 };
@@ -433,8 +440,7 @@ Copies read_copies(Fields& named, std::size_t objects)
 void bake_size(AnimatedObject& object)
 {
     Mesh baked = *object.rest;
-    for (auto& p : baked.positions)
-        p = glm::vec3((glm::dvec3(p) - object.placement.centre) * object.placement.scale);
+    for (auto& p : baked.positions) p = glm::vec3((glm::dvec3(p) - object.placement.centre) * object.placement.scale);
     object.rest = std::make_shared<const Mesh>(std::move(baked));
     object.placement.scale = 1.0;
     object.placement.centre = glm::dvec3(0.0);
@@ -524,7 +530,7 @@ struct Loader {
     }
 };
 
-} // namespace
+}  // namespace
 
 struct Scene::Impl {
     std::string name, description;
@@ -594,8 +600,7 @@ Scene Scene::load(const std::filesystem::path& file)
         impl->frames = top.integer("frames", impl->frames, 1);
         impl->dt = top.number("dt", impl->dt, Sign::Positive);
         const Json& objects = top.need("objects");
-        if (!objects.is_array() || objects.empty())
-            top.fail("objects", "must be a non-empty array of objects");
+        if (!objects.is_array() || objects.empty()) top.fail("objects", "must be a non-empty array of objects");
         Loader loader{file.parent_path(), {}};
         for (std::size_t i = 0; i < objects.size(); ++i) loader.read(objects[i], i, impl->objects);
         top.done();
@@ -656,4 +661,4 @@ void Scene::apply(int f, World& world)
     }
 }
 
-} // namespace abcd
+}  // namespace abcd

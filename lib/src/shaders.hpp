@@ -13,4 +13,4 @@ struct ShaderSource {
 
 const std::vector<ShaderSource>& shader_sources();
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

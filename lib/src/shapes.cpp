@@ -83,7 +83,7 @@ Mesh lathe(double top_y, const std::vector<Ring>& rings, double bottom_y, int se
     return m;
 }
 
-} // namespace
+}  // namespace
 
 Mesh ground_grid(const GroundOptions& o)
 {
@@ -152,4 +152,4 @@ Mesh spike(const SpikeOptions& o)
     return lathe(o.height, rings, 0.0, o.segments);
 }
 
-} // namespace abcd
+}  // namespace abcd

@@ -41,4 +41,4 @@ Stats& Stats::add(const Stats& o)
     return *this;
 }
 
-} // namespace abcd
+}  // namespace abcd

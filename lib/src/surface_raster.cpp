@@ -17,8 +17,8 @@ SurfaceRaster::SurfaceRaster()
     check_errors("surface raster set-up");
 }
 
-void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
-                            std::span<const SurfaceVertex> vertices, bool conservative, bool single_sample)
+void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
+                            bool conservative, bool single_sample)
 {
     assert(vertices.size() % 3 == 0);
     assert(!cells.empty());
@@ -40,8 +40,8 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
         glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(SurfaceVertex)),
                              nullptr, GL_DYNAMIC_STORAGE_BIT);
         triangles_buffer_ = make_buffer("abcd triangle setup");
-        glNamedBufferStorage(triangles_buffer_.id(),
-                             static_cast<GLsizeiptr>(triangle_capacity_ * gpu::kTriangleBytes), nullptr, 0);
+        glNamedBufferStorage(triangles_buffer_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * gpu::kTriangleBytes),
+                             nullptr, 0);
     }
     if (cells.size() > cell_capacity_) {
         cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
@@ -58,16 +58,18 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
     for (const Cell& c : cells) {
         assert(c.x >= 0 && c.y >= 0 && c.x + c.view.width <= width && c.y + c.view.height <= height);
         most_cell_pixels_ = std::max(most_cell_pixels_, std::size_t(c.view.width) * std::size_t(c.view.height));
-        gpu_cells.push_back({c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth / c.view.pixel), 0.0f});
+        gpu_cells.push_back(
+            {c.x, c.y, c.view.width, c.view.height, static_cast<float>(c.view.depth / c.view.pixel), 0.0f});
     }
     glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
                          gpu_cells.data());
     if (!vertices.empty())
         glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
 
-    const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"},
-                                       "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0) +
-                                           "\n#define SINGLE_SAMPLE " + std::to_string(single_sample ? 1 : 0))
+    const GLuint setup = programs_
+                             .get("abcd triangle setup", {"surface_setup.comp"},
+                                  "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0) +
+                                      "\n#define SINGLE_SAMPLE " + std::to_string(single_sample ? 1 : 0))
                              .id();
     // The guard band: where the viewport ends, in A-buffer pixels.
     const float band_lo = static_cast<float>(1 - guard_);
@@ -86,9 +88,9 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height,
 GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
 {
     const std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) +
-                                "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) +
-                                "\n#define TARGET " + std::to_string(static_cast<int>(target)) +
-                                "\n#define CULLED " + std::to_string(target == SurfaceTarget::Route ? 1 : 0);
+                                "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) + "\n#define TARGET " +
+                                std::to_string(static_cast<int>(target)) + "\n#define CULLED " +
+                                std::to_string(target == SurfaceTarget::Route ? 1 : 0);
     const GLuint program = programs_.get("abcd surface", {"surface.vert", "surface.frag"}, defines).id();
     // GL's clipper splits triangles that cross the view volume into fans whose
     // inner edges split pixels; a viewport far larger than the A-buffer keeps
@@ -117,8 +119,10 @@ void SurfaceRaster::end_passes() const { glDisable(GL_SCISSOR_TEST); }
 
 std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
 {
-    const GLuint program = programs_.get("abcd cell totals", {"cell_totals.comp"},
-                                         std::string("#define ABUFFER_LISTS ") + (lists ? "1" : "0")).id();
+    const GLuint program =
+        programs_
+            .get("abcd cell totals", {"cell_totals.comp"}, std::string("#define ABUFFER_LISTS ") + (lists ? "1" : "0"))
+            .id();
     if (lists) {
         glProgramUniform1i(program, uniform(program, "u_width"), width_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts);
@@ -126,9 +130,8 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
         glBindTextureUnit(1, counts);
     }
     const GLuint zero = 0;
-    glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0,
-                              static_cast<GLsizeiptr>(cells_in_use_ * sizeof(gpu::Totals)), GL_RED_INTEGER,
-                              GL_UNSIGNED_INT, &zero);
+    glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(cells_in_use_ * sizeof(gpu::Totals)),
+                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
@@ -142,4 +145,4 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
     return totals;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

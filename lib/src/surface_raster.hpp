@@ -35,27 +35,27 @@ struct Fragment {
 /// What one render of either A-buffer received.
 struct SurfaceReport {
     struct CellReport {
-        std::uint32_t max_depth_complexity = 0;      ///< deepest pixel's fragment count
+        std::uint32_t max_depth_complexity = 0;  ///< deepest pixel's fragment count
         std::uint64_t fragments = 0;
-        std::uint64_t fragments_captured = 0;       ///< of those, held in the A-buffer
+        std::uint64_t fragments_captured = 0;  ///< of those, held in the A-buffer
         std::uint64_t overflowed_pixels = 0;
     };
-    int passes = 0;                       ///< geometry passes drawn (fragment lists: 2)
-    int needed_passes = 0;                ///< what capturing every fragment needed (> passes: overflow)
-    std::uint32_t max_depth_complexity = 0;          ///< deepest pixel's fragment count
-    std::uint64_t fragments = 0;          ///< all fragments in the A-buffer
-    std::uint64_t fragments_captured = 0;           ///< fragments held
-    std::uint64_t overflowed_pixels = 0;  ///< pixels that lost fragments
-    std::vector<CellReport> cells;        ///< per cell, in the order given
+    int passes = 0;                          ///< geometry passes drawn (fragment lists: 2)
+    int needed_passes = 0;                   ///< what capturing every fragment needed (> passes: overflow)
+    std::uint32_t max_depth_complexity = 0;  ///< deepest pixel's fragment count
+    std::uint64_t fragments = 0;             ///< all fragments in the A-buffer
+    std::uint64_t fragments_captured = 0;    ///< fragments held
+    std::uint64_t overflowed_pixels = 0;     ///< pixels that lost fragments
+    std::vector<CellReport> cells;           ///< per cell, in the order given
 };
 
 /// What a PCS reduction needs to read an A-buffer's fragments
 /// (abuffer_read.glsl), once the A-buffer has bound its storage.
 struct FragmentSource {
-    bool lists = false;           ///< fragment lists, else stencil-routed layers
+    bool lists = false;  ///< fragment lists, else stencil-routed layers
     int width = 0, height = 0;
-    int samples = 1;              ///< stencil routing's K
-    std::uint32_t capacity = 0;   ///< stencil: fragments a pixel holds; lists: fragments the buffer holds
+    int samples = 1;             ///< stencil routing's K
+    std::uint32_t capacity = 0;  ///< stencil: fragments a pixel holds; lists: fragments the buffer holds
 };
 
 /// Where a pass sends the fragments it keeps (surface.frag's TARGET).
@@ -107,4 +107,4 @@ private:
     VertexArray empty_array_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -19,11 +19,10 @@ std::uint64_t key(std::uint32_t a, std::uint32_t b)
 
 glm::dvec2 xz(const glm::vec3& p) { return {p.x, p.z}; }
 
-} // namespace
+}  // namespace
 
 Tear::Tear(MeshView rest, const TearLine& line)
-    : line_(line),
-      rest_positions_(rest.positions.begin(), rest.positions.end()),
+    : line_(line), rest_positions_(rest.positions.begin(), rest.positions.end()),
       rest_triangles_(rest.triangles.begin(), rest.triangles.end())
 {
     length_ = glm::length(line.to - line.from);
@@ -166,8 +165,8 @@ void Tear::torn(double t, Mesh& out)
             // behind it, and fades out one band before the start; each side
             // moves half of it, less further from the line. The pull falls
             // by opening / (2 band) < 1 per metre across: no triangle flips.
-            const double gap = line_.opening * std::clamp((f - s) / line_.band, 0.0, 1.0) *
-                               std::clamp(1.0 + s / line_.band, 0.0, 1.0);
+            const double gap =
+                line_.opening * std::clamp((f - s) / line_.band, 0.0, 1.0) * std::clamp(1.0 + s / line_.band, 0.0, 1.0);
             q += across * (copies_[i].side * 0.5 * gap * std::max(0.0, 1.0 - d / line_.band));
         }
         out.positions[i] = glm::vec3(q);
@@ -175,4 +174,4 @@ void Tear::torn(double t, Mesh& out)
     out.triangles = triangles_;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

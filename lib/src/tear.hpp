@@ -15,12 +15,12 @@
 namespace abcd::detail {
 
 struct TearLine {
-    glm::dvec2 from{0.0};          ///< where the tear starts, (x, z) in the object frame
-    glm::dvec2 to{1.0, 0.0};       ///< where it ends
-    double speed = 1.0;            ///< metres / second of the front along the line (positive)
-    double start = 0.0;            ///< seconds: the front leaves `from` then
-    double opening = 0.04;         ///< metres: the gap between the sides, reached one band behind the front
-    double band = 0.15;            ///< metres: how far from the line the sides are pulled (more than opening)
+    glm::dvec2 from{0.0};     ///< where the tear starts, (x, z) in the object frame
+    glm::dvec2 to{1.0, 0.0};  ///< where it ends
+    double speed = 1.0;       ///< metres / second of the front along the line (positive)
+    double start = 0.0;       ///< seconds: the front leaves `from` then
+    double opening = 0.04;    ///< metres: the gap between the sides, reached one band behind the front
+    double band = 0.15;       ///< metres: how far from the line the sides are pulled (more than opening)
 };
 
 class Tear {
@@ -72,4 +72,4 @@ private:
     std::vector<glm::uvec3> triangles_;
 };
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -40,7 +40,8 @@ using glm::dvec3;
 
 // --- small helpers ---------------------------------------------------------
 
-inline bool lex_less(const dvec3& a, const dvec3& b) {
+inline bool lex_less(const dvec3& a, const dvec3& b)
+{
     if (a.x != b.x) return a.x < b.x;
     if (a.y != b.y) return a.y < b.y;
     return a.z < b.z;
@@ -48,17 +49,22 @@ inline bool lex_less(const dvec3& a, const dvec3& b) {
 
 /// Drops coordinate `axis`, keeping the other two in cyclic order (so the 2D
 /// orientation has the sign of the normal's `axis` component).
-inline dvec2 drop(const dvec3& p, int axis) {
+inline dvec2 drop(const dvec3& p, int axis)
+{
     switch (axis) {
-    case 0: return {p.y, p.z};
-    case 1: return {p.z, p.x};
-    default: return {p.x, p.y};
+    case 0:
+        return {p.y, p.z};
+    case 1:
+        return {p.z, p.x};
+    default:
+        return {p.x, p.y};
     }
 }
 
 /// The point of segment x-y at parameter t in [0, 1], interpolated from the
 /// nearer end (better precision next to that end).
-inline dvec3 lerp(const dvec3& x, const dvec3& y, double t) {
+inline dvec3 lerp(const dvec3& x, const dvec3& y, double t)
+{
     t = std::clamp(t, 0.0, 1.0);
     return t <= 0.5 ? x + t * (y - x) : y + (1.0 - t) * (x - y);
 }
@@ -67,7 +73,8 @@ inline dvec3 lerp(const dvec3& x, const dvec3& y, double t) {
 /// against it (opposite, or one zero). Exact when an end is on the plane; else
 /// the crossing parameter is accurate to 2^-40 (exact arithmetic where the
 /// double one is ill-conditioned: nearly parallel planes).
-inline dvec3 plane_crossing(const PlaneOrient& plane, const dvec3& x, const dvec3& y, int sx, int sy) {
+inline dvec3 plane_crossing(const PlaneOrient& plane, const dvec3& x, const dvec3& y, int sx, int sy)
+{
     if (sx == 0) return x;
     if (sy == 0) return y;
     return lerp(x, y, plane.crossing(x, y));
@@ -76,7 +83,8 @@ inline dvec3 plane_crossing(const PlaneOrient& plane, const dvec3& x, const dvec
 /// A coordinate axis along which the projection of a, b, c is a proper
 /// triangle (exact test), trying the largest component of the double normal
 /// first; -1 if a, b, c are collinear (then no axis works).
-int plane_axis(const dvec3& a, const dvec3& b, const dvec3& c) {
+int plane_axis(const dvec3& a, const dvec3& b, const dvec3& c)
+{
     const dvec3 n = glm::abs(glm::cross(b - a, c - a));
     int order[3] = {0, 1, 2};
     if (n.y > n.x) std::swap(order[0], order[1]);
@@ -95,7 +103,8 @@ struct Shape {
     dvec3 v[3];
 };
 
-Shape reduce(const dvec3 t[3]) {
+Shape reduce(const dvec3 t[3])
+{
     Shape s;
     s.axis = plane_axis(t[0], t[1], t[2]);
     if (s.axis >= 0) {
@@ -117,7 +126,8 @@ Shape reduce(const dvec3 t[3]) {
     return s;
 }
 
-inline void set_point(Segment* seg, const dvec3& x) {
+inline void set_point(Segment* seg, const dvec3& x)
+{
     if (seg) *seg = {x, x};
 }
 
@@ -126,12 +136,13 @@ inline void set_point(Segment* seg, const dvec3& x) {
 /// A shape projected on the plane that drops `axis`; w holds the 3D corners.
 struct Flat {
     int n = 0;
-    int o = 0; // orientation of v[0], v[1], v[2] when n == 3 (never 0 then)
+    int o = 0;  // orientation of v[0], v[1], v[2] when n == 3 (never 0 then)
     dvec2 v[3];
     const dvec3* w = nullptr;
 };
 
-Flat flatten(const Shape& s, int axis) {
+Flat flatten(const Shape& s, int axis)
+{
     Flat f;
     f.n = s.n;
     f.w = s.v;
@@ -144,13 +155,15 @@ Flat flatten(const Shape& s, int axis) {
 inline int edge_count(const Flat& f) { return f.n == 3 ? 3 : f.n - 1; }
 
 /// x in the bounding box of a, b (for x on the line through a, b: x on the segment).
-inline bool in_box(const dvec2& a, const dvec2& b, const dvec2& x) {
+inline bool in_box(const dvec2& a, const dvec2& b, const dvec2& x)
+{
     return std::min(a.x, b.x) <= x.x && x.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= x.y &&
            x.y <= std::max(a.y, b.y);
 }
 
 /// Whether x lies in the closed shape f.
-bool point_in_flat(const Flat& f, const dvec2& x) {
+bool point_in_flat(const Flat& f, const dvec2& x)
+{
     if (f.n == 1) return x == f.v[0];
     if (f.n == 2) return orient2d(f.v[0], f.v[1], x) == 0 && in_box(f.v[0], f.v[1], x);
     for (int i = 0; i < 3; ++i)
@@ -159,11 +172,11 @@ bool point_in_flat(const Flat& f, const dvec2& x) {
 }
 
 /// Whether all corners of x lie strictly outside one edge line of triangle t.
-bool separated_by_edge(const Flat& t, const Flat& x) {
+bool separated_by_edge(const Flat& t, const Flat& x)
+{
     for (int i = 0; i < 3; ++i) {
         bool all_out = true;
-        for (int j = 0; j < x.n && all_out; ++j)
-            all_out = orient2d(t.v[i], t.v[(i + 1) % 3], x.v[j]) == -t.o;
+        for (int j = 0; j < x.n && all_out; ++j) all_out = orient2d(t.v[i], t.v[(i + 1) % 3], x.v[j]) == -t.o;
         if (all_out) return true;
     }
     return false;
@@ -174,7 +187,8 @@ bool separated_by_edge(const Flat& t, const Flat& x) {
 /// strictly outside (the Minkowski difference's edges are parallel to those
 /// edges); a segment counts as a two-sided edge. Points are handled on their
 /// own.
-bool flat_intersect(const Flat& a, const Flat& b) {
+bool flat_intersect(const Flat& a, const Flat& b)
+{
     if (a.n < b.n) return flat_intersect(b, a);
     if (b.n == 1) return point_in_flat(a, b.v[0]);
     if (a.n == 3) {
@@ -200,7 +214,8 @@ bool flat_intersect(const Flat& a, const Flat& b) {
 }
 
 /// The longest chord between points of `pts` (the overlap polygon's vertices).
-void diameter(const dvec3* pts, int n, Segment* seg) {
+void diameter(const dvec3* pts, int n, Segment* seg)
+{
     assert(n > 0);
     if (n == 0) return;
     *seg = {pts[0], pts[0]};
@@ -220,7 +235,8 @@ void diameter(const dvec3* pts, int n, Segment* seg) {
 /// overlap. Those vertices are the corners of each shape inside the other and
 /// the proper crossings of their edges (exact decisions; crossings computed in
 /// doubles on the edge of `a`).
-void flat_chord(const Flat& a, const Flat& b, Segment* seg) {
+void flat_chord(const Flat& a, const Flat& b, Segment* seg)
+{
     dvec3 pts[16];
     int n = 0;
     for (int i = 0; i < a.n; ++i)
@@ -241,7 +257,8 @@ void flat_chord(const Flat& a, const Flat& b, Segment* seg) {
     diameter(pts, n, seg);
 }
 
-bool coplanar_intersect(const Shape& a, const Shape& b, int axis, Segment* seg) {
+bool coplanar_intersect(const Shape& a, const Shape& b, int axis, Segment* seg)
+{
     const Flat fa = flatten(a, axis), fb = flatten(b, axis);
     if (!flat_intersect(fa, fb)) return false;
     if (seg) flat_chord(fa, fb, seg);
@@ -252,7 +269,8 @@ bool coplanar_intersect(const Shape& a, const Shape& b, int axis, Segment* seg) 
 
 /// Collinear segments a and b (lexicographically ordered ends): overlap of the
 /// intervals in lexicographic order, which is the order along the line.
-bool collinear_intersect(const Shape& a, const Shape& b, Segment* seg) {
+bool collinear_intersect(const Shape& a, const Shape& b, Segment* seg)
+{
     const dvec3& lo = lex_less(a.v[0], b.v[0]) ? b.v[0] : a.v[0];
     const dvec3& hi = lex_less(a.v[1], b.v[1]) ? a.v[1] : b.v[1];
     if (lex_less(hi, lo)) return false;
@@ -261,16 +279,18 @@ bool collinear_intersect(const Shape& a, const Shape& b, Segment* seg) {
 }
 
 /// Whether the point x lies on the segment s (ends lexicographically ordered).
-bool point_on_segment(const Shape& s, const dvec3& x) {
+bool point_on_segment(const Shape& s, const dvec3& x)
+{
     for (int k = 0; k < 3; ++k)
         if (orient2d(drop(s.v[0], k), drop(s.v[1], k), drop(x, k)) != 0) return false;
     return !lex_less(x, s.v[0]) && !lex_less(s.v[1], x);
 }
 
-bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
+bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg)
+{
     if (a.n < b.n) return shapes_intersect(b, a, seg);
     if (a.n == 3) {
-        if (b.n == 3) // only reached for coplanar proper triangles
+        if (b.n == 3)  // only reached for coplanar proper triangles
             return coplanar_intersect(a, b, a.axis, seg);
         const PlaneOrient plane(a.v[0], a.v[1], a.v[2]);
         const int o0 = plane(b.v[0]);
@@ -281,9 +301,9 @@ bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
         const int o1 = plane(b.v[1]);
         if (o0 == o1) {
             if (o0 != 0) return false;
-            return coplanar_intersect(a, b, a.axis, seg); // segment in the plane
+            return coplanar_intersect(a, b, a.axis, seg);  // segment in the plane
         }
-        if (o0 == 0 || o1 == 0) { // one end on the plane: that point against the triangle
+        if (o0 == 0 || o1 == 0) {  // one end on the plane: that point against the triangle
             Shape pt;
             pt.n = 1;
             pt.v[0] = o0 == 0 ? b.v[0] : b.v[1];
@@ -295,8 +315,7 @@ bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
         const int e1 = orient3d(b.v[0], b.v[1], a.v[1], a.v[2]);
         const int e2 = orient3d(b.v[0], b.v[1], a.v[2], a.v[0]);
         if ((e0 > 0 || e1 > 0 || e2 > 0) && (e0 < 0 || e1 < 0 || e2 < 0)) return false;
-        if (seg)
-            set_point(seg, plane_crossing(plane, b.v[0], b.v[1], o0, o1));
+        if (seg) set_point(seg, plane_crossing(plane, b.v[0], b.v[1], o0, o1));
         return true;
     }
     if (a.n == 2) {
@@ -305,7 +324,7 @@ bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
             set_point(seg, b.v[0]);
             return true;
         }
-        if (orient3d(a.v[0], a.v[1], b.v[0], b.v[1]) != 0) return false; // skew lines
+        if (orient3d(a.v[0], a.v[1], b.v[0], b.v[1]) != 0) return false;  // skew lines
         for (int i = 0; i < 2; ++i) {
             const int axis = plane_axis(a.v[0], a.v[1], b.v[i]);
             if (axis >= 0) return coplanar_intersect(a, b, axis, seg);
@@ -317,7 +336,8 @@ bool shapes_intersect(const Shape& a, const Shape& b, Segment* seg) {
     return true;
 }
 
-bool degenerate_or_coplanar(const dvec3 p[3], const dvec3 q[3], Segment* seg) {
+bool degenerate_or_coplanar(const dvec3 p[3], const dvec3 q[3], Segment* seg)
+{
     // All signs of one triangle against the other's plane are zero: either
     // that plane's triangle is degenerate (then all its orient3d vanish) or the
     // two are coplanar. reduce() tells which.
@@ -333,14 +353,15 @@ bool degenerate_or_coplanar(const dvec3 p[3], const dvec3 q[3], Segment* seg) {
 /// it and the other two strictly on one side. `flip` tells whether the other
 /// plane must be reoriented to put corner k on the positive side (the others
 /// then on the non-positive side).
-inline int lone_corner(const int s[3], bool& flip) {
+inline int lone_corner(const int s[3], bool& flip)
+{
     for (int k = 0; k < 3; ++k) {
         if (s[k] != 0 && s[(k + 1) % 3] != s[k] && s[(k + 2) % 3] != s[k]) {
             flip = s[k] < 0;
             return k;
         }
     }
-    for (int k = 0; k < 3; ++k) { // pattern (0, +, +) or (0, -, -)
+    for (int k = 0; k < 3; ++k) {  // pattern (0, +, +) or (0, -, -)
         if (s[k] == 0) {
             flip = s[(k + 1) % 3] > 0;
             return k;
@@ -355,7 +376,8 @@ inline int lone_corner(const int s[3], bool& flip) {
 /// plane, not coplanar. sp: signs of p's corners against q's plane, sq the
 /// converse.
 bool crossing_planes(const dvec3 p[3], const dvec3 q[3], const int sp[3], const int sq[3], const PlaneOrient& pp,
-                     const PlaneOrient& pq, Segment* seg) {
+                     const PlaneOrient& pq, Segment* seg)
+{
     // Relabel (as Guigue-Devillers): p = (a, b, c) with a alone on the positive
     // side of q's plane and b, c on the non-positive side (cyclic rotation of p;
     // q's plane is reoriented by swapping two corners of q if needed), then
@@ -395,9 +417,9 @@ bool crossing_planes(const dvec3 p[3], const dvec3 q[3], const int sp[3], const 
     const bool upper_is_i = orient3d(a, b, a2, c2) >= 0;
     const dvec3 lower = lower_is_j ? plane_crossing(pq, a, c, sa, sc) : plane_crossing(pp, a2, b2, sa2, sb2);
     dvec3 upper;
-    if (lower_is_j && !upper_is_i && oj == 0) // t(j) == t(j2)
+    if (lower_is_j && !upper_is_i && oj == 0)  // t(j) == t(j2)
         upper = lower;
-    else if (!lower_is_j && upper_is_i && oi == 0) // t(i2) == t(i)
+    else if (!lower_is_j && upper_is_i && oi == 0)  // t(i2) == t(i)
         upper = lower;
     else
         upper = upper_is_i ? plane_crossing(pq, a, b, sa, sb) : plane_crossing(pp, a2, c2, sa2, sc2);
@@ -405,9 +427,10 @@ bool crossing_planes(const dvec3 p[3], const dvec3 q[3], const int sp[3], const 
     return true;
 }
 
-} // namespace
+}  // namespace
 
-bool triangles_intersect(const dvec3 p[3], const dvec3 q[3], Segment* segment) {
+bool triangles_intersect(const dvec3 p[3], const dvec3 q[3], Segment* segment)
+{
     const PlaneOrient pp(p[0], p[1], p[2]);
     const int sq[3] = {pp(q[0]), pp(q[1]), pp(q[2])};
     if (sq[0] == sq[1] && sq[1] == sq[2]) {
@@ -423,4 +446,4 @@ bool triangles_intersect(const dvec3 p[3], const dvec3 q[3], Segment* segment) {
     return crossing_planes(p, q, sp, sq, pp, pq, segment);
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -23,4 +23,4 @@ using abcd::Segment;
 /// No heap allocation.
 bool triangles_intersect(const glm::dvec3 p[3], const glm::dvec3 q[3], Segment* segment = nullptr);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -4,4 +4,4 @@ namespace abcd {
 
 const char* version() { return ABCD_VERSION_STRING; }
 
-} // namespace abcd
+}  // namespace abcd

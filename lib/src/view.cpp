@@ -73,7 +73,7 @@ void frame_bounds(const Aabb& box, const Basis& basis, glm::dvec3& lo, glm::dvec
     }
 }
 
-} // namespace
+}  // namespace
 
 glm::dvec3 extent_in(const Aabb& box, const Basis& basis)
 {
@@ -121,9 +121,9 @@ View make_view(const Aabb& roi, int resolution, Axis axis)
     return make_view(roi, resolution, view_bases(roi, axis, 1).front());
 }
 
-std::size_t append_surface(std::span<const glm::dvec3> positions,
-                           std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
-                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out, std::uint32_t cell)
+std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<const glm::uvec3> triangles,
+                           const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out,
+                           std::uint32_t cell)
 {
     std::size_t appended = 0;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -132,8 +132,8 @@ std::size_t append_surface(std::span<const glm::dvec3> positions,
         const glm::dvec3& c = positions[triangles[t][2]];
         const glm::dvec3 lo = glm::min(a, glm::min(b, c));
         const glm::dvec3 hi = glm::max(a, glm::max(b, c));
-        if (lo.x > roi.hi.x || lo.y > roi.hi.y || lo.z > roi.hi.z || hi.x < roi.lo.x ||
-            hi.y < roi.lo.y || hi.z < roi.lo.z)
+        if (lo.x > roi.hi.x || lo.y > roi.hi.y || lo.z > roi.hi.z || hi.x < roi.lo.x || hi.y < roi.lo.y ||
+            hi.z < roi.lo.z)
             continue;
         const std::uint32_t id = object_bit | static_cast<std::uint32_t>(t);
         for (const glm::dvec3* p : {&a, &b, &c}) {
@@ -149,4 +149,4 @@ std::size_t append_surface(std::span<const glm::dvec3> positions,
     return appended;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -50,9 +50,9 @@ const std::array<Basis, 3>& skew_triple();
 struct View {
     Basis basis;
     glm::dvec3 origin{0.0};
-    double pixel = 1.0;   ///< world units per pixel (square pixels)
+    double pixel = 1.0;  ///< world units per pixel (square pixels)
     int width = 1, height = 1;
-    double depth = 0.0;   ///< the view volume's extent along w, world units
+    double depth = 0.0;  ///< the view volume's extent along w, world units
 
     /// Stats::axis: 0, 1 or 2 looking along that coordinate axis, else 3.
     int axis() const;
@@ -101,8 +101,8 @@ static_assert(sizeof(SurfaceVertex) == 20, "std430 Vertex of surface_setup.comp"
 /// Appends the triangles of `triangles` (over world-space `positions`) whose
 /// bounding box touches `roi`, three vertices each, tagged `object_bit | i`,
 /// for `cell`. Only these reach the GPU. Returns how many were appended.
-std::size_t append_surface(std::span<const glm::dvec3> positions,
-                           std::span<const glm::uvec3> triangles, const Aabb& roi, const View& view,
-                           std::uint32_t object_bit, std::vector<SurfaceVertex>& out, std::uint32_t cell = 0);
+std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<const glm::uvec3> triangles,
+                           const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out,
+                           std::uint32_t cell = 0);
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

@@ -27,8 +27,8 @@ double ms_since(Clock::time_point start)
 }
 
 struct Object {
-    Mesh mesh;          // owned (add, set_positions, set_triangles)
-    MeshArrays view;    // what is read: `mesh`'s arrays, or the caller's (add_view)
+    Mesh mesh;        // owned (add, set_positions, set_triangles)
+    MeshArrays view;  // what is read: `mesh`'s arrays, or the caller's (add_view)
     bool borrowed = false;
     Pose pose{1.0};
     bool self_collision = false;
@@ -43,7 +43,7 @@ struct Object {
     }
 };
 
-} // namespace
+}  // namespace
 
 struct World::Impl {
     detail::ContextBinding context;
@@ -144,7 +144,7 @@ std::vector<glm::uvec3> triangles_of(const Object& object)
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = object.view.triangles[i];
     return out;
 }
-} // namespace
+}  // namespace
 
 void World::set_positions(ObjectId id, std::span<const glm::vec3> positions)
 {
@@ -182,10 +182,9 @@ MeshArrays World::mesh(ObjectId id) const { return impl_->find(id).view; }
 const ObjectResult* Frame::find(ObjectId a, ObjectId b) const
 {
     if (a > b) std::swap(a, b);
-    const auto it = std::lower_bound(collisions.begin(), collisions.end(), std::pair(a, b),
-                                     [](const ObjectResult& r, const std::pair<ObjectId, ObjectId>& key) {
-                                         return std::pair(r.a, r.b) < key;
-                                     });
+    const auto it = std::lower_bound(
+        collisions.begin(), collisions.end(), std::pair(a, b),
+        [](const ObjectResult& r, const std::pair<ObjectId, ObjectId>& key) { return std::pair(r.a, r.b) < key; });
     return it != collisions.end() && it->a == a && it->b == b ? &*it : nullptr;
 }
 
@@ -266,4 +265,4 @@ Frame World::collide(const Options& options)
     return frame;
 }
 
-} // namespace abcd
+}  // namespace abcd

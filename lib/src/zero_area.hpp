@@ -13,8 +13,8 @@ namespace abcd::detail {
 inline double diff_of_products(double a, double b, double c, double d)
 {
     const double w = c * d;
-    const double e = std::fma(-c, d, w); // w - c*d, exact
-    const double f = std::fma(a, b, -w); // a*b - w, rounded once
+    const double e = std::fma(-c, d, w);  // w - c*d, exact
+    const double f = std::fma(a, b, -w);  // a*b - w, rounded once
     return f + e;
 }
 
@@ -42,4 +42,4 @@ inline bool zero_area(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3
            diff_of_products(u.x, v.y, u.y, v.x) == 0.0;
 }
 
-} // namespace abcd::detail
+}  // namespace abcd::detail

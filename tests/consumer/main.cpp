@@ -26,8 +26,8 @@ int main()
         const abcd::Pose far = glm::translate(glm::dmat4(1.0), glm::dvec3(5.0, 0.0, 0.0));
         const abcd::Result touching = detector.collide(sphere, abcd::Pose(1.0), sphere, near);
         const abcd::Result apart = detector.collide(sphere, abcd::Pose(1.0), sphere, far);
-        std::printf("consumer: abcd %s on %s: %zu pairs near, %zu apart\n", abcd::version(),
-                    context.renderer().c_str(), touching.pairs.size(), apart.pairs.size());
+        std::printf("consumer: abcd %s on %s: %zu pairs near, %zu apart\n", abcd::version(), context.renderer().c_str(),
+                    touching.pairs.size(), apart.pairs.size());
         if (touching.pairs.empty() || !apart.pairs.empty()) return 1;
         // The library's exception types cross its boundary (their typeinfo is exported).
         abcd::Options bad;

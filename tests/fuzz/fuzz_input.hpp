@@ -37,4 +37,4 @@ inline std::filesystem::path write_input(const std::string& filename, const std:
     return path;
 }
 
-} // namespace abcd::fuzz
+}  // namespace abcd::fuzz

@@ -26,7 +26,7 @@ const char* extension(std::uint8_t selector)
     return kFormats[selector % kFormats.size()].second;
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -35,8 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         abcd::LoadReport report;
         const abcd::Mesh mesh = abcd::load_mesh(path, &report);
-        abcd::validate(mesh, "fuzz input"); // load_mesh promises a mesh that passes
-    } catch (const abcd::Error&) {
-    }
+        abcd::validate(mesh, "fuzz input");  // load_mesh promises a mesh that passes
+    } catch (const abcd::Error&) {}
     return 0;
 }

@@ -28,7 +28,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         abcd::Scene scene = abcd::Scene::load(path);
         scene.frame(0);
         scene.frame(1);
-    } catch (const abcd::Error&) {
-    }
+    } catch (const abcd::Error&) {}
     return 0;
 }

@@ -13,9 +13,9 @@ class ContextBinding;
 
 /// How a headless context is found.
 enum class Platform {
-    Auto,        ///< ABCD_PLATFORM if set, else a hardware EGL device if there is one, else surfaceless
-    Device,      ///< EGL_EXT_platform_device: a GPU without a display (NVIDIA, Mesa drivers)
-    Surfaceless, ///< EGL_MESA_platform_surfaceless: Mesa's llvmpipe (CI, machines without a GPU)
+    Auto,         ///< ABCD_PLATFORM if set, else a hardware EGL device if there is one, else surfaceless
+    Device,       ///< EGL_EXT_platform_device: a GPU without a display (NVIDIA, Mesa drivers)
+    Surfaceless,  ///< EGL_MESA_platform_surfaceless: Mesa's llvmpipe (CI, machines without a GPU)
 };
 
 struct ContextOptions {
@@ -75,4 +75,4 @@ private:
     std::unique_ptr<State> state_;
 };
 
-} // namespace abcd
+}  // namespace abcd

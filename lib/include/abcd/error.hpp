@@ -23,4 +23,4 @@ public:
     using Error::Error;
 };
 
-} // namespace abcd
+}  // namespace abcd

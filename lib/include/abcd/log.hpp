@@ -20,4 +20,4 @@ ABCD_API void set_log_handler(LogHandler handler);
 /// Sends a message to the current handler.
 ABCD_API void log(LogLevel level, std::string_view message);
 
-} // namespace abcd
+}  // namespace abcd

@@ -47,13 +47,17 @@ struct PositionArray {
 
     PositionArray() = default;
     PositionArray(const float* xyz, std::size_t n, std::size_t bytes = 0)
-        : data(xyz), count(n), stride(bytes), type(CoordinateType::Float32) {}
+        : data(xyz), count(n), stride(bytes), type(CoordinateType::Float32)
+    {}
     PositionArray(const double* xyz, std::size_t n, std::size_t bytes = 0)
-        : data(xyz), count(n), stride(bytes), type(CoordinateType::Float64) {}
+        : data(xyz), count(n), stride(bytes), type(CoordinateType::Float64)
+    {}
     PositionArray(std::span<const glm::vec3> packed)
-        : data(packed.data()), count(packed.size()), stride(sizeof(glm::vec3)), type(CoordinateType::Float32) {}
+        : data(packed.data()), count(packed.size()), stride(sizeof(glm::vec3)), type(CoordinateType::Float32)
+    {}
     PositionArray(std::span<const glm::dvec3> packed)
-        : data(packed.data()), count(packed.size()), stride(sizeof(glm::dvec3)), type(CoordinateType::Float64) {}
+        : data(packed.data()), count(packed.size()), stride(sizeof(glm::dvec3)), type(CoordinateType::Float64)
+    {}
 
     std::size_t size() const { return count; }
     /// Bytes from one vertex to the next (stride, or the packed size).
@@ -73,11 +77,14 @@ struct TriangleArray {
 
     TriangleArray() = default;
     TriangleArray(const std::uint32_t* indices, std::size_t n, std::size_t bytes = 0)
-        : data(indices), count(n), stride(bytes), type(IndexType::UInt32) {}
+        : data(indices), count(n), stride(bytes), type(IndexType::UInt32)
+    {}
     TriangleArray(const std::uint16_t* indices, std::size_t n, std::size_t bytes = 0)
-        : data(indices), count(n), stride(bytes), type(IndexType::UInt16) {}
+        : data(indices), count(n), stride(bytes), type(IndexType::UInt16)
+    {}
     TriangleArray(std::span<const glm::uvec3> packed)
-        : data(packed.data()), count(packed.size()), stride(sizeof(glm::uvec3)), type(IndexType::UInt32) {}
+        : data(packed.data()), count(packed.size()), stride(sizeof(glm::uvec3)), type(IndexType::UInt32)
+    {}
 
     std::size_t size() const { return count; }
     std::size_t step() const { return stride != 0 ? stride : 3 * (type == IndexType::UInt16 ? 2 : 4); }
@@ -147,10 +154,10 @@ ABCD_API void validate(const MeshArrays& mesh, std::string_view name);
 
 /// What `load_mesh` had to change or leave out; nothing is dropped silently.
 struct LoadReport {
-    std::size_t meshes = 0;               ///< meshes in the file, concatenated in file order
-    std::size_t polygons_split = 0;       ///< faces with more than 3 corners, split into triangles
-    std::size_t points_and_lines = 0;     ///< point and line primitives, which hold no surface
-    std::size_t degenerate_triangles = 0; ///< zero-area triangles, kept with their index
+    std::size_t meshes = 0;                ///< meshes in the file, concatenated in file order
+    std::size_t polygons_split = 0;        ///< faces with more than 3 corners, split into triangles
+    std::size_t points_and_lines = 0;      ///< point and line primitives, which hold no surface
+    std::size_t degenerate_triangles = 0;  ///< zero-area triangles, kept with their index
 };
 
 /// Loads every triangle of a mesh file that assimp reads (OBJ, PLY, STL, OFF,
@@ -166,4 +173,4 @@ struct LoadReport {
 /// written only on success. See docs/meshes.md.
 ABCD_API Mesh load_mesh(const std::filesystem::path& path, LoadReport* report = nullptr);
 
-} // namespace abcd
+}  // namespace abcd

@@ -8,7 +8,7 @@ namespace abcd {
 
 /// The direction the ROI is viewed along (the A-buffer's depth axis).
 enum class Axis {
-    Auto, ///< the ROI's shortest extent: the two longer ones get the pixels
+    Auto,  ///< the ROI's shortest extent: the two longer ones get the pixels
     X,
     Y,
     Z,
@@ -185,4 +185,4 @@ struct ABCD_API Options {
     void validate() const;
 };
 
-} // namespace abcd
+}  // namespace abcd

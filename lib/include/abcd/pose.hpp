@@ -10,4 +10,4 @@ namespace abcd {
 /// far from the origin keep their precision up to the narrow phase.
 using Pose = glm::dmat4;
 
-} // namespace abcd
+}  // namespace abcd

@@ -39,36 +39,38 @@ struct ABCD_API Stats {
     // height and axis are the first view's. Queries of one World frame share
     // A-buffers: a query's passes and GPU times are those of the A-buffers
     // its cells were in; Frame::stats counts each A-buffer once.
-    int views = 0;                    ///< views rendered, each in its own cell (0: no ROI, no GPU work)
-    int abuffers = 0;                 ///< A-buffer renders those cells were packed into
-    int resolution = 0;               ///< cell side used (Options::resolution, or the one chosen for it; a skew view chosen by pixel size gets more)
-    int width = 0, height = 0;        ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
-    int axis = -1;                    ///< view axis 0/1/2 (x/y/z), 3 for a skew view (Axis::Skew), -1 without a ROI
-    int samples = 0;                  ///< K, fragments per pixel per pass
-    int passes = 0;                   ///< stencil-routing passes run
-    std::uint64_t triangles_rendered = 0;  ///< triangles of both meshes that touch the ROI
-    std::uint64_t fragments = 0;      ///< fragments generated in the ROI
-    std::uint64_t fragments_captured = 0;  ///< of those, held in the A-buffer
-    std::uint32_t max_depth_complexity = 0; ///< most fragments of one pixel
-    std::uint64_t overflowed_pixels = 0;    ///< pixels deeper than K*max_passes: fragments lost
+    int views = 0;       ///< views rendered, each in its own cell (0: no ROI, no GPU work)
+    int abuffers = 0;    ///< A-buffer renders those cells were packed into
+    int resolution = 0;  ///< cell side used (Options::resolution, or the one chosen for it; a skew view chosen by pixel
+                         ///< size gets more)
+    int width = 0, height = 0;  ///< cell in pixels (first view; in Frame::stats, the first A-buffer)
+    int axis = -1;              ///< view axis 0/1/2 (x/y/z), 3 for a skew view (Axis::Skew), -1 without a ROI
+    int samples = 0;            ///< K, fragments per pixel per pass
+    int passes = 0;             ///< stencil-routing passes run
+    std::uint64_t triangles_rendered = 0;    ///< triangles of both meshes that touch the ROI
+    std::uint64_t fragments = 0;             ///< fragments generated in the ROI
+    std::uint64_t fragments_captured = 0;    ///< of those, held in the A-buffer
+    std::uint32_t max_depth_complexity = 0;  ///< most fragments of one pixel
+    std::uint64_t overflowed_pixels = 0;     ///< pixels deeper than K*max_passes: fragments lost
     std::uint64_t cells_skipped = 0;  ///< cells not rendered: one layer or list header alone passes max_memory_mib
     std::uint64_t pcs = 0;            ///< PCSs from the GPU, duplicates included
     std::uint64_t pcs_dropped = 0;    ///< PCSs lost at the PCS buffer's memory bound (compute reduction: a lower bound)
-    std::uint64_t queries_skipped = 0; ///< World: overlapping object pairs not queried (Options::max_queries)
-    std::uint64_t pcs_unique = 0;     ///< distinct triangle pairs tested exactly (first_contact: up to the first hit)
-    std::uint64_t collisions = 0;     ///< pairs that intersect
-    int feedback_regrows = 0;         ///< reductions run again with a larger buffer
-    double eps = 0.0;                 ///< depth threshold used, world units
-    double pixel_size = 0.0;          ///< world units per pixel (first view)
-    std::uint64_t bytes_copied = 0;   ///< bytes made from the caller's meshes: posed positions in doubles, repacked indices
+    std::uint64_t queries_skipped = 0;  ///< World: overlapping object pairs not queried (Options::max_queries)
+    std::uint64_t pcs_unique = 0;       ///< distinct triangle pairs tested exactly (first_contact: up to the first hit)
+    std::uint64_t collisions = 0;       ///< pairs that intersect
+    int feedback_regrows = 0;           ///< reductions run again with a larger buffer
+    double eps = 0.0;                   ///< depth threshold used, world units
+    double pixel_size = 0.0;            ///< world units per pixel (first view)
+    std::uint64_t bytes_copied =
+        0;  ///< bytes made from the caller's meshes: posed positions in doubles, repacked indices
 
     // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
-    double broadphase_ms = 0.0;       ///< AABBs, ROI and the selection of triangles in it (CPU)
-    double gpu_surface_ms = 0.0;      ///< stencil initialisation and surface passes
-    double gpu_pcs_ms = 0.0;          ///< transform-feedback reduction
-    double gpu_wall_ms = 0.0;         ///< wall time of the GPU stages as the CPU saw it (waits, read-backs)
-    double narrowphase_ms = 0.0;      ///< de-duplication and exact triangle tests
-    double total_ms = 0.0;            ///< the whole call
+    double broadphase_ms = 0.0;   ///< AABBs, ROI and the selection of triangles in it (CPU)
+    double gpu_surface_ms = 0.0;  ///< stencil initialisation and surface passes
+    double gpu_pcs_ms = 0.0;      ///< transform-feedback reduction
+    double gpu_wall_ms = 0.0;     ///< wall time of the GPU stages as the CPU saw it (waits, read-backs)
+    double narrowphase_ms = 0.0;  ///< de-duplication and exact triangle tests
+    double total_ms = 0.0;        ///< the whole call
 
     /// True unless a bound cost work that could hold pairs: fragments lost
     /// (overflowed_pixels), cells not rendered, PCSs dropped or object
@@ -124,10 +126,10 @@ void for_each_field(const Stats& s, F&& f)
 }
 
 struct Result {
-    std::vector<TrianglePair> pairs;  ///< sorted, distinct, every one intersecting
-    std::vector<Segment> segments;    ///< segments[k] belongs to pairs[k]
+    std::vector<TrianglePair> pairs;      ///< sorted, distinct, every one intersecting
+    std::vector<Segment> segments;        ///< segments[k] belongs to pairs[k]
     std::vector<ContactNormals> normals;  ///< normals[k] belongs to pairs[k]; empty unless Options::normals
     Stats stats;
 };
 
-} // namespace abcd
+}  // namespace abcd

@@ -16,9 +16,9 @@ namespace abcd {
 struct SceneObject {
     std::string name;
     Pose pose{1.0};
-    MeshView mesh;             ///< its own frame; valid until the scene's next frame() or apply()
-    bool deformed = true;      ///< positions differ from the frame before (always at frame 0)
-    bool retopologized = true; ///< triangles differ from the frame before (always at frame 0)
+    MeshView mesh;              ///< its own frame; valid until the scene's next frame() or apply()
+    bool deformed = true;       ///< positions differ from the frame before (always at frame 0)
+    bool retopologized = true;  ///< triangles differ from the frame before (always at frame 0)
     bool self_collision = false;
 };
 
@@ -62,4 +62,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-} // namespace abcd
+}  // namespace abcd

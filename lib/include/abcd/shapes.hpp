@@ -16,8 +16,9 @@ namespace abcd {
 struct GroundOptions {
     double size_x = 4.0;  ///< extent along x, metres
     double size_z = 4.0;  ///< extent along z, metres
-    int cells_x = 31;     ///< quads along x (two triangles each): 31 x 31 gives 1922 triangles, the paper's ground of about 1.9K
-    int cells_z = 31;     ///< quads along z
+    int cells_x =
+        31;  ///< quads along x (two triangles each): 31 x 31 gives 1922 triangles, the paper's ground of about 1.9K
+    int cells_z = 31;  ///< quads along z
 };
 /// 2 cells_x cells_z triangles, open. Cells from 1 to 4096 a side.
 ABCD_API Mesh ground_grid(const GroundOptions& options = {});
@@ -65,4 +66,4 @@ struct SpikeOptions {
 /// 2 segments rings triangles, closed (a flat base, a point at the tip).
 ABCD_API Mesh spike(const SpikeOptions& options = {});
 
-} // namespace abcd
+}  // namespace abcd

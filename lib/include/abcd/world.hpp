@@ -25,9 +25,10 @@ struct ObjectResult {
 /// self-colliding object, sorted by (a, b).
 struct ABCD_API Frame {
     std::vector<ObjectResult> collisions;
-    std::size_t box_pairs = 0;     ///< object pairs whose boxes overlap and whose filters let them meet (all queried unless Stats::queries_skipped)
+    std::size_t box_pairs = 0;       ///< object pairs whose boxes overlap and whose filters let them meet (all queried
+                                     ///< unless Stats::queries_skipped)
     std::size_t filtered_pairs = 0;  ///< object pairs whose boxes overlap but a filter kept apart
-    double broadphase_ms = 0.0;    ///< world boxes and sort and sweep over them
+    double broadphase_ms = 0.0;      ///< world boxes and sort and sweep over them
     double total_ms = 0.0;
     /// The whole frame's work: sizes and times added up over every query
     /// (colliding or not); total_ms includes the world broad phase.
@@ -53,10 +54,9 @@ struct CollisionFilter {
 using PairFilter = std::function<bool(ObjectId a, ObjectId b)>;
 
 /// Objects for simulation code. Meshes are moved or copied in (add), or
-/// read in place from caller memory (add_view); nothing is precomputed, so a new pose, new vertex positions (deformation) or new
-/// triangles (fracture) take effect at the next collide() with no rebuild.
-/// Every object pair whose world boxes overlap, and every self-colliding
-/// object, is queried with the same options; their cells share A-buffers
+/// read in place from caller memory (add_view); nothing is precomputed, so a new pose, new vertex positions
+/// (deformation) or new triangles (fracture) take effect at the next collide() with no rebuild. Every object pair whose
+/// world boxes overlap, and every self-colliding object, is queried with the same options; their cells share A-buffers
 /// (Options::abuffer_side), so a frame costs a few renders, not one per
 /// pair. Thread safety as for Detector: collide() throws abcd::Error where
 /// the World's Context is not current or was destroyed; one thread at a time.
@@ -116,4 +116,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-} // namespace abcd
+}  // namespace abcd
