@@ -130,68 +130,26 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     // As many layers as the last query needed: consecutive queries are alike,
     // and a miss costs pass 0 once more.
     reserve(width_, height_, std::clamp(passes_, 1, pass_limit), pass_limit);
-
-    const std::size_t triangles = raster_.triangles();
-    if (triangles > drawn_capacity_) {
-        drawn_capacity_ = std::max(triangles, 2 * drawn_capacity_);
-        drawn_ = make_buffer("abcd triangles drawn in a pass");
-        glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * drawn_capacity_ * sizeof(glm::vec2)), nullptr, 0);
-    }
-    const GLuint zero = 0;
-    glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-
+    reserve_drawn();
+    clear_counts();
     const GLuint cull = cull_program_.id();
-    glProgramUniform1ui(cull, uniform(cull, "u_count"), static_cast<GLuint>(triangles));
+    glProgramUniform1ui(cull, uniform(cull, "u_count"), static_cast<GLuint>(raster_.triangles()));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawn, drawn_.id());
 
-    const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
-    auto draw_pass = [&](int pass) {
-        if (pass > 0) {
-            glProgramUniform1ui(cull, uniform(cull, "u_threshold"), static_cast<GLuint>(samples_ * pass));
-            glBindTextureUnit(1, counts_.id());
-            glUseProgram(cull);
-            glDispatchCompute(static_cast<GLuint>((triangles + 63) / 64), 1, 1);
-            glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        }
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-        glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, pass);
-        glClearNamedFramebufferuiv(framebuffer_.id(), GL_COLOR, 0, empty);
-        const GLuint program =
-            raster_.begin_pass(pass == 0 ? SurfaceTarget::RouteCount : SurfaceTarget::Route, slope_aware);
-        // Multisampling must stay on: without it llvmpipe routes sample 0 only.
-        glEnable(GL_MULTISAMPLE);
-        glEnable(GL_STENCIL_TEST);
-        glStencilMask(0xFF);
-        init_stencil(pass);
-        glUseProgram(program);
-        if (pass == 0) glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-        glStencilFunc(GL_EQUAL, 2, 0xFF);
-        glStencilOp(GL_DECR, GL_DECR, GL_DECR);
-        raster_.draw();
-    };
-
     Report report;
-    draw_pass(0);
+    draw_pass(0, slope_aware);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-    const std::vector<gpu::Totals> totals = raster_.total_cells(false, counts_.id());
-    report.cells.resize(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-        report.cells[c].max_depth_complexity = totals[c].max_depth_complexity;
-        report.cells[c].fragments = report.cells[c].fragments_captured = totals[c].fragments;
-        report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
-        report.fragments += totals[c].fragments;
-    }
-
+    count_cells(cells.size(), report);
     report.needed_passes = std::max(1, static_cast<int>((report.max_depth_complexity + samples_ - 1) / samples_));
     passes_ = std::min(report.needed_passes, pass_limit);
     if (passes_ > capacity_layers_) {
         // Pass 0 went into the old storage: grow and draw it again (the
         // prepared triangles stay as they are).
         reserve(width_, height_, passes_, pass_limit);
-        glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-        draw_pass(0);
+        clear_counts();
+        draw_pass(0, slope_aware);
     }
-    for (int pass = 1; pass < passes_; ++pass) draw_pass(pass);
+    for (int pass = 1; pass < passes_; ++pass) draw_pass(pass, slope_aware);
     report.passes = passes_;
 
     glDisable(GL_STENCIL_TEST);
@@ -201,25 +159,88 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
     check_errors("A-buffer surface passes");
 
     report.fragments_captured = report.fragments;
-    if (report.max_depth_complexity > capacity()) {
-        // Rare path (the pass limit was reached): count what was lost, per cell.
-        report.fragments_captured = 0;
-        for (auto& cell : report.cells) cell.fragments_captured = 0;
-        const auto counts = read_counts();
-        for (std::size_t c = 0; c < cells.size(); ++c) {
-            SurfaceReport::CellReport& out = report.cells[c];
-            const Cell& cell = cells[c];
-            for (int y = cell.y; y < cell.y + cell.view.height; ++y)
-                for (int x = cell.x; x < cell.x + cell.view.width; ++x) {
-                    const std::uint32_t n = counts[static_cast<std::size_t>(y) * width_ + x];
-                    out.fragments_captured += std::min(n, capacity());
-                    out.overflowed_pixels += n > capacity() ? 1 : 0;
-                }
-            report.fragments_captured += out.fragments_captured;
-            report.overflowed_pixels += out.overflowed_pixels;
-        }
-    }
+    if (report.max_depth_complexity > capacity()) count_lost(cells, report);
     return report;
+}
+
+// The culling pass's output: the corners of the triangles a pass draws.
+void ABuffer::reserve_drawn()
+{
+    const std::size_t triangles = raster_.triangles();
+    if (triangles <= drawn_capacity_) return;
+    drawn_capacity_ = std::max(triangles, 2 * drawn_capacity_);
+    drawn_ = make_buffer("abcd triangles drawn in a pass");
+    glNamedBufferStorage(drawn_.id(), static_cast<GLsizeiptr>(3 * drawn_capacity_ * sizeof(glm::vec2)), nullptr, 0);
+}
+
+void ABuffer::clear_counts()
+{
+    const GLuint zero = 0;
+    glClearTexSubImage(counts_.id(), 0, 0, 0, 0, width_, height_, 1, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+}
+
+// Pass 0 draws every triangle and counts each pixel's fragments; a later
+// pass draws only the triangles that reach a pixel deeper than the passes
+// so far (surface_cull.comp).
+void ABuffer::draw_pass(int pass, bool slope_aware)
+{
+    const GLuint cull = cull_program_.id();
+    if (pass > 0) {
+        glProgramUniform1ui(cull, uniform(cull, "u_threshold"), static_cast<GLuint>(samples_ * pass));
+        glBindTextureUnit(1, counts_.id());
+        glUseProgram(cull);
+        glDispatchCompute(static_cast<GLuint>((raster_.triangles() + 63) / 64), 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
+    const GLuint empty[4] = {0xFFFFFFFFu, 0, 0, 0};
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+    glNamedFramebufferTextureLayer(framebuffer_.id(), GL_COLOR_ATTACHMENT0, colour_.id(), 0, pass);
+    glClearNamedFramebufferuiv(framebuffer_.id(), GL_COLOR, 0, empty);
+    const GLuint program =
+        raster_.begin_pass(pass == 0 ? SurfaceTarget::RouteCount : SurfaceTarget::Route, slope_aware);
+    // Multisampling must stay on: without it llvmpipe routes sample 0 only.
+    glEnable(GL_MULTISAMPLE);
+    glEnable(GL_STENCIL_TEST);
+    glStencilMask(0xFF);
+    init_stencil(pass);
+    glUseProgram(program);
+    if (pass == 0) glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    glStencilFunc(GL_EQUAL, 2, 0xFF);
+    glStencilOp(GL_DECR, GL_DECR, GL_DECR);
+    raster_.draw();
+}
+
+// Each cell's fragments and deepest pixel, from pass 0's counts.
+void ABuffer::count_cells(std::size_t cells, Report& report)
+{
+    const std::vector<gpu::Totals> totals = raster_.total_cells(false, counts_.id());
+    report.cells.resize(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+        report.cells[c].max_depth_complexity = totals[c].max_depth_complexity;
+        report.cells[c].fragments = report.cells[c].fragments_captured = totals[c].fragments;
+        report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
+        report.fragments += totals[c].fragments;
+    }
+}
+
+// Rare path (the pass limit was reached): what was lost, per cell.
+void ABuffer::count_lost(std::span<const Cell> cells, Report& report) const
+{
+    report.fragments_captured = 0;
+    for (auto& cell : report.cells) cell.fragments_captured = 0;
+    const auto counts = read_counts();
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        SurfaceReport::CellReport& out = report.cells[c];
+        const Cell& cell = cells[c];
+        for (int y = cell.y; y < cell.y + cell.view.height; ++y)
+            for (int x = cell.x; x < cell.x + cell.view.width; ++x) {
+                const std::uint32_t n = counts[static_cast<std::size_t>(y) * width_ + x];
+                out.fragments_captured += std::min(n, capacity());
+                out.overflowed_pixels += n > capacity() ? 1 : 0;
+            }
+        report.fragments_captured += out.fragments_captured;
+        report.overflowed_pixels += out.overflowed_pixels;
+    }
 }
 
 FragmentSource ABuffer::bind_for_reading() const

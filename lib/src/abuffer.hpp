@@ -68,6 +68,11 @@ public:
 private:
     void reserve(int width, int height, int layers, int most_layers);
     void init_stencil(int pass);
+    void reserve_drawn();
+    void clear_counts();
+    void draw_pass(int pass, bool slope_aware);
+    void count_cells(std::size_t cells, Report& report);
+    void count_lost(std::span<const Cell> cells, Report& report) const;
 
     int samples_ = 0;
     int max_passes_hw_ = 0;

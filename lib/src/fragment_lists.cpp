@@ -54,72 +54,104 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     raster_.prepare(cells, width, height, vertices, conservative, true);
     width_ = width;
     height_ = height;
-    const std::size_t pixels = static_cast<std::size_t>(width) * height;
-    if (pixels > pixel_capacity_) {
-        pixel_capacity_ = std::max(pixels, 2 * pixel_capacity_);
-        counts_ = storage("abcd fragment list counts", pixel_capacity_ * sizeof(std::uint32_t));
-        heads_ = storage("abcd fragment list heads", pixel_capacity_ * sizeof(std::uint32_t));
-    }
-    if (static_cast<std::size_t>(height) + 1 > row_capacity_) {
-        row_capacity_ = std::max<std::size_t>(height + 1, 2 * row_capacity_);
-        rows_ = storage("abcd fragment list rows", row_capacity_ * sizeof(std::uint32_t));
-    }
+    reserve_pixels();
     // The list index is a 32-bit uint on the GPU.
     const std::uint64_t most = std::min<std::uint64_t>(max_fragments, std::numeric_limits<std::uint32_t>::max());
     // Storage a larger bound of an earlier query left is given back first.
     if (capacity_ > most) capacity_ = 0;
     reserve(std::min(most, std::max<std::uint64_t>(kFragmentsPerTriangle * raster_.triangles(), 1024)));
 
+    SurfaceReport report;
+    record(cells.size(), slope_aware, most, report);
+    report.needed_passes = report.passes;
+    const bool short_of_memory = report.fragments > capacity_;
+    if (short_of_memory && stop_if_short) {
+        check_errors("fragment list recording pass");
+        return report;
+    }
+    file_records(short_of_memory, slope_aware, report);
+    check_errors("fragment list passes");
+    held_ = std::min<std::uint64_t>(report.fragments, capacity_);
+
+    report.fragments_captured = report.fragments;
+    for (auto& cell : report.cells) cell.fragments_captured = cell.fragments;
+    if (short_of_memory) count_lost(cells, report);
+    return report;
+}
+
+// Per-pixel storage and the attachment-less framebuffer for this size.
+void FragmentLists::reserve_pixels()
+{
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    if (pixels > pixel_capacity_) {
+        pixel_capacity_ = std::max(pixels, 2 * pixel_capacity_);
+        counts_ = storage("abcd fragment list counts", pixel_capacity_ * sizeof(std::uint32_t));
+        heads_ = storage("abcd fragment list heads", pixel_capacity_ * sizeof(std::uint32_t));
+    }
+    if (static_cast<std::size_t>(height_) + 1 > row_capacity_) {
+        row_capacity_ = std::max<std::size_t>(height_ + 1, 2 * row_capacity_);
+        rows_ = storage("abcd fragment list rows", row_capacity_ * sizeof(std::uint32_t));
+    }
     // Exactly the A-buffer's size: llvmpipe bins and clears per tile of the
     // framebuffer, scissor or not.
-    if (width != framebuffer_width_ || height != framebuffer_height_) {
-        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, width);
-        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, height);
+    if (width_ != framebuffer_width_ || height_ != framebuffer_height_) {
+        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, width_);
+        glNamedFramebufferParameteri(framebuffer_.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, height_);
         check_framebuffer(framebuffer_.id(), "abcd fragment lists");
-        framebuffer_width_ = width;
-        framebuffer_height_ = height;
+        framebuffer_width_ = width_;
+        framebuffer_height_ = height_;
     }
+}
 
-    SurfaceReport report;
+void FragmentLists::draw(SurfaceTarget target, bool slope_aware, SurfaceReport& report)
+{
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
+    const GLuint program = raster_.begin_pass(target, slope_aware);
+    glProgramUniform1i(program, uniform(program, "u_width"), width_);
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(capacity_));
+    raster_.draw();
+    raster_.end_passes();
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    ++report.passes;
+}
+
+void FragmentLists::clear_counts()
+{
     const GLuint zero = 0;
-    auto draw = [&](SurfaceTarget target) {
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-        const GLuint program = raster_.begin_pass(target, slope_aware);
-        glProgramUniform1i(program, uniform(program, "u_width"), width);
-        glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(capacity_));
-        raster_.draw();
-        raster_.end_passes();
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-        ++report.passes;
-    };
-    // The recording pass: every fragment counted in its pixel and recorded
-    // in arrival order; then each cell's totals and the prefix sum of the
-    // counts. Drawn again only when the records did not fit and more memory
-    // may be had.
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
+                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+}
+
+// The recording pass: every fragment counted in its pixel and recorded in
+// arrival order; then each cell's totals and the prefix sum of the counts.
+// Drawn again only when the records did not fit and more memory may be had.
+void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t most, SurfaceReport& report)
+{
+    const GLuint zero = 0;
     for (;;) {
-        glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
-                                  GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        clear_counts();
         glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER, GL_UNSIGNED_INT,
                                   &zero);
         bind_buffers();
-        draw(SurfaceTarget::ListRecord);
+        draw(SurfaceTarget::ListRecord, slope_aware, report);
 
         const GLuint offsets = offsets_program_.id();
-        glProgramUniform1i(offsets, uniform(offsets, "u_width"), width);
-        glProgramUniform1i(offsets, uniform(offsets, "u_height"), height);
+        glProgramUniform1i(offsets, uniform(offsets, "u_width"), width_);
+        glProgramUniform1i(offsets, uniform(offsets, "u_height"), height_);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glUseProgram(offsets);
         glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
-        glDispatchCompute(static_cast<GLuint>((height + 7) / 8), 1, 1);
+        glDispatchCompute(static_cast<GLuint>((height_ + 7) / 8), 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
         glDispatchCompute(1, 1, 1);
 
         const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
-        report.cells.assign(cells.size(), {});
+        report.cells.assign(cells, {});
         report.max_depth_complexity = 0;
         report.fragments = 0;
-        for (std::size_t c = 0; c < cells.size(); ++c) {
+        for (std::size_t c = 0; c < cells; ++c) {
             report.cells[c].max_depth_complexity = totals[c].max_depth_complexity;
             report.cells[c].fragments = totals[c].fragments;
             report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
@@ -128,17 +160,16 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         if (report.fragments <= capacity_ || capacity_ >= most) break;
         reserve(std::min<std::uint64_t>(std::bit_ceil(report.fragments), most));
     }
-    report.needed_passes = report.passes;
-    const bool short_of_memory = report.fragments > capacity_;
-    if (short_of_memory && stop_if_short) {
-        check_errors("fragment list recording pass");
-        return report;
-    }
+}
+
+// Every record into its pixel's run; or, when the records hold only some
+// fragments, a second draw straight into the runs.
+void FragmentLists::file_records(bool short_of_memory, bool slope_aware, SurfaceReport& report)
+{
     bind_buffers();
     if (!short_of_memory) {
-        // Every record into its pixel's run.
         const GLuint bucket = bucket_program_.id();
-        glProgramUniform1i(bucket, uniform(bucket, "u_width"), width);
+        glProgramUniform1i(bucket, uniform(bucket, "u_width"), width_);
         glProgramUniform1ui(bucket, uniform(bucket, "u_records"), static_cast<GLuint>(report.fragments));
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glUseProgram(bucket);
@@ -147,45 +178,41 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
         // The records hold an arbitrary subset (the GPU's arrival order):
         // count and draw again, straight into the runs, so that the kept
         // prefix is the runs' own, the same on every run.
-        glClearNamedBufferSubData(counts_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(pixels * sizeof(std::uint32_t)),
-                                  GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        clear_counts();
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        draw(SurfaceTarget::ListScatter);
+        draw(SurfaceTarget::ListScatter, slope_aware, report);
         report.needed_passes = report.passes + 1;
     }
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    check_errors("fragment list passes");
-    held_ = std::min<std::uint64_t>(report.fragments, capacity_);
+}
 
-    report.fragments_captured = report.fragments;
-    for (auto& cell : report.cells) cell.fragments_captured = cell.fragments;
-    if (short_of_memory) {
-        // Rare path (a memory bound was reached): count what was lost, per
-        // cell, walking the pixels in the runs' order (row-major).
-        const auto counts = read_counts();
-        std::vector<int> owner(pixels, -1);
-        for (std::size_t c = 0; c < cells.size(); ++c)
-            for (int y = cells[c].y; y < cells[c].y + cells[c].view.height; ++y)
-                for (int x = cells[c].x; x < cells[c].x + cells[c].view.width; ++x)
-                    owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(c);
-        for (auto& cell : report.cells) cell.fragments_captured = 0;
-        std::uint64_t first = 0;
-        for (std::size_t p = 0; p < pixels; ++p) {
-            const std::uint64_t n = counts[p];
-            const std::uint64_t kept = first >= held_ ? 0 : std::min(n, held_ - first);
-            first += n;
-            if (owner[p] < 0 || n == 0) continue;
-            SurfaceReport::CellReport& out = report.cells[static_cast<std::size_t>(owner[p])];
-            out.fragments_captured += kept;
-            out.overflowed_pixels += kept < n ? 1 : 0;
-        }
-        report.fragments_captured = 0;
-        for (const auto& cell : report.cells) {
-            report.fragments_captured += cell.fragments_captured;
-            report.overflowed_pixels += cell.overflowed_pixels;
-        }
+// Rare path (a memory bound was reached): what was lost, per cell, walking
+// the pixels in the runs' order (row-major).
+void FragmentLists::count_lost(std::span<const Cell> cells, SurfaceReport& report) const
+{
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const auto counts = read_counts();
+    std::vector<int> owner(pixels, -1);
+    for (std::size_t c = 0; c < cells.size(); ++c)
+        for (int y = cells[c].y; y < cells[c].y + cells[c].view.height; ++y)
+            for (int x = cells[c].x; x < cells[c].x + cells[c].view.width; ++x)
+                owner[static_cast<std::size_t>(y) * width_ + x] = static_cast<int>(c);
+    for (auto& cell : report.cells) cell.fragments_captured = 0;
+    std::uint64_t first = 0;
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const std::uint64_t n = counts[p];
+        const std::uint64_t kept = first >= held_ ? 0 : std::min(n, held_ - first);
+        first += n;
+        if (owner[p] < 0 || n == 0) continue;
+        SurfaceReport::CellReport& out = report.cells[static_cast<std::size_t>(owner[p])];
+        out.fragments_captured += kept;
+        out.overflowed_pixels += kept < n ? 1 : 0;
     }
-    return report;
+    report.fragments_captured = 0;
+    for (const auto& cell : report.cells) {
+        report.fragments_captured += cell.fragments_captured;
+        report.overflowed_pixels += cell.overflowed_pixels;
+    }
 }
 
 void FragmentLists::bind_buffers() const

@@ -49,6 +49,12 @@ public:
 
 private:
     void reserve(std::uint64_t fragments);
+    void reserve_pixels();
+    void draw(SurfaceTarget target, bool slope_aware, SurfaceReport& report);
+    void clear_counts();
+    void record(std::size_t cells, bool slope_aware, std::uint64_t most, SurfaceReport& report);
+    void file_records(bool short_of_memory, bool slope_aware, SurfaceReport& report);
+    void count_lost(std::span<const Cell> cells, SurfaceReport& report) const;
     void bind_buffers() const;  ///< every buffer of the lists, at layout.glsl's binding points
 
     SurfaceRaster raster_;

@@ -190,75 +190,95 @@ const ObjectResult* Frame::find(ObjectId a, ObjectId b) const
 
 std::size_t World::size() const { return impl_->objects.size(); }
 
+namespace {
+
+// Every object posed for one frame: world positions once per object and
+// frame, shared by all its queries; triangles packed once too (a copy only
+// for a view of another layout). A view may have changed in place since
+// the last frame: it is validated again.
+struct PosedObjects {
+    std::vector<ObjectId> ids;
+    std::vector<const Object*> objects;
+    std::vector<detail::PosedMesh> meshes;
+    std::vector<detail::Aabb> boxes;
+    std::uint64_t bytes_copied = 0;
+
+    explicit PosedObjects(const std::map<ObjectId, Object>& all)
+    {
+        for (const auto& [id, object] : all) {
+            const std::string name = "object " + std::to_string(id);
+            if (object.borrowed) validate(object.view, name);
+            ids.push_back(id);
+            objects.push_back(&object);
+            meshes.emplace_back(object.view, object.pose, name);
+            boxes.push_back(meshes.back().box);
+            bytes_copied += meshes.back().bytes_copied();
+        }
+    }
+};
+
+// A frame's queries and the objects each belongs to.
+struct FrameQueries {
+    std::vector<detail::Query> queries;
+    std::vector<std::pair<ObjectId, ObjectId>> owners;
+    std::size_t selves = 0;  // objects marked for self-collision
+    std::size_t box_pairs = 0, filtered = 0;
+};
+
+// Options::max_queries: self-collisions first, then the pairs the sweep
+// meets; the filters come before the bound, so that it counts real queries.
+// Self-collision of object i sorts before its pairs (i, j > i).
+FrameQueries plan_queries(const PosedObjects& posed, std::size_t limit, const PairFilter& pair_filter)
+{
+    FrameQueries plan;
+    for (const Object* object : posed.objects) plan.selves += object->self_collision ? 1 : 0;
+    const auto meet = [&](std::uint32_t i, std::uint32_t j) {
+        const CollisionFilter &f = posed.objects[i]->filter, &g = posed.objects[j]->filter;
+        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0) return false;
+        return !pair_filter || pair_filter(posed.ids[i], posed.ids[j]);
+    };
+    const auto overlapping = detail::overlapping_pairs(posed.boxes, limit - std::min(plan.selves, limit),
+                                                       &plan.box_pairs, meet, &plan.filtered);
+    std::size_t self_queries = 0, next_pair = 0;
+    for (std::uint32_t i = 0; i < posed.ids.size(); ++i) {
+        if (posed.objects[i]->self_collision && self_queries++ < limit) {
+            plan.queries.push_back(detail::Query::self_of(posed.meshes[i]));
+            plan.owners.emplace_back(posed.ids[i], posed.ids[i]);
+        }
+        for (; next_pair < overlapping.size() && overlapping[next_pair].first == i; ++next_pair) {
+            const std::uint32_t j = overlapping[next_pair].second;
+            plan.queries.push_back(detail::Query::between(posed.meshes[i], posed.meshes[j]));
+            plan.owners.emplace_back(posed.ids[i], posed.ids[j]);
+        }
+    }
+    return plan;
+}
+
+}  // namespace
+
 Frame World::collide(const Options& options)
 {
     const auto start = Clock::now();
     impl_->context.require_current("World::collide");
     const detail::GlStateGuard gl_state;
     options.validate();
-    // World positions once per object and frame, shared by all its queries.
-    // Triangles packed once per object and frame too (a copy only for a
-    // view of another layout). A view may have changed in place since the
-    // last frame: it is validated again.
-    std::vector<ObjectId> ids;
-    std::vector<const Object*> objects;
-    std::vector<detail::PosedMesh> posed;
-    std::vector<detail::Aabb> boxes;
-    std::uint64_t bytes_copied = 0;
-    for (const auto& [id, object] : impl_->objects) {
-        const std::string name = "object " + std::to_string(id);
-        if (object.borrowed) validate(object.view, name);
-        ids.push_back(id);
-        objects.push_back(&object);
-        posed.emplace_back(object.view, object.pose, name);
-        boxes.push_back(posed.back().box);
-        bytes_copied += posed.back().bytes_copied();
-    }
-    // Options::max_queries: self-collisions first, then the pairs.
-    const auto limit = static_cast<std::size_t>(options.max_queries);
-    std::size_t selves = 0;
-    for (const auto& entry : impl_->objects) selves += entry.second.self_collision ? 1 : 0;
-    // Filters before the bound on queries, so that it counts real queries.
-    const auto meet = [&](std::uint32_t i, std::uint32_t j) {
-        const CollisionFilter &f = objects[i]->filter, &g = objects[j]->filter;
-        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0) return false;
-        return !impl_->pair_filter || impl_->pair_filter(ids[i], ids[j]);
-    };
-    std::size_t box_pairs = 0, filtered = 0;
-    const auto overlapping =
-        detail::overlapping_pairs(boxes, limit - std::min(selves, limit), &box_pairs, meet, &filtered);
+    const PosedObjects posed(impl_->objects);
+    const FrameQueries plan = plan_queries(posed, static_cast<std::size_t>(options.max_queries), impl_->pair_filter);
     Frame frame;
-    frame.box_pairs = box_pairs;
-    frame.filtered_pairs = filtered;
-    std::size_t self_queries = 0;
-
-    // Self-collision of object i sorts before its pairs (i, j > i).
-    std::vector<detail::Query> queries;
-    std::vector<std::pair<ObjectId, ObjectId>> owners;
-    std::size_t next_pair = 0;
-    for (std::uint32_t i = 0; i < ids.size(); ++i) {
-        if (objects[i]->self_collision && self_queries++ < limit) {
-            queries.push_back(detail::Query::self_of(posed[i]));
-            owners.emplace_back(ids[i], ids[i]);
-        }
-        for (; next_pair < overlapping.size() && overlapping[next_pair].first == i; ++next_pair) {
-            const std::uint32_t j = overlapping[next_pair].second;
-            queries.push_back(detail::Query::between(posed[i], posed[j]));
-            owners.emplace_back(ids[i], ids[j]);
-        }
-    }
+    frame.box_pairs = plan.box_pairs;
+    frame.filtered_pairs = plan.filtered;
     frame.broadphase_ms = ms_since(start);
 
-    auto run = impl_->pipeline.run(queries, options);
-    for (std::size_t t = 0; t < queries.size(); ++t)
+    auto run = impl_->pipeline.run(plan.queries, options);
+    for (std::size_t t = 0; t < plan.queries.size(); ++t)
         if (!run.results[t].pairs.empty())
-            frame.collisions.push_back({owners[t].first, owners[t].second, std::move(run.results[t])});
+            frame.collisions.push_back({plan.owners[t].first, plan.owners[t].second, std::move(run.results[t])});
     frame.stats = run.totals;
-    frame.stats.bytes_copied = bytes_copied;
-    frame.stats.queries_skipped = selves + box_pairs - queries.size();
+    frame.stats.bytes_copied = posed.bytes_copied;
+    frame.stats.queries_skipped = plan.selves + plan.box_pairs - plan.queries.size();
     if (frame.stats.queries_skipped > 0)
         log(LogLevel::Warning, std::to_string(frame.stats.queries_skipped) + " of " +
-                                   std::to_string(selves + box_pairs) +
+                                   std::to_string(plan.selves + plan.box_pairs) +
                                    " queries not run (Options::max_queries): their pairs are missed");
     frame.stats.broadphase_ms += frame.broadphase_ms;
     frame.total_ms = frame.stats.total_ms = ms_since(start);
