@@ -15,6 +15,7 @@
 #include "abcd/world.hpp"
 #include "gl.hpp"
 #include "gl_fixture.hpp"
+#include "test_options.hpp"
 
 using namespace abcd;
 
@@ -413,4 +414,25 @@ TEST_CASE("queries on an adopted context leave every piece of its GL state as fo
         }
         test::context().make_current();
     }
+}
+
+TEST_CASE("a caller's program deleted while current does not make a query fail", "[gl-state]")
+{
+    // Legal GL: a program deleted while in use lives until it is unbound.
+    // A query unbinds it, so it is gone by the time the caller's state is
+    // given back, and binding its name again would be GL_INVALID_VALUE.
+    test::context().make_current();
+    const Found clean = run_queries(test::context(), test::options(), nullptr);
+    {
+        const detail::Program program = detail::link_program("test program", {"list_offsets.comp"});
+        glUseProgram(program.id());
+    }  // deleted here, still current
+    REQUIRE(glGetError() == GL_NO_ERROR);
+    Found found;
+    REQUIRE_NOTHROW(found = run_queries(test::context(), test::options(), nullptr));
+    CHECK(found.pair == clean.pair);
+    CHECK(glGetError() == GL_NO_ERROR);
+    GLint current = -1;
+    glGetIntegerv(GL_CURRENT_PROGRAM, &current);
+    CHECK(current == 0);  // what GL itself leaves once the deleted program is unbound
 }

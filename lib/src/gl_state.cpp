@@ -170,7 +170,10 @@ GlStateGuard::GlStateGuard()
 
 GlStateGuard::~GlStateGuard()
 {
-    glUseProgram(static_cast<GLuint>(program_));
+    // A program deleted while current stays usable only until it is
+    // unbound, which the stages just did: GL would give none back either.
+    const auto program = static_cast<GLuint>(program_);
+    glUseProgram(program != 0 && glIsProgram(program) ? program : 0);
     glBindVertexArray(static_cast<GLuint>(vertex_array_));
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_framebuffer_));
     glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_framebuffer_));
