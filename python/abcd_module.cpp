@@ -185,15 +185,6 @@ abcd::Pose pose_of(py::handle object, const std::string& name)
 
 // --- options ---------------------------------------------------------------
 
-const char* mode_name(abcd::Mode m) { return m == abcd::Mode::Conservative ? "conservative" : "fast"; }
-const char* abuffer_name(abcd::ABufferKind k) { return k == abcd::ABufferKind::Lists ? "lists" : "stencil"; }
-const char* reduction_name(abcd::Reduction r) { return r == abcd::Reduction::Compute ? "compute" : "feedback"; }
-const char* axis_name(abcd::Axis a)
-{
-    static const char* names[] = {"auto", "x", "y", "z", "skew"};  // in the order of abcd::Axis
-    return names[static_cast<int>(a)];
-}
-
 // The value among `names` (in enum order), else abcd.InputError listing them.
 template <typename E, std::size_t N>
 E enum_of(py::handle value, const char* option, const char* const (&names)[N])
@@ -224,31 +215,29 @@ struct OptionField {
 
 const std::map<std::string, OptionField>& option_fields()
 {
-    static const char* const modes[] = {"fast", "conservative"};  // abcd::Mode order
-    static const char* const axes[] = {"auto", "x", "y", "z", "skew"};
-    static const char* const abuffers[] = {"stencil", "lists"};
-    static const char* const reductions[] = {"feedback", "compute"};
-#define ABCD_NUMBER(field, type)                                                                                       \
-    {                                                                                                                  \
-#field,                                                                                                        \
-        {                                                                                                              \
-            [](abcd::Options& o, py::handle v) { o.field = v.cast<type>(); },                                          \
-                [](const abcd::Options& o) -> py::object { return py::cast(o.field); }                                 \
-        }                                                                                                              \
-    }
+// clang-format cannot lay out a macro that expands to a braced entry.
+// clang-format off
+#define ABCD_NUMBER(field, type)                                                                                   \
+    {#field, {[](abcd::Options& o, py::handle v) { o.field = v.cast<type>(); },                                    \
+              [](const abcd::Options& o) -> py::object { return py::cast(o.field); }}}
+    // clang-format on
     static const std::map<std::string, OptionField> fields = {
         {"mode",
-         {[](abcd::Options& o, py::handle v) { o.mode = enum_of<abcd::Mode>(v, "mode", modes); },
-          [](const abcd::Options& o) -> py::object { return py::str(mode_name(o.mode)); }}},
+         {[](abcd::Options& o, py::handle v) { o.mode = enum_of<abcd::Mode>(v, "mode", abcd::kModeNames); },
+          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.mode)); }}},
         {"axis",
-         {[](abcd::Options& o, py::handle v) { o.axis = enum_of<abcd::Axis>(v, "axis", axes); },
-          [](const abcd::Options& o) -> py::object { return py::str(axis_name(o.axis)); }}},
+         {[](abcd::Options& o, py::handle v) { o.axis = enum_of<abcd::Axis>(v, "axis", abcd::kAxisNames); },
+          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.axis)); }}},
         {"abuffer",
-         {[](abcd::Options& o, py::handle v) { o.abuffer = enum_of<abcd::ABufferKind>(v, "abuffer", abuffers); },
-          [](const abcd::Options& o) -> py::object { return py::str(abuffer_name(o.abuffer)); }}},
+         {[](abcd::Options& o, py::handle v) {
+              o.abuffer = enum_of<abcd::ABufferKind>(v, "abuffer", abcd::kABufferNames);
+          },
+          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.abuffer)); }}},
         {"reduction",
-         {[](abcd::Options& o, py::handle v) { o.reduction = enum_of<abcd::Reduction>(v, "reduction", reductions); },
-          [](const abcd::Options& o) -> py::object { return py::str(reduction_name(o.reduction)); }}},
+         {[](abcd::Options& o, py::handle v) {
+              o.reduction = enum_of<abcd::Reduction>(v, "reduction", abcd::kReductionNames);
+          },
+          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.reduction)); }}},
         {"pixel_size",
          {[](abcd::Options& o, py::handle v) { o.pixel_size = optional_of(v); },
           [](const abcd::Options& o) { return optional_out(o.pixel_size); }}},
@@ -306,8 +295,8 @@ abcd::Options options_of(const std::optional<abcd::Options>& base, const py::kwa
 py::dict stats_dict(const abcd::Stats& s, const abcd::Options& o)
 {
     py::dict d;
-    d["abuffer"] = abuffer_name(o.abuffer);
-    d["reduction"] = reduction_name(o.reduction);
+    d["abuffer"] = abcd::name(o.abuffer);
+    d["reduction"] = abcd::name(o.reduction);
     abcd::for_each_field(s, [&](const char* name, auto value) { d[name] = value; });
     return d;
 }

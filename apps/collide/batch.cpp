@@ -78,7 +78,7 @@ std::vector<double> numbers_of(const json& value, std::size_t count, const std::
     return out;
 }
 
-// The inverse of a *_name function of report.hpp: the value whose name is `value`.
+// The inverse of abcd::name: the value whose name is `value`.
 template <typename Enum, std::size_t N>
 Enum named(const json& value, const std::string& key, const std::array<Enum, N>& values, const char* (*name)(Enum))
 {
@@ -138,7 +138,7 @@ abcd::Options options_of(const json& value, abcd::Options o)
         const std::string& key = item.key();
         const json& v = item.value();
         if (key == "mode")
-            o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, mode_name);
+            o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, abcd::name);
         else if (key == "resolution")
             o.resolution = whole(v, key);
         else if (key == "pixel_size")
@@ -164,14 +164,14 @@ abcd::Options options_of(const json& value, abcd::Options o)
         else if (key == "max_queries")
             o.max_queries = whole(v, key);
         else if (key == "abuffer")
-            o.abuffer = named(v, key, std::array{abcd::ABufferKind::Lists, abcd::ABufferKind::Stencil}, abuffer_name);
+            o.abuffer = named(v, key, std::array{abcd::ABufferKind::Lists, abcd::ABufferKind::Stencil}, abcd::name);
         else if (key == "reduction")
             o.reduction =
-                named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback}, reduction_name);
+                named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback}, abcd::name);
         else if (key == "axis")
             o.axis = named(v, key,
                            std::array{abcd::Axis::Auto, abcd::Axis::X, abcd::Axis::Y, abcd::Axis::Z, abcd::Axis::Skew},
-                           axis_name);
+                           abcd::name);
         else if (key == "views")
             o.views = whole(v, key);
     }

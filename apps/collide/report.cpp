@@ -7,18 +7,9 @@
 
 namespace collide {
 
-const char* abuffer_name(abcd::ABufferKind kind) { return kind == abcd::ABufferKind::Lists ? "lists" : "stencil"; }
-const char* reduction_name(abcd::Reduction r) { return r == abcd::Reduction::Compute ? "compute" : "feedback"; }
-const char* mode_name(abcd::Mode mode) { return mode == abcd::Mode::Conservative ? "conservative" : "fast"; }
-const char* axis_name(abcd::Axis axis)
-{
-    static const char* names[] = {"auto", "x", "y", "z", "skew"};  // in the order of abcd::Axis
-    return names[static_cast<int>(axis)];
-}
-
 nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
 {
-    nlohmann::json out = {{"abuffer", abuffer_name(o.abuffer)}, {"reduction", reduction_name(o.reduction)}};
+    nlohmann::json out = {{"abuffer", abcd::name(o.abuffer)}, {"reduction", abcd::name(o.reduction)}};
     abcd::for_each_field(s, [&](const char* name, auto value) { out[name] = value; });
     return out;
 }
@@ -27,7 +18,7 @@ nlohmann::json options_json(const abcd::Options& o)
 {
     const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
     return {
-        {"mode", mode_name(o.mode)},
+        {"mode", abcd::name(o.mode)},
         {"resolution", o.resolution},
         {"pixel_size", optional(o.pixel_size)},
         {"abuffer_side", o.abuffer_side},
@@ -38,9 +29,9 @@ nlohmann::json options_json(const abcd::Options& o)
         {"max_passes", o.max_passes},
         {"max_memory_mib", o.max_memory_mib},
         {"max_queries", o.max_queries},
-        {"abuffer", abuffer_name(o.abuffer)},
-        {"reduction", reduction_name(o.reduction)},
-        {"axis", axis_name(o.axis)},
+        {"abuffer", abcd::name(o.abuffer)},
+        {"reduction", abcd::name(o.reduction)},
+        {"axis", abcd::name(o.axis)},
         {"views", o.views},
         {"first_contact", o.first_contact},
         {"normals", o.normals},
@@ -73,7 +64,7 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
                            const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result)
 {
     nlohmann::json out = provenance_json(context);
-    out["mode"] = mode_name(options.mode);
+    out["mode"] = abcd::name(options.mode);
     out["options"] = options_json(options);
     out["inputs"] = std::move(inputs);
     out["self"] = self;
@@ -138,9 +129,9 @@ std::string describe(const abcd::Options& o)
                               : o.resolution == 0 ? std::string("resolution chosen per ROI")
                                                   : "resolution " + std::to_string(o.resolution);
     const std::string views = o.views == 3 ? (o.axis == abcd::Axis::Skew ? "3 skew views" : "3 views")
-                                           : std::string("1 view along ") + axis_name(o.axis);
-    return std::string("mode ") + mode_name(o.mode) + ", " + cells + ", eps " + eps + ", " + views + ", A-buffer " +
-           abuffer_name(o.abuffer) + ", reduction " + reduction_name(o.reduction) +
+                                           : std::string("1 view along ") + abcd::name(o.axis);
+    return std::string("mode ") + abcd::name(o.mode) + ", " + cells + ", eps " + eps + ", " + views + ", A-buffer " +
+           abcd::name(o.abuffer) + ", reduction " + abcd::name(o.reduction) +
            (o.abuffer == abcd::ABufferKind::Stencil ? ", at most " + std::to_string(o.max_passes) + " passes" : "");
 }
 
@@ -170,7 +161,7 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
                 static_cast<unsigned long long>(s.pcs_unique), static_cast<unsigned long long>(s.collisions));
     std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS (%s) %.2f ms, narrow phase %.2f ms, "
                 "total %.2f ms\n",
-                s.broadphase_ms, s.gpu_surface_ms, reduction_name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
+                s.broadphase_ms, s.gpu_surface_ms, abcd::name(options.reduction), s.gpu_pcs_ms, s.narrowphase_ms,
                 s.total_ms);
     if (options.mode == abcd::Mode::Fast)
         std::printf("fast mode may miss pairs: it finds those that pixel centres see; --mode conservative finds "

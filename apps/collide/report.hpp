@@ -13,11 +13,6 @@
 
 namespace collide {
 
-const char* abuffer_name(abcd::ABufferKind kind);
-const char* reduction_name(abcd::Reduction r);
-const char* mode_name(abcd::Mode mode);
-const char* axis_name(abcd::Axis axis);
-
 /// Stats as JSON, with the A-buffer and reduction that produced them.
 nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o);
 

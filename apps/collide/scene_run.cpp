@@ -43,7 +43,7 @@ struct SceneRun {
 nlohmann::json run_json(const SceneRun& run, std::size_t triangles, int count)
 {
     nlohmann::json out = provenance_json(run.context);
-    out["mode"] = mode_name(run.options.mode);
+    out["mode"] = abcd::name(run.options.mode);
     out["options"] = options_json(run.options);
     out["scene"] = {{"path", run.path},
                     {"name", run.scene.name()},

@@ -35,6 +35,7 @@
 
 #include "abcd/error.hpp"
 #include "mesh_text.hpp"
+#include "message.hpp"
 #include "zero_area.hpp"
 
 namespace abcd {
@@ -293,13 +294,6 @@ bool has_ply_end_header(const fs::path& path)
         if (after == line.size() || std::isspace(static_cast<unsigned char>(line[after]))) return true;
     }
     return false;
-}
-
-std::string number(float v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", double(v));
-    return buf;
 }
 
 std::string read_text(const fs::path& path)
@@ -760,7 +754,8 @@ void check_triangles(const Mesh& out, const LoadReport& r, std::uint64_t file_ve
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
                 const bool nan = std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z);
                 throw fail("triangle " + std::to_string(t) + " has a corner with " + (nan ? "a NaN" : "an infinite") +
-                           " coordinate (" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + ")");
+                           " coordinate (" + detail::float_text(p.x) + ", " + detail::float_text(p.y) + ", " +
+                           detail::float_text(p.z) + ")");
             }
         }
     }

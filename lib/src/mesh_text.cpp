@@ -8,6 +8,8 @@
 #include <limits>
 #include <vector>
 
+#include "message.hpp"
+
 namespace abcd::detail {
 namespace {
 
@@ -33,13 +35,6 @@ std::string shown(std::string_view token)
     out.append(token.substr(0, 40));
     out.append(token.size() > 40 ? "...'" : "'");
     return out;
-}
-
-std::string number(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
 }
 
 // The whitespace-separated tokens of one line, up to a '#' comment.
@@ -337,8 +332,8 @@ std::optional<std::string> obj_problem(std::string_view text)
             const double assimp = fast_atof_reading(values[k]);
             if (std::abs(assimp - *v) > std::max(1e-6 * std::abs(*v), 1e-15)) {
                 problem = at_line(text, start,
-                                  "coordinate " + shown(values[k]) + " is " + number(*v) + " but assimp reads it as " +
-                                      number(assimp));
+                                  "coordinate " + shown(values[k]) + " is " + detail::float_text(*v) +
+                                      " but assimp reads it as " + detail::float_text(assimp));
                 return false;
             }
             read[k] = *v;

@@ -14,4 +14,13 @@ inline std::string number(double x)
     return text;
 }
 
+/// `x` with every digit a float needs (%.9g): a coordinate read from a file
+/// and shown in a message reads back as the same float.
+inline std::string float_text(double x)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return text;
+}
+
 }  // namespace abcd::detail

@@ -3,6 +3,7 @@
 // buffering and PCS reduction per A-buffer, the narrow phase per query.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 

@@ -58,6 +58,17 @@ enum class Reduction {
     Compute,
 };
 
+/// The word for each value of the enums above, in enum order: how collide's
+/// options, its --json and batch lines, and the Python module spell them.
+inline constexpr const char* kAxisNames[] = {"auto", "x", "y", "z", "skew"};
+inline constexpr const char* kModeNames[] = {"fast", "conservative"};
+inline constexpr const char* kABufferNames[] = {"stencil", "lists"};
+inline constexpr const char* kReductionNames[] = {"feedback", "compute"};
+constexpr const char* name(Axis v) { return kAxisNames[static_cast<int>(v)]; }
+constexpr const char* name(Mode v) { return kModeNames[static_cast<int>(v)]; }
+constexpr const char* name(ABufferKind v) { return kABufferNames[static_cast<int>(v)]; }
+constexpr const char* name(Reduction v) { return kReductionNames[static_cast<int>(v)]; }
+
 struct ABCD_API Options {
     /// Mode::Fast by default, as in the paper.
     Mode mode = Mode::Fast;
