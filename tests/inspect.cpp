@@ -9,7 +9,6 @@
 
 #include "abuffer.hpp"
 #include "fragment_lists.hpp"
-#include "gl_state.hpp"
 #include "gpu_layout.hpp"
 #include "pcs.hpp"
 
@@ -44,9 +43,6 @@ std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
 
 std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
 {
-    // The program is linked for this call and deleted after it: nothing may
-    // stay bound to it, or a later guard would restore a deleted name.
-    const GlStateGuard gl_state;
     const std::size_t per_pixel = capacity();
     const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
     const Program program = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
@@ -70,7 +66,6 @@ std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
 
 std::vector<std::uint8_t> ABuffer::read_stencil() const
 {
-    const GlStateGuard gl_state;  // as in read_fragments
     const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
     const Program program = link_program("abcd stencil dump", {"stencil_dump.comp"});
     glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
