@@ -11,13 +11,31 @@
 #define BINDING_CELLS 6         // Cell
 #define BINDING_PAIRINGS 7      // Pairing per cell
 #define BINDING_LIST_COUNTS 8   // fragment lists: fragments per pixel
-#define BINDING_LIST_HEADS 9    // fragment lists: per pixel, its run's start within the row
+#define BINDING_LIST_HEADS 9    // fragment lists: per pixel, its run's first slot
 #define BINDING_LIST_ROWS 10    // fragment lists: each row's first slot; [height] is the total
-#define BINDING_LIST_FRAGMENTS 11 // fragment lists: the fragments as recorded, uvec4 each
+#define BINDING_LIST_FRAGMENTS 11 // fragment lists: the fragments as recorded (uvec4), in arrival order
 #define BINDING_PCS 12          // compute reduction: the PCS count, then uvec3 PCSs
-#define BINDING_LIST_PIXELS 13  // fragment lists: each recorded fragment's pixel and rank there (uvec2)
-#define BINDING_LIST_INDEX 14   // fragment lists: per slot of a pixel's run, the recorded fragment there
+#define BINDING_LIST_PIXELS 13  // fragment lists: each recorded fragment's pixel and rank there (uvec2); after
+                                // list_sort.comp, per slot the range of its PCS sweep
+#define BINDING_LIST_RUN_KEYS 14 // fragment lists: per slot of the runs in arrival order, its sort key (uvec2)
 #define BINDING_LIST_RECORDED 15 // fragment lists: fragments recorded (may pass the capacity)
+#define BINDING_LIST_RUN_PIXELS 16 // fragment lists: per slot of the runs in arrival order, its pixel
+#define BINDING_DRAW_LIST 17    // fragment lists: the indirect draw of the triangles not rasterised in the
+                                // setup, then their indices
+#define BINDING_LIST_RANKS 18   // fragment lists deeper than list_sort.comp's CHUNK: each slot's ranks (uvec4)
+#define BINDING_LIST_RUN_SOURCES 19 // fragment lists: per slot of the runs in arrival order, its record
+#define BINDING_LIST_SORTED 20  // fragment lists: the runs, each sorted (list_sort.comp): the A-buffer
+
+// Bit 31 of a fragment's triangle ID tells the object (view.hpp's kObjectBit).
+#define OBJECT_BIT 0x80000000u
+
+// Where surface buffering sends a kept fragment (surface_raster.hpp's
+// SurfaceTarget): stencil routing's sample, with a count in pass 0, or the
+// fragment lists, recorded or scattered (list_write.glsl).
+#define TARGET_ROUTE 0
+#define TARGET_ROUTE_COUNT 1
+#define TARGET_LIST_RECORD 2
+#define TARGET_LIST_SCATTER 3
 
 struct Vertex {
     float x, y, depth;   // pixels from the cell's corner; depth in pixels from the ROI's near side

@@ -1,8 +1,9 @@
 // Fragment lists, after the recording pass: the prefix sum that turns every
-// pixel's fragment count into where its run of fragments goes. Step 1 (one
-// invocation a row): each pixel's start within its row, and each row's total.
-// Step 2 (one invocation): each row's first slot, and the total at [height].
-// A pixel's run then starts at list_rows[y] + list_heads[pixel].
+// pixel's fragment count into the first slot of its run. Step 1 (one
+// invocation a row): each row's total. Step 2 (one invocation): each row's
+// first slot, and the total at [height]. Step 3 (one invocation a row): each
+// pixel's first slot, list_heads[pixel], so that no later stage divides a
+// pixel index into its row.
 #include "layout.glsl"
 
 // One SIMD group a workgroup: a row is up to 4096 pixels, and llvmpipe ends
@@ -21,15 +22,7 @@ uniform int u_step;
 void main()
 {
     const uint y = gl_GlobalInvocationID.x;
-    if (u_step == 1) {
-        if (y >= uint(u_height)) return;
-        uint sum = 0u;
-        for (uint i = y * uint(u_width), end = i + uint(u_width); i < end; ++i) {
-            list_heads[i] = sum;
-            sum += list_counts[i];
-        }
-        list_rows[y] = sum;
-    } else {
+    if (u_step == 2) {
         if (y != 0u) return;
         uint sum = 0u;
         for (int r = 0; r < u_height; ++r) {
@@ -38,5 +31,19 @@ void main()
             sum += n;
         }
         list_rows[u_height] = sum;
+        return;
+    }
+    if (y >= uint(u_height)) return;
+    const uint row = y * uint(u_width), end = row + uint(u_width);
+    if (u_step == 1) {
+        uint sum = 0u;
+        for (uint i = row; i < end; ++i) sum += list_counts[i];
+        list_rows[y] = sum;
+    } else {
+        uint sum = list_rows[y];
+        for (uint i = row; i < end; ++i) {
+            list_heads[i] = sum;
+            sum += list_counts[i];
+        }
     }
 }

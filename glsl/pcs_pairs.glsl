@@ -5,7 +5,7 @@
 // no vertex index. A pixel's fragments all come from one cell (one query's
 // view). The includer defines emit(uvec3 pcs), returning false to stop, and
 // calls pixel_pairs(p, skip) for the PCSs of pixel p after its first `skip`,
-// or open_pixel() and later_pairs() for those of one fragment.
+// or (fragment lists) sweep_pairs() for those of one slot.
 layout(std430, binding = BINDING_PAIRINGS) readonly buffer Pairings { Pairing pairings[]; }; // per cell
 layout(std430, binding = BINDING_INDICES) readonly buffer Indices { uint indices[]; };      // 3 a triangle
 
@@ -26,9 +26,11 @@ bool emit(uvec3 pcs);
 uint most_pairs(uint n, bool self) { return self ? n * (n - 1u) / 2u : (n / 2u) * ((n + 1u) / 2u); }
 
 // The PCSs of the open pixel's fragment i with its fragments from .. to-1
-// (from > i), emitted after the first `skip` that `seen` counts. False once
-// emit() stops.
-bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen)
+// (not i), emitted after the first `skip` that `seen` counts. With `sweep`
+// the fragments from .. to-1 are in depth order (list_sort.comp) and the
+// loop ends at the first one too deep to pair, since the later ones are
+// deeper still. False once emit() stops.
+bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen, bool sweep)
 {
     const uvec4 a = fragment(i);
     const uint cell = a.w;
@@ -39,6 +41,7 @@ bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen)
     const float a_hi = uintBitsToFloat(a.z) + eps;
     for (uint j = from; j < to; ++j) {
         const uvec4 b = fragment(j);
+        if (sweep && uintBitsToFloat(b.y) > a_hi) break;
         if (self ? a.x == b.x : ((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
         if (uintBitsToFloat(b.y) > a_hi || uintBitsToFloat(b.z) < a_lo) continue;
         if (self && adjacent(base, a.x, b.x)) continue;
@@ -51,7 +54,7 @@ bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen)
     return true;
 }
 
-bool later_pairs(uint i, uint n, int skip, inout int seen) { return later_pairs_in(i, i + 1u, n, skip, seen); }
+bool later_pairs(uint i, uint n, int skip, inout int seen) { return later_pairs_in(i, i + 1u, n, skip, seen, false); }
 
 void pixel_pairs(ivec2 p, int skip)
 {
@@ -63,3 +66,19 @@ void pixel_pairs(ivec2 p, int skip)
     for (uint i = 0u; i + 1u < n; ++i)
         if (!later_pairs(i, n, skip, seen)) return;
 }
+
+#if ABUFFER_LISTS
+// The PCSs of slot s with the slots of its sweep (list_sort.comp), from its
+// sweep's start + `skip`, at most `most` of them: a self-collision cell's
+// slot meets the later slots of its run, a two-object cell's those of the
+// other object's part that come after it in key order.
+void sweep_pairs(uint s, uint skip, uint most)
+{
+    open_slots();
+    const uvec2 sweep = sweep_of(s);
+    const bool self = pairings[fragment(s).w].self_offset >= 0;
+    const uint from = (self ? s + 1u : sweep.x) + skip;
+    int seen = 0;
+    if (from < sweep.y) later_pairs_in(s, from, min(sweep.y, from + most), 0, seen, true);
+}
+#endif

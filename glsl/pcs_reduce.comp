@@ -1,8 +1,8 @@
 // PCS stream reduction by a compute shader: the same PCSs as pcs_reduce.geom
 // (pcs_pairs.glsl), appended to one buffer with an atomic counter; one
 // invocation per pixel of stencil routing's layers, or per fragment of the
-// lists (pairing it with the later ones of its pixel), which spreads the
-// quadratic work of deep pixels over their fragments. On llvmpipe geometry shaders run serially on the main
+// lists (pairing it with the fragments of its sweep, pcs_pairs.glsl), which
+// spreads the work of deep pixels over their fragments. On llvmpipe geometry shaders run serially on the main
 // thread; this runs on every core. A full buffer is not written past: an
 // invocation that finds it full stops and counts itself in pcs_cut, so the
 // work past a full buffer ends at once and the counter cannot wrap; the
@@ -10,14 +10,14 @@
 #include "layout.glsl"
 #include "abuffer_read.glsl"
 
-// One SIMD group (8 lanes on llvmpipe's 256 bits) a workgroup: llvmpipe
-// ends a shader's loops silently after 65535 iterations in all, shared by
-// the SIMD groups of a workgroup. For the same reason a fragment of the lists
-// is paired with at most CHUNK later ones an invocation, gl_WorkGroupID.z
-// choosing which; stencil routing's pixels hold at most 252 fragments, some
-// 32,000 pairs.
+// llvmpipe ends a shader's loops silently after 65535 iterations in all.
+// The lists' slots take eight SIMD groups (of 8 lanes on llvmpipe's 256
+// bits) a workgroup, which spreads llvmpipe's fixed cost per workgroup
+// (about 0.12 us), and a fragment meets at most CHUNK others an invocation,
+// gl_WorkGroupID.z choosing which; stencil routing's pixels, one SIMD group
+// a workgroup, hold at most 252 fragments, some 32,000 pairs.
 #if ABUFFER_LISTS
-layout(local_size_x = 8) in;
+layout(local_size_x = 64) in;
 const uint CHUNK = 4096u;
 #else
 layout(local_size_x = 8, local_size_y = 1) in;
@@ -54,11 +54,7 @@ void main()
     const uint s = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x +
                    gl_LocalInvocationID.x;
     if (s >= u_slots) return;
-    uint rank;
-    const uint n = open_slot(s, rank);
-    const uint from = rank + 1u + gl_WorkGroupID.z * CHUNK;
-    int seen = 0;
-    if (from < n) later_pairs_in(rank, from, min(n, from + CHUNK), 0, seen);
+    sweep_pairs(s, gl_WorkGroupID.z * CHUNK, CHUNK);
 #else
     const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (p.x >= u_width || p.y >= u_height) return;

@@ -1,13 +1,20 @@
 // Surface buffering, per pass: draws the triangles that surface_setup.comp
 // prepared, three vertices each from gl_VertexID, moved from their cell's
 // pixels to the A-buffer's, with flat copies of the original triangle (in
-// cell pixels) for the fragment shader. CULLED (a link-time constant) 1:
-// stencil routing's pass >= 1, drawing surface_cull.comp's choice.
+// cell pixels) for the fragment shader. Link-time constants: CULLED 1:
+// stencil routing's pass >= 1, drawing surface_cull.comp's choice; LISTED 1:
+// the fragment lists, drawing surface_setup.comp's draw list.
 #include "layout.glsl"
 
 layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = BINDING_DRAWN) readonly buffer Drawn { vec2 drawn[]; }; // pass >= 1: surface_cull.comp's choice
+#if LISTED
+layout(std430, binding = BINDING_DRAW_LIST) readonly buffer DrawList {
+    uint draw_vertices, draw_instances, draw_first, draw_base_instance;
+    uint draw_triangles[];
+};
+#endif
 
 uniform vec2 u_viewport_origin; // window position of the viewport's corner (the guard band)
 uniform vec2 u_viewport_size;
@@ -22,7 +29,11 @@ flat out vec2 v_range;
 
 void main()
 {
+#if LISTED
+    const int t = int(draw_triangles[gl_VertexID / 3]);
+#else
     const int t = gl_VertexID / 3;
+#endif
     const vec2 corner = CULLED == 1 ? drawn[gl_VertexID] : triangles[t].corner[gl_VertexID % 3];
     const uint cell = triangles[t].cell;
     const vec2 at = corner + vec2(cells[cell].x, cells[cell].y);

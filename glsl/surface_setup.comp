@@ -8,9 +8,19 @@
 // would split pixels along their inner edges. Done in a compute shader rather
 // than a geometry shader so that the work is not repeated in every pass
 // (llvmpipe spent about 1 us per triangle and pass in a geometry shader).
+// For the fragment lists (RASTER 1) the setup runs once per recording pass
+// and rasterises the triangles whose box in pixels is small itself, with the
+// fragment shader's own per-pixel decision (surface_pixel.glsl) and write
+// (list_write.glsl): on llvmpipe a small triangle drawn costs its vertex
+// stage, setup, binning and a fragment shader run over every 4x4 block it
+// touches, several times what a loop over its few pixels costs here. The
+// others go to a draw list that the pass draws indirectly, so that neither
+// those nor the culled ones pay for the vertex and binning stages.
 // Link-time constants: CONSERVATIVE (0 or 1): every pixel the triangle
 // touches, not only those whose centre it holds; SINGLE_SAMPLE (0 or 1): the
-// target has one sample a pixel (fragment lists), not stencil routing's K.
+// target has one sample a pixel (fragment lists), not stencil routing's K;
+// RASTER (0 or 1, SINGLE_SAMPLE only): as above, with TARGET (list_write.glsl)
+// and SLOPE_AWARE (surface_pixel.glsl).
 layout(local_size_x = 64) in;
 
 #include "layout.glsl"
@@ -18,6 +28,52 @@ layout(local_size_x = 64) in;
 layout(std430, binding = BINDING_VERTICES) readonly buffer Vertices { Vertex vertices[]; };
 layout(std430, binding = BINDING_TRIANGLES) writeonly buffer Triangles { Triangle triangles[]; };
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
+
+#if RASTER
+#include "list_write.glsl"
+#include "surface_pixel.glsl"
+layout(std430, binding = BINDING_DRAW_LIST) buffer DrawList {
+    uint draw_vertices;          // glDrawArraysIndirect's count: 3 a listed triangle
+    uint draw_instances, draw_first, draw_base_instance;
+    uint draw_triangles[];       // the listed triangles
+};
+
+// Most pixels of a box rasterised here: a larger triangle is drawn. On
+// llvmpipe the loop costs about what drawing costs at this size, and it
+// keeps an invocation's loop iterations (65,535 at most, shared by the
+// workgroup's 8 SIMD groups) far within bounds.
+const uint kRasterPixels = 64u;
+
+// Rasterises the triangle p0 p1 p2 (cell pixels, box lo..hi) into the
+// lists, or returns false where its box is too large for that.
+bool raster(vec2 p0, vec2 p1, vec2 p2, vec4 plane, vec2 range, uint id, uint cell_index, Cell cell, vec2 lo,
+            vec2 hi)
+{
+    // The pixels surface_pixel.glsl may keep: those whose square (grown by
+    // its slack) meets the box, or whose centre the box holds; a further
+    // slack against the rounding of these bounds.
+#if CONSERVATIVE
+    const vec2 first = ceil(lo - 1.0 - 2.0 * kPixelSlack), last = floor(hi + 2.0 * kPixelSlack);
+#else
+    const vec2 first = ceil(lo - 0.5 - 1.0 / 64.0), last = floor(hi - 0.5 + 1.0 / 64.0);
+#endif
+    const ivec2 from = ivec2(max(first, vec2(0.0)));
+    const ivec2 to = ivec2(min(last, vec2(cell.width - 1, cell.height - 1)));
+    if (any(lessThan(to, from))) return true;
+    const ivec2 span = to - from + 1;
+    if (uint(span.x) * uint(span.y) > kRasterPixels) return false;
+    for (int y = from.y; y <= to.y; ++y)
+        for (int x = from.x; x <= to.x; ++x) {
+            float depth_lo, depth_hi;
+            if (keep_fragment(vec2(x, y) + 0.5, p0, p1, p2, plane, range, cell.depth, depth_lo, depth_hi))
+                list_write(ivec2(x + cell.x, y + cell.y),
+                           uvec4(id, floatBitsToUint(depth_lo), floatBitsToUint(depth_hi), cell_index));
+        }
+    return true;
+}
+
+void list_for_drawing(uint t) { draw_triangles[atomicAdd(draw_vertices, 3u) / 3u] = t; }
+#endif
 
 uniform uint u_count;           // triangles
 uniform vec2 u_band_lo;         // the guard band: where the viewport ends (A-buffer pixels)
@@ -55,11 +111,14 @@ vec2 meet(vec2 n0, float c0, vec2 n1, float c1)
     return vec2(c0 * n1.y - c1 * n0.y, n0.x * c1 - n1.x * c0) / det;
 }
 
+// Drawn as nothing (RASTER: not listed, so not drawn at all).
 void cull(uint t)
 {
+#if !RASTER
     triangles[t].corner[0] = vec2(0.0);
     triangles[t].corner[1] = vec2(0.0);
     triangles[t].corner[2] = vec2(0.0);
+#endif
 }
 
 // A triangle around the bounding box [lo, hi] grown by a pixel and the
@@ -67,6 +126,9 @@ void cull(uint t)
 // triangle touches), clamped to the cell.
 void cover_box(uint t, vec2 lo, vec2 hi, vec2 cell)
 {
+#if RASTER
+    list_for_drawing(t);
+#endif
     const float grow = 1.0 + 1.0 / 64.0;
     const vec2 box_lo = max(lo - grow, vec2(-grow));
     const vec2 box_hi = min(hi + grow, cell + grow);
@@ -101,12 +163,16 @@ void main()
         cull(t);
         return;
     }
-    triangles[t].range = vec2(zmin, zmax);
-    triangles[t].id = va.id;
-    triangles[t].cell = va.cell;
     if (edge_on) {
         // Its whole depth range at every pixel it touches; orientation and
         // plane are undefined, and the bounding box stands in for enlarging.
+#if RASTER
+        if (raster(a.xy, b.xy, c.xy, vec4(0.0, 0.0, zmin, 1.0), vec2(zmin, zmax), va.id, va.cell, cell, lo, hi))
+            return;
+#endif
+        triangles[t].range = vec2(zmin, zmax);
+        triangles[t].id = va.id;
+        triangles[t].cell = va.cell;
         triangles[t].p[0] = a.xy;
         triangles[t].p[1] = b.xy;
         triangles[t].p[2] = c.xy;
@@ -124,6 +190,12 @@ void main()
     const vec2 e2 = c.xy - a.xy;
     const vec2 gradient = vec2((b.z - a.z) * e2.y - (c.z - a.z) * e1.y,
                                (c.z - a.z) * e1.x - (b.z - a.z) * e2.x) / area;
+#if RASTER
+    if (raster(a.xy, b.xy, c.xy, vec4(gradient, a.z, 0.0), vec2(zmin, zmax), va.id, va.cell, cell, lo, hi)) return;
+#endif
+    triangles[t].range = vec2(zmin, zmax);
+    triangles[t].id = va.id;
+    triangles[t].cell = va.cell;
     triangles[t].p[0] = a.xy;
     triangles[t].p[1] = b.xy;
     triangles[t].p[2] = c.xy;
@@ -155,5 +227,8 @@ void main()
         triangles[t].corner[0] = qa;
         triangles[t].corner[1] = qb;
         triangles[t].corner[2] = qc;
+#if RASTER
+        list_for_drawing(t);
+#endif
     }
 }

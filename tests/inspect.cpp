@@ -78,22 +78,18 @@ std::vector<std::uint8_t> ABuffer::read_stencil() const
 std::vector<std::vector<Fragment>> FragmentLists::read_fragments() const
 {
     const auto counts = read_counts();
-    std::vector<std::uint32_t> heads(counts.size()), rows(static_cast<std::size_t>(height_) + 1), index(held_);
+    std::vector<std::uint32_t> heads(counts.size());
     glGetNamedBufferSubData(heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
                             heads.data());
-    glGetNamedBufferSubData(rows_.id(), 0, static_cast<GLsizeiptr>(rows.size() * sizeof(std::uint32_t)), rows.data());
     std::vector<glm::uvec4> raw(held_);
-    if (held_ > 0) {
-        glGetNamedBufferSubData(fragments_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
-        glGetNamedBufferSubData(index_.id(), 0, static_cast<GLsizeiptr>(held_ * sizeof(std::uint32_t)), index.data());
-    }
+    if (held_ > 0)
+        glGetNamedBufferSubData(sorted_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
     check_errors("reading fragment lists");
     std::vector<std::vector<Fragment>> pixels(counts.size());
     for (std::size_t p = 0; p < counts.size(); ++p) {
-        const std::size_t y = p / static_cast<std::size_t>(width_);
-        const std::uint64_t first = std::uint64_t(rows[y]) + heads[p];
+        const std::uint64_t first = heads[p];
         for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f) {
-            const glm::uvec4& s = raw[index[f]];
+            const glm::uvec4& s = raw[f];
             pixels[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
         }
     }

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -112,10 +113,26 @@ struct CpuCheck {
     int passes = 0;
 };
 
+// Fragments by triangle ID: primitive order where the test's IDs grow with
+// the primitive.
+bool by_id(const Fragment& l, const Fragment& r) { return l.id < r.id; }
+
+// The order of a run of the fragment lists: object 0's fragments, then
+// object 1's, each by depth (the interval's lower end), ties by ID.
+bool in_list_order(const std::vector<Fragment>& run)
+{
+    return std::is_sorted(run.begin(), run.end(), [](const Fragment& l, const Fragment& r) {
+        const bool l1 = (l.id & kObjectBit) != 0, r1 = (r.id & kObjectBit) != 0;
+        if (l1 != r1) return r1;
+        return l.lo < r.lo || (l.lo == r.lo && l.id < r.id);
+    });
+}
+
 // Renders `vertices` and checks every pixel's captured fragments against a
 // double-precision rasterization of pixel centres (no slope widening): each
 // triangle certainly over the centre is there, nothing that cannot be over it
-// is, in primitive (arrival) order, and the counter agrees with the layers.
+// is, in primitive (arrival) order for stencil routing, in their own order
+// for the lists (in_list_order), and the counter agrees with the layers.
 CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
                      bool conservative = false)
 {
@@ -151,11 +168,21 @@ CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vec
                 if (!c.certain) ambiguous[y * W + x] = 1;
             }
     }
+    std::map<std::uint32_t, std::size_t> primitive_of;
+    for (std::size_t t = 0; t < vertices.size(); t += 3) primitive_of[vertices[t].id] = t / 3;
     CpuCheck check;
     check.passes = report.passes;
     for (std::size_t p = 0; p < candidates.size(); ++p) {
-        const auto& got = pixels[p];
+        auto got = pixels[p];
         bool ok = counts[p] == got.size();
+        // The lists hold a pixel in their own order: check it, then compare
+        // in primitive order.
+        if (abuffer.kind() == ABufferKind::Lists) {
+            ok = ok && in_list_order(got);
+            std::sort(got.begin(), got.end(), [&](const Fragment& l, const Fragment& r) {
+                return primitive_of.at(l.id) < primitive_of.at(r.id);
+            });
+        }
         bool any = false;
         std::size_t next = 0;  // position in `got`
         for (const Candidate& c : candidates[p]) {
@@ -359,12 +386,18 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
         CHECK(listed.fragments == routed.fragments);
         CHECK(listed.max_depth_complexity == routed.max_depth_complexity);
         CHECK(listed.fragments_captured == listed.fragments);
-        // The same fragments, bit for bit, in the same (primitive) order.
-        const auto a = stencil.read_fragments(), b = lists.read_fragments();
+        // The same fragments, bit for bit: stencil routing's in primitive
+        // order (the IDs grow with it here), the lists' in their own.
+        auto a = stencil.read_fragments(), b = lists.read_fragments();
         REQUIRE(a.size() == b.size());
-        std::size_t differ = 0;
-        for (std::size_t p = 0; p < a.size(); ++p)
+        std::size_t differ = 0, unordered = 0;
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            unordered += std::is_sorted(a[p].begin(), a[p].end(), by_id) ? 0 : 1;
+            unordered += in_list_order(b[p]) ? 0 : 1;
+            std::sort(b[p].begin(), b[p].end(), by_id);
             differ += a[p].size() == b[p].size() && std::equal(a[p].begin(), a[p].end(), b[p].begin(), same) ? 0 : 1;
+        }
+        CHECK(unordered == 0);
         CHECK(differ == 0);
     }
 }
@@ -420,5 +453,7 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
     const auto pixels = abuffer.read_fragments();
     const auto& corner = pixels[static_cast<std::size_t>(H - 2) * W + (W - 2)];  // one of the 8
     REQUIRE(corner.size() == static_cast<std::size_t>(layers + 1));
-    CHECK(corner.back().id == 0u);  // the big triangle last, in draw order
+    // The big triangle last in draw order (stencil routing), first in depth
+    // order (the lists).
+    CHECK((kind == ABufferKind::Stencil ? corner.back() : corner.front()).id == 0u);
 }

@@ -149,3 +149,80 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
     sort_pairs(cpu);
     CHECK(gpu == cpu);
 }
+
+TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunks (fragment lists)", "[pcs]")
+{
+    // One pixel with 9,000 fragments: past 4,096, list_sort.comp counts a
+    // run 4,096 slots at a time and the compute reduction sweeps 4,096 slots
+    // an invocation, so that no loop nears the 65,535 iterations after
+    // which llvmpipe ends it without a word.
+    test::context();
+    test::AnyABuffer lists(ABufferKind::Lists);
+    PcsReducer reducer;
+    const int layers = 9000;
+    const auto pixel_of = [&](const std::vector<SurfaceVertex>& vertices) {
+        const auto report = lists.render(View::cell(1, 1, 1.0), vertices, false, 1);
+        REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
+        return report;
+    };
+    // Depths in a shuffled order, so that sorting has work to do.
+    std::vector<int> order(layers);
+    for (int l = 0; l < layers; ++l) order[static_cast<std::size_t>(l)] = l;
+    std::shuffle(order.begin(), order.end(), std::mt19937(5));
+
+    SECTION("two objects: each fragment pairs with the other object's within eps")
+    {
+        std::vector<SurfaceVertex> vertices;
+        for (const int l : order) {
+            const std::uint32_t id = static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u);
+            const float d = 1e-4f * static_cast<float>(l);
+            vertices.push_back({-5, -5, d, id});
+            vertices.push_back({9, -5, d, id});
+            vertices.push_back({-5, 9, d, id});
+        }
+        const auto report = pixel_of(vertices);
+        const auto pixels = lists.read_fragments();
+        REQUIRE(pixels.size() == 1);
+        REQUIRE(pixels[0].size() == static_cast<std::size_t>(layers));
+        // Object 0's fragments first, then object 1's, each in depth order.
+        for (std::size_t f = 1; f < pixels[0].size(); ++f) {
+            const Fragment &a = pixels[0][f - 1], &b = pixels[0][f];
+            const bool same = ((a.id ^ b.id) & kObjectBit) == 0;
+            REQUIRE((same ? a.lo < b.lo : (a.id & kObjectBit) == 0));
+        }
+        std::vector<glm::uvec2> gpu;
+        reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 2.5e-4f, Reduction::Compute, gpu);
+        auto cpu = cpu_reduce(pixels, 2.5e-4f);
+        sort_pairs(gpu);
+        sort_pairs(cpu);
+        CHECK(cpu.size() > 4000);
+        CHECK(gpu == cpu);
+    }
+    SECTION("self-collision: sweeps longer than 4,096 fragments, most pairs adjacent")
+    {
+        // Every triangle shares vertex 0 but every 1000th, which shares
+        // none: those pair with all the others, all within eps.
+        std::vector<glm::uvec3> triangles;
+        std::vector<SurfaceVertex> vertices;
+        for (const int l : order) {
+            const auto t = static_cast<std::uint32_t>(triangles.size());
+            const std::uint32_t first = l % 1000 == 0 ? 3 * t + 1 : 0;
+            triangles.push_back({first, 3 * t + 2, 3 * t + 3});
+            const float d = 1e-4f * static_cast<float>(l);
+            vertices.push_back({-5, -5, d, t});
+            vertices.push_back({9, -5, d, t});
+            vertices.push_back({-5, 9, d, t});
+        }
+        const auto report = pixel_of(vertices);
+        std::vector<glm::uvec2> gpu;
+        reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 1.0f, Reduction::Compute, gpu, triangles);
+        std::vector<glm::uvec2> cpu;
+        for (std::uint32_t a = 0; a < triangles.size(); ++a)
+            for (std::uint32_t b = a + 1; b < triangles.size(); ++b)
+                if (triangles[a].x != triangles[b].x || triangles[a].x != 0) cpu.emplace_back(a, b);
+        sort_pairs(gpu);
+        sort_pairs(cpu);
+        CHECK(cpu.size() == 9 * (layers - 9) + 36);
+        CHECK(gpu == cpu);
+    }
+}

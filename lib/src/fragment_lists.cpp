@@ -32,6 +32,9 @@ FragmentLists::FragmentLists()
 {
     offsets_program_ = link_program("abcd fragment list offsets", {"list_offsets.comp"});
     bucket_program_ = link_program("abcd fragment list buckets", {"list_bucket.comp"});
+    sort_program_ = link_program("abcd fragment list sort", {"list_sort.comp"}, "#define CHUNKED 0\n");
+    chunked_sort_program_ =
+        link_program("abcd fragment list sort (deep runs)", {"list_sort.comp"}, "#define CHUNKED 1\n");
     // No attachment: the passes write storage buffers only; render() sizes it.
     framebuffer_ = make_framebuffer("abcd fragment lists");
     recorded_ = storage("abcd fragments recorded", sizeof(std::uint32_t));
@@ -44,7 +47,11 @@ void FragmentLists::reserve(std::uint64_t fragments)
     capacity_ = fragments;
     fragments_ = storage("abcd fragment list records", capacity_ * gpu::kFragmentBytes);
     pixels_of_ = storage("abcd fragment list record pixels", capacity_ * 2 * sizeof(std::uint32_t));
-    index_ = storage("abcd fragment list runs", capacity_ * sizeof(std::uint32_t));
+    run_keys_ = storage("abcd fragment list run keys", capacity_ * 2 * sizeof(std::uint32_t));
+    run_sources_ = storage("abcd fragment list run records", capacity_ * sizeof(std::uint32_t));
+    run_pixels_ = storage("abcd fragment list run pixels", capacity_ * sizeof(std::uint32_t));
+    sorted_ = storage("abcd fragment list sorted runs", capacity_ * gpu::kFragmentBytes);
+    ranks_ = Buffer();
 }
 
 SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int height,
@@ -106,11 +113,7 @@ void FragmentLists::reserve_pixels()
 void FragmentLists::draw(SurfaceTarget target, bool slope_aware, SurfaceReport& report)
 {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-    const GLuint program = raster_.begin_pass(target, slope_aware);
-    glProgramUniform1i(program, uniform(program, "u_width"), width_);
-    glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(capacity_));
-    raster_.draw();
-    raster_.end_passes();
+    raster_.list_pass(target, slope_aware, static_cast<GLuint>(capacity_));
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     ++report.passes;
 }
@@ -141,11 +144,11 @@ void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t mo
         glProgramUniform1i(offsets, uniform(offsets, "u_height"), height_);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glUseProgram(offsets);
-        glProgramUniform1i(offsets, uniform(offsets, "u_step"), 1);
-        glDispatchCompute(static_cast<GLuint>((height_ + 7) / 8), 1, 1);
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        glProgramUniform1i(offsets, uniform(offsets, "u_step"), 2);
-        glDispatchCompute(1, 1, 1);
+        for (const int step : {1, 2, 3}) {
+            if (step > 1) glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+            glProgramUniform1i(offsets, uniform(offsets, "u_step"), step);
+            glDispatchCompute(step == 2 ? 1 : static_cast<GLuint>((height_ + 7) / 8), 1, 1);
+        }
 
         const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
         report.cells.assign(cells, {});
@@ -163,13 +166,13 @@ void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t mo
 }
 
 // Every record into its pixel's run; or, when the records hold only some
-// fragments, a second draw straight into the runs.
+// fragments, a second pass straight into the runs. Then each run in depth
+// order.
 void FragmentLists::file_records(bool short_of_memory, bool slope_aware, SurfaceReport& report)
 {
     bind_buffers();
     if (!short_of_memory) {
         const GLuint bucket = bucket_program_.id();
-        glProgramUniform1i(bucket, uniform(bucket, "u_width"), width_);
         glProgramUniform1ui(bucket, uniform(bucket, "u_records"), static_cast<GLuint>(report.fragments));
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glUseProgram(bucket);
@@ -177,13 +180,46 @@ void FragmentLists::file_records(bool short_of_memory, bool slope_aware, Surface
     } else {
         // The records hold an arbitrary subset (the GPU's arrival order):
         // count and draw again, straight into the runs, so that the kept
-        // prefix is the runs' own, the same on every run.
+        // runs are the first ones, the same on every run.
         clear_counts();
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         draw(SurfaceTarget::ListScatter, slope_aware, report);
         report.needed_passes = report.passes + 1;
     }
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    sort_runs(std::min<std::uint64_t>(report.fragments, capacity_), report.max_depth_complexity);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+}
+
+// list_sort.comp over `slots` slots: one step where every run fits its loop
+// budget, else a count a chunk at a time and a step that files.
+void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
+{
+    if (slots == 0) return;
+    // 64 slots a workgroup, in rows of at most 65535 workgroups.
+    const std::uint64_t groups = (slots + 63) / 64;
+    const auto columns = static_cast<GLuint>(std::min<std::uint64_t>(groups, 65535));
+    const auto rows = static_cast<GLuint>((groups + columns - 1) / columns);
+    constexpr std::uint32_t kChunk = 4096;  // list_sort.comp's CHUNK
+    const bool chunked = deepest > kChunk;
+    const GLuint program = chunked ? chunked_sort_program_.id() : sort_program_.id();
+    glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(slots));
+    glUseProgram(program);
+    if (!chunked) {
+        glDispatchCompute(columns, rows, 1);
+        return;
+    }
+    if (ranks_.id() == 0) ranks_ = storage("abcd fragment list ranks", capacity_ * 4 * sizeof(std::uint32_t));
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(ranks_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(slots * 4 * sizeof(std::uint32_t)),
+                              GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRanks, ranks_.id());
+    glProgramUniform1i(program, uniform(program, "u_step"), 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glDispatchCompute(columns, rows, (deepest + kChunk - 1) / kChunk);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glProgramUniform1i(program, uniform(program, "u_step"), 2);
+    glDispatchCompute(columns, rows, 1);
 }
 
 // Rare path (a memory bound was reached): what was lost, per cell, walking
@@ -222,8 +258,11 @@ void FragmentLists::bind_buffers() const
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRows, rows_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListFragments, fragments_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListPixels, pixels_of_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListIndex, index_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRunKeys, run_keys_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRecorded, recorded_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRunPixels, run_pixels_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRunSources, run_sources_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListSorted, sorted_.id());
 }
 
 FragmentSource FragmentLists::bind_for_reading() const

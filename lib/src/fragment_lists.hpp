@@ -1,12 +1,15 @@
 // Surface buffering into fragment lists, the second A-buffer beside stencil
 // routing: one pass counts every pixel's fragments and records each with its
-// pixel and its rank there, a prefix sum (list_offsets.comp) turns the
-// counts into where each pixel's run begins, and a compute pass
-// (list_bucket.comp) files each record at its rank in its pixel's run. Every fragment is captured in one
-// pass, whatever the depth complexity, where stencil routing needs one pass
-// per K fragments of the deepest pixel. The pass keeps and shapes fragments
-// exactly as stencil routing's do (surface.frag), and each pixel's run is
-// in primitive order, so both hold the same fragments in the same order.
+// pixel and its rank there (small triangles rasterised in the setup's
+// compute shader, the others drawn), a prefix sum (list_offsets.comp) turns
+// the counts into where each pixel's run begins, a compute pass
+// (list_bucket.comp) files each record at its rank in its pixel's run, and
+// another (list_sort.comp) puts each run in depth order, the order the PCS
+// reduction sweeps. Every fragment is captured in one pass, whatever the
+// depth complexity, where stencil routing needs one pass per K fragments of
+// the deepest pixel. Both decide and shape fragments with the same code
+// (surface_pixel.glsl), so they hold the same fragments in every pixel:
+// stencil routing in arrival order, the lists in depth order.
 #pragma once
 
 #include <cstdint>
@@ -54,14 +57,19 @@ private:
     void clear_counts();
     void record(std::size_t cells, bool slope_aware, std::uint64_t most, SurfaceReport& report);
     void file_records(bool short_of_memory, bool slope_aware, SurfaceReport& report);
+    void sort_runs(std::uint64_t slots, std::uint32_t deepest);
     void count_lost(std::span<const Cell> cells, SurfaceReport& report) const;
     void bind_buffers() const;  ///< every buffer of the lists, at layout.glsl's binding points
 
     SurfaceRaster raster_;
-    Program offsets_program_, bucket_program_;
+    Program offsets_program_, bucket_program_, sort_program_, chunked_sort_program_;
     Framebuffer framebuffer_;
     Buffer counts_, heads_, rows_, recorded_;
-    Buffer fragments_, pixels_of_, index_;  ///< per record: fragment, (pixel, rank); per run slot: the record
+    /// Per record: the fragment and (pixel, rank), the latter after sorting
+    /// the sweep range of each sorted slot; per slot of the runs in arrival
+    /// order: sort key, record and pixel; the sorted runs; per slot, deep
+    /// runs only: its ranks.
+    Buffer fragments_, pixels_of_, run_keys_, run_sources_, run_pixels_, sorted_, ranks_;
     std::size_t pixel_capacity_ = 0, row_capacity_ = 0;
     std::uint64_t capacity_ = 0;  ///< records the buffers hold
     int width_ = 0, height_ = 0;

@@ -23,12 +23,17 @@ enum Binding : unsigned {
     kListFragments = 11,
     kPcs = 12,
     kListPixels = 13,
-    kListIndex = 14,
+    kListRunKeys = 14,
     kListRecorded = 15,
+    kListRunPixels = 16,
+    kDrawList = 17,
+    kListRanks = 18,
+    kListRunSources = 19,
+    kListSorted = 20,
 };
 // One past the highest binding point (GlStateGuard restores that many; the
 // A-buffer dumps also use point 1).
-constexpr unsigned kBindingCount = kListRecorded + 1;
+constexpr unsigned kBindingCount = kListSorted + 1;
 
 struct Cell {
     std::int32_t x, y, width, height;
@@ -53,8 +58,14 @@ constexpr std::size_t kTriangleBytes = 80;
 
 // One fragment: ID, depth lo and hi bits, cell (a uvec4).
 constexpr std::size_t kFragmentBytes = 16;
-// What fragment lists hold per fragment: the fragment, its pixel and rank
-// there, and its place in the pixel's run.
-constexpr std::size_t kListFragmentBytes = kFragmentBytes + 3 * sizeof(std::uint32_t);
+// What fragment lists hold per fragment: the fragment as recorded and its
+// pixel and rank there (later its PCS sweep's range); per slot of a run in
+// arrival order its sort key, record and pixel; the fragment in its sorted
+// run.
+constexpr std::size_t kListFragmentBytes = 2 * kFragmentBytes + 6 * sizeof(std::uint32_t);
+
+// The head of the fragment lists' draw list (surface_setup.comp): the
+// arguments of glDrawArraysIndirect, then a triangle index per 3 vertices.
+constexpr std::size_t kDrawListHeadBytes = 4 * sizeof(std::uint32_t);
 
 }  // namespace abcd::detail::gpu

@@ -24,8 +24,7 @@ constexpr std::uint32_t kFeedbackDepth = 256;
 
 std::string source_defines(const FragmentSource& source)
 {
-    return "#define OBJECT_BIT " + std::to_string(kObjectBit) + "u\n#define ABUFFER_LISTS " +
-           std::to_string(source.lists ? 1 : 0) + "\n";
+    return "#define ABUFFER_LISTS " + std::to_string(source.lists ? 1 : 0) + "\n";
 }
 
 // `per_pixel`: the program opens pixels (abuffer_read.glsl's open_pixel), so
@@ -221,9 +220,9 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
         glProgramUniform1ui(program, uniform(program, "u_pcs_capacity"), static_cast<GLuint>(appended_capacity_));
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPcs, appended_.id());
         if (source.lists) {
-            // pcs_reduce.comp: 8 slots a workgroup, rows of 65535 workgroups,
+            // pcs_reduce.comp: 64 slots a workgroup, rows of 65535 workgroups,
             // and a layer per 4096 later fragments of the deepest pixel.
-            const std::uint64_t groups = std::max<std::uint64_t>((source.capacity + 7) / 8, 1);
+            const std::uint64_t groups = std::max<std::uint64_t>((source.capacity + 63) / 64, 1);
             const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
             glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
                               std::max<GLuint>(1, (max_depth_complexity + 4095) / 4096));

@@ -31,6 +31,7 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     height_ = height;
     guard_ = (max_viewport_ - std::max(width_, height_)) / 2;
     conservative_ = conservative;
+    single_sample_ = single_sample;
     triangles_ = vertices.size() / 3;
     cells_in_use_ = cells.size();
 
@@ -42,6 +43,10 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
         triangles_buffer_ = make_buffer("abcd triangle setup");
         glNamedBufferStorage(triangles_buffer_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * gpu::kTriangleBytes),
                              nullptr, 0);
+        draw_list_ = make_buffer("abcd draw list");
+        glNamedBufferStorage(draw_list_.id(),
+                             static_cast<GLsizeiptr>(gpu::kDrawListHeadBytes + triangle_capacity_ * sizeof(GLuint)),
+                             nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
     if (cells.size() > cell_capacity_) {
         cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
@@ -66,11 +71,18 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     if (!vertices.empty())
         glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
 
-    const GLuint setup = programs_
-                             .get("abcd triangle setup", {"surface_setup.comp"},
-                                  "#define CONSERVATIVE " + std::to_string(conservative ? 1 : 0) +
-                                      "\n#define SINGLE_SAMPLE " + std::to_string(single_sample ? 1 : 0))
-                             .id();
+    if (!single_sample_) run_setup(SurfaceTarget::Route, false);
+}
+
+void SurfaceRaster::run_setup(SurfaceTarget target, bool slope_aware)
+{
+    const bool raster = single_sample_;
+    std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) + "\n#define SINGLE_SAMPLE " +
+                          std::to_string(single_sample_ ? 1 : 0) + "\n#define RASTER " + std::to_string(raster ? 1 : 0);
+    if (raster)
+        defines += "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) + "\n#define TARGET " +
+                   std::to_string(static_cast<int>(target));
+    const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"}, defines).id();
     // The guard band: where the viewport ends, in A-buffer pixels.
     const float band_lo = static_cast<float>(1 - guard_);
     glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles_));
@@ -80,17 +92,39 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVertices, vertices_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
+    if (raster) {
+        glProgramUniform1i(setup, uniform(setup, "u_width"), width_);
+        glProgramUniform1ui(setup, uniform(setup, "u_capacity"), list_capacity_);
+        // An empty draw list: no vertices, one instance.
+        const GLuint head[4] = {0, 1, 0, 0};
+        glNamedBufferSubData(draw_list_.id(), 0, sizeof head, head);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawList, draw_list_.id());
+    }
     glUseProgram(setup);
     glDispatchCompute(static_cast<GLuint>((triangles_ + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | (raster ? GL_COMMAND_BARRIER_BIT : 0));
+}
+
+void SurfaceRaster::list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity)
+{
+    assert(single_sample_ && (target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter));
+    list_capacity_ = capacity;
+    run_setup(target, slope_aware);
+    begin_pass(target, slope_aware);
+    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, draw_list_.id());
+    glDrawArraysIndirect(GL_TRIANGLES, nullptr);
+    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+    end_passes();
 }
 
 GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
 {
+    const bool listed = target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter;
     const std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) +
                                 "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) + "\n#define TARGET " +
                                 std::to_string(static_cast<int>(target)) + "\n#define CULLED " +
-                                std::to_string(target == SurfaceTarget::Route ? 1 : 0);
+                                std::to_string(target == SurfaceTarget::Route ? 1 : 0) + "\n#define LISTED " +
+                                std::to_string(listed ? 1 : 0);
     const GLuint program = programs_.get("abcd surface", {"surface.vert", "surface.frag"}, defines).id();
     // GL's clipper splits triangles that cross the view volume into fans whose
     // inner edges split pixels; a viewport far larger than the A-buffer keeps
@@ -108,6 +142,11 @@ GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
                        static_cast<float>(height_ + 2 * guard_));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
+    if (listed) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawList, draw_list_.id());
+        glProgramUniform1i(program, uniform(program, "u_width"), width_);
+        glProgramUniform1ui(program, uniform(program, "u_capacity"), list_capacity_);
+    }
     glBindVertexArray(empty_array_.id());
     glUseProgram(program);
     return program;

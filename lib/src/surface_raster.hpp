@@ -1,10 +1,13 @@
 // Surface buffering's shared half (the paper's section 4.2): what both
 // A-buffers do the same way, so that they capture the same fragments. The
-// cells and triangles are uploaded and every triangle prepared once a render
+// cells and triangles are uploaded and every triangle prepared
 // (surface_setup.comp: enlarged to whole pixels, with its plane and range);
-// each pass then draws them all with one program specialised at link time,
+// each pass then draws them with one program specialised at link time,
 // under a viewport far larger than the A-buffer (the guard band), so that
-// GL's clipper never splits a triangle.
+// GL's clipper never splits a triangle. Stencil routing prepares once a
+// render and draws every triangle in every pass; the fragment lists prepare
+// in each of their passes, rasterise the small triangles there and draw
+// only the others (list_pass).
 #pragma once
 
 #include <cstdint>
@@ -71,18 +74,24 @@ public:
     SurfaceRaster();
 
     /// Uploads `cells` (non-overlapping, inside width x height) and
-    /// `vertices` (three a triangle, each tagged with its cell) and prepares
-    /// every triangle, enlarged for a target of one sample a pixel
-    /// (`single_sample`) or of stencil routing's K. Throws abcd::Error if the
+    /// `vertices` (three a triangle, each tagged with its cell); for stencil
+    /// routing's K samples a pixel (not `single_sample`) it prepares every
+    /// triangle, enlarged, for the passes to draw. Throws abcd::Error if the
     /// A-buffer is too large for the guard band.
     void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                  bool conservative, bool single_sample);
+
+    /// Fragment lists (`single_sample`): one pass into the lists bound by
+    /// the caller, holding `capacity` fragments, on the bound draw
+    /// framebuffer: the setup, which rasterises the small triangles, then
+    /// an indirect draw of the rest.
+    void list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity);
 
     /// The pass state on the bound draw framebuffer (guard-band viewport,
     /// scissor to the A-buffer, no depth test, culling or blending) and the
     /// pass program for `target`, left in use for the caller's uniforms.
     GLuint begin_pass(SurfaceTarget target, bool slope_aware);
-    /// Draws every prepared triangle.
+    /// Stencil routing: draws every prepared triangle.
     void draw() const;
     /// Undoes begin_pass's scissor.
     void end_passes() const;
@@ -97,13 +106,16 @@ public:
     GLuint cell_buffer() const { return cells_.id(); }
 
 private:
+    void run_setup(SurfaceTarget target, bool slope_aware);
+
     ProgramCache programs_;
     int max_viewport_ = 0;
     int width_ = 0, height_ = 0, guard_ = 0;
-    bool conservative_ = false;
+    bool conservative_ = false, single_sample_ = false;
+    GLuint list_capacity_ = 0;
     std::size_t triangles_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
     std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
-    Buffer vertices_, triangles_buffer_, cells_, totals_;
+    Buffer vertices_, triangles_buffer_, cells_, totals_, draw_list_;
     VertexArray empty_array_;
 };
 
