@@ -12,10 +12,14 @@ layout(std430, binding = BINDING_INDICES) readonly buffer Indices { uint indices
 // Written out, not as loops: llvmpipe ends a shader's loops silently after
 // 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop
 // of an invocation), and the pair loops below must keep all of that budget.
-bool adjacent(uint base, uint s, uint t)
+uvec3 corners(uint base, uint t)
 {
-    const uvec3 a = uvec3(indices[3u * (base + s)], indices[3u * (base + s) + 1u], indices[3u * (base + s) + 2u]);
-    const uvec3 b = uvec3(indices[3u * (base + t)], indices[3u * (base + t) + 1u], indices[3u * (base + t) + 2u]);
+    return uvec3(indices[3u * (base + t)], indices[3u * (base + t) + 1u], indices[3u * (base + t) + 2u]);
+}
+
+bool adjacent(uvec3 a, uint base, uint t)
+{
+    const uvec3 b = corners(base, t);
     return any(equal(a, b.xxx)) || any(equal(a, b.yyy)) || any(equal(a, b.zzz));
 }
 
@@ -39,12 +43,14 @@ bool later_pairs_in(uint i, uint from, uint to, int skip, inout int seen, bool s
     const uint base = uint(max(pairings[cell].self_offset, 0));
     const float a_lo = uintBitsToFloat(a.y) - eps;
     const float a_hi = uintBitsToFloat(a.z) + eps;
+    // Fragment i's corners, read once for all its pairs.
+    const uvec3 a_corners = self ? corners(base, a.x) : uvec3(0u);
     for (uint j = from; j < to; ++j) {
         const uvec4 b = fragment(j);
         if (sweep && uintBitsToFloat(b.y) > a_hi) break;
         if (self ? a.x == b.x : ((a.x ^ b.x) & OBJECT_BIT) == 0u) continue;
         if (uintBitsToFloat(b.y) > a_hi || uintBitsToFloat(b.z) < a_lo) continue;
-        if (self && adjacent(base, a.x, b.x)) continue;
+        if (self && adjacent(a_corners, base, b.x)) continue;
         if (seen++ < skip) continue;
         const uvec3 pcs = self ? uvec3(cell, min(a.x, b.x), max(a.x, b.x))
                                : (a.x & OBJECT_BIT) == 0u ? uvec3(cell, a.x, b.x & ~OBJECT_BIT)

@@ -8,26 +8,24 @@
 
 namespace abcd::detail {
 
-void sort_unique(std::vector<glm::uvec2>& pcs)
+void sort_unique(std::vector<std::uint64_t>& pcs)
 {
-    std::sort(pcs.begin(), pcs.end(),
-              [](const glm::uvec2& l, const glm::uvec2& r) { return l.x != r.x ? l.x < r.x : l.y < r.y; });
+    std::sort(pcs.begin(), pcs.end());
     pcs.erase(std::unique(pcs.begin(), pcs.end()), pcs.end());
 }
 
-std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
+std::size_t narrow_phase(std::span<const std::uint64_t> pcs, std::span<const glm::dvec3> positions_a,
                          std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
                          std::span<const glm::uvec3> triangles_b, const NarrowOptions& options, Result& result)
 {
-    sort_unique(pcs);
-
     // The plane normal of a triangle that intersects another: it has an area
     // (zero-area triangles never intersect as surfaces), so the cross
     // product is not zero.
     const auto normal = [](const glm::dvec3(&t)[3]) { return glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0])); };
     std::size_t tested = 0;
-    for (const glm::uvec2& pair : pcs) {
+    for (const std::uint64_t key : pcs) {
         ++tested;
+        const glm::uvec2 pair(static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key));
         const glm::uvec3& ta = triangles_a[pair.x];
         const glm::uvec3& tb = triangles_b[pair.y];
         const glm::dvec3 p[3] = {positions_a[ta[0]], positions_a[ta[1]], positions_a[ta[2]]};

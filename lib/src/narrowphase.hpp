@@ -2,6 +2,7 @@
 // pixels repeat them), then one exact triangle-triangle test per distinct pair.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -12,8 +13,13 @@
 
 namespace abcd::detail {
 
+/// A PCS (triangle a of the first mesh, b of the second) as one 64-bit
+/// key, a in the high half: sorting the keys sorts by a, then b, and one
+/// integer comparison does it.
+constexpr std::uint64_t pcs_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; }
+
 /// Sorts `pcs` (by a, then b) and removes repeats, in place.
-void sort_unique(std::vector<glm::uvec2>& pcs);
+void sort_unique(std::vector<std::uint64_t>& pcs);
 
 /// What the narrow phase adds beyond pairs and segments (Options' fields).
 struct NarrowOptions {
@@ -21,12 +27,12 @@ struct NarrowOptions {
     bool normals = false;        ///< each pair's triangle normals too
 };
 
-/// Sorts and de-duplicates `pcs` in place (pairs of triangle indices of a and
-/// b), tests each distinct pair exactly over the world-space positions, and
+/// Tests each of `pcs` (pcs_key of triangle indices of a and b, sorted and
+/// distinct: sort_unique) exactly over the world-space positions, and
 /// appends the intersecting ones with their segments (and normals) to
-/// `result`, sorted as the de-duplicated PCSs are; with first_contact, only
-/// the first of them. Returns the number of distinct PCSs tested.
-std::size_t narrow_phase(std::vector<glm::uvec2>& pcs, std::span<const glm::dvec3> positions_a,
+/// `result`, in the same order; with first_contact, only the first of them.
+/// Returns the number of PCSs tested.
+std::size_t narrow_phase(std::span<const std::uint64_t> pcs, std::span<const glm::dvec3> positions_a,
                          std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
                          std::span<const glm::uvec3> triangles_b, const NarrowOptions& options, Result& result);
 

@@ -106,11 +106,11 @@ struct Pipeline::CellJob {
 
 /// A run's state between its steps.
 struct Pipeline::Work {
-    std::vector<CellJob> jobs;                   ///< cells prepared and not yet rendered
-    double prepared_bytes = 0.0;                 ///< their vertices' size
-    std::vector<Stats> shared;                   ///< per query: the A-buffer work its cells were in
-    std::vector<std::vector<glm::uvec2>> found;  ///< per query: its PCSs, distinct
-    Stats abuffers;                              ///< every A-buffer's work, once
+    std::vector<CellJob> jobs;                      ///< cells prepared and not yet rendered
+    double prepared_bytes = 0.0;                    ///< their vertices' size
+    std::vector<Stats> shared;                      ///< per query: the A-buffer work its cells were in
+    std::vector<std::vector<std::uint64_t>> found;  ///< per query: its PCSs (pcs_key), sorted and distinct
+    Stats abuffers;                                 ///< every A-buffer's work, once
 };
 
 Pipeline::Pipeline()
@@ -350,7 +350,7 @@ void Pipeline::distribute(const ABufferLayout& layout, const SurfaceReport& surf
             throw Error("internal error: the GPU returned a PCS (cell " + std::to_string(pcs.x) + ", triangles " +
                         std::to_string(pcs.y) + ", " + std::to_string(pcs.z) + ") outside the query");
         const std::size_t query = work.jobs[layout.cells[pcs.x]].query;
-        work.found[query].emplace_back(pcs.y, pcs.z);
+        work.found[query].push_back(pcs_key(pcs.y, pcs.z));
         work.shared[query].pcs += 1;
     }
 
