@@ -26,6 +26,13 @@
 #define BINDING_LIST_RUN_SOURCES 19 // fragment lists: per slot of the runs in arrival order, its record
 #define BINDING_LIST_SORTED 20  // fragment lists: the runs, each sorted (list_sort.comp): the A-buffer
 
+// Most pixels of a triangle's box that surface_setup.comp rasterises itself
+// for the fragment lists; a larger triangle is drawn (gpu_layout.hpp's
+// kRasterPixels). Measured on llvmpipe: 1024 beats 64 and 256 on the bundled
+// scenes, and it keeps an invocation's loop far within llvmpipe's 65,535
+// iterations.
+#define RASTER_PIXELS 1024u
+
 // Bit 31 of a fragment's triangle ID tells the object (view.hpp's kObjectBit).
 #define OBJECT_BIT 0x80000000u
 

@@ -38,11 +38,6 @@ layout(std430, binding = BINDING_DRAW_LIST) buffer DrawList {
     uint draw_triangles[];       // the listed triangles
 };
 
-// Most pixels of a box rasterised here: a larger triangle is drawn. On
-// llvmpipe the loop costs about what drawing costs at this size, and it
-// keeps an invocation's loop iterations (65,535 at most, shared by the
-// workgroup's 8 SIMD groups) far within bounds.
-const uint kRasterPixels = 64u;
 
 // Rasterises the triangle p0 p1 p2 (cell pixels, box lo..hi) into the
 // lists, or returns false where its box is too large for that.
@@ -61,7 +56,7 @@ bool raster(vec2 p0, vec2 p1, vec2 p2, vec4 plane, vec2 range, uint id, uint cel
     const ivec2 to = ivec2(min(last, vec2(cell.width - 1, cell.height - 1)));
     if (any(lessThan(to, from))) return true;
     const ivec2 span = to - from + 1;
-    if (uint(span.x) * uint(span.y) > kRasterPixels) return false;
+    if (uint(span.x) * uint(span.y) > RASTER_PIXELS) return false;
     for (int y = from.y; y <= to.y; ++y)
         for (int x = from.x; x <= to.x; ++x) {
             float depth_lo, depth_hi;

@@ -432,7 +432,7 @@ PYBIND11_MODULE(abcd, m)
     py::class_<abcd::Context>(m, "Context",
                               "A headless OpenGL 4.5 context (EGL), current on the thread that creates it: use "
                               "the Detectors and Worlds made on it from that thread only.")
-        .def(py::init([](const std::string& platform, int device, std::optional<bool> debug) {
+        .def(py::init([](const std::string& platform, int device, std::optional<bool> debug, int renderer_threads) {
                  abcd::ContextOptions o;
                  if (platform == "auto")
                      o.platform = abcd::Platform::Auto;
@@ -445,13 +445,16 @@ PYBIND11_MODULE(abcd, m)
                                             "' is not one of 'auto', 'device', 'surfaceless'");
                  o.device = device;
                  if (debug) o.debug = *debug;
+                 o.renderer_threads = renderer_threads;
                  return abcd::Context::create(o);
              }),
-             py::arg("platform") = "auto", py::arg("device") = -1, py::arg("debug") = py::none())
+             py::arg("platform") = "auto", py::arg("device") = -1, py::arg("debug") = py::none(),
+             py::arg("renderer_threads") = -1)
         .def("make_current", &abcd::Context::make_current)
         .def_property_readonly("renderer", &abcd::Context::renderer)
         .def_property_readonly("version", &abcd::Context::version)
         .def_property_readonly("platform", &abcd::Context::platform)
+        .def_property_readonly("renderer_threads", &abcd::Context::renderer_threads)
         .def("__repr__",
              [](const abcd::Context& c) { return "<abcd.Context " + c.platform() + ": " + c.renderer() + ">"; });
 

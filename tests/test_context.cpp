@@ -4,6 +4,7 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,20 @@ TEST_CASE("a headless context offers OpenGL 4.5 core and names its renderer", "[
     CHECK((profile & GL_CONTEXT_CORE_PROFILE_BIT) != 0);
     CHECK(!context.renderer().empty());
     CHECK(!context.platform().empty());
+}
+
+TEST_CASE("llvmpipe renders on the calling thread unless LP_NUM_THREADS or the options ask for workers", "[context]")
+{
+    // The fixture's context is the process's first: its display was opened
+    // under the default policy, and the environment was given back after.
+    const char* set = std::getenv("LP_NUM_THREADS");
+    const Context& context = test::context();
+    CHECK((std::getenv("LP_NUM_THREADS") == nullptr) == (set == nullptr));
+    if (context.renderer().rfind("llvmpipe", 0) != 0) {
+        CHECK(context.renderer_threads() == -1);
+        return;
+    }
+    CHECK(context.renderer_threads() == (set != nullptr && *set != '\0' ? std::atoi(set) : 0));
 }
 
 TEST_CASE("the caller's current EGL context can be adopted and used", "[context]")
@@ -90,7 +105,7 @@ TEST_CASE("a debug context sends KHR_debug messages to abcd's log", "[context]")
 TEST_CASE("a shader that fails to compile names its glsl file", "[context]")
 {
     test::context();
-    // pcs_reduce.geom needs PCS_PER_ROUND and OBJECT_BIT from its defines.
+    // pcs_reduce.geom needs PCS_PER_ROUND and ABUFFER_LISTS from its defines.
     CHECK_THROWS_WITH(detail::link_program("broken", {"pcs_reduce.vert", "pcs_reduce.geom"}),
                       Catch::Contains("glsl/pcs_reduce.geom") && Catch::Contains("failed to compile"));
     CHECK_THROWS_WITH(detail::link_program("missing", {"no_such_shader.frag"}), Catch::Contains("no_such_shader.frag"));

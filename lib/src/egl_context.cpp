@@ -6,6 +6,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,6 +106,40 @@ std::string probe_version(EGLDisplay display)
     return found;
 }
 
+// An environment variable set for one scope and given back after: llvmpipe
+// reads LP_NUM_THREADS when eglInitialize creates its screen, and the
+// caller's environment stays as it was.
+class ScopedVariable {
+public:
+    ScopedVariable(const char* name, const std::string& value) : name_(name)
+    {
+        if (const char* old = std::getenv(name)) old_ = old;
+        setenv(name, value.c_str(), 1);
+    }
+    ~ScopedVariable()
+    {
+        if (old_)
+            setenv(name_, old_->c_str(), 1);
+        else
+            unsetenv(name_);
+    }
+    ScopedVariable(const ScopedVariable&) = delete;
+    ScopedVariable& operator=(const ScopedVariable&) = delete;
+
+private:
+    const char* name_;
+    std::optional<std::string> old_;
+};
+
+// LP_NUM_THREADS for eglInitialize: ContextOptions::renderer_threads, or
+// the environment's, or 0.
+std::string renderer_threads_value(int requested)
+{
+    if (requested >= 0) return std::to_string(requested);
+    const char* set = std::getenv("LP_NUM_THREADS");
+    return set != nullptr && *set != '\0' ? set : "0";
+}
+
 void require_gl45(const std::string& where)
 {
     GLint major = 0, minor = 0, profile = 0;
@@ -157,8 +194,11 @@ Context Context::create(const ContextOptions& options)
     if (state->display == EGL_NO_DISPLAY)
         throw Error("cannot open the EGL " + state->platform + " display: " + egl_error_text());
     EGLint major = 0, minor = 0;
-    if (!eglInitialize(state->display, &major, &minor))
-        throw Error("cannot initialise the EGL " + state->platform + " display: " + egl_error_text());
+    {
+        const ScopedVariable threads("LP_NUM_THREADS", renderer_threads_value(options.renderer_threads));
+        if (!eglInitialize(state->display, &major, &minor))
+            throw Error("cannot initialise the EGL " + state->platform + " display: " + egl_error_text());
+    }
     if (!has_extension(eglQueryString(state->display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context") ||
         !has_extension(eglQueryString(state->display, EGL_EXTENSIONS), "EGL_KHR_no_config_context"))
         throw Error("the EGL " + state->platform +
@@ -223,6 +263,21 @@ std::string Context::version() const
 }
 
 std::string Context::platform() const { return state_->platform; }
+
+int Context::renderer_threads() const
+{
+    if (renderer().rfind("llvmpipe", 0) != 0) return -1;
+    std::error_code error;
+    std::filesystem::directory_iterator tasks("/proc/self/task", error);
+    if (error) return -1;
+    int workers = 0;
+    for (const auto& task : tasks) {
+        std::string name;
+        std::getline(std::ifstream(task.path() / "comm"), name);
+        if (name.rfind("llvmpipe-", 0) == 0) ++workers;
+    }
+    return workers;
+}
 
 namespace detail {
 

@@ -64,6 +64,10 @@ constexpr std::size_t kFragmentBytes = 16;
 // run.
 constexpr std::size_t kListFragmentBytes = 2 * kFragmentBytes + 6 * sizeof(std::uint32_t);
 
+// layout.glsl's RASTER_PIXELS: the largest box in pixels of a triangle that
+// surface_setup.comp rasterises for the fragment lists instead of drawing it.
+constexpr unsigned kRasterPixels = 1024;
+
 // The head of the fragment lists' draw list (surface_setup.comp): the
 // arguments of glDrawArraysIndirect, then a triangle index per 3 vertices.
 constexpr std::size_t kDrawListHeadBytes = 4 * sizeof(std::uint32_t);

@@ -8,6 +8,25 @@
 
 namespace abcd::detail {
 
+namespace {
+
+// Whether surface_setup.comp may leave a triangle of `vertices` to the draw:
+// its box in pixels, counted as the shader counts it (under two pixels of
+// slack a side), may pass gpu::kRasterPixels.
+bool any_drawn(std::span<const SurfaceVertex> vertices)
+{
+    for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
+        const SurfaceVertex &a = vertices[t], &b = vertices[t + 1], &c = vertices[t + 2];
+        const float width = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
+        const float height = std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y});
+        // Not `>`: a NaN extent is drawn.
+        if (!((width + 3.5f) * (height + 3.5f) <= float(gpu::kRasterPixels))) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
 SurfaceRaster::SurfaceRaster()
 {
     GLint dims[2] = {0, 0};
@@ -33,6 +52,7 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     conservative_ = conservative;
     single_sample_ = single_sample;
     triangles_ = vertices.size() / 3;
+    may_draw_ = single_sample && any_drawn(vertices);
     cells_in_use_ = cells.size();
 
     if (triangles_ > triangle_capacity_) {
@@ -110,6 +130,8 @@ void SurfaceRaster::list_pass(SurfaceTarget target, bool slope_aware, GLuint cap
     assert(single_sample_ && (target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter));
     list_capacity_ = capacity;
     run_setup(target, slope_aware);
+    // Even an empty draw costs llvmpipe some 20 us.
+    if (!may_draw_) return;
     begin_pass(target, slope_aware);
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, draw_list_.id());
     glDrawArraysIndirect(GL_TRIANGLES, nullptr);

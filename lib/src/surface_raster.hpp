@@ -112,6 +112,7 @@ private:
     int max_viewport_ = 0;
     int width_ = 0, height_ = 0, guard_ = 0;
     bool conservative_ = false, single_sample_ = false;
+    bool may_draw_ = false;  ///< fragment lists: some triangle may be too large for the setup's rasteriser
     GLuint list_capacity_ = 0;
     std::size_t triangles_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
     std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;

@@ -340,6 +340,13 @@ def test_context_platform_names():
         abcd.Context(platform="gpu")
 
 
+def test_llvmpipe_renders_on_the_calling_thread_by_default(context):
+    if not context.renderer.startswith("llvmpipe"):
+        assert context.renderer_threads == -1
+        return
+    assert context.renderer_threads == int(os.environ.get("LP_NUM_THREADS") or 0)
+
+
 def test_the_readme_example_runs_as_written():
     root = os.path.abspath(os.path.join(DATA, ".."))
     readme = open(os.path.join(root, "README.md"), encoding="utf-8").read()

@@ -26,6 +26,18 @@ struct ContextOptions {
     /// Index among the EGL devices (Platform::Device only). -1: the first
     /// hardware device, or with none the first device at all.
     int device = -1;
+    /// Worker threads for Mesa's software renderer, llvmpipe (its
+    /// LP_NUM_THREADS), where this call is the first in the process to open
+    /// the EGL display (it is shared, and llvmpipe reads the count once):
+    /// -1, the default, takes LP_NUM_THREADS where the environment sets it,
+    /// else 0: llvmpipe renders and runs compute shaders on the calling
+    /// thread. A query then makes no hand-off to another thread (each costs
+    /// 15-45 us on llvmpipe, several a query) and uses one core, as the CPU
+    /// methods it is compared with do; workers shorten only queries whose
+    /// A-buffers span several of llvmpipe's 64x64 tiles, for more CPU time
+    /// (docs/llvmpipe.md has the measurements). N > 0: N workers. Other
+    /// renderers ignore it.
+    int renderer_threads = -1;
     /// A KHR_debug context whose messages reach abcd::log. Defaults to on
     /// where the caller's code is compiled without NDEBUG (a debug build of
     /// the program that includes this header), off in release builds.
@@ -67,6 +79,11 @@ public:
     std::string renderer() const;  ///< GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
     std::string version() const;   ///< GL_VERSION
     std::string platform() const;  ///< "surfaceless", "device N" or "adopted"
+    /// llvmpipe's worker threads in this process (ContextOptions::
+    /// renderer_threads), counted from the threads llvmpipe names
+    /// "llvmpipe-N"; -1 where the renderer is not llvmpipe or the threads
+    /// cannot be counted (no /proc).
+    int renderer_threads() const;
 
 private:
     friend class detail::ContextBinding;
