@@ -98,14 +98,15 @@ TEST_CASE("collide --abuffer and --reduction: both A-buffers and both reductions
 
 TEST_CASE("collide without --json prints a readable summary", "[cli]")
 {
-    const Run run = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64");
+    const Run run = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --mode fast");
     REQUIRE(run.status == 0);
     CHECK_THAT(run.out, Catch::Contains("colliding triangle pairs") && Catch::Contains("A-buffer"));
-    // Fast mode (the default) says it can miss pairs, and how to find them all.
+    // Fast mode says it can miss pairs, and how to find them all.
     CHECK_THAT(run.out, Catch::Contains("--mode conservative finds every one"));
-    const Run conservative =
-        collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64 --mode conservative");
+    // Conservative mode, the default, does not.
+    const Run conservative = collide(bunny + " " + bunny + " --translate-b 0.3,0,0 --resolution 64");
     REQUIRE(conservative.status == 0);
+    CHECK_THAT(conservative.out, Catch::Contains("colliding triangle pairs"));
     CHECK_THAT(conservative.out, !Catch::Contains("--mode conservative finds every one"));
     const Run apart = collide(bunny + " " + bunny + " --translate-b 100,0,0");
     REQUIRE(apart.status == 0);
@@ -375,7 +376,7 @@ TEST_CASE("collide --scene prints a table of the scene's frames, or one JSON obj
     // The header names the option that sets the cells: here the pixel size.
     const Run sized = collide("--scene " + scenes + "e_deep.json --frames 1 --pixel-size 0.01");
     REQUIRE(sized.status == 0);
-    CHECK_THAT(sized.out, Catch::Contains("options: mode fast, pixel size 0.01, eps"));
+    CHECK_THAT(sized.out, Catch::Contains("options: mode conservative, pixel size 0.01, eps"));
     CHECK_THAT(sized.out, !Catch::Contains("resolution 128"));
 }
 

@@ -74,6 +74,7 @@ TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, h
         double previous = 0.0, first = 0.0;
         for (int resolution : {64, 128, 256}) {
             Options options = test::options();
+            options.mode = Mode::Fast;  // conservative mode finds every pair at any side
             options.resolution = resolution;
             const Result result = detector.collide(a, c.pose_a, b, c.pose_b, options);
             const auto acc = test::accuracy(result.pairs, truth);
@@ -83,7 +84,8 @@ TEST_CASE("real mesh pairs: every reported pair collides, sorted and distinct, h
             CHECK(std::adjacent_find(result.pairs.begin(), result.pairs.end()) == result.pairs.end());
             CHECK(result.segments.size() == result.pairs.size());
             CHECK(result.stats.collisions == result.pairs.size());
-            CHECK(result.stats.complete());
+            CHECK(result.stats.point_sampled);
+            CHECK_FALSE(result.stats.complete());  // fast mode: pairs may be missing, and it says so
             CHECK(result.stats.pcs >= result.stats.pcs_unique);
             CHECK(result.stats.pcs_unique >= result.stats.collisions);
             if (resolution == 64) first = acc.hit_ratio();

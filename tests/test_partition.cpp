@@ -147,7 +147,8 @@ TEST_CASE("a frame in shared A-buffers finds what each pair finds alone", "[part
             // Every cell of the frame in one A-buffer: a cell per box pair and view.
             CHECK(frame.stats.views == static_cast<int>(frame.box_pairs) * views);
             CHECK(frame.stats.abuffers == 1);
-            CHECK(frame.stats.complete());
+            CHECK(frame.stats.complete() == (mode == Mode::Conservative));
+            CHECK(frame.stats.point_sampled == (mode == Mode::Fast));
             REQUIRE(frame.collisions.size() == 4);
             for (const ObjectResult& hit : frame.collisions) {
                 CAPTURE(hit.a, hit.b, views, mode == Mode::Fast);

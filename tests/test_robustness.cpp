@@ -53,7 +53,8 @@ TEST_CASE("a scene scaled by powers of two, to the ends of the accepted range, g
         for (int k : {56, 40, -35, -60, -100}) {
             INFO((mode == Mode::Fast ? "fast" : "conservative") << ", scale 2^" << k);
             const Result r = scaled(detector, pair, k, options);
-            CHECK(r.stats.complete());
+            // No bound reached: only fast mode's own sampling can miss pairs.
+            CHECK(r.stats.incomplete_reasons().size() == (mode == Mode::Fast ? 1u : 0u));
             CHECK(r.pairs == unit.pairs);
         }
     }

@@ -87,13 +87,18 @@ TEST_CASE("every frame of every bundled scene gives the committed pairs, with bo
         for (ABufferKind kind : {ABufferKind::Lists, ABufferKind::Stencil}) {
             Scene scene = Scene::load(path);
             World world(test::context());
+            // The paper's fast mode at its 128 pixels, as when the hashes were
+            // committed: its pairs depend on every stage of the pipeline.
             Options options;
+            options.mode = Mode::Fast;
+            options.resolution = 128;
             options.abuffer = kind;
             for (int f = 0; f < scene.frames(); ++f) {
                 scene.apply(f, world);
                 const Frame frame = world.collide(options);
                 INFO(name << " frame " << f << (kind == ABufferKind::Lists ? " lists" : " stencil"));
-                REQUIRE(frame.stats.complete());
+                // No bound reached: only the fast mode's own sampling.
+                REQUIRE(frame.stats.incomplete_reasons().size() == (frame.stats.point_sampled ? 1u : 0u));
                 const std::uint64_t hash = frame_hash(frame);
                 if (kind == ABufferKind::Lists) {
                     lists[f] = hash;

@@ -38,7 +38,7 @@ constexpr int kMaxFrames = 1000000;
 // Everything the command line says, before it becomes abcd::Options.
 struct Arguments {
     std::string path_a, path_b, scene, batch;
-    std::string mode = "fast", axis = "auto", abuffer = "lists", reduction = "compute";
+    std::string mode = abcd::name(abcd::Options{}.mode), axis = "auto", abuffer = "lists", reduction = "compute";
     std::string translate, rotate;
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
@@ -69,7 +69,8 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_option("--eps", args.eps, "depth threshold in world units (default: one pixel)")
         ->check(number_in(0, abcd::kMaxCoordinate, false));
     app.add_option("--mode", args.mode,
-                   "fast (pixel centres, the paper's) or conservative (every pixel touched: misses nothing)")
+                   "conservative (every pixel touched: every pair, exactly) or fast (pixel centres only, the "
+                   "paper's: misses pairs)")
         ->capture_default_str()
         ->check(CLI::IsMember({"fast", "conservative"}));
     app.add_option("--axis", args.axis,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "abcd/version.hpp"
 
@@ -101,21 +103,6 @@ abcd::Mesh load_mesh_warning(const std::string& path)
     return mesh;
 }
 
-std::string losses(const abcd::Stats& s)
-{
-    std::string out;
-    auto add = [&](std::uint64_t n, const char* what) {
-        if (n == 0) return;
-        if (!out.empty()) out += ", ";
-        out += std::to_string(n) + " " + what;
-    };
-    add(s.overflowed_pixels, "pixels lost fragments (max_passes or max_memory_mib)");
-    add(s.cells_skipped, "cells not rendered (max_memory_mib)");
-    add(s.pcs_dropped, "PCSs dropped (max_memory_mib)");
-    add(s.queries_skipped, "queries not run (max_queries)");
-    return out;
-}
-
 std::string describe(const abcd::Options& o)
 {
     char eps[64];
@@ -156,7 +143,14 @@ void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::st
     std::printf("%d view%s, A-buffer %dx%d along %s, %s, %llu fragments (deepest pixel %u)\n", s.views,
                 s.views == 1 ? "" : "s", s.width, s.height, axes[s.axis], passes,
                 static_cast<unsigned long long>(s.fragments), s.max_depth_complexity);
-    if (!s.complete()) std::printf("INCOMPLETE: %s; pairs may be missed\n", losses(s).c_str());
+    // The bounds that cost work (fast mode's own sampling has its line below).
+    std::vector<std::string> bounds = s.incomplete_reasons();
+    if (s.point_sampled) bounds.erase(bounds.begin());
+    if (!bounds.empty()) {
+        std::string text;
+        for (const std::string& reason : bounds) text += (text.empty() ? "" : "; ") + reason;
+        std::printf("INCOMPLETE: %s; pairs may be missed\n", text.c_str());
+    }
     std::printf("%llu PCSs, %llu distinct, %llu colliding triangle pairs\n", static_cast<unsigned long long>(s.pcs),
                 static_cast<unsigned long long>(s.pcs_unique), static_cast<unsigned long long>(s.collisions));
     std::printf("time: broad phase %.2f ms, GPU surface %.2f ms, GPU PCS (%s) %.2f ms, narrow phase %.2f ms, "

@@ -39,9 +39,6 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
 /// triangles. Throws abcd::Error as load_mesh does.
 abcd::Mesh load_mesh_warning(const std::string& path);
 
-/// What a bound cost, for a Stats that is not complete().
-std::string losses(const abcd::Stats& s);
-
 /// The options on one line, for a terminal.
 std::string describe(const abcd::Options& o);
 

@@ -196,6 +196,7 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
         // No triangle of one mesh reaches into the ROI: nothing can collide.
         if (in_a == 0 || in_b == 0 || (q.self && in_a < 2)) break;
         if (stats.views++ == 0) {
+            stats.point_sampled = !conservative;
             stats.triangles_rendered = q.self ? in_a : in_a + in_b;
             stats.width = job.view.width;
             stats.height = job.view.height;

@@ -1,6 +1,8 @@
 #include "abcd/result.hpp"
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 namespace abcd {
 
@@ -22,6 +24,7 @@ Stats& Stats::add(const Stats& o)
     collisions += o.collisions;
     feedback_regrows += o.feedback_regrows;
     bytes_copied += o.bytes_copied;
+    point_sampled = point_sampled || o.point_sampled;
     broadphase_ms += o.broadphase_ms;
     gpu_surface_ms += o.gpu_surface_ms;
     gpu_pcs_ms += o.gpu_pcs_ms;
@@ -39,6 +42,22 @@ Stats& Stats::add(const Stats& o)
     if (eps == 0.0) eps = o.eps;
     if (pixel_size == 0.0) pixel_size = o.pixel_size;
     return *this;
+}
+
+std::vector<std::string> Stats::incomplete_reasons() const
+{
+    std::vector<std::string> reasons;
+    const auto count = [&](std::uint64_t n, const char* what) {
+        if (n > 0) reasons.push_back(std::to_string(n) + what);
+    };
+    if (point_sampled)
+        reasons.emplace_back("fast mode keeps pixel centres only: a pair whose intersection none of them sees is "
+                             "missed (conservative mode finds every pair)");
+    count(overflowed_pixels, " pixels lost fragments at max_passes or max_memory_mib");
+    count(cells_skipped, " cells were not rendered: one layer or list header alone passes max_memory_mib");
+    count(pcs_dropped, " PCSs or more were dropped at the PCS buffer's share of max_memory_mib");
+    count(queries_skipped, " overlapping object pairs were not queried (max_queries)");
+    return reasons;
 }
 
 }  // namespace abcd

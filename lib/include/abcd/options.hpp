@@ -26,7 +26,8 @@ enum class Axis {
 /// What the A-buffer holds.
 enum class Mode {
     /// The paper's: a triangle's fragment at every pixel whose centre it
-    /// holds. Pairs whose intersection no pixel centre sees are missed.
+    /// holds. Pairs whose intersection no pixel centre sees are missed, and
+    /// Stats::complete() says so.
     Fast,
     /// A fragment at every pixel the triangle touches, with its depth range
     /// over the pixel: every intersecting pair becomes a PCS (docs/conservative.md
@@ -70,17 +71,22 @@ constexpr const char* name(ABufferKind v) { return kABufferNames[static_cast<int
 constexpr const char* name(Reduction v) { return kReductionNames[static_cast<int>(v)]; }
 
 struct ABCD_API Options {
-    /// Mode::Fast by default, as in the paper.
-    Mode mode = Mode::Fast;
+    /// Mode::Conservative by default: every intersecting pair, exactly
+    /// (Stats::complete() true unless a bound was reached). Mode::Fast is
+    /// the paper's method, one option away: on the bundled scenes it finds
+    /// 53-92% of the pairs at 128 pixels, and costs more than conservative
+    /// mode at its chosen resolution (docs/settings.md has both measured).
+    Mode mode = Mode::Conservative;
 
     /// A-buffer cell side in pixels: the ROI's longer side across the view
     /// (for a skew view, its box's around the ROI) maps to this many pixels,
-    /// the other side keeps square pixels. 128 is
-    /// the paper's main setting (under 30% missed on a deep interpenetration);
-    /// accuracy grows and speed falls with it. Range 1 to 4096, or 0: chosen
-    /// per ROI so that the median triangle in it spans `edge_pixels` pixels,
-    /// within `pixel_budget`.
-    int resolution = 128;
+    /// the other side keeps square pixels. Range 1 to 4096, or 0 (the
+    /// default): chosen per ROI by a cost model (docs/settings.md, "The
+    /// resolution"). Conservative mode finds the same pairs at every side,
+    /// so the side only sets its speed; in fast mode accuracy grows with the
+    /// side (128 is the paper's main setting, under 30% missed on a deep
+    /// interpenetration).
+    int resolution = 0;
 
     /// Cell side from the ROI's extent instead: world units per pixel, the
     /// cell's longest side then ceil(ROI's longest side / pixel_size) (for

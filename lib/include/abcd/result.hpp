@@ -4,6 +4,7 @@
 
 #include <compare>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -63,6 +64,10 @@ struct ABCD_API Stats {
     double pixel_size = 0.0;            ///< world units per pixel (first view)
     std::uint64_t bytes_copied =
         0;  ///< bytes made from the caller's meshes: posed positions in doubles, repacked indices
+    /// Fast mode rendered a view: it keeps only pixels whose centre a
+    /// triangle holds, so a pair whose intersection no pixel centre sees
+    /// can be missing (Mode::Fast).
+    bool point_sampled = false;
 
     // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
     double broadphase_ms = 0.0;   ///< AABBs, ROI and the selection of triangles in it (CPU)
@@ -72,13 +77,19 @@ struct ABCD_API Stats {
     double narrowphase_ms = 0.0;  ///< de-duplication and exact triangle tests
     double total_ms = 0.0;        ///< the whole call
 
-    /// True unless a bound cost work that could hold pairs: fragments lost
-    /// (overflowed_pixels), cells not rendered, PCSs dropped or object
-    /// pairs not queried.
+    /// True only where no intersecting pair can be missing: conservative
+    /// mode (or no view to render), and no bound cost work that could hold
+    /// pairs: no fragments lost (overflowed_pixels), cells not rendered,
+    /// PCSs dropped or object pairs not queried. incomplete_reasons() says
+    /// why not.
     bool complete() const
     {
-        return overflowed_pixels == 0 && cells_skipped == 0 && pcs_dropped == 0 && queries_skipped == 0;
+        return !point_sampled && overflowed_pixels == 0 && cells_skipped == 0 && pcs_dropped == 0 &&
+               queries_skipped == 0;
     }
+
+    /// Why complete() is false, one sentence a cause (empty where it is true).
+    std::vector<std::string> incomplete_reasons() const;
 
     /// Adds `other`'s work to this one's: counts and times add up,
     /// max_depth_complexity is the larger; the fields that describe one view
@@ -88,8 +99,9 @@ struct ABCD_API Stats {
 };
 
 /// Calls f(name, value) for every field of `stats` in declaration order,
-/// then f("complete", stats.complete()): the names collide --json and the
-/// Python module give them, so that a new field needs no edit there.
+/// then f("complete", stats.complete()) and f("incomplete",
+/// stats.incomplete_reasons()): the names collide --json and the Python
+/// module give them, so that a new field needs no edit there.
 template <class F>
 void for_each_field(const Stats& s, F&& f)
 {
@@ -116,6 +128,7 @@ void for_each_field(const Stats& s, F&& f)
     f("eps", s.eps);
     f("pixel_size", s.pixel_size);
     f("bytes_copied", s.bytes_copied);
+    f("point_sampled", s.point_sampled);
     f("broadphase_ms", s.broadphase_ms);
     f("gpu_surface_ms", s.gpu_surface_ms);
     f("gpu_pcs_ms", s.gpu_pcs_ms);
@@ -123,6 +136,7 @@ void for_each_field(const Stats& s, F&& f)
     f("narrowphase_ms", s.narrowphase_ms);
     f("total_ms", s.total_ms);
     f("complete", s.complete());
+    f("incomplete", s.incomplete_reasons());
 }
 
 struct Result {
