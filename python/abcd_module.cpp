@@ -255,6 +255,7 @@ const std::map<std::string, OptionField>& option_fields()
         ABCD_NUMBER(views, int),
         ABCD_NUMBER(first_contact, bool),
         ABCD_NUMBER(normals, bool),
+        ABCD_NUMBER(gpu_timings, bool),
     };
 #undef ABCD_NUMBER
     return fields;

@@ -173,6 +173,7 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
         Options options = test::options();
         options.abuffer = kind;
         options.mode = Mode::Conservative;
+        options.resolution = 128;  // the bounds below are sized for it
         const Result full = detector.collide(bunny, pose_a, bunny, pose_b, options);
         REQUIRE(full.stats.complete());
         if (lists)
@@ -216,20 +217,38 @@ TEST_CASE("resolution 0 follows the size of the ROI's triangles, within the pixe
     const Mesh coarse = test::sphere_mesh({0, 0, 0}, 1.0f, 12, 24);
     const Mesh fine = test::sphere_mesh({0, 0, 0}, 1.0f, 48, 96);
     const Pose moved = glm::translate(Pose(1.0), {1.2, 0.3, 0.1});
-    Options options = test::options();
-    options.resolution = 0;
-    const Result c = detector.collide(coarse, Pose(1.0), coarse, moved, options);
-    const Result f = detector.collide(fine, Pose(1.0), fine, moved, options);
-    INFO("coarse " << c.stats.resolution << ", fine " << f.stats.resolution);
-    CHECK(c.stats.resolution >= 16);
-    CHECK(f.stats.resolution > 3 * c.stats.resolution);  // four times the tessellation
-    CHECK(std::max(f.stats.width, f.stats.height) == f.stats.resolution);
-    options.pixel_budget = 64 * 64;
-    const Result capped = detector.collide(fine, Pose(1.0), fine, moved, options);
-    CHECK(capped.stats.resolution == 64);
     const auto truth = test::exact_pairs(fine, Pose(1.0), fine, moved);
-    CHECK(test::accuracy(f.pairs, truth).false_positives == 0);
-    CHECK(test::accuracy(f.pairs, truth).found >= test::accuracy(capped.pairs, truth).found);
+    for (const Mode mode : {Mode::Conservative, Mode::Fast}) {
+        const bool fast = mode == Mode::Fast;
+        Options options = test::options();
+        options.mode = mode;
+        options.resolution = 0;
+        const Result c = detector.collide(coarse, Pose(1.0), coarse, moved, options);
+        const Result f = detector.collide(fine, Pose(1.0), fine, moved, options);
+        INFO((fast ? "fast" : "conservative") << ": coarse " << c.stats.resolution << ", fine " << f.stats.resolution);
+        // Conservative mode prices each side: sixteen times the triangles,
+        // each a sixteenth of the area, want cells of about four times the
+        // side. Fast mode: never below the paper's 128, finer where the
+        // median edge would span fewer than edge_pixels pixels.
+        if (fast)
+            CHECK(c.stats.resolution >= 128);
+        else
+            CHECK(c.stats.resolution >= 8);
+        CHECK(f.stats.resolution > (fast ? 1 : 2) * c.stats.resolution);
+        CHECK(std::max(f.stats.width, f.stats.height) == f.stats.resolution);
+        options.pixel_budget = 64 * 64;
+        const Result capped = detector.collide(fine, Pose(1.0), fine, moved, options);
+        CHECK(capped.stats.resolution <= 64);
+        CHECK(test::accuracy(f.pairs, truth).false_positives == 0);
+        if (fast) {
+            CHECK(test::accuracy(f.pairs, truth).found >= test::accuracy(capped.pairs, truth).found);
+        } else {
+            // The same pairs at any side: every intersecting one.
+            CHECK(f.stats.complete());
+            CHECK(f.pairs == truth);
+            CHECK(capped.pairs == truth);
+        }
+    }
 }
 
 TEST_CASE("self-collision: a folded cloth against the exact reference, adjacent triangles left out", "[e2e]")

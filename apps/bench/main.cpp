@@ -1,8 +1,11 @@
 // abcd-bench: the bundled scenes frame by frame with abcd (each mode, several
 // resolutions, one or three views), FCL, Bullet and the exact CGAL
 // reference, interleaved, on the same machine in one run; then time against
-// triangle count. Writes CSV and JSON under docs/results/<machine>-<renderer>/
-// and the charts (gnuplot) beside them.
+// triangle count. Wall and process CPU time per frame for every method.
+// Writes CSV and JSON under build/bench-results/<machine>-<renderer>/ (or
+// --out: docs/results/ for the committed runs) and the charts (gnuplot)
+// beside them.
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -91,10 +94,20 @@ private:
 
 struct Method {
     std::string label;   // e.g. "abcd fast 128"
-    std::string family;  // "abcd fast", "abcd fast 3 views", "abcd conservative", "FCL", "Bullet", "CGAL exact"
+    std::string family;  // the chart's legend: one point shape a family (kFamilies)
     std::function<std::unique_ptr<bench::Peer>()> make;
     bool abcd = false;
 };
+
+// The chart's families, in legend order.
+const char* const kFamilies[] = {"abcd default",
+                                 "abcd conservative, fixed side",
+                                 "abcd fast",
+                                 "abcd fast, more views",
+                                 "abcd stencil routing (paper)",
+                                 "FCL",
+                                 "Bullet",
+                                 "CGAL exact"};
 
 std::vector<Method> methods(const abcd::Context& context, bool quick)
 {
@@ -111,30 +124,54 @@ std::vector<Method> methods(const abcd::Context& context, bool quick)
             options.reduction = abcd::Reduction::TransformFeedback;
         }
         if (skew) options.axis = abcd::Axis::Skew;
-        const std::string family = std::string("abcd ") + (mode == abcd::Mode::Fast ? "fast" : "conservative") +
-                                   (views == 3 ? (skew ? " 3 skew views" : " 3 views")
-                                    : skew     ? " skew"
-                                               : "") +
-                                   (paper ? " stencil" : "");
-        const std::string label = family + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
-        list.push_back({label, family,
-                        [&context, label, options] { return std::make_unique<AbcdPeer>(context, label, options); },
+        const bool fast = mode == abcd::Mode::Fast;
+        const std::string name = std::string("abcd ") + (fast ? "fast" : "conservative") +
+                                 (views == 3 ? (skew ? " 3 skew views" : " 3 views")
+                                  : skew     ? " skew"
+                                             : "") +
+                                 (paper ? " stencil" : "");
+        const std::string label = name + " " + (resolution == 0 ? std::string("auto") : std::to_string(resolution));
+        const std::string family = paper                ? kFamilies[4]
+                                   : views == 3 || skew ? kFamilies[3]
+                                   : fast               ? kFamilies[2]
+                                   : resolution == 0    ? kFamilies[0]
+                                                        : kFamilies[1];
+        const std::string shown = family == kFamilies[0] ? "abcd default (conservative auto)" : label;
+        list.push_back({shown, family,
+                        [&context, shown, options] { return std::make_unique<AbcdPeer>(context, shown, options); },
                         true});
     };
+    abcd_method(abcd::Mode::Conservative, 0, 1);
+    for (const int r : quick ? std::vector<int>{64} : std::vector<int>{32, 64, 128})
+        abcd_method(abcd::Mode::Conservative, r, 1);
+    abcd_method(abcd::Mode::Conservative, quick ? 64 : 0, 1, true);
     for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 256})
         abcd_method(abcd::Mode::Fast, r, 1);
+    if (!quick) abcd_method(abcd::Mode::Fast, 0, 1);
     abcd_method(abcd::Mode::Fast, 128, 1, true);
     if (!quick) abcd_method(abcd::Mode::Fast, 128, 3);
     abcd_method(abcd::Mode::Fast, 128, 1, false, true);
     if (!quick) abcd_method(abcd::Mode::Fast, 128, 3, false, true);
-    // "auto": resolution 0, the cell side chosen per ROI from its triangles.
-    if (!quick) abcd_method(abcd::Mode::Fast, 0, 1);
-    for (const int r : quick ? std::vector<int>{128} : std::vector<int>{64, 128, 0})
-        abcd_method(abcd::Mode::Conservative, r, 1);
-    abcd_method(abcd::Mode::Conservative, 128, 1, true);
-    if (!quick) abcd_method(abcd::Mode::Conservative, 0, 1, true);
     list.push_back({"FCL", "FCL", [] { return bench::make_fcl(); }, false});
     list.push_back({"Bullet", "Bullet", [] { return bench::make_bullet(); }, false});
+    return list;
+}
+
+// --methods: the methods whose label holds one of the comma-separated words.
+std::vector<Method> chosen(std::vector<Method> list, const std::string& filter)
+{
+    if (filter.empty()) return list;
+    std::vector<std::string> words;
+    for (std::size_t at = 0; at <= filter.size();) {
+        const std::size_t comma = std::min(filter.find(',', at), filter.size());
+        if (comma > at) words.push_back(filter.substr(at, comma - at));
+        at = comma + 1;
+    }
+    std::erase_if(list, [&](const Method& m) {
+        return std::none_of(words.begin(), words.end(),
+                            [&](const std::string& w) { return m.label.find(w) != std::string::npos; });
+    });
+    if (list.empty()) throw std::invalid_argument("--methods " + filter + ": no method's name holds any of these");
     return list;
 }
 
@@ -188,6 +225,14 @@ Score score(const bench::FrameResult& got, const bench::FrameResult& reference)
         s.false_positives += c.pairs.size() - hit;
     }
     return s;
+}
+
+// Process CPU time: every thread's, llvmpipe's workers included.
+double cpu_ms()
+{
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 double median(std::vector<double> v)
@@ -248,7 +293,7 @@ std::string cpu_model()
 struct Row {
     std::string scene, method, family;
     int frame = 0;
-    double ms = 0, update_ms = 0, broad_ms = 0, narrow_ms = 0;
+    double ms = 0, cpu_ms = 0, update_ms = 0, broad_ms = 0, narrow_ms = 0;
     double gpu_surface_ms = 0, gpu_pcs_ms = 0, gpu_wall_ms = 0;  // abcd only
     std::uint64_t pcs = 0, triangles = 0;
     int passes = 0;
@@ -275,17 +320,17 @@ void write_rows(const fs::path& file, std::vector<Row> rows, bool with_triangles
         return rank(methods, l.method) < rank(methods, r.method);
     });
     std::ofstream out(file);
-    out << (with_triangles ? "triangles," : "scene,") << "frame,method,family,ms,update_ms,broad_ms,narrow_ms,"
+    out << (with_triangles ? "triangles," : "scene,") << "frame,method,family,ms,cpu_ms,update_ms,broad_ms,narrow_ms,"
         << "gpu_surface_ms,gpu_pcs_ms,gpu_wall_ms,pcs,passes,complete,true_pairs,found,false_positives\n";
     for (const Row& r : rows) {
         if (with_triangles)
             out << r.triangles;
         else
             out << r.scene;
-        out << ',' << r.frame << ',' << r.method << ',' << r.family << ',' << r.ms << ',' << r.update_ms << ','
-            << r.broad_ms << ',' << r.narrow_ms << ',' << r.gpu_surface_ms << ',' << r.gpu_pcs_ms << ','
-            << r.gpu_wall_ms << ',' << r.pcs << ',' << r.passes << ',' << (r.complete ? 1 : 0) << ',' << r.score.truth
-            << ',' << r.score.found << ',' << r.score.false_positives << '\n';
+        out << ',' << r.frame << ',' << r.method << ',' << r.family << ',' << r.ms << ',' << r.cpu_ms << ','
+            << r.update_ms << ',' << r.broad_ms << ',' << r.narrow_ms << ',' << r.gpu_surface_ms << ',' << r.gpu_pcs_ms
+            << ',' << r.gpu_wall_ms << ',' << r.pcs << ',' << r.passes << ',' << (r.complete ? 1 : 0) << ','
+            << r.score.truth << ',' << r.score.found << ',' << r.score.false_positives << '\n';
     }
 }
 
@@ -312,7 +357,14 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
     std::vector<Row> rows;
     for (int f = 0; f < frames; ++f) {
         const std::vector<bench::Object> objects = objects_at(f);
-        const bench::FrameResult reference = exact->frame(objects);
+        double cpu = 0.0;  // the process CPU time of the last frame() timed
+        const auto timed = [&](bench::Peer& peer) {
+            const double before = cpu_ms();
+            bench::FrameResult got = peer.frame(objects);
+            cpu = cpu_ms() - before;
+            return got;
+        };
+        const bench::FrameResult reference = timed(*exact);
         auto row_of = [&](const std::string& label, const std::string& family, const bench::FrameResult& got) {
             Row row;
             row.scene = scene;
@@ -320,6 +372,7 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
             row.family = family;
             row.frame = f;
             row.ms = got.ms;
+            row.cpu_ms = cpu;
             row.update_ms = got.update_ms;
             row.broad_ms = got.broad_ms;
             row.narrow_ms = got.narrow_ms;
@@ -330,7 +383,7 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
         rows.push_back(row_of("CGAL exact", "CGAL exact", reference));
         for (std::size_t k = 0; k < list.size(); ++k) {
             const std::size_t m = (k + static_cast<std::size_t>(f)) % list.size();
-            Row row = row_of(list[m].label, list[m].family, peers[m]->frame(objects));
+            Row row = row_of(list[m].label, list[m].family, timed(*peers[m]));
             if (list[m].abcd) {
                 const abcd::Stats& s = static_cast<const AbcdPeer&>(*peers[m]).stats();
                 row.gpu_surface_ms = s.gpu_surface_ms;
@@ -349,7 +402,8 @@ std::vector<Row> run_frames(const std::string& scene, int frames, Objects&& obje
 
 struct Summary {
     std::string scene, method, family;
-    double median_ms = 0, median_gpu_ms = 0;
+    double median_ms = 0, median_cpu_ms = 0, median_gpu_ms = 0;
+    bool front = false;  // on the scene's non-dominated front (mark_front)
     std::size_t truth = 0, found = 0, false_positives = 0;
     int frames = 0;
     bool complete = true;
@@ -359,7 +413,7 @@ std::vector<Summary> summarise(const std::vector<Row>& rows)
 {
     std::vector<Summary> out;
     std::map<std::pair<std::string, std::string>, std::size_t> index;
-    std::vector<std::vector<double>> ms, gpu;
+    std::vector<std::vector<double>> ms, cpu, gpu;
     for (const Row& r : rows) {
         const auto key = std::make_pair(r.scene, r.method);
         auto it = index.find(key);
@@ -367,11 +421,13 @@ std::vector<Summary> summarise(const std::vector<Row>& rows)
             it = index.emplace(key, out.size()).first;
             out.push_back({r.scene, r.method, r.family});
             ms.emplace_back();
+            cpu.emplace_back();
             gpu.emplace_back();
         }
         Summary& s = out[it->second];
         ms[it->second].push_back(r.ms);
-        gpu[it->second].push_back(r.gpu_surface_ms + r.gpu_pcs_ms);
+        cpu[it->second].push_back(r.cpu_ms);
+        gpu[it->second].push_back(r.gpu_wall_ms);
         s.truth += r.score.truth;
         s.found += r.score.found;
         s.false_positives += r.score.false_positives;
@@ -380,9 +436,28 @@ std::vector<Summary> summarise(const std::vector<Row>& rows)
     }
     for (std::size_t i = 0; i < out.size(); ++i) {
         out[i].median_ms = median(ms[i]);
+        out[i].median_cpu_ms = median(cpu[i]);
         out[i].median_gpu_ms = median(gpu[i]);
     }
     return out;
+}
+
+// The scene's non-dominated methods: none other is at least as fast (median
+// wall ms), finds at least as many pairs and reports no more false
+// positives, and better in one of them. Rows without a hit ratio (no true
+// pair) take no part.
+void mark_front(std::vector<Summary>& summary)
+{
+    for (Summary& s : summary) {
+        if (s.truth == 0) continue;
+        s.front = std::none_of(summary.begin(), summary.end(), [&](const Summary& o) {
+            if (&o == &s || o.scene != s.scene || o.truth == 0) return false;
+            const bool no_worse =
+                o.median_ms <= s.median_ms && o.found >= s.found && o.false_positives <= s.false_positives;
+            const bool better = o.median_ms < s.median_ms || o.found > s.found || o.false_positives < s.false_positives;
+            return no_worse && better;
+        });
+    }
 }
 
 // Two UV spheres of about `triangles` triangles each, the second offset by
@@ -405,29 +480,36 @@ struct SpherePair {
     }
 };
 
-// (i) Pareto: median ms per frame against hit ratio, one panel per scene; a
-// method with no true pair to find has no point (no hit ratio, an empty
-// field), a scene without one a panel that says so (gnuplot refuses a log
-// axis over no point at all).
+// (i) Pareto: median ms per frame against hit ratio, one panel per scene: a
+// point shape and colour per family (kFamilies), the non-dominated methods
+// ringed and named (not a line: with false positives as a third measure
+// the front is not monotone in these two), and every false positive count
+// written beside its point. A method with no true pair to find has no
+// point (no hit ratio, an empty field), a scene without one a panel that
+// says so (gnuplot refuses a log axis over no point at all).
 void pareto_chart(std::ostream& g, const std::vector<std::string>& scenes, const std::vector<Summary>& summary,
                   const std::string& layout, const std::string& machine)
 {
     g << "set output 'pareto.png'\nset multiplot layout " << layout
-      << " title 'median time per frame against hit ratio (" << machine
-      << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
-      << "set yrange [0:105]\nset key off\n";
-    // A point per method in its colour; the names in a key of their own
-    // in the layout's free slot (labels beside the points overlap where
-    // many methods reach 100%), else beside the last panel.
+      << " title 'median wall time per frame against hit ratio; ringed and named: the non-dominated methods ("
+      << machine << ")'\nset logscale x\nset xlabel 'median ms per frame'\nset ylabel 'hit ratio %'\n"
+      << "set yrange [0:112]\nset key off\n";
     const std::size_t slots = scenes.size() > 4 ? 6 : scenes.size() > 2 ? 4 : scenes.size();
     for (std::size_t k = 0; k < scenes.size(); ++k) {
+        const std::string in = "strcol(1) eq '" + scenes[k] + "'";
         g << "set title '" << scenes[k] << "'\n"
           << (k + 1 == scenes.size() && slots == scenes.size() ? "set key outside right font ',8'\n" : "");
         const bool truth = std::any_of(summary.begin(), summary.end(),
                                        [&](const Summary& s) { return s.scene == scenes[k] && s.truth > 0; });
         if (truth)
-            g << "plot for [i=1:|M|] 'summary.csv' using (strcol(1) eq '" << scenes[k]
-              << "' && strcol(2) eq M[i] ? $4 : 1/0):7 with points pt 7 ps 1.5 lt i title M[i]\n";
+            g << "plot for [i=1:|F|] 'summary.csv' using (" << in
+              << " && strcol(3) eq F[i] ? $4 : 1/0):8 with points pt PT[i] ps 1.6 lc rgb C[i] title F[i], \\\n"
+              << "  'front.csv' using (" << in << " ? $2 : 1/0):3 with points pt 6 ps 3 lc rgb '#404040' notitle, \\\n"
+              << "  'front.csv' using (" << in
+              << " ? $2 : 1/0):3:4 with labels left offset char 0.6,0.6 font ',7' notitle, \\\n"
+              << "  'summary.csv' using (" << in
+              << " && $9 > 0 ? $4 : 1/0):8:(sprintf('%d FP', $9)) with labels offset char 0,-1 font ',7' "
+                 "tc rgb '#c00000' notitle\n";
         else
             g << "unset logscale\nset xrange [0:1]\nset label 1 'no true pair in these frames: no hit ratio' at "
                  "graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\nset xrange [*:*]\nset logscale x\n";
@@ -435,7 +517,8 @@ void pareto_chart(std::ostream& g, const std::vector<std::string>& scenes, const
     if (slots > scenes.size())
         g << "set key center center font ',9' maxrows 20\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
              "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
-             "plot for [i=1:|M|] NaN with points pt 7 ps 1.5 lt i title M[i]\n"
+             "plot for [i=1:|F|] NaN with points pt PT[i] ps 1.6 lc rgb C[i] title F[i], NaN with points pt 6 ps 3 "
+             "lc rgb '#404040' title 'non-dominated (time, pairs, FP), named'\n"
              "set border\nset tics\nset xrange [*:*]\n";
     g << "unset multiplot\nunset logscale\nset yrange [*:*]\nset key outside right font ',8'\n";
 }
@@ -474,6 +557,15 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
         g << "set linetype " << i + 1 << " lc rgb '" << colours[i] << "' lw 1.5\n";
     g << "array M[" << labels.size() << "]\n";
     for (std::size_t i = 0; i < labels.size(); ++i) g << "M[" << i + 1 << "] = '" << labels[i] << "'\n";
+    // The Pareto chart's families: a shape and a colour each.
+    const int shapes[] = {7, 5, 9, 11, 13, 2, 3, 1};
+    const char* family_colours[] = {"#e51e10", "#0072b2", "#009e73", "#56b4e9",
+                                    "#9400d3", "#e69f00", "#000000", "#8b4513"};
+    const std::size_t families = std::size(kFamilies);
+    g << "array F[" << families << "]\narray PT[" << families << "]\narray C[" << families << "]\n";
+    for (std::size_t i = 0; i < families; ++i)
+        g << "F[" << i + 1 << "] = '" << kFamilies[i] << "'\nPT[" << i + 1 << "] = " << shapes[i] << "\nC[" << i + 1
+          << "] = '" << family_colours[i] << "'\n";
     const std::string layout = scenes.size() > 4   ? "2,3"
                                : scenes.size() > 2 ? "2,2"
                                                    : "1," + std::to_string(scenes.size());
@@ -500,8 +592,8 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
           << machine << ")'\nset style data histograms\nset style histogram rowstacked\nset style fill solid 0.8\n"
           << "set boxwidth 0.8\nset xtics rotate by -35 font ',8'\nset ylabel 'ms'\n"
           << "plot 'stages.csv' using 3:xtic(sprintf('%s, %s', strcol(1), strcol(2))) title 'CPU: broad phase, "
-             "cells', '' using 4 title 'GPU: surface passes', '' using 5 title 'GPU: PCS reduction', '' using 6 "
-             "title 'CPU: narrow phase', '' using 7 title 'read-backs, waits, rest'\n";
+             "cells', '' using 4 title 'GPU stages (as the CPU waited for them)', '' using 5 title 'CPU: narrow "
+             "phase', '' using 6 title 'World updates, rest'\n";
     }
     return charts;
 }
@@ -509,7 +601,7 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
 // What the command line asks for.
 struct Settings {
     std::vector<std::string> scene_files;
-    std::string out_dir;
+    std::string out_dir, methods;
     bool quick = false, charts = true, scaling = true;
     int frames = 0;
 };
@@ -525,7 +617,10 @@ std::optional<int> parse(int argc, char** argv, Settings& s)
     app.add_option("--frames", s.frames, "frames per scene (default: the scene's own count)")
         ->check(CLI::PositiveNumber);
     app.add_option("--out", s.out_dir,
-                   "output folder (default: docs/results/<machine>-<renderer>, --quick: build/bench-quick)");
+                   "output folder (default: build/bench-results/<machine>-<renderer>, --quick: build/bench-quick; "
+                   "the committed runs are in docs/results/)");
+    app.add_option("--methods", s.methods,
+                   "only the methods whose name holds one of these comma-separated words (e.g. 'default,FCL')");
     app.add_flag("!--no-charts", s.charts, "skip running gnuplot");
     app.add_flag("!--no-scaling", s.scaling, "skip the triangle-count sweep");
     try {
@@ -559,12 +654,13 @@ std::string machine_name(const std::string& renderer)
            slug(renderer.substr(0, renderer.find(' ')));
 }
 
-// --out, else a folder that a smoke run cannot mix into the published results.
+// --out, else a folder in the build tree: only a run asked for with --out
+// goes into the published results.
 fs::path out_folder(const Settings& s, const std::string& machine)
 {
     return !s.out_dir.empty() ? fs::path(s.out_dir)
            : s.quick          ? fs::path("build/bench-quick")
-                              : fs::path("docs/results") / machine;
+                              : fs::path("build/bench-results") / machine;
 }
 
 // The same count for the progress bar as for the run: --frames, else the scene's own.
@@ -628,7 +724,8 @@ std::vector<Row> run_sweep(const std::vector<Method>& list, bool quick, Progress
     // the per-ROI side is what a user would take there.
     std::vector<Method> sweep;
     for (const Method& m : list)
-        if (quick || !m.abcd || m.label == "abcd fast 128" || m.label.ends_with(" auto")) sweep.push_back(m);
+        if (quick || !m.abcd || m.label == "abcd fast 128" || m.label.find("auto") != std::string::npos)
+            sweep.push_back(m);
     std::vector<Row> rows;
     for (const std::uint64_t n : sweep_sizes(quick)) {
         const SpherePair pair(n);
@@ -649,46 +746,76 @@ std::vector<std::string> colour_labels(const std::vector<Method>& list)
     return labels;
 }
 
-// summary.csv and the table both compare each method with FCL in its scene;
-// 0 where FCL took no time.
-double ratio_to_fcl(const std::vector<Summary>& summary, const Summary& s)
+// A scene's median for `method` (0 where it did not run or took no time).
+double median_of(const std::vector<Summary>& summary, const Summary& s, const std::string& method, bool cpu)
 {
-    double fcl = 0;
     for (const Summary& t : summary)
-        if (t.scene == s.scene && t.method == "FCL") fcl = t.median_ms;
-    return fcl > 0 ? s.median_ms / fcl : 0.0;
+        if (t.scene == s.scene && t.method == method) return cpu ? t.median_cpu_ms : t.median_ms;
+    return 0.0;
 }
 
-// summary.csv: scene, method, colour index, median ms, median GPU ms, frames, hit %, false positives.
-void write_summary(const fs::path& file, const std::vector<Summary>& summary, const std::vector<std::string>& labels)
+// s's median over another method's in its scene; 0 where that took no time.
+double ratio(const std::vector<Summary>& summary, const Summary& s, const std::string& method, bool cpu = false)
 {
-    auto colour = [&](const std::string& label) {
-        return static_cast<int>(std::find(labels.begin(), labels.end(), label) - labels.begin()) + 1;
-    };
-    std::ofstream out(file);
-    out << "scene,method,colour,median_ms,median_gpu_ms,frames,hit_percent,false_positives,true_pairs,complete,"
-           "ratio_to_fcl\n";
-    for (const Summary& s : summary)
-        out << s.scene << ',' << s.method << ',' << colour(s.method) << ',' << s.median_ms << ',' << s.median_gpu_ms
-            << ',' << s.frames << ',' << csv_percent(hit_percent(s.found, s.truth)) << ',' << s.false_positives << ','
-            << s.truth << ',' << (s.complete ? 1 : 0) << ',' << ratio_to_fcl(summary, s) << '\n';
+    const double base = median_of(summary, s, method, cpu);
+    return base > 0 ? (cpu ? s.median_cpu_ms : s.median_ms) / base : 0.0;
 }
 
-// stages.csv: abcd's median frame per scene split into stages.
+// The threads a method runs on: abcd the calling thread and llvmpipe's
+// workers, the CPU libraries one.
+int threads_of(const Summary& s, int renderer_threads)
+{
+    return s.method.rfind("abcd", 0) == 0 ? 1 + std::max(renderer_threads, 0) : 1;
+}
+
+// summary.csv: per scene and method, medians of wall, process CPU and GPU
+// wall ms a frame, the counts, the threads, ratios to the exact reference
+// (wall, CPU) and to FCL (wall), and whether it is on the scene's front.
+void write_summary(const fs::path& file, const std::vector<Summary>& summary, int renderer_threads)
+{
+    std::ofstream out(file);
+    out << "scene,method,family,median_ms,median_cpu_ms,median_gpu_wall_ms,frames,hit_percent,false_positives,"
+           "true_pairs,complete,threads,ratio_to_exact,ratio_to_exact_cpu,ratio_to_fcl,front\n";
+    for (const Summary& s : summary)
+        out << s.scene << ',' << s.method << ',' << s.family << ',' << s.median_ms << ',' << s.median_cpu_ms << ','
+            << s.median_gpu_ms << ',' << s.frames << ',' << csv_percent(hit_percent(s.found, s.truth)) << ','
+            << s.false_positives << ',' << s.truth << ',' << (s.complete ? 1 : 0) << ','
+            << threads_of(s, renderer_threads) << ',' << ratio(summary, s, "CGAL exact") << ','
+            << ratio(summary, s, "CGAL exact", true) << ',' << ratio(summary, s, "FCL") << ',' << (s.front ? 1 : 0)
+            << '\n';
+}
+
+// front.csv: each scene's non-dominated methods by time, for the chart's line.
+void write_front(const fs::path& file, std::vector<Summary> summary)
+{
+    std::erase_if(summary, [](const Summary& s) { return !s.front; });
+    std::stable_sort(summary.begin(), summary.end(), [](const Summary& l, const Summary& r) {
+        return l.scene != r.scene ? l.scene < r.scene : l.median_ms < r.median_ms;
+    });
+    std::ofstream out(file);
+    out << "scene,median_ms,hit_percent,method\n";
+    for (const Summary& s : summary)
+        out << s.scene << ',' << s.median_ms << ',' << csv_percent(hit_percent(s.found, s.truth)) << ',' << s.method
+            << '\n';
+}
+
+// stages.csv: abcd's median frame per scene split into stages: the CPU's
+// broad phase and cells, the GPU stages as the CPU waited for them, the
+// narrow phase, and the rest (the World's updates, read-backs).
 void write_stages(const fs::path& file, const std::vector<Summary>& summary, const std::vector<Row>& rows)
 {
     std::ofstream out(file);
-    out << "scene,method,cpu_broad_ms,gpu_surface_ms,gpu_pcs_ms,cpu_narrow_ms,other_ms\n";
+    out << "scene,method,cpu_broad_ms,gpu_wall_ms,cpu_narrow_ms,other_ms\n";
     for (const Summary& s : summary) {
-        if (s.method.rfind("abcd", 0) != 0 || (s.method.find(" 128") == std::string::npos)) continue;
+        if (s.method.rfind("abcd default", 0) != 0 && s.method != "abcd fast 128") continue;
         std::vector<const Row*> mine;
         for (const Row& r : rows)
             if (r.scene == s.scene && r.method == s.method) mine.push_back(&r);
         std::sort(mine.begin(), mine.end(), [](const Row* l, const Row* r) { return l->ms < r->ms; });
         const Row& m = *mine[mine.size() / 2];
-        const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_surface_ms - m.gpu_pcs_ms - m.narrow_ms);
-        out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_surface_ms << ',' << m.gpu_pcs_ms << ','
-            << m.narrow_ms << ',' << other << '\n';
+        const double other = std::max(0.0, m.ms - m.broad_ms - m.gpu_wall_ms - m.narrow_ms);
+        out << s.scene << ',' << s.method << ',' << m.broad_ms << ',' << m.gpu_wall_ms << ',' << m.narrow_ms << ','
+            << other << '\n';
     }
 }
 
@@ -728,6 +855,7 @@ void write_run_json(const fs::path& file, const abcd::Context& context, const st
                            {"renderer", context.renderer()},
                            {"gl", context.version()},
                            {"platform", context.platform()},
+                           {"renderer_threads", context.renderer_threads()},
                            {"quick", s.quick},
                            {"scenes", s.scene_files}};
     std::vector<std::string> peer_names;
@@ -736,22 +864,27 @@ void write_run_json(const fs::path& file, const abcd::Context& context, const st
     std::ofstream(file) << meta.dump(2) << '\n';
 }
 
-// The table a reader wants first: median ms per frame and hit ratio per scene and method.
+// The table a reader wants first: per scene and method, median wall and CPU
+// ms a frame, hit ratio, false positives, and the ratios to the exact
+// reference; * marks the scene's non-dominated front.
 void print_table(const std::vector<Summary>& summary, const fs::path& dir, const std::string& renderer)
 {
-    std::printf("%-16s %-30s %10s %8s %6s %8s\n", "scene", "method", "ms/frame", "hit %", "FP", "vs FCL");
+    std::printf("%-14s %-34s %9s %9s %7s %7s %8s %8s\n", "scene", "method", "wall ms", "CPU ms", "hit %", "FP",
+                "/exact", "CPU/ex.");
     bool no_truth = false;
     for (const Summary& s : summary) {
         const std::optional<double> hit = hit_percent(s.found, s.truth);
         no_truth = no_truth || !hit;
         char hit_text[16];
         std::snprintf(hit_text, sizeof hit_text, hit ? "%.1f" : "-", hit.value_or(0.0));
-        std::printf("%-16s %-30s %10.2f %8s %6zu %8.2f%s\n", s.scene.c_str(), s.method.c_str(), s.median_ms, hit_text,
-                    s.false_positives, ratio_to_fcl(summary, s), s.complete ? "" : "  (fragments lost)");
+        std::printf("%-14s %-34s %9.2f %9.2f %7s %7zu %8.2f %8.2f%s%s\n", s.scene.c_str(), s.method.c_str(),
+                    s.median_ms, s.median_cpu_ms, hit_text, s.false_positives, ratio(summary, s, "CGAL exact"),
+                    ratio(summary, s, "CGAL exact", true), s.front ? " *" : "", s.complete ? "" : "  (incomplete)");
     }
     if (no_truth)
         std::printf("hit %% -: no true pair in these frames, so no hit ratio (empty hit_percent in summary.csv)\n");
-    std::printf("results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(), renderer.c_str(), cpu_model().c_str());
+    std::printf("* on the scene's non-dominated front; results in %s (renderer: %s; CPU: %s)\n", dir.string().c_str(),
+                renderer.c_str(), cpu_model().c_str());
 }
 
 // Runs gnuplot on the charts it is given; abcd-bench's exit status: 1 where
@@ -790,18 +923,20 @@ int main(int argc, char** argv)
         const std::string machine = machine_name(renderer);
         const fs::path dir = out_folder(settings, machine);
         fs::create_directories(dir);
-        const auto list = methods(context, settings.quick);
+        const auto list = chosen(methods(context, settings.quick), settings.methods);
         std::vector<abcd::Scene> scenes = load_scenes(settings.scene_files);
         Progress progress(steps(scenes, settings));
 
         const std::vector<Row> rows = run_scenes(scenes, settings.frames, list, progress);
         write_rows(dir / "frames.csv", rows, false);
-        const auto summary = summarise(rows);
+        auto summary = summarise(rows);
+        mark_front(summary);
         const std::vector<Row> scale_rows =
             settings.scaling ? run_sweep(list, settings.quick, progress) : std::vector<Row>();
 
         const std::vector<std::string> labels = colour_labels(list);
-        write_summary(dir / "summary.csv", summary, labels);
+        write_summary(dir / "summary.csv", summary, context.renderer_threads());
+        write_front(dir / "front.csv", summary);
         write_stages(dir / "stages.csv", summary, rows);
         if (settings.scaling) {
             write_rows(dir / "scaling.csv", scale_rows, true);

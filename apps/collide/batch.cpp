@@ -157,6 +157,8 @@ abcd::Options options_of(const json& value, abcd::Options o)
             o.first_contact = flag(v, key);
         else if (key == "normals")
             o.normals = flag(v, key);
+        else if (key == "gpu_timings")
+            o.gpu_timings = flag(v, key);
         else if (key == "max_passes")
             o.max_passes = whole(v, key);
         else if (key == "max_memory_mib")

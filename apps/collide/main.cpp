@@ -128,6 +128,8 @@ void add_options(CLI::App& app, Arguments& args)
 abcd::Options to_options(const Arguments& args)
 {
     abcd::Options options = args.options;
+    // The reports print the GPU stages' times; a timer costs 1 to 25 us a render.
+    options.gpu_timings = true;
     options.mode = args.mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
     if (args.eps >= 0.0) options.eps = args.eps;
     options.abuffer = args.abuffer == "stencil" ? abcd::ABufferKind::Stencil : abcd::ABufferKind::Lists;

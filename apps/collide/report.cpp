@@ -37,6 +37,7 @@ nlohmann::json options_json(const abcd::Options& o)
         {"views", o.views},
         {"first_contact", o.first_contact},
         {"normals", o.normals},
+        {"gpu_timings", o.gpu_timings},
     };
 }
 

@@ -13,6 +13,7 @@
 #include "abcd/log.hpp"
 #include "gpu_layout.hpp"
 #include "narrowphase.hpp"
+#include "resolution.hpp"
 
 namespace abcd::detail {
 
@@ -78,18 +79,40 @@ double roi_scale(const Aabb& roi, const Aabb& box_a, const Aabb& box_b)
     return std::max({std::abs(roi.lo.x), std::abs(roi.lo.y), std::abs(roi.lo.z), 1e-300}) * 0x1p-40;
 }
 
+// Resolution 0's largest side: the pixel budget's.
+int most_side(const Options& options)
+{
+    return std::min(static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget))), 4096);
+}
+
+// Fast mode's side at resolution 0: its hit ratio grows with the side, so
+// never below the paper's 128, and finer where the median edge of the ROI's
+// triangles would span fewer than edge_pixels pixels.
+constexpr int kFastLeastSide = 128;
+
 // The resolution (cell side) of a view whose box around the ROI has
 // `longest` as its longest side. pixel_size and resolution 0 ask for a size
 // of pixel, not of cell: a skew view's box is larger than the ROI and gets
-// more pixels.
+// more pixels. Conservative mode at resolution 0 prices each side instead
+// (SideChooser).
 int resolution_for(const Options& options, double longest, std::optional<double> median)
 {
     if (options.pixel_size) return static_cast<int>(std::clamp(std::ceil(longest / *options.pixel_size), 1.0, 4096.0));
     if (options.resolution > 0) return options.resolution;
-    // Resolution 0: the median edge spans edge_pixels pixels, within the budget.
-    const int most = static_cast<int>(std::sqrt(static_cast<double>(options.pixel_budget)));
+    const int most = most_side(options);
     if (!median) return most;
-    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)), 16, std::min(most, 4096));
+    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)),
+                      std::min(kFastLeastSide, most), most);
+}
+
+// Conservative mode at resolution 0: the side the cost model prices lowest
+// for the view of `roi` along `basis`.
+int cheapest_side(const Query& q, const Aabb& roi, double scale, const Basis& basis, const Options& options)
+{
+    SideChooser chooser(roi, scale, basis, most_side(options));
+    chooser.add(q.world_a, q.triangles_a);
+    if (!q.self) chooser.add(q.world_b, q.triangles_b);
+    return chooser.cheapest();
 }
 
 }  // namespace
@@ -167,9 +190,12 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
     if (!roi0) return;
     const bool conservative = options.mode == Mode::Conservative;
     const double scale = roi_scale(*roi0, q.box_a, q.box_b);
-    const std::optional<double> median =
-        options.resolution == 0 && !options.pixel_size ? median_edge(*roi0, q) : std::nullopt;
-    const int resolution = resolution_for(options, scale, median);
+    const bool automatic = options.resolution == 0 && !options.pixel_size;
+    const bool priced = automatic && conservative;
+    const std::vector<Basis> bases = view_bases(*roi0, options.axis, options.views);
+    const std::optional<double> median = automatic && !conservative ? median_edge(*roi0, q) : std::nullopt;
+    const int resolution =
+        priced ? cheapest_side(q, *roi0, scale, bases.front(), options) : resolution_for(options, scale, median);
     stats.resolution = resolution;
     const double pixel0 = scale / resolution;
     const double eps = options.eps.value_or(conservative ? 1e-4 * pixel0 * resolution : pixel0);
@@ -178,9 +204,11 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
     // just past its sides. Not eps: a large eps would coarsen the pixels.
     const Aabb roi = roi0->grown(pixel0);
     stats.eps = eps;
-    for (const Basis& basis : view_bases(roi, options.axis, options.views)) {
+    for (const Basis& basis : bases) {
         // For an axis view the box is roi0 itself, and the side `resolution`.
-        const int side = resolution_for(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
+        const int side = priced
+                             ? (&basis == &bases.front() ? resolution : cheapest_side(q, *roi0, scale, basis, options))
+                             : resolution_for(options, std::max(scale, longest_side(extent_in(*roi0, basis))), median);
         const View view = make_view(roi, side, basis);
         // The GPU compares depths in pixels.
         CellJob job{query,
@@ -235,9 +263,9 @@ void Pipeline::render(const ABufferLayout& layout, const Options& options, Work&
 
     gather(layout, work);
     const auto start = Clock::now();
-    glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
+    if (options.gpu_timings) glQueryCounter(timers_[0].id(), GL_TIMESTAMP);
     const std::optional<SurfaceReport> surface = render_surface(layout, options, budget.abuffer);
-    glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
+    if (options.gpu_timings) glQueryCounter(timers_[1].id(), GL_TIMESTAMP);
     // Memory, not the pass bound, ran out for this many cells.
     if (!surface) return split(layout, options, work);
     if (surface->overflowed_pixels > 0)
@@ -254,12 +282,14 @@ void Pipeline::render(const ABufferLayout& layout, const Options& options, Work&
                                    " PCSs): " + std::to_string(reduction.dropped) +
                                    (options.reduction == Reduction::Compute ? " or more" : "") +
                                    " PCSs dropped, some pairs may be missed");
-    glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
-    GLuint64 t[3] = {0, 0, 0};
-    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
     Stats times;
-    times.gpu_surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
-    times.gpu_pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
+    if (options.gpu_timings) {
+        glQueryCounter(timers_[2].id(), GL_TIMESTAMP);
+        GLuint64 t[3] = {0, 0, 0};
+        for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &t[i]);
+        times.gpu_surface_ms = static_cast<double>(t[1] - t[0]) * 1e-6;
+        times.gpu_pcs_ms = static_cast<double>(t[2] - t[1]) * 1e-6;
+    }
     times.gpu_wall_ms = ms_since(start);
     distribute(layout, *surface, reduction, times, work);
 }

@@ -198,6 +198,13 @@ struct ABCD_API Options {
     /// pairs only).
     bool normals = false;
 
+    /// Stats::gpu_surface_ms and gpu_pcs_ms from GPU timer queries: three
+    /// timestamps an A-buffer render, each waited for (on llvmpipe 1 us on
+    /// the calling thread, some 25 us with worker threads). Off by default:
+    /// those two stay 0; Stats::gpu_wall_ms, the GPU stages as the CPU saw
+    /// them, is always measured.
+    bool gpu_timings = false;
+
     /// Throws abcd::Error naming the first option out of range.
     void validate() const;
 };

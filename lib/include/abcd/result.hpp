@@ -69,10 +69,11 @@ struct ABCD_API Stats {
     /// can be missing (Mode::Fast).
     bool point_sampled = false;
 
-    // Times in milliseconds: CPU stages by steady clock, GPU stages by timer queries.
+    // Times in milliseconds: CPU stages by steady clock, GPU stages by timer
+    // queries (Options::gpu_timings; 0 without).
     double broadphase_ms = 0.0;   ///< AABBs, ROI and the selection of triangles in it (CPU)
-    double gpu_surface_ms = 0.0;  ///< stencil initialisation and surface passes
-    double gpu_pcs_ms = 0.0;      ///< transform-feedback reduction
+    double gpu_surface_ms = 0.0;  ///< surface buffering: the A-buffer's passes (Options::gpu_timings)
+    double gpu_pcs_ms = 0.0;      ///< PCS reduction (Options::gpu_timings)
     double gpu_wall_ms = 0.0;     ///< wall time of the GPU stages as the CPU saw it (waits, read-backs)
     double narrowphase_ms = 0.0;  ///< de-duplication and exact triangle tests
     double total_ms = 0.0;        ///< the whole call
