@@ -72,8 +72,8 @@ TEST_CASE("the cost model's fragment estimates hold what the A-buffer holds, and
         }
         // What resolution 0 does: the side the model prices lowest.
         const int side = chooser.cheapest();
-        const auto priced = std::find_if(estimates.begin(), estimates.end(),
-                                         [&](const CellEstimate& e) { return e.side == side; });
+        const auto priced =
+            std::find_if(estimates.begin(), estimates.end(), [&](const CellEstimate& e) { return e.side == side; });
         REQUIRE(priced != estimates.end());
         Options automatic = test::options();
         automatic.resolution = 0;

@@ -87,8 +87,9 @@ int most_side(const Options& options)
 
 // Fast mode's side at resolution 0: its hit ratio grows with the side, so
 // never below the paper's 128, and finer where the median edge of the ROI's
-// triangles would span fewer than edge_pixels pixels.
-constexpr int kFastLeastSide = 128;
+// triangles would span fewer than edge_pixels pixels. Conservative stencil
+// routing: that rule from 16 pixels up.
+constexpr int kFastLeastSide = 128, kLeastSide = 16;
 
 // The resolution (cell side) of a view whose box around the ROI has
 // `longest` as its longest side. pixel_size and resolution 0 ask for a size
@@ -101,8 +102,9 @@ int resolution_for(const Options& options, double longest, std::optional<double>
     if (options.resolution > 0) return options.resolution;
     const int most = most_side(options);
     if (!median) return most;
-    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)),
-                      std::min(kFastLeastSide, most), most);
+    const int least = options.mode == Mode::Fast ? kFastLeastSide : kLeastSide;
+    return std::clamp(static_cast<int>(std::ceil(options.edge_pixels * longest / *median)), std::min(least, most),
+                      most);
 }
 
 // Conservative mode at resolution 0: the side the cost model prices lowest
@@ -191,9 +193,12 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
     const bool conservative = options.mode == Mode::Conservative;
     const double scale = roi_scale(*roi0, q.box_a, q.box_b);
     const bool automatic = options.resolution == 0 && !options.pixel_size;
-    const bool priced = automatic && conservative;
+    // The model is fitted on the fragment lists; stencil routing pays a pass
+    // per K fragments of the deepest pixel, which coarse sides pile up, and
+    // keeps the edge rule.
+    const bool priced = automatic && conservative && options.abuffer == ABufferKind::Lists;
     const std::vector<Basis> bases = view_bases(*roi0, options.axis, options.views);
-    const std::optional<double> median = automatic && !conservative ? median_edge(*roi0, q) : std::nullopt;
+    const std::optional<double> median = automatic && !priced ? median_edge(*roi0, q) : std::nullopt;
     const int resolution =
         priced ? cheapest_side(q, *roi0, scale, bases.front(), options) : resolution_for(options, scale, median);
     stats.resolution = resolution;

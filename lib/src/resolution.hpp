@@ -22,7 +22,7 @@ namespace abcd::detail {
 /// What the model expects one view at one side to hold and cost.
 struct CellEstimate {
     int side = 0;
-    double triangles = 0.0;   ///< in the ROI grown by a pixel, as the pipeline grows it
+    double triangles = 0.0;  ///< in the ROI grown by a pixel, as the pipeline grows it
     double pixels = 0.0;
     double fragments = 0.0;
     double pair_steps = 0.0;  ///< the sum over pixels of the squared depth

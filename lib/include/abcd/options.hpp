@@ -81,11 +81,14 @@ struct ABCD_API Options {
     /// A-buffer cell side in pixels: the ROI's longer side across the view
     /// (for a skew view, its box's around the ROI) maps to this many pixels,
     /// the other side keeps square pixels. Range 1 to 4096, or 0 (the
-    /// default): chosen per ROI by a cost model (docs/settings.md, "The
-    /// resolution"). Conservative mode finds the same pairs at every side,
-    /// so the side only sets its speed; in fast mode accuracy grows with the
-    /// side (128 is the paper's main setting, under 30% missed on a deep
-    /// interpenetration).
+    /// default): chosen per ROI and view, within `pixel_budget`. Conservative
+    /// mode finds the same pairs at every side, so the side only sets its
+    /// speed: with fragment lists a cost model of the ROI's triangles picks
+    /// the cheapest (docs/settings.md, "The resolution"), with stencil
+    /// routing the median triangle edge spans `edge_pixels` pixels. In fast
+    /// mode accuracy grows with the side (128 is the paper's main setting,
+    /// under 30% missed on a deep interpenetration): the median edge spans
+    /// `edge_pixels` pixels, and the side is never below 128.
     int resolution = 0;
 
     /// Cell side from the ROI's extent instead: world units per pixel, the
@@ -101,8 +104,8 @@ struct ABCD_API Options {
     /// (docs/settings.md, "The defaults", says why 1024).
     int abuffer_side = 1024;
 
-    /// With resolution 0: pixels the median longest triangle edge in the ROI
-    /// should span.
+    /// With resolution 0 in fast mode or with stencil routing: pixels the
+    /// median longest triangle edge in the ROI should span.
     double edge_pixels = 6.0;
 
     /// With resolution 0: most pixels a cell may have (side at most its
