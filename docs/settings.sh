@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The measurements behind docs/settings.md that no other committed run has:
-# collide's fast-mode settings (one view, three, skew, three skew) and
-# conservative mode on the axis-aligned boxes of the stability suite and on
-# the README's bunny pair, with times. Writes
+# collide's fast-mode settings (one view, three, skew, three skew),
+# conservative mode at the same side and the default (conservative mode,
+# resolution 0) on the axis-aligned boxes of the stability suite and on the
+# README's bunny pair, with times; `resolution` is the side each used. Writes
 # docs/results/<machine>/settings.csv (default machine: amd-epyc-2c-llvmpipe).
 #   docs/settings.sh [BUILD_DIR] [MACHINE]      (default: build)
 # Each setting runs 5 times as `collide ... --repeat 5 --json` (the last,
@@ -43,13 +44,16 @@ cases = [
     ("coplanar faces (box on box)", [box("unit", (0, 0, 0), (1, 1, 1)), box("top", (0.25, 0.25, 1), (0.75, 0.75, 1.5))], 64),
     ("bunny pair of the README", [bunny, bunny, "--rotate-b", "40,0,1,0", "--translate-b", "0.4,0.05,0.1"], 128),
 ]
+# The case's side for every setting but the default (no option: conservative
+# mode, resolution 0).
 settings = [
-    ("fast", []),
-    ("fast --views 3", ["--views", "3"]),
-    ("fast --axis skew", ["--axis", "skew"]),
-    ("fast --axis skew --views 3", ["--axis", "skew", "--views", "3"]),
+    ("fast", ["--mode", "fast"]),
+    ("fast --views 3", ["--mode", "fast", "--views", "3"]),
+    ("fast --axis skew", ["--mode", "fast", "--axis", "skew"]),
+    ("fast --axis skew --views 3", ["--mode", "fast", "--axis", "skew", "--views", "3"]),
     ("conservative", ["--mode", "conservative"]),
     ("conservative --axis skew", ["--mode", "conservative", "--axis", "skew"]),
+    ("default (conservative, resolution 0)", []),
 ]
 rows = []
 for name, inputs, resolution in cases:
@@ -57,7 +61,8 @@ for name, inputs, resolution in cases:
     for label, extra in settings:
         runs = []
         for _ in range(5):
-            text = subprocess.run([collide, *inputs, "--resolution", str(resolution), *extra, "--repeat", "5", "--json"],
+            side = ["--resolution", str(resolution)] if extra else []
+            text = subprocess.run([collide, *inputs, *side, *extra, "--repeat", "5", "--json"],
                                   check=True, capture_output=True, text=True).stdout
             runs.append(json.loads(text)["stats"])
         results[label] = runs
@@ -67,7 +72,7 @@ for name, inputs, resolution in cases:
         assert len(found) == 1, (name, label, found)  # a setting finds the same pairs every run
         found = found.pop()
         hit = "%.1f" % (100.0 * found / truth)
-        rows.append([name, resolution, label, found, truth, hit, runs[0]["pcs_unique"], runs[0]["passes"],
+        rows.append([name, runs[0]["resolution"], label, found, truth, hit, runs[0]["pcs_unique"], runs[0]["passes"],
                      "%.2f" % statistics.median(r["total_ms"] for r in runs)])
         print(f"{name:32} {label:28} {hit:>6}% of {truth}, {rows[-1][-1]} ms")
 renderer = results["fast"][0]["renderer"]

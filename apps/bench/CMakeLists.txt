@@ -27,6 +27,15 @@ target_compile_definitions(abcd-bench PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SO
 target_compile_options(abcd-bench PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 install(TARGETS abcd-bench)
 
+# Resolution 0's cost model against measured times on this renderer
+# (docs/settings.md, "The resolution"): reads the library's own model
+# (lib/src/resolution.hpp), so it links the static library's internals.
+add_executable(abcd-calibrate calibrate.cpp)
+target_include_directories(abcd-calibrate PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(abcd-calibrate PRIVATE ${ABCD_INTERNAL} CLI11::CLI11)
+target_compile_definitions(abcd-calibrate PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(abcd-calibrate PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+
 # Options::first_contact against the full query (docs/queries.md).
 add_executable(abcd-early-exit early_exit.cpp)
 target_link_libraries(abcd-early-exit PRIVATE abcd::abcd CLI11::CLI11)

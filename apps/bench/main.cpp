@@ -101,9 +101,9 @@ struct Method {
 
 // The chart's families, in legend order.
 const char* const kFamilies[] = {"abcd default",
-                                 "abcd conservative, fixed side",
+                                 "abcd conservative (fixed side)",
                                  "abcd fast",
-                                 "abcd fast, more views",
+                                 "abcd fast (more views)",
                                  "abcd stencil routing (paper)",
                                  "FCL",
                                  "Bullet",

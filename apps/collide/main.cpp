@@ -1,5 +1,5 @@
 // collide: which triangles of two meshes intersect (docs/architecture.md's contract).
-//   collide A B [--resolution N] [--eps E] [--mode fast|conservative] [--json]
+//   collide A B [--resolution N] [--eps E] [--mode conservative|fast] [--json]
 //   collide --self A [...]: pairs ia < ib of A's triangles that share no vertex
 //   collide --scene FILE [--frames N] [...]: a scene (docs/scenes.md) frame by
 //     frame, as a table like the paper's Table 1 or one JSON object a frame
