@@ -91,15 +91,15 @@ std::vector<Case> cases(const std::filesystem::path& models)
         const Mesh wuson = load_mesh(models / "OFF/Wuson.off"), spider = load_mesh(models / "OBJ/spider.obj");
         list.push_back({"Wuson x spider", wuson, spider, fit(wuson, 2.0, {0, 0, 0}),
                         fit(spider, 2.0, {0.6, 0.2, 0.0}, 30.0, {1, 1, 0})});
-        list.push_back({"bunny x Wuson, deep", bunny, wuson, fit(bunny, 2.0, {0, 0, 0}),
-                        fit(wuson, 2.0, {0.05, 0.02, 0}, 90.0)});
+        list.push_back(
+            {"bunny x Wuson, deep", bunny, wuson, fit(bunny, 2.0, {0, 0, 0}), fit(wuson, 2.0, {0.05, 0.02, 0}, 90.0)});
     }
     for (const int n : {2000, 20000, 80000}) {
         const int rings = static_cast<int>(std::sqrt(n / 4.0));
         const Mesh s = uv_sphere({0.5, rings, static_cast<int>(n / (2.0 * (rings - 1)))});
-        list.push_back({"spheres of " + std::to_string(s.triangles.size()), s, s, Pose(1.0),
-                        glm::rotate(glm::translate(Pose(1.0), {0.3, 0.02, 0.01}), glm::radians(7.0),
-                                    glm::dvec3(0.3, 1.0, 0.2))});
+        list.push_back(
+            {"spheres of " + std::to_string(s.triangles.size()), s, s, Pose(1.0),
+             glm::rotate(glm::translate(Pose(1.0), {0.3, 0.02, 0.01}), glm::radians(7.0), glm::dvec3(0.3, 1.0, 0.2))});
     }
     const Mesh c = capsule();
     list.push_back({"capsules of 360", c, c, Pose(1.0),
@@ -113,8 +113,9 @@ std::vector<Case> cases(const std::filesystem::path& models)
     list.push_back({"two triangles", t1, t2});
     list.push_back({"boxes of 12", box_mesh({0, 0, 0}, {1, 1, 1}), box_mesh({0.5f, 0.3f, 0.2f}, {1.5f, 1.3f, 1.2f})});
     const Mesh grid = ground_grid({1.0, 1.0, 16, 16});
-    list.push_back({"grids of 512, crossing", grid, grid, Pose(1.0),
-                    glm::rotate(glm::translate(Pose(1.0), {0.05, 0.0, 0.02}), glm::radians(10.0), glm::dvec3(1, 0, 0))});
+    list.push_back(
+        {"grids of 512, crossing", grid, grid, Pose(1.0),
+         glm::rotate(glm::translate(Pose(1.0), {0.05, 0.0, 0.02}), glm::radians(10.0), glm::dvec3(1, 0, 0))});
     list.push_back({"spike through a cloth", spike(), cloth_patch({1.0, 1.0, 41, 41}),
                     glm::translate(Pose(1.0), {0.0, -0.2, 0.0}), Pose(1.0)});
     Scene scene = Scene::load(bench::data_dir() / "scenes/d_cloth_self.json");
@@ -184,8 +185,8 @@ int main(int argc, char** argv)
             const auto world_a = posed(c.a, c.pose_a), world_b = posed(c.b, c.pose_b);
             const Aabb roi = c.self ? bounds(world_a) : *overlap(bounds(world_a), bounds(world_b));
             const glm::dvec3 extent = roi.extent();
-            SideChooser chooser(roi, std::max({extent.x, extent.y, extent.z}),
-                                view_bases(roi, Axis::Auto, 1).front(), 512);
+            SideChooser chooser(roi, std::max({extent.x, extent.y, extent.z}), view_bases(roi, Axis::Auto, 1).front(),
+                                512);
             chooser.add(world_a, c.a.triangles);
             if (!c.self) chooser.add(world_b, c.b.triangles);
             chosen.push_back(chooser.cheapest());
@@ -209,7 +210,8 @@ int main(int argc, char** argv)
         const auto prices = fit_prices(points);
         std::printf("%s\nrefit prices, us: per query %.3g, triangle %.3g, fragment %.3g, pixel %.3g, pair step %.3g\n",
                     context.renderer().c_str(), prices[0], prices[1], prices[2], prices[3], prices[4]);
-        std::printf("%-26s %18s %24s %24s\n", "pair", "fastest side, ms", "library's side, ms, x", "refit's side, ms, x");
+        std::printf("%-26s %18s %24s %24s\n", "pair", "fastest side, ms", "library's side, ms, x",
+                    "refit's side, ms, x");
         double worst = 1.0;
         for (std::size_t i = 0; i < list.size(); ++i) {
             const Point *best = nullptr, *library = nullptr, *refit = nullptr;
@@ -219,8 +221,8 @@ int main(int argc, char** argv)
                 if (!best || p.ms < best->ms) best = &p;
                 if (p.estimate.side == chosen[i]) library = &p;
                 const CellEstimate& e = p.estimate;
-                const double cost = prices[1] * e.triangles + prices[2] * e.fragments + prices[3] * e.pixels +
-                                    prices[4] * e.pair_steps;
+                const double cost =
+                    prices[1] * e.triangles + prices[2] * e.fragments + prices[3] * e.pixels + prices[4] * e.pair_steps;
                 if (e.fragments >= 3.5 * e.triangles && cost < lowest) {
                     lowest = cost;
                     refit = &p;

@@ -28,11 +28,14 @@ std::string source_defines(const FragmentSource& source)
 }
 
 // `per_pixel`: the program opens pixels (abuffer_read.glsl's open_pixel), so
-// it reads the width; the compute shader over lists opens slots instead.
+// it reads the width and the capacity; the compute shader over lists sweeps
+// slots instead (u_slots).
 void set_source_uniforms(GLuint program, const FragmentSource& source, bool per_pixel)
 {
-    if (per_pixel) glProgramUniform1i(program, uniform(program, "u_width"), source.width);
-    glProgramUniform1ui(program, uniform(program, "u_capacity"), source.capacity);
+    if (per_pixel) {
+        glProgramUniform1i(program, uniform(program, "u_width"), source.width);
+        glProgramUniform1ui(program, uniform(program, "u_capacity"), source.capacity);
+    }
     if (!source.lists) glProgramUniform1i(program, uniform(program, "u_samples"), source.samples);
 }
 

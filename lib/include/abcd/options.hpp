@@ -74,8 +74,8 @@ struct ABCD_API Options {
     /// Mode::Conservative by default: every intersecting pair, exactly
     /// (Stats::complete() true unless a bound was reached). Mode::Fast is
     /// the paper's method, one option away: on the bundled scenes it finds
-    /// 53-92% of the pairs at 128 pixels, and costs more than conservative
-    /// mode at its chosen resolution (docs/settings.md has both measured).
+    /// 52-91% of the pairs at 128 pixels, for 0.8 to 8.5 times the
+    /// default's time (docs/bench.md has both measured).
     Mode mode = Mode::Conservative;
 
     /// A-buffer cell side in pixels: the ROI's longer side across the view
