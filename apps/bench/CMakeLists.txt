@@ -31,9 +31,11 @@ install(TARGETS abcd-bench)
 # (docs/settings.md, "The resolution"): reads the library's own model
 # (lib/src/resolution.hpp), so it links the static library's internals.
 add_executable(abcd-calibrate calibrate.cpp)
-target_include_directories(abcd-calibrate PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+# The tests' mesh helpers (poses.hpp: fit; shapes.hpp: box_mesh), which name these folders.
+target_include_directories(abcd-calibrate PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(abcd-calibrate PRIVATE ${ABCD_INTERNAL} CLI11::CLI11)
-target_compile_definitions(abcd-calibrate PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(abcd-calibrate PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data" ABCD_TESTMODELS_DIR="/usr/share/assimp/models")
 target_compile_options(abcd-calibrate PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
 # Options::first_contact against the full query (docs/queries.md).

@@ -28,13 +28,17 @@
 #include "abcd/shapes.hpp"
 #include "broadphase.hpp"
 #include "data_dir.hpp"
+#include "poses.hpp"
 #include "resolution.hpp"
+#include "shapes.hpp"
 #include "view.hpp"
 
 namespace {
 
 using namespace abcd;
 using namespace abcd::detail;
+using test::box_mesh;
+using test::fit;
 
 double now_ms()
 {
@@ -52,25 +56,6 @@ std::vector<glm::dvec3> posed(const Mesh& m, const Pose& p)
     std::vector<glm::dvec3> out;
     for (const glm::vec3& v : m.positions) out.push_back(glm::dvec3(p * glm::dvec4(glm::dvec3(v), 1.0)));
     return out;
-}
-
-// Scaled to a box diagonal of `size`, centred on `centre`, turned about `axis`.
-Pose fit(const Mesh& m, double size, glm::dvec3 centre, double degrees = 0.0, glm::dvec3 axis = {0, 1, 0})
-{
-    Aabb box;
-    for (const glm::vec3& v : m.positions) box.extend(glm::dvec3(v));
-    Pose p = glm::rotate(glm::translate(Pose(1.0), centre), glm::radians(degrees), axis);
-    p = glm::scale(p, glm::dvec3(size / glm::length(box.extent())));
-    return glm::translate(p, -(box.lo + box.hi) * 0.5);
-}
-
-Mesh box_mesh(glm::vec3 lo, glm::vec3 hi)
-{
-    Mesh m;
-    for (int i = 0; i < 8; ++i) m.positions.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-    m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-    return m;
 }
 
 struct Case {
