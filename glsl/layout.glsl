@@ -4,8 +4,7 @@
 
 // Shader storage binding points.
 #define BINDING_TOTALS 0        // Totals per cell (surface passes)
-#define BINDING_VERTICES 2      // Vertex, three a triangle (setup input)
-#define BINDING_TRIANGLES 3     // Triangle (setup output, pass input)
+#define BINDING_TRIANGLES 3     // Triangle (triangle_setup.cpp's, the passes' input)
 #define BINDING_DRAWN 4         // stencil routing, pass >= 1: the culled corners
 #define BINDING_INDICES 5       // self-collision: the object's triangles, 3 uints each
 #define BINDING_CELLS 6         // Cell
@@ -20,18 +19,9 @@
 #define BINDING_LIST_RUN_KEYS 14 // fragment lists: per slot of the runs in arrival order, its sort key (uvec2)
 #define BINDING_LIST_RECORDED 15 // fragment lists: fragments recorded (may pass the capacity)
 #define BINDING_LIST_RUN_PIXELS 16 // fragment lists: per slot of the runs in arrival order, its pixel
-#define BINDING_DRAW_LIST 17    // fragment lists: the indirect draw of the triangles not rasterised in the
-                                // setup, then their indices
 #define BINDING_LIST_RANKS 18   // fragment lists deeper than list_sort.comp's CHUNK: each slot's ranks (uvec4)
 #define BINDING_LIST_RUN_SOURCES 19 // fragment lists: per slot of the runs in arrival order, its record
 #define BINDING_LIST_SORTED 20  // fragment lists: the runs, each sorted (list_sort.comp): the A-buffer
-
-// Most pixels of a triangle's box that surface_setup.comp rasterises itself
-// for the fragment lists; a larger triangle is drawn (gpu_layout.hpp's
-// kRasterPixels). Measured on llvmpipe: 1024 beats 64 and 256 on the bundled
-// scenes, and it keeps an invocation's loop far within llvmpipe's 65,535
-// iterations.
-#define RASTER_PIXELS 1024u
 
 // Bit 31 of a fragment's triangle ID tells the object (view.hpp's kObjectBit).
 #define OBJECT_BIT 0x80000000u
@@ -44,17 +34,13 @@
 #define TARGET_LIST_RECORD 2
 #define TARGET_LIST_SCATTER 3
 
-struct Vertex {
-    float x, y, depth;   // pixels from the cell's corner; depth in pixels from the ROI's near side
-    uint id;             // triangle ID with the object bit
-    uint cell;           // index into cells[]
-};
-
 struct Triangle {
-    vec2 corner[3];      // the enlarged triangle, cell pixels (all zero: culled)
-    vec2 p[3];           // the original, counter-clockwise
-    vec4 plane;          // depth gradient per pixel (xy), depth at p[0] (z), 1 if edge-on (w)
-    vec2 range;          // the triangle's own depth range
+    vec4 edge[3];        // per edge: unit normal (xy), the triangle's extent lo, hi along it (zw),
+                         // cell pixels from the cell's centre
+    ivec4 span;          // the pixels its box reaches: first x, y, last x, y
+    vec4 plane;          // depth gradient per pixel (xy), depth at the cell's centre (z), error bound (w)
+    vec2 corner[3];      // the drawn triangle, cell pixels
+    vec2 range;          // the triangle's own depth range (cut to just past the cell's)
     uint id;
     uint cell;
 };

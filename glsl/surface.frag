@@ -1,11 +1,11 @@
-// Surface buffering, per pixel: keep the fragment only if the pixel lies in
-// the triangle's own cell (so that nothing bleeds into a neighbouring ROI's
-// cell: the paper's scissor test, per triangle) and surface_pixel.glsl keeps
-// it (the pixel centre in the original triangle or, in conservative mode,
-// the triangle touching the pixel square, and its depth interval meeting
-// the ROI's). Both A-buffers take that decision with the same code, and
-// surface_setup.comp too where it rasterises small triangles for the lists,
-// so that they hold the same fragments.
+// Surface buffering, per pixel: keep the fragment only if surface_pixel.glsl
+// keeps it (the pixel in the triangle's own cell, so that nothing bleeds
+// into a neighbouring ROI's cell: the paper's scissor test, per triangle;
+// its centre in the triangle or, in conservative mode, the triangle touching
+// its square; its depth interval meeting the ROI's). Both A-buffers take
+// that decision with the same code, and list_raster.comp too where it
+// rasterises small triangles for the lists, so that they hold the same
+// fragments.
 //
 // Link-time constants (a uniform branch cost 17-20% of a pass on llvmpipe):
 // CONSERVATIVE 0/1: every pixel the triangle touches (implies slope-aware);
@@ -19,14 +19,9 @@
 // leave every stencil as it was.
 #include "layout.glsl"
 
-flat in uint v_id;
-flat in uint v_cell;
-flat in vec2 v_p0;
-flat in vec2 v_p1;
-flat in vec2 v_p2;
-flat in vec4 v_plane;            // depth gradient (xy), depth at v_p0 (z), edge-on (w)
-flat in vec2 v_range;
+flat in uint v_triangle;
 
+layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 
 #if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
@@ -40,13 +35,11 @@ layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
 
 void main()
 {
-    const Cell cell = cells[v_cell];
-    // Cell pixels, exactly: the corner is whole pixels.
-    const vec2 p = gl_FragCoord.xy - vec2(cell.x, cell.y);
-    if (any(lessThan(p, vec2(0.0))) || any(greaterThan(p, vec2(cell.width, cell.height)))) discard;
+    const Triangle t = triangles[v_triangle];
+    const Cell cell = cells[t.cell];
     float lo, hi;
-    if (!keep_fragment(p, v_p0, v_p1, v_p2, v_plane, v_range, cell.depth, lo, hi)) discard;
-    const uvec4 fragment = uvec4(v_id, floatBitsToUint(lo), floatBitsToUint(hi), v_cell);
+    if (!keep_fragment(ivec2(gl_FragCoord.xy) - ivec2(cell.x, cell.y), t, cell, lo, hi)) discard;
+    const uvec4 fragment = uvec4(t.id, floatBitsToUint(lo), floatBitsToUint(hi), t.cell);
 
 #if TARGET == TARGET_ROUTE_COUNT
     imageAtomicAdd(u_counts, ivec2(gl_FragCoord.xy), 1u);

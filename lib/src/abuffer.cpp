@@ -188,6 +188,7 @@ void ABuffer::draw_pass(int pass, bool slope_aware)
     if (pass > 0) {
         glProgramUniform1ui(cull, uniform(cull, "u_threshold"), static_cast<GLuint>(samples_ * pass));
         glBindTextureUnit(1, counts_.id());
+        raster_.bind_storage();
         glUseProgram(cull);
         glDispatchCompute(static_cast<GLuint>((raster_.triangles() + 63) / 64), 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);

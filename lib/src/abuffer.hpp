@@ -25,8 +25,8 @@ public:
     using Report = SurfaceReport;
 
     /// Renders `vertices` (triangles, each in its vertices' cell) into a
-    /// width x height A-buffer holding `cells`, which must not overlap: one
-    /// compute dispatch prepares the triangles (surface_setup.comp), pass 0
+    /// width x height A-buffer holding `cells`, which must not overlap: the
+    /// triangles are prepared (triangle_setup.cpp) and uploaded, pass 0
     /// counts every pixel's fragments, then as many passes as the deepest
     /// pixel needs, up to `max_passes`, each drawing only the triangles that
     /// reach a pixel still deeper than the passes so far (surface_cull.comp).

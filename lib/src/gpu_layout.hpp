@@ -11,7 +11,6 @@ namespace abcd::detail::gpu {
 // Shader storage binding points (layout.glsl's BINDING_*).
 enum Binding : unsigned {
     kTotals = 0,
-    kVertices = 2,
     kTriangles = 3,
     kDrawn = 4,
     kIndices = 5,
@@ -26,7 +25,6 @@ enum Binding : unsigned {
     kListRunKeys = 14,
     kListRecorded = 15,
     kListRunPixels = 16,
-    kDrawList = 17,
     kListRanks = 18,
     kListRunSources = 19,
     kListSorted = 20,
@@ -52,9 +50,22 @@ struct Pairing {
 };
 static_assert(sizeof(Pairing) == 8);
 
-// std430 Triangle: vec2 corner[3], vec2 p[3], vec4 plane (16-aligned, at 48),
-// vec2 range, uint id, uint cell; written and read by shaders only.
-constexpr std::size_t kTriangleBytes = 80;
+// One triangle as the surface passes take it (triangle_setup.cpp writes it):
+// per edge its unit normal and the triangle's extent [lo, hi] along it,
+// relative to the cell's centre; the pixels its box reaches (first x, y,
+// last x, y); the depth plane (gradient, depth at the cell's centre, the
+// bound on its rounding); the drawn triangle; the depth range.
+struct Triangle {
+    float edge[3][4];
+    std::int32_t span[4];
+    float plane[4];
+    float corner[3][2];
+    float range[2];
+    std::uint32_t id, cell;
+    std::uint32_t pad[2];  // std430: the struct's size is a multiple of its vec4 alignment
+};
+static_assert(sizeof(Triangle) == 128 && offsetof(Triangle, span) == 48 && offsetof(Triangle, plane) == 64 &&
+              offsetof(Triangle, corner) == 80 && offsetof(Triangle, range) == 104 && offsetof(Triangle, id) == 112);
 
 // One fragment: ID, depth lo and hi bits, cell (a uvec4).
 constexpr std::size_t kFragmentBytes = 16;
@@ -64,12 +75,11 @@ constexpr std::size_t kFragmentBytes = 16;
 // run.
 constexpr std::size_t kListFragmentBytes = 2 * kFragmentBytes + 6 * sizeof(std::uint32_t);
 
-// layout.glsl's RASTER_PIXELS: the largest box in pixels of a triangle that
-// surface_setup.comp rasterises for the fragment lists instead of drawing it.
+// The largest box in pixels of a triangle that list_raster.comp rasterises
+// for the fragment lists instead of drawing it (triangle_setup.cpp
+// decides). Measured on llvmpipe: 1024 beats 64 and 256 on the bundled
+// scenes, and it keeps an invocation's loop far within llvmpipe's 65,535
+// iterations.
 constexpr unsigned kRasterPixels = 1024;
-
-// The head of the fragment lists' draw list (surface_setup.comp): the
-// arguments of glDrawArraysIndirect, then a triangle index per 3 vertices.
-constexpr std::size_t kDrawListHeadBytes = 4 * sizeof(std::uint32_t);
 
 }  // namespace abcd::detail::gpu

@@ -5,27 +5,9 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "triangle_setup.hpp"
 
 namespace abcd::detail {
-
-namespace {
-
-// Whether surface_setup.comp may leave a triangle of `vertices` to the draw:
-// its box in pixels, counted as the shader counts it (under two pixels of
-// slack a side), may pass gpu::kRasterPixels.
-bool any_drawn(std::span<const SurfaceVertex> vertices)
-{
-    for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
-        const SurfaceVertex &a = vertices[t], &b = vertices[t + 1], &c = vertices[t + 2];
-        const float width = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
-        const float height = std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y});
-        // Not `>`: a NaN extent is drawn.
-        if (!((width + 3.5f) * (height + 3.5f) <= float(gpu::kRasterPixels))) return true;
-    }
-    return false;
-}
-
-}  // namespace
 
 SurfaceRaster::SurfaceRaster()
 {
@@ -41,7 +23,8 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
 {
     assert(vertices.size() % 3 == 0);
     assert(!cells.empty());
-    const int guard_limit = (max_viewport_ - 6) / 3;
+    // The setup's rounding bound holds for cells up to kMaxCellSide.
+    const int guard_limit = std::min((max_viewport_ - 6) / 3, kMaxCellSide);
     if (width > guard_limit || height > guard_limit)
         throw Error("A-buffer of " + std::to_string(width) + "x" + std::to_string(height) +
                     " exceeds this GPU's guard band (GL_MAX_VIEWPORT_DIMS " + std::to_string(max_viewport_) +
@@ -50,23 +33,17 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     height_ = height;
     guard_ = (max_viewport_ - std::max(width_, height_)) / 2;
     conservative_ = conservative;
-    single_sample_ = single_sample;
-    triangles_ = vertices.size() / 3;
-    may_draw_ = single_sample && any_drawn(vertices);
+    const PreparedTriangles prepared = prepare_triangles(cells, vertices, conservative, single_sample);
+    triangles_ = prepared.triangles.size();
+    drawn_ = prepared.drawn;
     cells_in_use_ = cells.size();
 
     if (triangles_ > triangle_capacity_) {
         triangle_capacity_ = std::max(triangles_, 2 * triangle_capacity_);
-        vertices_ = make_buffer("abcd surface vertices");
-        glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(3 * triangle_capacity_ * sizeof(SurfaceVertex)),
-                             nullptr, GL_DYNAMIC_STORAGE_BIT);
-        triangles_buffer_ = make_buffer("abcd triangle setup");
-        glNamedBufferStorage(triangles_buffer_.id(), static_cast<GLsizeiptr>(triangle_capacity_ * gpu::kTriangleBytes),
-                             nullptr, 0);
-        draw_list_ = make_buffer("abcd draw list");
-        glNamedBufferStorage(draw_list_.id(),
-                             static_cast<GLsizeiptr>(gpu::kDrawListHeadBytes + triangle_capacity_ * sizeof(GLuint)),
-                             nullptr, GL_DYNAMIC_STORAGE_BIT);
+        triangles_buffer_ = make_buffer("abcd prepared triangles");
+        glNamedBufferStorage(triangles_buffer_.id(),
+                             static_cast<GLsizeiptr>(triangle_capacity_ * sizeof(gpu::Triangle)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
     }
     if (cells.size() > cell_capacity_) {
         cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
@@ -88,65 +65,44 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     }
     glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
                          gpu_cells.data());
-    if (!vertices.empty())
-        glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size_bytes()), vertices.data());
-
-    if (!single_sample_) run_setup(SurfaceTarget::Route, false);
-}
-
-void SurfaceRaster::run_setup(SurfaceTarget target, bool slope_aware)
-{
-    const bool raster = single_sample_;
-    std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) + "\n#define SINGLE_SAMPLE " +
-                          std::to_string(single_sample_ ? 1 : 0) + "\n#define RASTER " + std::to_string(raster ? 1 : 0);
-    if (raster)
-        defines += "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) + "\n#define TARGET " +
-                   std::to_string(static_cast<int>(target));
-    const GLuint setup = programs_.get("abcd triangle setup", {"surface_setup.comp"}, defines).id();
-    // The guard band: where the viewport ends, in A-buffer pixels.
-    const float band_lo = static_cast<float>(1 - guard_);
-    glProgramUniform1ui(setup, uniform(setup, "u_count"), static_cast<GLuint>(triangles_));
-    glProgramUniform2f(setup, uniform(setup, "u_band_lo"), band_lo, band_lo);
-    glProgramUniform2f(setup, uniform(setup, "u_band_hi"), static_cast<float>(width_ + guard_ - 1),
-                       static_cast<float>(height_ + guard_ - 1));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVertices, vertices_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
-    if (raster) {
-        glProgramUniform1i(setup, uniform(setup, "u_width"), width_);
-        glProgramUniform1ui(setup, uniform(setup, "u_capacity"), list_capacity_);
-        // An empty draw list: no vertices, one instance.
-        const GLuint head[4] = {0, 1, 0, 0};
-        glNamedBufferSubData(draw_list_.id(), 0, sizeof head, head);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawList, draw_list_.id());
-    }
-    glUseProgram(setup);
-    glDispatchCompute(static_cast<GLuint>((triangles_ + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | (raster ? GL_COMMAND_BARRIER_BIT : 0));
+    if (triangles_ > 0)
+        glNamedBufferSubData(triangles_buffer_.id(), 0, static_cast<GLsizeiptr>(triangles_ * sizeof(gpu::Triangle)),
+                             prepared.triangles.data());
 }
 
 void SurfaceRaster::list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity)
 {
-    assert(single_sample_ && (target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter));
-    list_capacity_ = capacity;
-    run_setup(target, slope_aware);
+    assert(target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter);
+    if (triangles_ > drawn_) {
+        const GLuint raster = programs_
+                                  .get("abcd list raster", {"list_raster.comp"},
+                                       "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) +
+                                           "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) +
+                                           "\n#define TARGET " + std::to_string(static_cast<int>(target)))
+                                  .id();
+        glProgramUniform1ui(raster, uniform(raster, "u_first"), static_cast<GLuint>(drawn_));
+        glProgramUniform1ui(raster, uniform(raster, "u_count"), static_cast<GLuint>(triangles_ - drawn_));
+        glProgramUniform1i(raster, uniform(raster, "u_width"), width_);
+        glProgramUniform1ui(raster, uniform(raster, "u_capacity"), capacity);
+        bind_storage();
+        glUseProgram(raster);
+        glDispatchCompute(static_cast<GLuint>((triangles_ - drawn_ + 63) / 64), 1, 1);
+    }
     // Even an empty draw costs llvmpipe some 20 us.
-    if (!may_draw_) return;
-    begin_pass(target, slope_aware);
-    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, draw_list_.id());
-    glDrawArraysIndirect(GL_TRIANGLES, nullptr);
-    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+    if (drawn_ == 0) return;
+    const GLuint program = begin_pass(target, slope_aware);
+    glProgramUniform1i(program, uniform(program, "u_width"), width_);
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), capacity);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(3 * drawn_));
     end_passes();
 }
 
 GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
 {
-    const bool listed = target == SurfaceTarget::ListRecord || target == SurfaceTarget::ListScatter;
     const std::string defines = "#define CONSERVATIVE " + std::to_string(conservative_ ? 1 : 0) +
                                 "\n#define SLOPE_AWARE " + std::to_string(slope_aware ? 1 : 0) + "\n#define TARGET " +
                                 std::to_string(static_cast<int>(target)) + "\n#define CULLED " +
-                                std::to_string(target == SurfaceTarget::Route ? 1 : 0) + "\n#define LISTED " +
-                                std::to_string(listed ? 1 : 0);
+                                std::to_string(target == SurfaceTarget::Route ? 1 : 0);
     const GLuint program = programs_.get("abcd surface", {"surface.vert", "surface.frag"}, defines).id();
     // GL's clipper splits triangles that cross the view volume into fans whose
     // inner edges split pixels; a viewport far larger than the A-buffer keeps
@@ -162,16 +118,16 @@ GLuint SurfaceRaster::begin_pass(SurfaceTarget target, bool slope_aware)
                        static_cast<float>(-guard_));
     glProgramUniform2f(program, uniform(program, "u_viewport_size"), static_cast<float>(width_ + 2 * guard_),
                        static_cast<float>(height_ + 2 * guard_));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
-    if (listed) {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDrawList, draw_list_.id());
-        glProgramUniform1i(program, uniform(program, "u_width"), width_);
-        glProgramUniform1ui(program, uniform(program, "u_capacity"), list_capacity_);
-    }
+    bind_storage();
     glBindVertexArray(empty_array_.id());
     glUseProgram(program);
     return program;
+}
+
+void SurfaceRaster::bind_storage() const
+{
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTriangles, triangles_buffer_.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kCells, cells_.id());
 }
 
 void SurfaceRaster::draw() const { glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(3 * triangles_)); }

@@ -1,13 +1,13 @@
 // Surface buffering's shared half (the paper's section 4.2): what both
 // A-buffers do the same way, so that they capture the same fragments. The
-// cells and triangles are uploaded and every triangle prepared
-// (surface_setup.comp: enlarged to whole pixels, with its plane and range);
-// each pass then draws them with one program specialised at link time,
-// under a viewport far larger than the A-buffer (the guard band), so that
-// GL's clipper never splits a triangle. Stencil routing prepares once a
-// render and draws every triangle in every pass; the fragment lists prepare
-// in each of their passes, rasterise the small triangles there and draw
-// only the others (list_pass).
+// triangles are prepared on the CPU (triangle_setup.cpp: edge lines, pixel
+// span, depth plane, the drawn triangle enlarged to whole pixels) and
+// uploaded with the cells; each pass then draws them with one program
+// specialised at link time, under a viewport far larger than the A-buffer
+// (the guard band), so that GL's clipper never splits a triangle. Stencil
+// routing draws every triangle in every pass; the fragment lists rasterise
+// the small triangles in a compute pass and draw only the others
+// (list_pass).
 #pragma once
 
 #include <cstdint>
@@ -73,18 +73,18 @@ class SurfaceRaster {
 public:
     SurfaceRaster();
 
-    /// Uploads `cells` (non-overlapping, inside width x height) and
-    /// `vertices` (three a triangle, each tagged with its cell); for stencil
-    /// routing's K samples a pixel (not `single_sample`) it prepares every
-    /// triangle, enlarged, for the passes to draw. Throws abcd::Error if the
+    /// Prepares `vertices` (three a triangle, each tagged with its cell) for
+    /// stencil routing's K samples a pixel or the fragment lists'
+    /// (`single_sample`) one, and uploads them with `cells`
+    /// (non-overlapping, inside width x height). Throws abcd::Error if the
     /// A-buffer is too large for the guard band.
     void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                  bool conservative, bool single_sample);
 
     /// Fragment lists (`single_sample`): one pass into the lists bound by
     /// the caller, holding `capacity` fragments, on the bound draw
-    /// framebuffer: the setup, which rasterises the small triangles, then
-    /// an indirect draw of the rest.
+    /// framebuffer: the small triangles rasterised by a compute pass, then
+    /// a draw of the rest.
     void list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity);
 
     /// The pass state on the bound draw framebuffer (guard-band viewport,
@@ -101,22 +101,20 @@ public:
     /// stencil routing's image, bound to texture unit 1 by this call).
     std::vector<gpu::Totals> total_cells(bool lists, GLuint counts);
 
+    /// Binds the prepared triangles and the cells at their binding points.
+    void bind_storage() const;
+
+    /// Triangles prepared (those that can keep a fragment).
     std::size_t triangles() const { return triangles_; }
-    GLuint triangle_buffer() const { return triangles_buffer_.id(); }
-    GLuint cell_buffer() const { return cells_.id(); }
 
 private:
-    void run_setup(SurfaceTarget target, bool slope_aware);
-
     ProgramCache programs_;
     int max_viewport_ = 0;
     int width_ = 0, height_ = 0, guard_ = 0;
-    bool conservative_ = false, single_sample_ = false;
-    bool may_draw_ = false;  ///< fragment lists: some triangle may be too large for the setup's rasteriser
-    GLuint list_capacity_ = 0;
-    std::size_t triangles_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
+    bool conservative_ = false;
+    std::size_t triangles_ = 0, drawn_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
     std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
-    Buffer vertices_, triangles_buffer_, cells_, totals_, draw_list_;
+    Buffer triangles_buffer_, cells_, totals_;
     VertexArray empty_array_;
 };
 

@@ -137,12 +137,11 @@ std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<cons
             continue;
         const std::uint32_t id = object_bit | static_cast<std::uint32_t>(t);
         for (const glm::dvec3* p : {&a, &b, &c}) {
-            // Subtracting the ROI origin in doubles first keeps float precision
-            // for scenes far from the world origin.
+            // Relative to the view's origin: precision for scenes far from
+            // the world origin.
             const glm::dvec3 local = *p - view.origin;
-            out.push_back({static_cast<float>(glm::dot(local, view.basis.u) / view.pixel),
-                           static_cast<float>(glm::dot(local, view.basis.v) / view.pixel),
-                           static_cast<float>(glm::dot(local, view.basis.w) / view.pixel), id, cell});
+            out.push_back({glm::dot(local, view.basis.u) / view.pixel, glm::dot(local, view.basis.v) / view.pixel,
+                           glm::dot(local, view.basis.w) / view.pixel, id, cell});
         }
         ++appended;
     }

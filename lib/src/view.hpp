@@ -89,15 +89,15 @@ std::vector<Basis> view_bases(const Aabb& roi, Axis axis, int views);
 /// The view of `roi` along the one basis view_bases(roi, axis, 1) gives.
 View make_view(const Aabb& roi, int resolution, Axis axis);
 
-/// One vertex of a triangle prepared for the A-buffer: position in pixels of
-/// its cell, depth in pixels, the triangle ID with the object bit, and
-/// the cell (an index into the cells of ABuffer::render).
+/// One vertex of a triangle for the A-buffer: position in pixels of its
+/// cell, depth in pixels, the triangle ID with the object bit, and the cell
+/// (an index into the cells of ABuffer::render). Doubles: triangle setup
+/// (triangle_setup.cpp) rounds to floats only what cannot cancel.
 struct SurfaceVertex {
-    float x, y, depth;
+    double x, y, depth;
     std::uint32_t id;
     std::uint32_t cell = 0;
 };
-static_assert(sizeof(SurfaceVertex) == 20, "std430 Vertex of surface_setup.comp");
 
 /// Appends the triangles of `triangles` (over world-space `positions`) whose
 /// bounding box touches `roi`, three vertices each, tagged `object_bit | i`,
