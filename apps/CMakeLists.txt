@@ -10,4 +10,7 @@ add_executable(collide collide/main.cpp collide/batch.cpp collide/cli.cpp collid
 target_link_libraries(collide PRIVATE abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_png)
 target_compile_options(collide PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+# lib/src for strict_json.hpp alone: --batch lines are read with the scene
+# files' strict JSON rules (header-only; collide links the public library).
+target_include_directories(collide PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 install(TARGETS collide)

@@ -7,7 +7,7 @@ file(GLOB ABCD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*
 # The hooks that look inside the stages, kept out of libabcd (inspect.cpp).
 list(APPEND ABCD_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/inspect.cpp)
 if(NOT TARGET collide)
-  list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_(cli|picture)[.]cpp$")
+  list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_(cli|picture|output)[.]cpp$")
 endif()
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 target_link_libraries(abcd-tests PRIVATE ${ABCD_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp

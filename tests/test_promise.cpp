@@ -126,7 +126,8 @@ Case slivers(Rng& rng, double ratio, int count)
     Case c;
     c.name = "slivers 1:" + std::to_string(ratio) + " x" + std::to_string(count);
     for (int i = 0; i < count; ++i) {
-        const glm::dvec3 centre = count == 1 ? glm::dvec3(0.0) : glm::dvec3(uniform(rng, -1, 1), uniform(rng, -1, 1), 0);
+        const glm::dvec3 centre =
+            count == 1 ? glm::dvec3(0.0) : glm::dvec3(uniform(rng, -1, 1), uniform(rng, -1, 1), 0);
         add_sliver(c.a, rng, centre, 2.0, ratio);
         add_sliver(c.b, rng, centre + 0.5 / ratio * random_unit(rng), 2.0, ratio);
     }
@@ -156,12 +157,18 @@ Case huge_triangle(Rng& rng, double size)
 Case make_case(Rng& rng, int kind)
 {
     switch (kind % 6) {
-    case 0: return vertex_contact(rng, 0.0);
-    case 1: return vertex_contact(rng, std::pow(10.0, -uniform(rng, 3, 9)));
-    case 2: return box_contact(rng);
-    case 3: return slivers(rng, std::pow(10.0, uniform(rng, 1, 7)), 1);
-    case 4: return slivers(rng, std::pow(10.0, uniform(rng, 1, 4)), 50);
-    default: return huge_triangle(rng, std::pow(10.0, uniform(rng, 2, 8)));
+    case 0:
+        return vertex_contact(rng, 0.0);
+    case 1:
+        return vertex_contact(rng, std::pow(10.0, -uniform(rng, 3, 9)));
+    case 2:
+        return box_contact(rng);
+    case 3:
+        return slivers(rng, std::pow(10.0, uniform(rng, 1, 7)), 1);
+    case 4:
+        return slivers(rng, std::pow(10.0, uniform(rng, 1, 4)), 50);
+    default:
+        return huge_triangle(rng, std::pow(10.0, uniform(rng, 2, 8)));
     }
 }
 
@@ -174,13 +181,8 @@ struct Setting {
 
 Setting random_setting(Rng& rng)
 {
-    constexpr std::array<std::pair<Axis, int>, 7> kViews{{{Axis::Auto, 1},
-                                                          {Axis::X, 1},
-                                                          {Axis::Y, 1},
-                                                          {Axis::Z, 1},
-                                                          {Axis::Skew, 1},
-                                                          {Axis::Auto, 3},
-                                                          {Axis::Skew, 3}}};
+    constexpr std::array<std::pair<Axis, int>, 7> kViews{
+        {{Axis::Auto, 1}, {Axis::X, 1}, {Axis::Y, 1}, {Axis::Z, 1}, {Axis::Skew, 1}, {Axis::Auto, 3}, {Axis::Skew, 3}}};
     constexpr std::array<int, 8> kResolutions{0, 1, 2, 3, 16, 64, 256, 1024};
     const auto [axis, views] = kViews[rng() % kViews.size()];
     // Stencil routing pays a pass a few fragments deep: it takes the lower

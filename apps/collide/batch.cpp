@@ -23,6 +23,7 @@
 #include "abcd/mesh.hpp"
 #include "cli.hpp"
 #include "report.hpp"
+#include "strict_json.hpp"
 
 namespace collide {
 
@@ -193,8 +194,8 @@ Query query_of(const std::string& text, const std::filesystem::path& folder, con
 {
     json line;
     try {
-        line = json::parse(text);
-    } catch (const json::parse_error& e) {
+        line = abcd::detail::parse_strict_json(text);
+    } catch (const abcd::InputError& e) {
         throw abcd::InputError(std::string("not JSON: ") + e.what());
     }
     if (!line.is_object()) throw abcd::InputError("a line must be a JSON object, not " + line.dump());
@@ -258,6 +259,33 @@ json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const a
     return result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
 }
 
+// A line holds two paths, two poses and some options: far below this.
+constexpr std::size_t kMaxLineBytes = std::size_t(1) << 20;
+
+// The next line of `in` without its newline; false at the end. A line past
+// kMaxLineBytes is read to its end but kept only to one byte more, so that
+// memory stays bounded whatever the input (/dev/zero holds no newline).
+bool read_line(std::istream& in, std::string& text)
+{
+    text.clear();
+    std::streambuf* buffer = in.rdbuf();
+    bool any = false;
+    for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
+        any = true;
+        if (c == '\n') return true;
+        if (text.size() <= kMaxLineBytes) text.push_back(static_cast<char>(c));
+    }
+    in.setstate(std::ios::eofbit);
+    return any;
+}
+
+// The error line of a line that was not run.
+void fail_line(const std::string& name, int line, int query, const std::string& message)
+{
+    std::fprintf(stderr, "collide: %s:%d: %s\n", name.c_str(), line, message.c_str());
+    std::cout << json{{"query", query}, {"line", line}, {"error", message}}.dump() << std::endl;
+}
+
 }  // namespace
 
 int run_batch(const std::string& path, const abcd::Options& defaults)
@@ -291,7 +319,14 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
     bool bad_input = false, cannot_run = false;
     std::string text;
     int query = 0;
-    for (int line = 1; std::getline(in, text); ++line) {
+    for (int line = 1; read_line(in, text); ++line) {
+        if (text.size() > kMaxLineBytes) {
+            fail_line(name, line, query, "longer than " + std::to_string(kMaxLineBytes) + " bytes");
+            bad_input = true;
+            if (!std::cout) return check_stdout();
+            ++query;
+            continue;
+        }
         const auto first = text.find_first_not_of(" \t\r");
         if (first == std::string::npos || text[first] == '#') continue;
         json out = {{"query", query}, {"line", line}};
@@ -306,8 +341,12 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
         } catch (const abcd::Error& e) {
             fail(e.what());
             (error_status(e) == kUsage ? bad_input : cannot_run) = true;
+        } catch (const std::bad_alloc&) {
+            fail("out of memory");
+            cannot_run = true;
         }
         std::cout << out.dump() << std::endl;  // flushed: a reader sees each query as it ends
+        if (!std::cout) return check_stdout();
         ++query;
     }
     if (progress) std::fprintf(stderr, "\r\033[K");

@@ -1,14 +1,36 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <iostream>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace collide {
+
+CLI::Validator non_empty_path()
+{
+    return CLI::Validator([](std::string& path) { return path.empty() ? std::string("an empty path") : std::string(); },
+                          "PATH");
+}
+
+int check_stdout()
+{
+    // A write that already failed left its reason in errno, with nothing
+    // since to clear it where the caller checks right after writing.
+    if (std::cout.good() && !std::ferror(stdout)) errno = 0;
+    std::cout.flush();
+    // printf's writes too: ferror stays set after a failed write.
+    if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return 0;
+    std::fprintf(stderr, "collide: writing to standard output failed: %s\n",
+                 errno != 0 ? std::strerror(errno) : "an I/O error");
+    return kUsage;
+}
 
 int error_status(const abcd::Error& e)
 {

@@ -23,6 +23,13 @@ int error_status(const abcd::Error& e);
 /// check parses the text itself and states its bounds in plain numbers.
 CLI::Validator number_in(double lo, double hi, bool whole, bool above = false);
 
+/// A path that must not be empty (an empty one would write or read nothing).
+CLI::Validator non_empty_path();
+
+/// Flushes standard output: 0, or kUsage with the OS's reason on stderr when
+/// anything written to it was lost (a full disk, a closed pipe).
+int check_stdout();
+
 /// "x,y,z" (or "deg,x,y,z") into `count` finite numbers; throws
 /// CLI::ValidationError naming `option`.
 std::vector<double> numbers(const std::string& text, std::size_t count, const char* option);

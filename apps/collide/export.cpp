@@ -1,5 +1,7 @@
 // collide --export: the objects as one mesh file, through assimp's exporter.
 #include <assimp/Exporter.hpp>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/scene.h>
 
 #include <algorithm>
@@ -9,6 +11,10 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <utility>
+
+#include <sys/stat.h>
 
 #include "abcd/error.hpp"
 #include "picture.hpp"
@@ -47,6 +53,72 @@ aiMesh* coloured_mesh(const Object& o, std::size_t index)
     return mesh.release();
 }
 
+// assimp's own files ignore a failed write or close (a full disk): these
+// remember the first failure, with the OS's reason, for write_export to
+// report.
+class CheckedFile : public Assimp::IOStream {
+public:
+    CheckedFile(std::FILE* file, std::string path, std::string& error)
+        : file_(file), path_(std::move(path)), error_(error)
+    {}
+    ~CheckedFile() override
+    {
+        if (std::fclose(file_) != 0) fail();
+    }
+    std::size_t Read(void* buffer, std::size_t size, std::size_t count) override
+    {
+        return std::fread(buffer, size, count, file_);
+    }
+    std::size_t Write(const void* buffer, std::size_t size, std::size_t count) override
+    {
+        const std::size_t written = std::fwrite(buffer, size, count, file_);
+        if (written != count) fail();
+        return written;
+    }
+    aiReturn Seek(std::size_t offset, aiOrigin origin) override
+    {
+        const int whence = origin == aiOrigin_SET ? SEEK_SET : origin == aiOrigin_CUR ? SEEK_CUR : SEEK_END;
+        return std::fseek(file_, static_cast<long>(offset), whence) == 0 ? aiReturn_SUCCESS : aiReturn_FAILURE;
+    }
+    std::size_t Tell() const override { return static_cast<std::size_t>(std::ftell(file_)); }
+    std::size_t FileSize() const override
+    {
+        struct stat info {};
+        return fstat(fileno(file_), &info) == 0 ? static_cast<std::size_t>(info.st_size) : 0;
+    }
+    void Flush() override
+    {
+        if (std::fflush(file_) != 0) fail();
+    }
+
+private:
+    void fail()
+    {
+        if (error_.empty()) error_ = "cannot write '" + path_ + "': " + std::strerror(errno);
+    }
+    std::FILE* file_;
+    std::string path_;
+    std::string& error_;
+};
+
+class CheckedFiles : public Assimp::IOSystem {
+public:
+    bool Exists(const char* path) const override { return std::filesystem::exists(path); }
+    char getOsSeparator() const override { return '/'; }
+    Assimp::IOStream* Open(const char* path, const char* mode) override
+    {
+        std::FILE* file = std::fopen(path, mode);
+        if (!file) {
+            if (error.empty()) error = std::string("cannot write '") + path + "': " + std::strerror(errno);
+            return nullptr;
+        }
+        return new CheckedFile(file, path, error);
+    }
+    void Close(Assimp::IOStream* file) override { delete file; }
+
+    std::string error;  ///< the first failure
+};
+
 }  // namespace
 
 void write_export(std::span<const Object> objects, const std::string& path)
@@ -56,6 +128,8 @@ void write_export(std::span<const Object> objects, const std::string& path)
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     Assimp::Exporter exporter;
+    auto* io = new CheckedFiles;  // the exporter owns and deletes it
+    exporter.SetIOHandler(io);
     // Several formats share an extension (ply and plyb, stl and stlb): the
     // first listed is the text one.
     std::string format, known;
@@ -86,6 +160,7 @@ void write_export(std::span<const Object> objects, const std::string& path)
     for (unsigned i = 0; i < scene.mNumMeshes; ++i) scene.mRootNode->mMeshes[i] = i;
     if (exporter.Export(&scene, format, path) != aiReturn_SUCCESS)
         throw abcd::InputError("cannot write '" + path + "': " + exporter.GetErrorString());
+    if (!io->error.empty()) throw abcd::InputError(io->error);
 }
 
 }  // namespace collide

@@ -109,12 +109,14 @@ void add_options(CLI::App& app, Arguments& args)
                    "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
         ->capture_default_str()
         ->check(number_in(1, 100000, true));
-    app.add_option("--scene", args.scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames");
+    app.add_option("--scene", args.scene, "a scene file (docs/scenes.md) instead of meshes: a table of its frames")
+        ->check(non_empty_path());
     app.add_option("--frames", args.frames, "with --scene: how many frames to run (default: the file's count)")
         ->check(number_in(1, kMaxFrames, true));
     app.add_option("--batch", args.batch,
                    "a file of queries, a JSON line each (docs/batch.md; - reads stdin), run in one context: one "
-                   "JSON line a query; the options given here are each line's defaults");
+                   "JSON line a query; the options given here are each line's defaults")
+        ->check(non_empty_path());
     app.add_flag("--first-contact", options.first_contact,
                  "stop at the first colliding pair (\"do they touch at all?\"): at most one pair a query");
     app.add_flag("--normals", options.normals, "with --json: each pair's two triangle normals (world coordinates)");
@@ -241,6 +243,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
             std::cout
                 << result_json(context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b, result).dump()
                 << '\n';
+            if (const int failed = check_stdout(); failed != 0) return failed;
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
@@ -255,7 +258,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
 
 }  // namespace
 
-int main(int argc, char** argv)
+int run(int argc, char** argv)
 {
     CLI::App app{"collide: the colliding triangle pairs of two meshes, by A-buffer collision detection"};
     Arguments args;
@@ -284,4 +287,17 @@ int main(int argc, char** argv)
         return usage(e.what());
     }
     return run_pair(args, options, pose_b, view);
+}
+
+int main(int argc, char** argv)
+{
+    int status = 0;
+    try {
+        status = run(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "collide: out of memory\n");
+        return kCannotRun;
+    }
+    // What was written must have arrived: a full disk or a closed pipe fails.
+    return status != 0 ? status : check_stdout();
 }

@@ -28,9 +28,11 @@ namespace collide {
 void add_picture_options(CLI::App& app, PictureArguments& args)
 {
     app.add_option("--picture", args.picture,
-                   "write a PNG of both meshes, colliding triangles highlighted, intersection segments drawn");
+                   "write a PNG of both meshes, colliding triangles highlighted, intersection segments drawn")
+        ->check(non_empty_path());
     app.add_option("--picture-dir", args.picture_dir,
-                   "with --scene: write DIR/frame_00000.png, ... one picture a frame (DIR is created)");
+                   "with --scene: write DIR/frame_00000.png, ... one picture a frame (DIR is created)")
+        ->check(non_empty_path());
     app.add_option("--picture-view", args.view,
                    "AZ,EL degrees: the camera's azimuth (from +z towards +x) and elevation (towards +y) seen from "
                    "what it looks at (default: of 16 views from above, the one that shows the most highlight; "
@@ -38,7 +40,8 @@ void add_picture_options(CLI::App& app, PictureArguments& args)
     app.add_option("--picture-size", args.size, "W,H pixels of the picture, 16 to 8192 each (default: 800,600)");
     app.add_option("--export", args.export_path,
                    "write both meshes in world coordinates with a colour a face (colliding ones highlighted), in "
-                   "the format assimp writes for the extension (.ply: vertex colours)");
+                   "the format assimp writes for the extension (.ply: vertex colours)")
+        ->check(non_empty_path());
 }
 
 std::string picture_misuse(const PictureArguments& args, bool scene)

@@ -220,6 +220,10 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
             std::cout << frame_json(run, f, frame, scene_ms).dump() << std::endl;
         else
             print_row(f, frame);
+        if (!std::cout || std::ferror(stdout)) {
+            std::signal(SIGINT, SIG_DFL);
+            return check_stdout();
+        }
     }
     std::signal(SIGINT, SIG_DFL);
     if (progress) std::fprintf(stderr, "\r\033[K");

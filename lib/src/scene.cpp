@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -21,6 +24,7 @@
 #include "abcd/error.hpp"
 #include "abcd/shapes.hpp"
 #include "motion.hpp"
+#include "strict_json.hpp"
 #include "tear.hpp"
 
 namespace abcd {
@@ -30,6 +34,11 @@ namespace {
 // or a benchmark needs, and small enough that a 100-byte file cannot ask for
 // gigabytes (n objects in one place make n(n-1)/2 box pairs).
 constexpr std::size_t kMaxObjects = 10000;
+// Triangles of all objects, copies included (each copy holds its own
+// current mesh): two of the largest shapes, 4096 x 4096 cloths.
+constexpr std::size_t kMaxSceneTriangles = std::size_t(1) << 26;
+// The file itself: far past any scene written by hand or by a script.
+constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t(64) << 20;
 
 using Json = nlohmann::json;
 
@@ -470,6 +479,7 @@ void add_copies(const AnimatedObject& object, const std::optional<detail::TearLi
 struct Loader {
     std::filesystem::path directory;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> files;
+    std::size_t triangles = 0;  ///< of the objects so far, copies included
 
     std::shared_ptr<const Mesh> mesh_file(Fields& o, const std::string& name)
     {
@@ -523,6 +533,12 @@ struct Loader {
         }
         const Copies copies = read_copies(named, out.size());
         named.done();
+        // Before any copy is made.
+        const std::size_t more = object.rest->triangles.size() * static_cast<std::size_t>(copies.count);
+        if (more > kMaxSceneTriangles - triangles)
+            named.fail("would bring the scene to " + std::to_string(triangles + more) + " triangles, more than " +
+                       std::to_string(kMaxSceneTriangles));
+        triangles += more;
 
         if ((!object.deformations.empty() || tear) && sized) bake_size(object);
         object.current.triangles = object.rest->triangles;
@@ -581,16 +597,19 @@ Scene Scene::load(const std::filesystem::path& file)
     const std::string prefix = "scene '" + file.string() + "': ";
     std::error_code ignored;
     if (std::filesystem::is_directory(file, ignored)) throw InputError(prefix + "is a directory, not a scene file");
-    std::ifstream in(file);
+    std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError(prefix + "cannot open it (" + std::strerror(errno) + ")");
+    std::string text;
+    if (const auto size = std::filesystem::file_size(file, ignored); !ignored && size > kMaxSceneBytes)
+        throw InputError(prefix + "is " + std::to_string(size) + " bytes, more than a scene may be (" +
+                         std::to_string(kMaxSceneBytes) + ")");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw InputError(prefix + "cannot read it (" + std::strerror(errno) + ")");
     Json root;
     try {
-        root = Json::parse(in);
-    } catch (const Json::exception& e) {
-        // nlohmann's message starts with its own exception id: the reason is after it.
-        std::string what = e.what();
-        if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-        throw InputError(prefix + "not valid JSON: " + what);
+        root = detail::parse_strict_json(text);
+    } catch (const InputError& e) {
+        throw InputError(prefix + "not valid JSON: " + e.what());
     }
     auto impl = std::make_unique<Impl>();
     try {

@@ -59,7 +59,8 @@ void cover_box(gpu::Triangle& out, glm::dvec2 lo, glm::dvec2 hi, glm::dvec2 cell
     const double grow = 1.0 + 1.0 / 64.0;
     const glm::dvec2 box_lo = glm::max(lo - grow, glm::dvec2(-grow));
     const glm::dvec2 box_hi = glm::min(hi + grow, cell + grow);
-    const glm::dvec2 corners[3] = {box_lo, {2.0 * box_hi.x - box_lo.x, box_lo.y}, {box_lo.x, 2.0 * box_hi.y - box_lo.y}};
+    const glm::dvec2 corners[3] = {
+        box_lo, {2.0 * box_hi.x - box_lo.x, box_lo.y}, {box_lo.x, 2.0 * box_hi.y - box_lo.y}};
     for (int k = 0; k < 3; ++k) {
         out.corner[k][0] = static_cast<float>(corners[k].x);
         out.corner[k][1] = static_cast<float>(corners[k].y);
@@ -88,8 +89,7 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
         const glm::dvec2 hi = glm::max(glm::dvec2(v[0]), glm::max(glm::dvec2(v[1]), glm::dvec2(v[2])));
         // Wholly in front of, behind or beside the cell (written to be false
         // for NaN, which never reaches here: the meshes are checked).
-        if (!(zmax >= 0.0 && zmin <= depth && lo.x <= size.x && lo.y <= size.y && hi.x >= 0.0 && hi.y >= 0.0))
-            continue;
+        if (!(zmax >= 0.0 && zmin <= depth && lo.x <= size.x && lo.y <= size.y && hi.x >= 0.0 && hi.y >= 0.0)) continue;
         double area = cross(glm::dvec2(v[1] - v[0]), glm::dvec2(v[2] - v[0]));
         // Edge-on to the view (or so nearly that the depth plane is
         // meaningless): no pixel centre can be inside it, but it touches
