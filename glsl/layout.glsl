@@ -35,7 +35,7 @@
 #define TARGET_LIST_SCATTER 3
 
 struct Triangle {
-    vec4 edge[3];        // per edge: unit normal (xy), the triangle's extent lo, hi along it (zw),
+    vec4 edge[3];        // per edge: normal, largest component 1 (xy), the triangle's extent lo, hi along it (zw),
                          // cell pixels from the cell's centre
     ivec4 span;          // the pixels its box reaches: first x, y, last x, y
     vec4 plane;          // depth gradient per pixel (xy), depth at the cell's centre (z), error bound (w)

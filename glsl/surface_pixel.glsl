@@ -33,6 +33,9 @@ bool keep_fragment(ivec2 pixel, Triangle t, Cell cell, out float lo, out float h
     for (int e = 0; e < 3; ++e) {
         const vec4 edge = t.edge[e];
         const float at = dot(edge.xy, p);
+        // The square's reach along the normal (of largest component 1),
+        // grown by the slack; fast mode: the slack alone, at most that far
+        // from the edge.
 #if CONSERVATIVE
         const float reach = (0.5 + kPixelSlack) * (abs(edge.x) + abs(edge.y));
 #else

@@ -166,6 +166,22 @@ MeshInput mesh_of(py::handle vertices, py::handle triangles, const std::string& 
     return {positions_of(vertices, v), triangles_of(triangles, t)};
 }
 
+// add_view and set_view promise that writing into the arrays deforms the
+// object: a layout the library cannot read in place would be read from a
+// private copy, so it is refused, naming the argument and the way out.
+MeshInput in_place(MeshInput in, const char* method)
+{
+    const auto refuse = [method](const char* name, const char* fits) {
+        throw abcd::InputError(std::string(name) + ": World." + method +
+                               " reads the array in place, and this one would be converted (so that writing into it "
+                               "would not reach the object): pass " +
+                               fits + " rows in native byte order (e.g. .astype(...)), or use World.add to copy it");
+    };
+    if (in.positions.bytes_copied > 0) refuse("vertices", "a float32 or float64 array of (n, 3)");
+    if (in.triangles.bytes_copied > 0) refuse("triangles", "a uint32, int32, uint16 or int16 array of (m, 3)");
+    return in;
+}
+
 // A pose: a 4x4 array, a math matrix indexed pose[row][col] as NumPy prints
 // it (translation in the last column). glm is column-major: m[col][row].
 // None is the identity.
@@ -360,6 +376,17 @@ struct PyFrame {
 // first exception a pair filter raised during a frame.
 struct PyWorld {
     abcd::World world;
+    // collide() releases the GIL: a change from another thread (or from
+    // the pair filter, which takes the GIL back) would race with it. Every
+    // change checks this under the GIL; collide() sets it under the GIL.
+    bool colliding = false;
+    void require_idle(const char* what) const
+    {
+        if (colliding)
+            throw abcd::Error(std::string("World.") + what +
+                              " while World.collide() runs (on another thread or in its pair filter): the world "
+                              "cannot change while it collides");
+    }
     std::map<abcd::ObjectId, MeshInput> views;
     std::map<abcd::ObjectId, py::object> user_data;
     std::shared_ptr<std::optional<py::error_already_set>> filter_error =
@@ -577,6 +604,7 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "add",
             [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
+                w.require_idle("add");
                 return w.world.add(owned_mesh(v, t), pose_of(pose, "pose"), self_collision);
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("self_collision") = false,
@@ -584,18 +612,21 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "add_view",
             [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
-                MeshInput in = mesh_of(v, t, "vertices", "triangles");
+                w.require_idle("add_view");
+                MeshInput in = in_place(mesh_of(v, t, "vertices", "triangles"), "add_view");
                 const abcd::ObjectId id = w.world.add_view(in.arrays(), pose_of(pose, "pose"), self_collision);
                 w.views.insert_or_assign(id, std::move(in));
                 return id;
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("self_collision") = false,
             "Adds an object read in place from the arrays at every collide() (kept referenced by the world): "
-            "writing into them deforms it. Converted once here where the layout does not fit.")
+            "writing into them deforms it. Arrays it cannot read in place (a list, int64 indices, a byte-swapped "
+            "or reversed array) are refused: add() copies those.")
         .def(
             "set_view",
             [](PyWorld& w, abcd::ObjectId id, py::handle v, py::handle t) {
-                MeshInput in = mesh_of(v, t, "vertices", "triangles");
+                w.require_idle("set_view");
+                MeshInput in = in_place(mesh_of(v, t, "vertices", "triangles"), "set_view");
                 w.world.set_view(id, in.arrays());
                 w.views.insert_or_assign(id, std::move(in));
             },
@@ -603,6 +634,7 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "remove",
             [](PyWorld& w, abcd::ObjectId id) {
+                w.require_idle("remove");
                 w.world.remove(id);
                 w.views.erase(id);
                 w.user_data.erase(id);
@@ -610,11 +642,15 @@ PYBIND11_MODULE(abcd, m)
             py::arg("id"))
         .def(
             "set_pose",
-            [](PyWorld& w, abcd::ObjectId id, py::handle pose) { w.world.set_pose(id, pose_of(pose, "pose")); },
+            [](PyWorld& w, abcd::ObjectId id, py::handle pose) {
+                w.require_idle("set_pose");
+                w.world.set_pose(id, pose_of(pose, "pose"));
+            },
             py::arg("id"), py::arg("pose"))
         .def(
             "set_positions",
             [](PyWorld& w, abcd::ObjectId id, py::handle v) {
+                w.require_idle("set_positions");
                 w.world.set_positions(id, float_positions(positions_of(v, "vertices").array));
                 w.views.erase(id);  // copied in: the object no longer reads the arrays
             },
@@ -622,16 +658,22 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "set_triangles",
             [](PyWorld& w, abcd::ObjectId id, py::handle t) {
+                w.require_idle("set_triangles");
                 w.world.set_triangles(id, packed_triangles(triangles_of(t, "triangles").array));
                 w.views.erase(id);  // owned now, positions and all
             },
             py::arg("id"), py::arg("triangles"))
         .def(
-            "set_self_collision", [](PyWorld& w, abcd::ObjectId id, bool on) { w.world.set_self_collision(id, on); },
+            "set_self_collision",
+            [](PyWorld& w, abcd::ObjectId id, bool on) {
+                w.require_idle("set_self_collision");
+                w.world.set_self_collision(id, on);
+            },
             py::arg("id"), py::arg("on"))
         .def(
             "set_filter",
             [](PyWorld& w, abcd::ObjectId id, std::uint32_t group, std::uint32_t mask) {
+                w.require_idle("set_filter");
                 w.world.set_filter(id, {group, mask});
             },
             py::arg("id"), py::arg("group") = 1, py::arg("mask") = UINT32_MAX,
@@ -646,6 +688,7 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "set_pair_filter",
             [](PyWorld& w, py::object filter) {
+                w.require_idle("set_pair_filter");
                 if (filter.is_none()) {
                     w.world.set_pair_filter({});
                     return;
@@ -722,9 +765,15 @@ PYBIND11_MODULE(abcd, m)
             "collide",
             [](PyWorld& w, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
                 const abcd::Options options = options_of(base, kwargs);
+                w.require_idle("collide");
                 abcd::Frame frame;
                 w.filter_error->reset();
                 {
+                    w.colliding = true;
+                    struct Idle {
+                        bool& flag;
+                        ~Idle() { flag = false; }  // with the GIL held again: the release below ends first
+                    } idle{w.colliding};
                     py::gil_scoped_release release;
                     frame = w.world.collide(options);
                 }

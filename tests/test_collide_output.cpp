@@ -57,8 +57,9 @@ nlohmann::json batch_error(const std::string& line, int& status)
 
 TEST_CASE("collide: a failed write to standard output is exit 2 with the OS's reason", "[cli]")
 {
-    for (const std::string& arguments : {pair, pair + " --json", "--scene " + std::string(ABCD_DATA_DIR) +
-                                                                     "/scenes/a_bunnies.json --frames 2 --json"}) {
+    for (const std::string& arguments :
+         {pair, pair + " --json",
+          "--scene " + std::string(ABCD_DATA_DIR) + "/scenes/a_bunnies.json --frames 2 --json"}) {
         INFO(arguments);
         const Run run = to_full_device(arguments);
         CHECK(run.status == 2);

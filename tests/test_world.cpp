@@ -1,6 +1,9 @@
 // The world API: many objects, poses, deformation and fracture between frames.
 #include <catch2/catch.hpp>
 
+#include <functional>
+#include <vector>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/error.hpp"
@@ -140,4 +143,37 @@ TEST_CASE("a world reports self-collision for the objects marked for it", "[worl
     CHECK(frame.collisions[0].a == id);
     CHECK(frame.collisions[0].b == id);
     CHECK(frame.collisions[0].result.pairs == test::exact_self_pairs(cloth, Pose(1.0)));
+}
+
+TEST_CASE("a pair filter that changes the world gets an abcd::Error, and the world stays usable", "[world]")
+{
+    World world(test::context());
+    const Mesh box = test::box_mesh({0, 0, 0}, {1, 1, 1});
+    const ObjectId a = world.add(box, Pose(1.0));
+    const ObjectId b = world.add(box, glm::translate(Pose(1.0), {0.5, 0.5, 0.5}));
+    const std::vector<std::function<void()>> changes = {
+        [&] { world.remove(b); },
+        [&] { world.set_view(b, box.view()); },
+        [&] { world.add(box, Pose(1.0)); },
+        [&] { world.set_pose(a, Pose(1.0)); },
+        [&] { world.set_positions(a, box.positions); },
+        [&] { world.set_pair_filter({}); },
+        [&] { world.collide(test::options()); },
+    };
+    for (std::size_t k = 0; k < changes.size(); ++k) {
+        INFO("change " << k);
+        int calls = 0;
+        world.set_pair_filter([&](ObjectId, ObjectId) {
+            ++calls;
+            CHECK_THROWS_WITH(changes[k](), Catch::Contains("during World::collide"));
+            return true;
+        });
+        const Frame frame = world.collide(test::options());
+        CHECK(calls == 1);
+        REQUIRE(frame.collisions.size() == 1);
+        CHECK(world.size() == 2);
+    }
+    // Reading it is fine.
+    world.set_pair_filter([&](ObjectId x, ObjectId) { return world.mesh(x).triangles.size() == 12; });
+    CHECK(world.collide(test::options()).collisions.size() == 1);
 }

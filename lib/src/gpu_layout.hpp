@@ -51,7 +51,7 @@ struct Pairing {
 static_assert(sizeof(Pairing) == 8);
 
 // One triangle as the surface passes take it (triangle_setup.cpp writes it):
-// per edge its unit normal and the triangle's extent [lo, hi] along it,
+// per edge its normal (largest component 1) and the triangle's extent [lo, hi] along it,
 // relative to the cell's centre; the pixels its box reaches (first x, y,
 // last x, y); the depth plane (gradient, depth at the cell's centre, the
 // bound on its rounding); the drawn triangle; the depth range.

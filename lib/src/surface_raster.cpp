@@ -33,9 +33,9 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     height_ = height;
     guard_ = (max_viewport_ - std::max(width_, height_)) / 2;
     conservative_ = conservative;
-    const PreparedTriangles prepared = prepare_triangles(cells, vertices, conservative, single_sample);
-    triangles_ = prepared.triangles.size();
-    drawn_ = prepared.drawn;
+    prepare_triangles(cells, vertices, conservative, single_sample, prepared_);
+    drawn_ = prepared_.drawn.size();
+    triangles_ = drawn_ + prepared_.rastered.size();
     cells_in_use_ = cells.size();
 
     if (triangles_ > triangle_capacity_) {
@@ -65,9 +65,13 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     }
     glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::Cell)),
                          gpu_cells.data());
-    if (triangles_ > 0)
-        glNamedBufferSubData(triangles_buffer_.id(), 0, static_cast<GLsizeiptr>(triangles_ * sizeof(gpu::Triangle)),
-                             prepared.triangles.data());
+    // The drawn ones first: the draw takes triangles 0 to drawn_ - 1.
+    constexpr std::size_t size = sizeof(gpu::Triangle);
+    if (drawn_ > 0)
+        glNamedBufferSubData(triangles_buffer_.id(), 0, static_cast<GLsizeiptr>(drawn_ * size), prepared_.drawn.data());
+    if (triangles_ > drawn_)
+        glNamedBufferSubData(triangles_buffer_.id(), static_cast<GLintptr>(drawn_ * size),
+                             static_cast<GLsizeiptr>((triangles_ - drawn_) * size), prepared_.rastered.data());
 }
 
 void SurfaceRaster::list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity)

@@ -16,6 +16,7 @@
 
 #include "gl.hpp"
 #include "gpu_layout.hpp"
+#include "triangle_setup.hpp"
 #include "view.hpp"
 
 namespace abcd::detail {
@@ -114,6 +115,7 @@ private:
     bool conservative_ = false;
     std::size_t triangles_ = 0, drawn_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
     std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
+    PreparedTriangles prepared_;  ///< kept for its memory: a query's triangles fill pages otherwise fresh
     Buffer triangles_buffer_, cells_, totals_;
     VertexArray empty_array_;
 };

@@ -13,16 +13,34 @@ namespace abcd::detail {
 
 namespace {
 
+// Rounded to a float no larger (smaller) than x: the nearest float moved
+// out by one part in 2^23 when it fell on the wrong side (never past the
+// next float but one).
 float round_down(double x)
 {
     const float f = static_cast<float>(x);
-    return double(f) > x ? std::nextafter(f, -INFINITY) : f;
+    return double(f) <= x ? f : static_cast<float>(double(f) - std::abs(double(f)) * 0x1p-23 - 0x1p-126);
 }
 
 float round_up(double x)
 {
     const float f = static_cast<float>(x);
-    return double(f) < x ? std::nextafter(f, INFINITY) : f;
+    return double(f) >= x ? f : static_cast<float>(double(f) + std::abs(double(f)) * 0x1p-23 + 0x1p-126);
+}
+
+// floor and ceil of a value already clamped to a cell's few thousand pixels:
+// through an integer, which is several times cheaper than the library's
+// calls where the target has no rounding instruction.
+double floor_small(double x)
+{
+    const double i = static_cast<double>(static_cast<long>(x));
+    return i > x ? i - 1.0 : i;
+}
+
+double ceil_small(double x)
+{
+    const double i = static_cast<double>(static_cast<long>(x));
+    return i < x ? i + 1.0 : i;
 }
 
 double cross(glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; }
@@ -36,8 +54,9 @@ glm::dvec2 meet(glm::dvec2 n0, double c0, glm::dvec2 n1, double c1)
     return glm::dvec2(c0 * n1.y - c1 * n0.y, n0.x * c1 - n1.x * c0) / det;
 }
 
-// How far the drawn triangle's edges lie outside the triangle's, along
-// their unit normal n. Stencil routing needs every sample of a kept pixel
+// How far the drawn triangle's edges lie outside the triangle's, in units
+// of their normal n (of any length: the square's reach along n is half
+// |n.x| + |n.y|, and a distance of m pixels is m |n|). Stencil routing needs every sample of a kept pixel
 // covered: half a pixel square's extent covers every pixel whose centre is
 // inside, the full extent every pixel the triangle touches (conservative).
 // One sample a pixel (the fragment lists) needs the centres of those
@@ -46,8 +65,9 @@ glm::dvec2 meet(glm::dvec2 n0, double c0, glm::dvec2 n1, double c1)
 // rounding of the corners.
 double push(glm::dvec2 n, bool conservative, bool single_sample)
 {
-    if (single_sample) return (conservative ? 0.5 : 0.0) * norm1(n) + 1.0 / 64.0;
-    return (conservative ? 1.0 + 1.0 / 64.0 : 0.5) * norm1(n) + 1.0 / 256.0;
+    const double length = glm::length(n);
+    if (single_sample) return (conservative ? 0.5 : 0.0) * norm1(n) + length / 64.0;
+    return (conservative ? 1.0 + 1.0 / 64.0 : 0.5) * norm1(n) + length / 256.0;
 }
 
 // The drawn triangle of a triangle too sharp or too large to enlarge along
@@ -69,12 +89,11 @@ void cover_box(gpu::Triangle& out, glm::dvec2 lo, glm::dvec2 hi, glm::dvec2 cell
 
 }  // namespace
 
-PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const SurfaceVertex> vertices,
-                                    bool conservative, bool single_sample)
+void prepare_triangles(std::span<const Cell> cells, std::span<const SurfaceVertex> vertices, bool conservative,
+                       bool single_sample, PreparedTriangles& out)
 {
-    PreparedTriangles out;
-    std::vector<gpu::Triangle> rastered;
-    out.triangles.reserve(vertices.size() / 3);
+    out.drawn.clear();
+    out.rastered.clear();
     const double slack = conservative ? kConservativeSlack : kFastSlack;
     for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
         const SurfaceVertex& va = vertices[t];
@@ -115,18 +134,21 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
         const double position_error = 8.0 * kDoubleUnit * (far + size.x + size.y);
         // The pixels the box can reach: every pixel whose square, grown by
         // the slack, meets it (conservative), or whose centre it may hold.
-        const glm::dvec2 box_lo = lo - position_error, box_hi = hi + position_error;
-        const glm::dvec2 first = conservative ? glm::ceil(box_lo - 1.0 - slack) : glm::ceil(box_lo - 0.5 - 1.0 / 64.0);
-        const glm::dvec2 last = conservative ? glm::floor(box_hi + slack) : glm::floor(box_hi - 0.5 + 1.0 / 64.0);
-        const glm::dvec2 from = glm::max(first, glm::dvec2(0.0)), to = glm::min(last, size - 1.0);
+        const glm::dvec2 box_lo = glm::max(lo - position_error, glm::dvec2(-4.0));
+        const glm::dvec2 box_hi = glm::min(hi + position_error, size + 4.0);
+        const double below = conservative ? 1.0 + slack : 0.5 + 1.0 / 64.0;
+        const double above = conservative ? slack : 1.0 / 64.0 - 0.5;
+        const glm::dvec2 from(std::max(ceil_small(box_lo.x - below), 0.0), std::max(ceil_small(box_lo.y - below), 0.0));
+        const glm::dvec2 to(std::min(floor_small(box_hi.x + above), size.x - 1.0),
+                            std::min(floor_small(box_hi.y + above), size.y - 1.0));
         if (to.x < from.x || to.y < from.y) continue;
         g.span[0] = static_cast<std::int32_t>(from.x);
         g.span[1] = static_cast<std::int32_t>(from.y);
         g.span[2] = static_cast<std::int32_t>(to.x);
         g.span[3] = static_cast<std::int32_t>(to.y);
 
-        // Each edge's unit normal (outwards: the triangle is counter-
-        // clockwise) and the triangle's extent along it, widened by the
+        // Each edge's normal (outwards: the triangle is counter-clockwise)
+        // and the triangle's extent along it, widened by the
         // doubles' rounding; an extent far beyond the cell's is cut back to
         // just past it, so that the shader's floats stay small.
         const glm::dvec2 reach = 0.5 * size + 2.0;
@@ -134,21 +156,29 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
         double offset[3];
         bool cut = false, misses = false;
         for (int e = 0; e < 3; ++e) {
+            // Scaled to a largest component of 1, not to unit length: the
+            // tests compare against the square's reach along the normal,
+            // which scales with it, and the rounding bound needs components
+            // of at most 1; a division is much cheaper than a square root.
             const glm::dvec2 d = p[(e + 1) % 3] - p[e];
-            const double length = glm::length(d);
-            normal[e] = length > 0.0 ? glm::dvec2(d.y, -d.x) / length : glm::dvec2(0.0);
-            const double s[3] = {glm::dot(normal[e], p[0]), glm::dot(normal[e], p[1]), glm::dot(normal[e], p[2])};
-            offset[e] = s[e];
-            double e_lo = std::min({s[0], s[1], s[2]}) - position_error;
-            double e_hi = std::max({s[0], s[1], s[2]}) + position_error;
+            const double largest = std::max(std::abs(d.x), std::abs(d.y));
+            normal[e] = largest > 0.0 ? glm::dvec2(d.y, -d.x) * (1.0 / largest) : glm::dvec2(0.0);
+            // The edge's own two corners project alike, up to the rounding
+            // that position_error bounds: one of them and the opposite one.
+            const double own = glm::dot(normal[e], p[e]), opposite = glm::dot(normal[e], p[(e + 2) % 3]);
+            offset[e] = own;
+            const double widen = position_error * norm1(normal[e]);
+            double e_lo = std::min(own, opposite) - widen;
+            double e_hi = std::max(own, opposite) + widen;
             const double r = std::abs(normal[e].x) * reach.x + std::abs(normal[e].y) * reach.y;
             if (e_lo > r || e_hi < -r) misses = true;
             if (e_lo < -r - 1.0) e_lo = -r - 1.0, cut = true;
             if (e_hi > r + 1.0) e_hi = r + 1.0, cut = true;
             g.edge[e][0] = static_cast<float>(normal[e].x);
             g.edge[e][1] = static_cast<float>(normal[e].y);
-            g.edge[e][2] = round_down(e_lo);
-            g.edge[e][3] = round_up(e_hi);
+            // Rounded to nearest: within the slack's bound (triangle_setup.hpp).
+            g.edge[e][2] = static_cast<float>(e_lo);
+            g.edge[e][3] = static_cast<float>(e_hi);
         }
         // Separated from the grown cell along an edge normal: no pixel.
         if (misses) continue;
@@ -162,14 +192,15 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
         if (!edge_on) {
             const glm::dvec2 e1 = p[1] - p[0], e2 = p[2] - p[0];
             const double z1 = v[1].z - v[0].z, z2 = v[2].z - v[0].z;
-            gradient = glm::dvec2(z1 * e2.y - z2 * e1.y, z2 * e1.x - z1 * e2.x) / area;
+            const double inverse_area = 1.0 / area;
+            gradient = glm::dvec2(z1 * e2.y - z2 * e1.y, z2 * e1.x - z1 * e2.x) * inverse_area;
             int ref = 0;
             for (int k = 1; k < 3; ++k)
                 if (norm1(p[k]) < norm1(p[ref])) ref = k;
             at_centre = v[ref].z - glm::dot(gradient, p[ref]);
             // Doubles: the gradient's error grows as the triangle thins
             // (kappa), and reaches the centre over |p[ref]|.
-            const double kappa = std::max(1.0, glm::length(e1) * glm::length(e2) / area);
+            const double kappa = std::max(1.0, 0.5 * (glm::dot(e1, e1) + glm::dot(e2, e2)) * inverse_area);
             const double plane_error =
                 16.0 * kDoubleUnit * kappa *
                 (std::abs(v[ref].z) + (zmax - zmin) + (norm1(gradient) + 1.0) * (norm1(p[ref]) + size.x + size.y));
@@ -190,7 +221,7 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
 
         const double pixels = (to.x - from.x + 1.0) * (to.y - from.y + 1.0);
         if (single_sample && pixels <= double(gpu::kRasterPixels)) {
-            rastered.push_back(g);
+            out.rastered.push_back(g);
             continue;
         }
         // Drawn: each edge line pushed outwards (push()), the corners where
@@ -217,11 +248,8 @@ PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const
         } else {
             cover_box(g, lo, hi, size);
         }
-        out.triangles.push_back(g);
+        out.drawn.push_back(g);
     }
-    out.drawn = out.triangles.size();
-    out.triangles.insert(out.triangles.end(), rastered.begin(), rastered.end());
-    return out;
 }
 
 }  // namespace abcd::detail

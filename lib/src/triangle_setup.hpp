@@ -31,12 +31,11 @@ constexpr double kFastSlack = 1.0 / 4096.0;
 /// The widest cell for which kConservativeSlack bounds the rounding.
 constexpr int kMaxCellSide = 10922;
 
-/// The triangles of one render as the passes take them.
+/// The triangles of one render as the passes take them: those drawn (all of
+/// them for stencil routing) and, for the fragment lists, those the compute
+/// rasteriser takes.
 struct PreparedTriangles {
-    /// Fragment lists: those drawn first (`drawn` of them), then those the
-    /// compute rasteriser takes; stencil routing draws them all.
-    std::vector<gpu::Triangle> triangles;
-    std::size_t drawn = 0;
+    std::vector<gpu::Triangle> drawn, rastered;
 };
 
 /// Prepares `vertices` (three a triangle, cell pixels, each tagged with its
@@ -45,8 +44,8 @@ struct PreparedTriangles {
 /// `single_sample`: the fragment lists, which draw only triangles whose
 /// pixel box passes gpu::kRasterPixels and rasterise the others in a
 /// compute pass; else stencil routing, whose drawn triangles must cover
-/// every sample of a kept pixel.
-PreparedTriangles prepare_triangles(std::span<const Cell> cells, std::span<const SurfaceVertex> vertices,
-                                    bool conservative, bool single_sample);
+/// every sample of a kept pixel. `out` is cleared and its memory reused.
+void prepare_triangles(std::span<const Cell> cells, std::span<const SurfaceVertex> vertices, bool conservative,
+                       bool single_sample, PreparedTriangles& out);
 
 }  // namespace abcd::detail

@@ -51,8 +51,18 @@ struct World::Impl {
     std::map<ObjectId, Object> objects;  // ordered: frames list pairs by id
     ObjectId next = 0;
     PairFilter pair_filter;
+    bool colliding = false;  ///< inside collide(), where a pair filter runs
 
     explicit Impl(detail::ContextBinding binding) : context(std::move(binding)) {}
+
+    // collide() reads every object while its pair filter runs: a filter that
+    // changed the world would pull meshes from under the frame.
+    void require_idle(const char* what) const
+    {
+        if (colliding)
+            throw Error(std::string(what) +
+                        " during World::collide (from a pair filter?): the world cannot change while it collides");
+    }
 
     Object& find(ObjectId id)
     {
@@ -82,6 +92,7 @@ World::~World()
 
 ObjectId World::add(Mesh mesh, const Pose& pose, bool self_collision)
 {
+    impl_->require_idle("World::add");
     validate(mesh, "object " + std::to_string(impl_->next));
     detail::check_pose(pose, "object " + std::to_string(impl_->next));
     const ObjectId id = impl_->next++;
@@ -94,6 +105,7 @@ ObjectId World::add(Mesh mesh, const Pose& pose, bool self_collision)
 
 ObjectId World::add_view(const MeshArrays& mesh, const Pose& pose, bool self_collision)
 {
+    impl_->require_idle("World::add_view");
     validate(mesh, "object " + std::to_string(impl_->next));
     detail::check_pose(pose, "object " + std::to_string(impl_->next));
     const ObjectId id = impl_->next++;
@@ -107,6 +119,7 @@ ObjectId World::add_view(const MeshArrays& mesh, const Pose& pose, bool self_col
 
 void World::set_view(ObjectId id, const MeshArrays& mesh)
 {
+    impl_->require_idle("World::set_view");
     Object& object = impl_->find(id);
     validate(mesh, "object " + std::to_string(id));
     object.mesh = {};
@@ -116,12 +129,14 @@ void World::set_view(ObjectId id, const MeshArrays& mesh)
 
 void World::remove(ObjectId id)
 {
+    impl_->require_idle("World::remove");
     impl_->find(id);
     impl_->objects.erase(id);
 }
 
 void World::set_pose(ObjectId id, const Pose& pose)
 {
+    impl_->require_idle("World::set_pose");
     Object& object = impl_->find(id);
     detail::check_pose(pose, "object " + std::to_string(id));
     object.pose = pose;
@@ -148,6 +163,7 @@ std::vector<glm::uvec3> triangles_of(const Object& object)
 
 void World::set_positions(ObjectId id, std::span<const glm::vec3> positions)
 {
+    impl_->require_idle("World::set_positions");
     Object& object = impl_->find(id);
     Mesh changed{{positions.begin(), positions.end()}, triangles_of(object)};
     validate(changed, "object " + std::to_string(id));
@@ -156,6 +172,7 @@ void World::set_positions(ObjectId id, std::span<const glm::vec3> positions)
 
 void World::set_triangles(ObjectId id, std::span<const glm::uvec3> triangles)
 {
+    impl_->require_idle("World::set_triangles");
     Object& object = impl_->find(id);
     Mesh changed{positions_of(object), {triangles.begin(), triangles.end()}};
     validate(changed, "object " + std::to_string(id));
@@ -164,16 +181,30 @@ void World::set_triangles(ObjectId id, std::span<const glm::uvec3> triangles)
 
 void World::set_mesh(ObjectId id, Mesh mesh)
 {
+    impl_->require_idle("World::set_mesh");
     Object& object = impl_->find(id);
     validate(mesh, "object " + std::to_string(id));
     object.own(std::move(mesh));
 }
 
-void World::set_self_collision(ObjectId id, bool on) { impl_->find(id).self_collision = on; }
+void World::set_self_collision(ObjectId id, bool on)
+{
+    impl_->require_idle("World::set_self_collision");
+    impl_->find(id).self_collision = on;
+}
 
-void World::set_filter(ObjectId id, const CollisionFilter& filter) { impl_->find(id).filter = filter; }
+void World::set_filter(ObjectId id, const CollisionFilter& filter)
+{
+    impl_->require_idle("World::set_filter");
+    impl_->find(id).filter = filter;
+}
 CollisionFilter World::filter(ObjectId id) const { return impl_->find(id).filter; }
-void World::set_pair_filter(PairFilter filter) { impl_->pair_filter = std::move(filter); }
+void World::set_pair_filter(PairFilter filter)
+{
+    // Not even the filter itself: it is running.
+    impl_->require_idle("World::set_pair_filter");
+    impl_->pair_filter = std::move(filter);
+}
 void World::set_user_data(ObjectId id, void* data) { impl_->find(id).user_data = data; }
 void* World::user_data(ObjectId id) const { return impl_->find(id).user_data; }
 
@@ -259,7 +290,13 @@ FrameQueries plan_queries(const PosedObjects& posed, std::size_t limit, const Pa
 Frame World::collide(const Options& options)
 {
     const auto start = Clock::now();
+    impl_->require_idle("World::collide");
     impl_->context.require_current("World::collide");
+    struct Colliding {
+        bool& flag;
+        explicit Colliding(bool& f) : flag(f) { flag = true; }
+        ~Colliding() { flag = false; }
+    } colliding(impl_->colliding);
     const detail::GlStateGuard gl_state;
     options.validate();
     const PosedObjects posed(impl_->objects);

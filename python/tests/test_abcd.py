@@ -419,3 +419,67 @@ def test_world_views_filters_user_data_and_find(context, bunny):
     world.remove(b)
     with pytest.raises(abcd.Error):
         world.user_data(b)
+
+
+def test_a_world_cannot_change_while_it_collides(context, bunny):
+    v, t = bunny
+    world = abcd.World(context)
+    a = world.add(v, t)
+    b = world.add(v, t, pose_b())
+    seen = []
+
+    def filter_that_removes(x, y):
+        try:
+            world.remove(b)
+        except abcd.Error as e:
+            seen.append(str(e))
+        return True
+
+    world.set_pair_filter(filter_that_removes)
+    frame = world.collide(mode="conservative", resolution=256)
+    assert len(seen) == 1 and "while World.collide() runs" in seen[0], seen
+    assert len(frame.collisions) == 1 and len(world) == 2
+
+    # From another thread while collide() runs with the GIL released: refused, never a crash.
+    world.set_pair_filter(None)
+    errors, done = [], threading.Event()
+
+    def mutate():
+        while not done.is_set():
+            try:
+                world.set_pose(a, np.eye(4))
+            except abcd.Error as e:
+                errors.append(str(e))
+                return
+
+    thread = threading.Thread(target=mutate)
+    thread.start()
+    try:
+        for _ in range(20):
+            world.collide(mode="conservative", resolution=256)
+            if errors:
+                break
+    finally:
+        done.set()
+        thread.join()
+    assert errors and "while World.collide() runs" in errors[0], errors
+
+
+@pytest.mark.parametrize("layout", ["int64 triangles", "Fortran vertices", "big-endian vertices", "list vertices"])
+def test_add_view_refuses_arrays_it_would_copy(context, bunny, layout):
+    v, t = bunny
+    world = abcd.World(context)
+    vertices, triangles = v.astype(np.float64), t
+    if layout == "int64 triangles":
+        triangles = t.astype(np.int64)
+    elif layout == "Fortran vertices":
+        vertices = np.asfortranarray(vertices)
+    elif layout == "big-endian vertices":
+        vertices = vertices.astype(">f8")
+    else:
+        vertices = vertices.tolist()
+    with pytest.raises(abcd.InputError, match="reads the array in place"):
+        world.add_view(vertices, triangles)
+    assert len(world) == 0
+    world.add(vertices, triangles)  # add copies any layout
+    assert len(world) == 1

@@ -51,6 +51,8 @@ struct CollisionFilter {
 /// A further say per object pair (a < b) whose boxes overlap and whose
 /// filters meet: false skips it (bodies joined by a hinge, a hand and what it
 /// holds). Called during World::collide on its thread, in no given order.
+/// It may read the world (user_data, filter, mesh) but not change it: a
+/// change (add, remove, set_*) or a nested collide() throws abcd::Error.
 using PairFilter = std::function<bool(ObjectId a, ObjectId b)>;
 
 /// Objects for simulation code. Meshes are moved or copied in (add), or
