@@ -110,3 +110,25 @@ TEST_CASE("a shader that fails to compile names its glsl file", "[context]")
                       Catch::Contains("glsl/pcs_reduce.geom") && Catch::Contains("failed to compile"));
     CHECK_THROWS_WITH(detail::link_program("missing", {"no_such_shader.frag"}), Catch::Contains("no_such_shader.frag"));
 }
+
+TEST_CASE("a context made while another is current gives that one back when it ends", "[context]")
+{
+    test::context().make_current();
+    const EGLContext caller = eglGetCurrentContext();
+    REQUIRE(caller != EGL_NO_CONTEXT);
+    {
+        const Context mine = Context::create();
+        CHECK(eglGetCurrentContext() != caller);
+    }
+    CHECK(eglGetCurrentContext() == caller);
+    // Still usable as the caller left it.
+    Detector detector(test::context());
+    (void)detector;
+    // Made with none current: none afterwards.
+    eglMakeCurrent(eglGetCurrentDisplay(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    {
+        const Context mine = Context::create();
+    }
+    CHECK(eglGetCurrentContext() == EGL_NO_CONTEXT);
+    test::context().make_current();
+}

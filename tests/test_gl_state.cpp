@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
@@ -435,4 +437,51 @@ TEST_CASE("a caller's program deleted while current does not make a query fail",
     GLint current = -1;
     glGetIntegerv(GL_CURRENT_PROGRAM, &current);
     CHECK(current == 0);  // what GL itself leaves once the deleted program is unbound
+}
+
+TEST_CASE("an error the caller left pending is given back, not blamed on the query", "[gl-state]")
+{
+    test::context().make_current();
+    const Found clean = run_queries(test::context(), test::options(), nullptr);
+    REQUIRE(glGetError() == GL_NO_ERROR);
+    for (const GLenum error : {GLenum(GL_INVALID_ENUM), GLenum(GL_INVALID_VALUE), GLenum(GL_INVALID_OPERATION)}) {
+        INFO("error " << error);
+        if (error == GL_INVALID_ENUM) glEnable(GL_NONE);
+        if (error == GL_INVALID_VALUE) glLineWidth(-1.0f);
+        if (error == GL_INVALID_OPERATION) glEndQuery(GL_SAMPLES_PASSED);
+        Found found;
+        REQUIRE_NOTHROW(found = run_queries(test::context(), test::options(), nullptr));
+        CHECK(found.pair == clean.pair);
+        CHECK(glGetError() == error);
+        CHECK(glGetError() == GL_NO_ERROR);
+    }
+}
+
+TEST_CASE("a caller's active query or transform feedback is refused before anything is drawn", "[gl-state]")
+{
+    test::context().make_current();
+    const Mesh box = [] {
+        Mesh m;
+        m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+        return m;
+    }();
+    Detector detector(test::context());
+    const Pose moved = glm::translate(Pose(1.0), glm::dvec3(0.2));
+    for (const GLenum target : {GLenum(GL_PRIMITIVES_GENERATED), GLenum(GL_SAMPLES_PASSED), GLenum(GL_TIME_ELAPSED)}) {
+        INFO("query " << target);
+        GLuint query = 0;
+        glCreateQueries(target, 1, &query);
+        glBeginQuery(target, query);
+        REQUIRE(glGetError() == GL_NO_ERROR);
+        CHECK_THROWS_WITH(detector.collide(box, Pose(1.0), box, moved, test::options()),
+                          Catch::Contains("query") && Catch::Contains("is active"));
+        GLint current = 0;
+        glGetQueryiv(target, GL_CURRENT_QUERY, &current);
+        CHECK(current == GLint(query));  // still the caller's, still running
+        glEndQuery(target);
+        CHECK(glGetError() == GL_NO_ERROR);
+        glDeleteQueries(1, &query);
+        CHECK(!detector.collide(box, Pose(1.0), box, moved, test::options()).pairs.empty());
+    }
 }

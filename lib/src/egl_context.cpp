@@ -27,13 +27,24 @@ struct Context::State {
     bool owned = false;
     // Expires with the context: what a Detector or World checks before it calls GL.
     std::shared_ptr<const void> alive = std::make_shared<int>(0);
+    // An owned context: what was current (OpenGL API) on the creating
+    // thread before create() made this one current, given back when it ends.
+    struct Binding {
+        EGLDisplay display = EGL_NO_DISPLAY;
+        EGLSurface draw = EGL_NO_SURFACE, read = EGL_NO_SURFACE;
+        EGLContext context = EGL_NO_CONTEXT;
+    } before;
 
     ~State()
     {
         if (!owned) return;
         if (context != EGL_NO_CONTEXT) {
-            if (eglGetCurrentContext() == context)
-                eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+            if (eglGetCurrentContext() == context) {
+                // The caller's context again if it still exists, else none.
+                const bool restored = before.context != EGL_NO_CONTEXT &&
+                                      eglMakeCurrent(before.display, before.draw, before.read, before.context);
+                if (!restored) eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+            }
             eglDestroyContext(display, context);
         }
         // No eglTerminate: an EGLDisplay is shared by everything in the
@@ -223,6 +234,8 @@ Context Context::create(const ContextOptions& options)
         throw Error("OpenGL 4.5 core is required; the EGL " + state->platform + " display offers " +
                     probe_version(state->display) + " (" + error + ")");
     }
+    state->before = {eglGetCurrentDisplay(), eglGetCurrentSurface(EGL_DRAW), eglGetCurrentSurface(EGL_READ),
+                     eglGetCurrentContext()};
     if (!eglMakeCurrent(state->display, EGL_NO_SURFACE, EGL_NO_SURFACE, state->context))
         throw Error("cannot make the OpenGL context current: " + egl_error_text());
     require_gl45("the EGL " + state->platform + " display");

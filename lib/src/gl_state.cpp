@@ -1,7 +1,10 @@
 #include "gl_state.hpp"
 
 #include <cstddef>
+#include <string>
 
+#include "abcd/error.hpp"
+#include "abcd/log.hpp"
 #include "gpu_layout.hpp"
 
 namespace abcd::detail {
@@ -80,10 +83,94 @@ void set_enabled(GLenum capability, GLuint index, GLboolean on)
         glDisablei(capability, index);
 }
 
+// Queries whose counts the library's draws and dispatches would change.
+constexpr struct {
+    GLenum target;
+    const char* name;
+    bool indexed;  // one per vertex stream
+} kQueries[] = {
+    {GL_SAMPLES_PASSED, "GL_SAMPLES_PASSED", false},
+    {GL_ANY_SAMPLES_PASSED, "GL_ANY_SAMPLES_PASSED", false},
+    {GL_ANY_SAMPLES_PASSED_CONSERVATIVE, "GL_ANY_SAMPLES_PASSED_CONSERVATIVE", false},
+    {GL_TIME_ELAPSED, "GL_TIME_ELAPSED", false},
+    {GL_PRIMITIVES_GENERATED, "GL_PRIMITIVES_GENERATED", true},
+    {GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN, "GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN", true},
+};
+
+// What the caller has running that the library cannot work beside: an
+// active query (its count would take in the library's work, and some of the
+// library's own would fail to begin) or transform feedback that is active
+// and not paused (the library's draws would be captured into the caller's
+// buffers). Empty when there is none.
+std::string caller_activity()
+{
+    GLint streams = 1;
+    glGetIntegerv(GL_MAX_VERTEX_STREAMS, &streams);
+    for (const auto& q : kQueries)
+        for (GLint index = 0; index < (q.indexed ? streams : 1); ++index) {
+            GLint current = 0;
+            glGetQueryIndexediv(q.target, static_cast<GLuint>(index), GL_CURRENT_QUERY, &current);
+            if (current != 0) return std::string("a ") + q.name + " query (" + std::to_string(current) + ") is active";
+        }
+    GLboolean active = GL_FALSE, paused = GL_FALSE;
+    glGetBooleanv(GL_TRANSFORM_FEEDBACK_ACTIVE, &active);
+    glGetBooleanv(GL_TRANSFORM_FEEDBACK_PAUSED, &paused);
+    if (active && !paused) return "transform feedback is active and not paused";
+    return {};
+}
+
+// Errors the caller left pending: GL keeps at most one flag per kind.
+std::vector<GLenum> take_errors()
+{
+    std::vector<GLenum> errors;
+    for (int k = 0; k < 8; ++k) {
+        const GLenum e = glGetError();
+        if (e == GL_NO_ERROR) break;
+        errors.push_back(e);
+    }
+    return errors;
+}
+
+// Raises each of `errors` again with a call that has no other effect, so
+// that the caller's glGetError finds what it left; the kinds no call can
+// raise harmlessly are logged.
+void give_back(const std::vector<GLenum>& errors)
+{
+    for (const GLenum e : errors) {
+        switch (e) {
+        case GL_INVALID_ENUM:
+            glEnable(GL_NONE);
+            break;
+        case GL_INVALID_VALUE:
+            glLineWidth(-1.0f);
+            break;
+        case GL_INVALID_OPERATION:
+            glEndQuery(GL_TIME_ELAPSED);  // none is active: caller_activity() saw to it
+            break;
+        case GL_STACK_UNDERFLOW:
+            if (GLint depth = 0; glGetIntegerv(GL_DEBUG_GROUP_STACK_DEPTH, &depth), depth <= 1) {
+                glPopDebugGroup();
+                break;
+            }
+            [[fallthrough]];
+        default:
+            log(LogLevel::Warning, "a GL error the caller left pending (GL error " + std::to_string(e) +
+                                       ") was cleared by abcd's call and cannot be raised again");
+        }
+    }
+}
+
 }  // namespace
 
 GlStateGuard::GlStateGuard()
 {
+    caller_errors_ = take_errors();
+    if (const std::string activity = caller_activity(); !activity.empty()) {
+        give_back(caller_errors_);
+        throw Error("the caller's GL context is busy: " + activity +
+                    "; end it (or pause transform feedback) before calling abcd, whose draws it would count or "
+                    "capture");
+    }
     program_ = get(GL_CURRENT_PROGRAM);
     vertex_array_ = get(GL_VERTEX_ARRAY_BINDING);
     draw_framebuffer_ = get(GL_DRAW_FRAMEBUFFER_BINDING);
@@ -218,6 +305,10 @@ GlStateGuard::~GlStateGuard()
     glSampleMaski(0, static_cast<GLbitfield>(sample_mask_));
     glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(polygon_mode_));
     glClipControl(static_cast<GLenum>(clip_origin_), static_cast<GLenum>(clip_depth_));
+    // The library's own errors were raised and taken by check_errors; any
+    // left are its to clear, not the caller's to find.
+    take_errors();
+    give_back(caller_errors_);
 }
 
 }  // namespace abcd::detail

@@ -43,6 +43,13 @@ namespace abcd::detail {
 /// samplers on units 0 and 1 (the integer counts texture would be incomplete
 /// under a linear one) and the default transform feedback object.
 ///
+/// Errors the caller left pending are taken on entry (so that the library's
+/// own checks see only its own) and raised again on exit with calls that
+/// have no other effect. A caller's active query (samples, primitives,
+/// time) or unpaused transform feedback would count or capture the
+/// library's work: the constructor throws abcd::Error for them, changing
+/// nothing.
+///
 /// The context must be current; not copyable or movable (it belongs to one scope).
 class GlStateGuard {
 public:
@@ -84,6 +91,7 @@ private:
     std::array<GLint, 2> stencil_fail_{}, stencil_depth_fail_{}, stencil_depth_pass_{};  // front, back
     std::array<GLboolean, 4> colour_mask_{};
     GLint sample_mask_ = 0, polygon_mode_ = 0, clip_origin_ = 0, clip_depth_ = 0;
+    std::vector<GLenum> caller_errors_;  ///< pending on entry, raised again on exit
 };
 
 }  // namespace abcd::detail

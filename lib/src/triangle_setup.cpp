@@ -95,11 +95,14 @@ void prepare_triangles(std::span<const Cell> cells, std::span<const SurfaceVerte
     out.drawn.clear();
     out.rastered.clear();
     const double slack = conservative ? kConservativeSlack : kFastSlack;
+    // Per cell: its size and depth in pixels.
+    out.cells.clear();
+    for (const Cell& c : cells) out.cells.push_back({c.view.width, c.view.height, c.view.depth / c.view.pixel});
     for (std::size_t t = 0; t + 2 < vertices.size(); t += 3) {
         const SurfaceVertex& va = vertices[t];
-        const View& view = cells[va.cell].view;
-        const glm::dvec2 size(view.width, view.height);
-        const double depth = view.depth / view.pixel;
+        const glm::dvec3& cell = out.cells[va.cell];
+        const glm::dvec2 size(cell);
+        const double depth = cell.z;
         glm::dvec3 v[3] = {{va.x, va.y, va.depth},
                            {vertices[t + 1].x, vertices[t + 1].y, vertices[t + 1].depth},
                            {vertices[t + 2].x, vertices[t + 2].y, vertices[t + 2].depth}};

@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "gpu_layout.hpp"
 #include "view.hpp"
 
@@ -36,6 +38,7 @@ constexpr int kMaxCellSide = 10922;
 /// rasteriser takes.
 struct PreparedTriangles {
     std::vector<gpu::Triangle> drawn, rastered;
+    std::vector<glm::dvec3> cells;  ///< scratch: each cell's width, height and depth in pixels
 };
 
 /// Prepares `vertices` (three a triangle, cell pixels, each tagged with its

@@ -57,7 +57,10 @@ struct ContextOptions {
 /// detector uses it. Move-only; destroying an owned context releases it.
 class ABCD_API Context {
 public:
-    /// Creates a headless context (no window, no surface) and makes it current.
+    /// Creates a headless context (no window, no surface) and makes it current
+    /// in place of the OpenGL context current on this thread, if any; when
+    /// the Context is destroyed on that thread while still current, the
+    /// one it replaced is made current again (if it still exists; else none).
     /// Throws abcd::Error when there is no EGL display on the chosen platform
     /// or the driver offers less than OpenGL 4.5 core (the message says what
     /// was found).
