@@ -235,3 +235,23 @@ TEST_CASE("a world runs at most max_queries queries a frame and counts the rest"
     options.max_queries = 0;
     CHECK_THROWS_AS(world.collide(options), InputError);
 }
+
+TEST_CASE("a degenerate needle through a triangle collides as the segment it is, with a zero normal", "[robustness]")
+{
+    Detector detector(test::context());
+    Mesh plate;
+    plate.positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    plate.triangles = {{0, 1, 2}};
+    Mesh needle;  // two triangles: a proper one away from the plate, and a collinear one through it
+    needle.positions = {{0, 0, -1}, {0, 0, 0.5f}, {0, 0, 1}, {3, 3, 3}, {4, 3, 3}, {3, 4, 3}};
+    needle.triangles = {{0, 1, 2}, {3, 4, 5}};
+    Options options = test::options();
+    options.normals = true;
+    const Result r = detector.collide(plate, Pose(1.0), needle, Pose(1.0), options);
+    REQUIRE(r.pairs.size() == 1);
+    CHECK(r.pairs[0].b == 0);
+    REQUIRE(r.normals.size() == 1);
+    CHECK(r.normals[0].a == glm::dvec3(0, 0, 1));
+    CHECK(r.normals[0].b == glm::dvec3(0.0));
+    CHECK(r.stats.complete());
+}

@@ -90,16 +90,18 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
     return out;
 }
 
-// Degenerate triangles never collide: say how many there are (often most of
-// a file far from the origin, whose coordinates float rounds together).
+// Degenerate triangles collide only as the segments or points they are: say
+// how many there are (often most of a file far from the origin, whose
+// coordinates float rounds together).
 abcd::Mesh load_mesh_warning(const std::string& path)
 {
     abcd::LoadReport report;
     abcd::Mesh mesh = abcd::load_mesh(path, &report);
     if (report.degenerate_triangles > 0)
         std::fprintf(stderr,
-                     "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded and never collide; "
-                     "the file has them, or float storage rounded coordinates far from the origin together\n",
+                     "collide: %s: %zu of %zu triangles are degenerate (zero area) as loaded: they collide only as the "
+                     "segments or points they are, with no normal; the file has them, or float storage rounded "
+                     "coordinates far from the origin together\n",
                      path.c_str(), report.degenerate_triangles, mesh.triangles.size());
     return mesh;
 }

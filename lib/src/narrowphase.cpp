@@ -18,10 +18,13 @@ std::size_t narrow_phase(std::span<const std::uint64_t> pcs, std::span<const glm
                          std::span<const glm::uvec3> triangles_a, std::span<const glm::dvec3> positions_b,
                          std::span<const glm::uvec3> triangles_b, const NarrowOptions& options, Result& result)
 {
-    // The plane normal of a triangle that intersects another: it has an area
-    // (zero-area triangles never intersect as surfaces), so the cross
-    // product is not zero.
-    const auto normal = [](const glm::dvec3(&t)[3]) { return glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0])); };
+    // The plane normal of a triangle; a degenerate one (a segment or a
+    // point, which intersects as what it is) has none: zero.
+    const auto normal = [](const glm::dvec3(&t)[3]) {
+        const glm::dvec3 n = glm::cross(t[1] - t[0], t[2] - t[0]);
+        const double length = glm::length(n);
+        return length > 0.0 ? n / length : glm::dvec3(0.0);
+    };
     std::size_t tested = 0;
     for (const std::uint64_t key : pcs) {
         ++tested;

@@ -149,7 +149,8 @@ struct MeshArrays {
 /// and the first offending element otherwise: at least one triangle, every
 /// index below positions.size(), every position finite, and at least one
 /// triangle of non-zero area. Degenerate triangles among good ones are kept
-/// (they keep their index and simply never collide as a surface).
+/// (they keep their index and collide only as the segment or point they
+/// are; their normal in Result::normals is zero).
 ABCD_API void validate(const MeshArrays& mesh, std::string_view name);
 
 /// What `load_mesh` had to change or leave out; nothing is dropped silently.

@@ -28,7 +28,8 @@ struct Segment {
 
 /// The planes of two intersecting triangles: each one's unit normal, in
 /// world coordinates, oriented by its corner order (counter-clockwise seen
-/// from the side it points to).
+/// from the side it points to); zero for a degenerate triangle (a segment
+/// or a point has no plane).
 struct ContactNormals {
     glm::dvec3 a{0.0};
     glm::dvec3 b{0.0};
