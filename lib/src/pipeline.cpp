@@ -152,32 +152,47 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
     work.found.resize(queries.size());
     std::vector<Stats> own(queries.size());  // each query's sizes and CPU times
 
+    Run run;
+    run.results.resize(queries.size());
+    // The narrow phase of every query whose cells are all rendered, its
+    // PCSs freed then: a frame's PCSs never pile up beyond a batch's.
+    std::size_t narrowed = 0;
+    const auto narrow_up_to = [&](std::size_t end) {
+        for (; narrowed < end; ++narrowed) {
+            const std::size_t i = narrowed;
+            const Query& q = queries[i];
+            Result& result = run.results[i];
+            const auto narrow_start = Clock::now();
+            own[i].pcs_unique = narrow_phase(work.found[i], q.world_a, q.triangles_a, q.world_b, q.triangles_b,
+                                             {options.first_contact, options.normals}, result);
+            std::vector<std::uint64_t>().swap(work.found[i]);
+            own[i].collisions = result.pairs.size();
+            own[i].narrowphase_ms = ms_since(narrow_start);
+        }
+    };
+
     // Cells for a batch of queries whose prepared triangles fit their memory
-    // share, then the A-buffers that hold them.
+    // share, then the A-buffers that hold them, then those queries' narrow
+    // phase.
     for (std::size_t i = 0; i < queries.size(); ++i) {
         const auto query_start = Clock::now();
         own[i].samples = samples();
         add_cells(i, queries[i], options, own[i], work);
         own[i].broadphase_ms = ms_since(query_start);
-        if (work.prepared_bytes > budget.prepared) render_prepared(options, work);
+        if (work.prepared_bytes > budget.prepared) {
+            render_prepared(options, work);
+            narrow_up_to(i + 1);
+        }
     }
     render_prepared(options, work);
+    narrow_up_to(queries.size());
 
-    Run run;
-    run.results.resize(queries.size());
     run.totals.samples = samples();
     run.totals.add(work.abuffers);
     for (std::size_t i = 0; i < queries.size(); ++i) {
-        const Query& q = queries[i];
-        Result& result = run.results[i];
-        const auto narrow_start = Clock::now();
-        own[i].pcs_unique = narrow_phase(work.found[i], q.world_a, q.triangles_a, q.world_b, q.triangles_b,
-                                         {options.first_contact, options.normals}, result);
-        own[i].collisions = result.pairs.size();
-        own[i].narrowphase_ms = ms_since(narrow_start);
         run.totals.add(own[i]);
-        result.stats = own[i];
-        result.stats.add(work.shared[i]);
+        run.results[i].stats = own[i];
+        run.results[i].stats.add(work.shared[i]);
     }
     run.totals.total_ms = ms_since(start);
     for (Result& result : run.results) result.stats.total_ms = run.totals.total_ms;
