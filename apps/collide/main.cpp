@@ -240,9 +240,8 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
         if (args.json) {
             nlohmann::json inputs = nlohmann::json::array({input_json(args.path_a, a)});
             if (!args.self) inputs.push_back(input_json(args.path_b, b));
-            std::cout
-                << result_json(context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b, result).dump()
-                << '\n';
+            write_result_json(std::cout, context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b,
+                              result);
             if (const int failed = check_stdout(); failed != 0) return failed;
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,52 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
     out["stats"]["renderer"] = context.renderer();
     out["stats"]["platform"] = context.platform();
     return out;
+}
+
+void write_result_json(std::ostream& out, const abcd::Context& context, const abcd::Options& options,
+                       nlohmann::json inputs, bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
+                       const abcd::Result& result)
+{
+    // Everything but the per-pair arrays as result_json makes it; those are
+    // written element by element, so that a query of millions of pairs
+    // costs its own arrays and not a JSON tree of them.
+    abcd::Result head;
+    head.stats = result.stats;
+    nlohmann::json rest = result_json(context, options, std::move(inputs), self, pose_a, pose_b, head);
+    const auto vec = [](const glm::dvec3& v) { return nlohmann::json{v.x, v.y, v.z}.dump(); };
+    const auto stream = [&](const std::string& key) {
+        out << nlohmann::json(key).dump() << ":[";
+        for (std::size_t k = 0; k < result.pairs.size(); ++k) {
+            if (k > 0) out << ',';
+            if (key == "pairs") {
+                out << '[' << result.pairs[k].a << ',' << result.pairs[k].b << ']';
+            } else if (key == "segments") {
+                out << '[' << vec(result.segments[k].a) << ',' << vec(result.segments[k].b) << ']';
+            } else {
+                out << '[' << vec(result.normals[k].a) << ',' << vec(result.normals[k].b) << ']';
+            }
+        }
+        out << ']';
+    };
+    // The keys in nlohmann's (sorted) order, the streamed ones among them.
+    std::vector<std::string> streamed = {"pairs", "segments"};
+    if (options.normals) streamed.push_back("normals");
+    std::sort(streamed.begin(), streamed.end());
+    bool first = true;
+    auto next = streamed.begin();
+    const auto separator = [&] {
+        if (!first) out << ',';
+        first = false;
+    };
+    out << '{';
+    for (const auto& [key, value] : rest.items()) {
+        if (std::find(streamed.begin(), streamed.end(), key) != streamed.end()) continue;
+        for (; next != streamed.end() && *next < key; ++next) separator(), stream(*next);
+        separator();
+        out << nlohmann::json(key).dump() << ':' << value.dump();
+    }
+    for (; next != streamed.end(); ++next) separator(), stream(*next);
+    out << "}\n";
 }
 
 // Degenerate triangles collide only as the segments or points they are: say

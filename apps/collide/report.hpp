@@ -3,6 +3,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <iosfwd>
+
 #include <string>
 
 #include "abcd/context.hpp"
@@ -34,6 +36,12 @@ nlohmann::json pose_json(const abcd::Pose& pose);
 /// (world coordinates) and stats. collide A B and each line of --batch.
 nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs, bool self,
                            const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result);
+
+/// result_json written to `out` as one line, the per-pair arrays streamed
+/// (collide --json: a query's JSON costs its arrays, not a tree of them).
+void write_result_json(std::ostream& out, const abcd::Context& context, const abcd::Options& options,
+                       nlohmann::json inputs, bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
+                       const abcd::Result& result);
 
 /// load_mesh, with a warning on stderr when the mesh has degenerate
 /// triangles. Throws abcd::Error as load_mesh does.
