@@ -457,3 +457,37 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
     // order (the lists).
     CHECK((kind == ABufferKind::Stencil ? corner.back() : corner.front()).id == 0u);
 }
+
+TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a far pixel at one corner keeps it",
+          "[abuffer][promise]")
+{
+    // Pixel (W-1, H-1) of a cell as wide as the A-buffer allows, as far
+    // from the cell's centre as a pixel can be (where the shader's float
+    // products err most, docs/conservative.md "Rounding"), touched only at
+    // its corner (W-1, H) by the edge x - y = W-1-H of a triangle whose
+    // corners lie 1e8 px away. Moved 0.02 px away (five times the slack) the
+    // triangle must not reach the pixel; at 0.002 px (half the slack) it
+    // still may.
+    test::context();
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    test::AnyABuffer abuffer(kind);
+    INFO(abuffer.name());
+    const int W = 4096, H = 8;
+    const double L = 1e8;
+    for (const double away : {0.0, 0.002, 0.02}) {
+        INFO("moved " << away << " px away");
+        const glm::dvec2 c = glm::dvec2(W - 1, H) + away * glm::dvec2(-1, 1) / std::sqrt(2.0);
+        std::vector<SurfaceVertex> vertices;
+        const glm::dvec2 a = c + L * glm::dvec2(1, 1), b = c - L * glm::dvec2(1, 1), d = c + L * glm::dvec2(-1, 1);
+        vertices.push_back({a.x, a.y, 4.0, 7u});
+        vertices.push_back({b.x, b.y, 4.0, 7u});
+        vertices.push_back({d.x, d.y, 4.0, 7u});
+        abuffer.render(View::cell(W, H, 8.0), vertices, false, 63, true);
+        const auto counts = abuffer.read_counts();
+        const std::uint32_t corner = counts[static_cast<std::size_t>(H - 1) * W + (W - 1)];
+        if (away == 0.0) CHECK(corner == 1u);
+        if (away == 0.02) CHECK(corner == 0u);
+        // Its neighbour to the left is inside by a whole pixel's diagonal.
+        CHECK(counts[static_cast<std::size_t>(H - 1) * W + (W - 3)] == 1u);
+    }
+}
