@@ -3,7 +3,8 @@
 // deep, slivers, triangles far larger than their ROI), every view, both
 // A-buffers and resolutions from 1 to 1024, the pairs found are exactly the
 // pairs the exact reference finds, and `complete` is true. Cases are drawn
-// from fixed seeds; a case that once failed is kept in kRegressions.
+// from fixed seeds, so the ones that failed before the CPU triangle setup
+// (26 of the default loop's 720 queries) stay in it as regressions.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
