@@ -74,3 +74,35 @@ set(ABCD_SOAK_TEST "soak: 1,000 frames of a deforming scene in one World")
 add_test(NAME "${ABCD_SOAK_TEST}" COMMAND abcd-soak
          ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)
 set_tests_properties("${ABCD_SOAK_TEST}" PROPERTIES LABELS slow)
+
+# Every public header compiles by itself (one translation unit each, built
+# with the tests), and so does the umbrella <abcd/abcd.hpp>.
+file(GLOB ABCD_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/lib/include CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/lib/include/abcd/*.hpp)
+list(APPEND ABCD_PUBLIC_HEADERS abcd/version.hpp)
+set(ABCD_HEADER_UNITS "")
+foreach(header IN LISTS ABCD_PUBLIC_HEADERS)
+  string(MAKE_C_IDENTIFIER "${header}" unit)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/headers/${unit}.cpp)
+  file(CONFIGURE OUTPUT ${file} CONTENT "#include <${header}>\n#include <${header}>  // and twice\n")
+  list(APPEND ABCD_HEADER_UNITS ${file})
+endforeach()
+add_library(abcd-header-check OBJECT ${ABCD_HEADER_UNITS})
+target_link_libraries(abcd-header-check PRIVATE abcd::abcd)
+target_compile_options(abcd-header-check PRIVATE -Wall -Wextra -Werror)
+add_dependencies(abcd-tests abcd-header-check)
+
+# A view of a temporary mesh does not compile (World::add_view's deleted
+# rvalue overload); the control, a named mesh, does.
+set(ABCD_COMPILE_FLAGS -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/lib/include
+    -I${PROJECT_BINARY_DIR}/generated/include)
+add_test(NAME "World::add_view of a temporary mesh does not compile"
+         COMMAND ${CMAKE_CXX_COMPILER} ${ABCD_COMPILE_FLAGS} ${CMAKE_CURRENT_SOURCE_DIR}/compile/add_view_temporary.cpp
+         COMMAND_EXPAND_LISTS)
+# Failing is not enough: it must fail on the deleted overload (GCC and clang word it so).
+set_tests_properties("World::add_view of a temporary mesh does not compile" PROPERTIES PASS_REGULAR_EXPRESSION
+                     "deleted (member )?function")
+add_test(NAME "World::add_view of a named mesh compiles (the control)"
+         COMMAND ${CMAKE_CXX_COMPILER} ${ABCD_COMPILE_FLAGS} -DABCD_LVALUE_CONTROL
+                 ${CMAKE_CURRENT_SOURCE_DIR}/compile/add_view_temporary.cpp
+         COMMAND_EXPAND_LISTS)

@@ -326,9 +326,34 @@ TEST_CASE("collide: a machine without OpenGL 4.5 gets a clear error naming what 
     CHECK(old.status == 1);
     CHECK(one_line(old.err));
     CHECK_THAT(old.err, Catch::Contains("OpenGL 4.5 core is required") && Catch::Contains("4.1"));
+    // A bad ABCD_PLATFORM is the caller's input: 2, like every other.
     const Run wrong = collide(bunny + " " + bunny, "ABCD_PLATFORM=sideways");
-    CHECK(wrong.status == 1);
+    CHECK(wrong.status == 2);
     CHECK_THAT(wrong.err, Catch::Contains("ABCD_PLATFORM"));
+}
+
+TEST_CASE("collide --exit-status gates a script on whether anything collides", "[cli]")
+{
+    const Run touching = collide(bunny + " " + bunny + " --translate-b 0.4,0,0 --exit-status");
+    CHECK(touching.status == 0);
+    CHECK_THAT(touching.out, Catch::Contains("colliding"));
+    const Run apart = collide(bunny + " " + bunny + " --translate-b 40,0,0 --exit-status");
+    CHECK(apart.status == 3);
+    CHECK(collide(bunny + " " + bunny + " --translate-b 40,0,0").status == 0);  // opt-in
+    CHECK(collide("--scene x.json --exit-status").status == 2);                 // pair queries only
+}
+
+TEST_CASE("collide takes every option a --batch line takes", "[cli]")
+{
+    const Run run =
+        collide(bunny + " " + bunny +
+                " --translate-b 0.4,0,0 --json --mode fast --edge-pixels 3 --pixel-budget 4096 --slope-aware false");
+    REQUIRE(run.status == 0);
+    const auto options = nlohmann::json::parse(run.out)["options"];
+    CHECK(options["edge_pixels"] == 3.0);
+    CHECK(options["pixel_budget"] == 4096);
+    CHECK(options["slope_aware"] == false);
+    CHECK(collide(bunny + " " + bunny + " --pixel-budget 100").status == 2);
 }
 
 TEST_CASE("collide --scene prints a table of the scene's frames, or one JSON object a frame", "[cli][scene]")

@@ -31,6 +31,7 @@
 #include "abcd/error.hpp"
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
+#include "abcd/version.hpp"
 #include "abcd/world.hpp"
 #include "data_dir.hpp"
 #include "peer.hpp"
@@ -611,6 +612,8 @@ struct Settings {
 std::optional<int> parse(int argc, char** argv, Settings& s)
 {
     CLI::App app{"abcd-bench: abcd against FCL, Bullet and the exact CGAL reference, frame by frame"};
+    app.set_version_flag("--version",
+                         std::string("abcd-bench ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")");
     app.add_option("scenes", s.scene_files,
                    "scene files (default: the bundled scenes, data/scenes/*.json or, installed, share/abcd/scenes)");
     app.add_flag("--quick", s.quick, "a smoke run in under a minute: 2 frames a scene, fewer settings, small spheres");

@@ -311,7 +311,7 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
         detector.emplace(*context);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
-        return kCannotRun;
+        return error_status(e);  // a bad ABCD_PLATFORM is the caller's (2), no EGL the machine's (1)
     }
     // A terminal watching a redirected output sees which line runs.
     const bool progress = isatty(STDERR_FILENO) != 0 && isatty(STDOUT_FILENO) == 0;

@@ -11,9 +11,10 @@
 
 namespace collide {
 
-constexpr int kUsage = 2;          // bad input or usage
-constexpr int kCannotRun = 1;      // no EGL display, no OpenGL 4.5, a GL failure
-constexpr int kInterrupted = 130;  // the shell's 128 + SIGINT
+constexpr int kUsage = 2;            // bad input or usage
+constexpr int kCannotRun = 1;        // no EGL display, no OpenGL 4.5, a GL failure
+constexpr int kNothingCollides = 3;  // --exit-status: the query ran and no pair collides
+constexpr int kInterrupted = 130;    // the shell's 128 + SIGINT
 
 /// An abcd::Error from a query: the input's fault (2) or the machine's (1).
 int error_status(const abcd::Error& e);

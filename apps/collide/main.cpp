@@ -42,7 +42,7 @@ struct Arguments {
     std::string translate, rotate;
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
-    bool self = false, json = false;
+    bool self = false, json = false, exit_status = false;
     PictureArguments picture;  // --picture, --picture-dir, --export
     abcd::Options options;     // the fields that map one to one
 };
@@ -62,6 +62,18 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_option("--pixel-size", args.pixel_size,
                    "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
         ->check(number_in(0, abcd::kMaxCoordinate, false, true));
+    app.add_option("--edge-pixels", options.edge_pixels,
+                   "resolution 0, fast mode and stencil routing: pixels the ROI's median triangle edge spans")
+        ->capture_default_str()
+        ->check(number_in(0, 1e6, false, true));
+    app.add_option("--pixel-budget", options.pixel_budget,
+                   "resolution 0: most pixels of a cell (its largest side is the square root, at most 4096)")
+        ->capture_default_str()
+        ->check(number_in(256, 4096.0 * 4096.0, true));
+    app.add_option("--slope-aware", options.slope_aware,
+                   "fast mode: a fragment's depth interval spans its plane over the pixel (true) or is the "
+                   "centre's depth (false); conservative mode always spans it")
+        ->capture_default_str();
     app.add_option("--abuffer-side", options.abuffer_side,
                    "largest side of the A-buffers that the cells of all ROIs are packed into")
         ->capture_default_str()
@@ -117,6 +129,9 @@ void add_options(CLI::App& app, Arguments& args)
                    "a file of queries, a JSON line each (docs/batch.md; - reads stdin), run in one context: one "
                    "JSON line a query; the options given here are each line's defaults")
         ->check(non_empty_path());
+    app.add_flag("--exit-status", args.exit_status,
+                 "exit 0 when any pair collides and 3 when none does (as grep -q for a match), for scripts; "
+                 "1 and 2 keep their meanings");
     app.add_flag("--first-contact", options.first_contact,
                  "stop at the first colliding pair (\"do they touch at all?\"): at most one pair a query");
     app.add_flag("--normals", options.normals, "with --json: each pair's two triangle normals (world coordinates)");
@@ -191,6 +206,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
                             : !args.translate.empty() ? "--translate-b"
                             : !args.rotate.empty()    ? "--rotate-b"
                             : app.count("--repeat")   ? "--repeat"
+                            : args.exit_status        ? "--exit-status"
                             : !args.picture.picture.empty() || !args.picture.picture_dir.empty() ||
                                     !args.picture.view.empty() || !args.picture.size.empty()
                                 ? "--picture"
@@ -206,6 +222,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
                             : !args.translate.empty() ? "--translate-b"
                             : !args.rotate.empty()    ? "--rotate-b"
                             : app.count("--repeat")   ? "--repeat"
+                            : args.exit_status        ? "--exit-status"
                                                       : nullptr;
         if (other) return std::string("--scene takes no ") + other + " (the scene file says what there is)";
         return {};
@@ -248,6 +265,7 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
                           result, context, options);
         }
         write_pair_outputs(args.picture, view, a, b, pose_b, result, args.self);
+        if (args.exit_status && result.pairs.empty()) return kNothingCollides;
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
         return error_status(e);
@@ -298,5 +316,6 @@ int main(int argc, char** argv)
         return kCannotRun;
     }
     // What was written must have arrived: a full disk or a closed pipe fails.
-    return status != 0 ? status : check_stdout();
+    const int written = check_stdout();
+    return written != 0 && (status == 0 || status == kNothingCollides) ? written : status;
 }

@@ -194,7 +194,7 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
         world.emplace(*context);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
-        return kCannotRun;
+        return error_status(e);
     }
     SceneRun run{path, *scene, *context, *world, options, picture_dir, view, {}, context->renderer(), {}};
     std::size_t triangles = 0;

@@ -78,7 +78,7 @@ Platform platform_from_environment()
     if (value == nullptr || *value == '\0' || std::strcmp(value, "auto") == 0) return Platform::Auto;
     if (std::strcmp(value, "device") == 0) return Platform::Device;
     if (std::strcmp(value, "surfaceless") == 0) return Platform::Surfaceless;
-    throw Error(std::string("ABCD_PLATFORM='") + value + "' is not one of auto, device, surfaceless");
+    throw InputError(std::string("ABCD_PLATFORM='") + value + "' is not one of auto, device, surfaceless");
 }
 
 // Mesa marks llvmpipe's EGL device with EGL_MESA_device_software; any other is hardware.

@@ -1,16 +1,10 @@
 // A program that uses an installed (or embedded) abcd the way a user's does:
 // two overlapping spheres must collide, two apart must not, and the headers
-// must match the library that was linked.
+// must match the library that was linked. It includes only <abcd/abcd.hpp>.
 #include <cstdio>
 #include <cstring>
 
-#include <glm/gtc/matrix_transform.hpp>
-
-#include <abcd/context.hpp>
-#include <abcd/detector.hpp>
-#include <abcd/error.hpp>
-#include <abcd/shapes.hpp>
-#include <abcd/version.hpp>
+#include <abcd/abcd.hpp>  // the whole API, and nothing of GLM's extensions needed
 
 int main()
 {
@@ -22,8 +16,8 @@ int main()
         abcd::Context context = abcd::Context::create();
         abcd::Detector detector(context);
         const abcd::Mesh sphere = abcd::uv_sphere();
-        const abcd::Pose near = glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0.0, 0.0));
-        const abcd::Pose far = glm::translate(glm::dmat4(1.0), glm::dvec3(5.0, 0.0, 0.0));
+        const abcd::Pose near = abcd::translation({0.5, 0.0, 0.0}) * abcd::rotation(30.0, {0.0, 1.0, 0.0});
+        const abcd::Pose far = abcd::translation({5.0, 0.0, 0.0});
         const abcd::Result touching = detector.collide(sphere, abcd::Pose(1.0), sphere, near);
         const abcd::Result apart = detector.collide(sphere, abcd::Pose(1.0), sphere, far);
         std::printf("consumer: abcd %s on %s: %zu pairs near, %zu apart\n", abcd::version(), context.renderer().c_str(),

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "abcd/context.hpp"
+#include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
 #include "abcd/pose.hpp"

@@ -79,9 +79,13 @@ public:
     /// validated there), until remove() or set_view(); the caller keeps them
     /// alive and as large as the view says until then.
     ObjectId add_view(const MeshArrays& mesh, const Pose& pose = Pose(1.0), bool self_collision = false);
+    /// A temporary mesh would be gone before the first collide(): add() it
+    /// (moved in), or keep it alive and pass it by name.
+    ObjectId add_view(Mesh&& mesh, const Pose& pose = Pose(1.0), bool self_collision = false) = delete;
     /// Points an object at other caller arrays (a reallocated buffer, a
     /// fracture), or an owned object at caller memory.
     void set_view(ObjectId id, const MeshArrays& mesh);
+    void set_view(ObjectId id, Mesh&& mesh) = delete;  ///< as add_view: set_mesh() moves one in
     /// Removes it; its id is not reused. Throws abcd::Error for an unknown id.
     void remove(ObjectId id);
     void set_pose(ObjectId id, const Pose& pose);
