@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/error.hpp"
+#include "abcd/scene.hpp"
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
@@ -176,4 +177,74 @@ TEST_CASE("a pair filter that changes the world gets an abcd::Error, and the wor
     // Reading it is fine.
     world.set_pair_filter([&](ObjectId x, ObjectId) { return world.mesh(x).triangles.size() == 12; });
     CHECK(world.collide(test::options()).collisions.size() == 1);
+}
+
+TEST_CASE("collide_object gives exactly the frame's collisions that involve one object", "[world]")
+{
+    // The bundled deforming scene at a frame where many objects touch.
+    Scene scene = Scene::load(test::data("scenes/b_deforming.json"));
+    World world(test::context());
+    scene.apply(40, world);
+    const Frame whole = world.collide(test::options());
+    REQUIRE(whole.collisions.size() > 2);
+    std::size_t checked = 0;
+    for (ObjectId id = 0; id < world.size(); ++id) {
+        INFO("object " << id);
+        const Frame mine = world.collide_object(id, test::options());
+        std::vector<const ObjectResult*> expected;
+        for (const ObjectResult& c : whole.collisions)
+            if (c.a == id || c.b == id) expected.push_back(&c);
+        REQUIRE(mine.collisions.size() == expected.size());
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            CHECK(mine.collisions[k].a == expected[k]->a);
+            CHECK(mine.collisions[k].b == expected[k]->b);
+            CHECK(mine.collisions[k].result.pairs == expected[k]->result.pairs);
+        }
+        checked += expected.size();
+    }
+    CHECK(checked == 2 * whole.collisions.size() - [&] {
+        std::size_t selves = 0;
+        for (const ObjectResult& c : whole.collisions) selves += c.a == c.b ? 1 : 0;
+        return selves;
+    }());
+    CHECK_THROWS_AS(world.collide_object(9999, test::options()), Error);
+}
+
+TEST_CASE("a contact callback sees each colliding object pair as it is found, and can stop the frame", "[world]")
+{
+    Scene scene = Scene::load(test::data("scenes/b_deforming.json"));
+    World world(test::context());
+    scene.apply(40, world);
+    const Frame whole = world.collide(test::options());
+    REQUIRE(whole.collisions.size() > 2);
+    std::vector<std::pair<ObjectId, ObjectId>> seen;
+    std::size_t pairs = 0;
+    const Frame streamed = world.collide(test::options(), [&](ObjectId a, ObjectId b, const Result& r) {
+        seen.emplace_back(a, b);
+        pairs += r.pairs.size();
+        return true;
+    });
+    CHECK(!streamed.stopped);
+    REQUIRE(seen.size() == whole.collisions.size());
+    std::size_t whole_pairs = 0;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+        CHECK(seen[k] == std::pair(whole.collisions[k].a, whole.collisions[k].b));  // the frame's order
+        whole_pairs += whole.collisions[k].result.pairs.size();
+    }
+    CHECK(pairs == whole_pairs);
+    // "Does anything touch?": stop at the first.
+    int calls = 0;
+    const Frame first = world.collide(test::options(), [&](ObjectId, ObjectId, const Result&) {
+        ++calls;
+        return false;
+    });
+    CHECK(calls == 1);
+    CHECK(first.stopped);
+    REQUIRE(!first.collisions.empty());
+    CHECK(first.collisions.front().result.pairs == whole.collisions.front().result.pairs);
+    // The world is usable again, and the callback may read it.
+    CHECK(world
+              .collide(test::options(),
+                       [&](ObjectId a, ObjectId, const Result&) { return world.mesh(a).triangles.size() > 0; })
+              .collisions.size() == whole.collisions.size());
 }

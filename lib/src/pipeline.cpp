@@ -143,7 +143,7 @@ Pipeline::Pipeline()
     for (auto& timer : timers_) timer = make_gl_query(GL_TIMESTAMP);
 }
 
-Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options)
+Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result)
 {
     const auto start = Clock::now();
     const MemoryBudget budget(options);
@@ -168,6 +168,10 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
             std::vector<std::uint64_t>().swap(work.found[i]);
             own[i].collisions = result.pairs.size();
             own[i].narrowphase_ms = ms_since(narrow_start);
+            if (on_result && !result.pairs.empty() && !on_result(i, result)) {
+                run.stopped = true;
+                return;
+            }
         }
     };
 
@@ -182,10 +186,13 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
         if (work.prepared_bytes > budget.prepared) {
             render_prepared(options, work);
             narrow_up_to(i + 1);
+            if (run.stopped) break;
         }
     }
-    render_prepared(options, work);
-    narrow_up_to(queries.size());
+    if (!run.stopped) {
+        render_prepared(options, work);
+        narrow_up_to(queries.size());
+    }
 
     run.totals.samples = samples();
     run.totals.add(work.abuffers);

@@ -3,6 +3,7 @@
 // buffering and PCS reduction per A-buffer, the narrow phase per query.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -49,14 +50,20 @@ public:
     struct Run {
         std::vector<Result> results;  ///< results[i] answers queries[i]
         Stats totals;                 ///< all the work, shared A-buffers counted once
+        bool stopped = false;         ///< on_result said stop: later queries were not run
     };
+
+    /// Called with each query's result that has pairs, as soon as its narrow
+    /// phase is done (queries in order, a batch at a time); false stops the
+    /// run there.
+    using ResultCallback = std::function<bool(std::size_t query, const Result& result)>;
 
     /// Runs every query with the same options. Every view of every query's
     /// ROI becomes a cell; the cells are packed into A-buffers of at most
     /// options.abuffer_side pixels a side, each rendered and reduced once.
     /// A query's stats hold its own sizes and the passes and GPU times of the
     /// A-buffers its cells were in (shared with the other queries there).
-    Run run(std::span<const Query> queries, const Options& options);
+    Run run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result = {});
 
     int samples() const { return abuffer_.samples(); }
 

@@ -285,9 +285,54 @@ FrameQueries plan_queries(const PosedObjects& posed, std::size_t limit, const Pa
     return plan;
 }
 
+// The queries of object `k` alone, as plan_queries would plan them: its
+// self-collision first, then its overlapping pairs in index order.
+FrameQueries plan_object_queries(const PosedObjects& posed, std::uint32_t k, std::size_t limit,
+                                 const PairFilter& pair_filter)
+{
+    FrameQueries plan;
+    if (posed.objects[k]->self_collision) {
+        plan.selves = 1;
+        if (limit > 0) {
+            plan.queries.push_back(detail::Query::self_of(posed.meshes[k]));
+            plan.owners.emplace_back(posed.ids[k], posed.ids[k]);
+        }
+    }
+    for (std::uint32_t j = 0; j < posed.ids.size(); ++j) {
+        if (j == k || !detail::overlap(posed.boxes[k], posed.boxes[j])) continue;
+        const std::uint32_t i = std::min(j, k), l = std::max(j, k);
+        const CollisionFilter &f = posed.objects[i]->filter, &g = posed.objects[l]->filter;
+        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0 ||
+            (pair_filter && !pair_filter(posed.ids[i], posed.ids[l]))) {
+            ++plan.filtered;
+            continue;
+        }
+        ++plan.box_pairs;
+        if (plan.queries.size() >= limit) continue;
+        plan.queries.push_back(detail::Query::between(posed.meshes[i], posed.meshes[l]));
+        plan.owners.emplace_back(posed.ids[i], posed.ids[l]);
+    }
+    return plan;
+}
+
 }  // namespace
 
-Frame World::collide(const Options& options)
+Frame World::collide(const Options& options) { return run_frame(options, nullptr, {}); }
+
+Frame World::collide(const Options& options, const ContactCallback& on_contact)
+{
+    return run_frame(options, nullptr, on_contact);
+}
+
+Frame World::collide_object(ObjectId id, const Options& options) { return collide_object(id, options, {}); }
+
+Frame World::collide_object(ObjectId id, const Options& options, const ContactCallback& on_contact)
+{
+    impl_->find(id);
+    return run_frame(options, &id, on_contact);
+}
+
+Frame World::run_frame(const Options& options, const ObjectId* only, const ContactCallback& on_contact)
 {
     const auto start = Clock::now();
     impl_->require_idle("World::collide");
@@ -300,13 +345,24 @@ Frame World::collide(const Options& options)
     const detail::GlStateGuard gl_state;
     options.validate();
     const PosedObjects posed(impl_->objects);
-    const FrameQueries plan = plan_queries(posed, static_cast<std::size_t>(options.max_queries), impl_->pair_filter);
+    const auto limit = static_cast<std::size_t>(options.max_queries);
+    const auto index = [&] {
+        return static_cast<std::uint32_t>(std::find(posed.ids.begin(), posed.ids.end(), *only) - posed.ids.begin());
+    };
+    const FrameQueries plan = only ? plan_object_queries(posed, index(), limit, impl_->pair_filter)
+                                   : plan_queries(posed, limit, impl_->pair_filter);
     Frame frame;
     frame.box_pairs = plan.box_pairs;
     frame.filtered_pairs = plan.filtered;
     frame.broadphase_ms = ms_since(start);
 
-    auto run = impl_->pipeline.run(plan.queries, options);
+    detail::Pipeline::ResultCallback on_result;
+    if (on_contact)
+        on_result = [&](std::size_t t, const Result& result) {
+            return on_contact(plan.owners[t].first, plan.owners[t].second, result);
+        };
+    auto run = impl_->pipeline.run(plan.queries, options, on_result);
+    frame.stopped = run.stopped;
     for (std::size_t t = 0; t < plan.queries.size(); ++t)
         if (!run.results[t].pairs.empty())
             frame.collisions.push_back({plan.owners[t].first, plan.owners[t].second, std::move(run.results[t])});

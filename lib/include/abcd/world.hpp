@@ -30,6 +30,9 @@ struct ABCD_API Frame {
     std::size_t filtered_pairs = 0;  ///< object pairs whose boxes overlap but a filter kept apart
     double broadphase_ms = 0.0;      ///< world boxes and sort and sweep over them
     double total_ms = 0.0;
+    /// A contact callback asked to stop: the queries after that one were not
+    /// run, and `collisions` holds what was found until then.
+    bool stopped = false;
     /// The whole frame's work: sizes and times added up over every query
     /// (colliding or not); total_ms includes the world broad phase.
     Stats stats;
@@ -54,6 +57,10 @@ struct CollisionFilter {
 /// It may read the world (user_data, filter, mesh) but not change it: a
 /// change (add, remove, set_*) or a nested collide() throws abcd::Error.
 using PairFilter = std::function<bool(ObjectId a, ObjectId b)>;
+
+/// Receives one colliding object pair's result during World::collide (see
+/// there); false stops the frame.
+using ContactCallback = std::function<bool(ObjectId a, ObjectId b, const Result& result)>;
 
 /// Objects for simulation code. Meshes are moved or copied in (add), or
 /// read in place from caller memory (add_view); nothing is precomputed, so a new pose, new vertex positions
@@ -116,9 +123,26 @@ public:
     /// One frame: the broad phase over all objects, then a query per
     /// overlapping pair and per self-colliding object, in shared A-buffers.
     Frame collide(const Options& options = {});
+    /// The part of a frame that involves object `id`: its queries against
+    /// every other object whose box overlaps its own and whose filters meet
+    /// it, and its self-collision if it is marked. The same pairs as those
+    /// collide() lists for `id`; every object is still posed (their boxes
+    /// decide), but only these queries are rendered. Throws abcd::Error for
+    /// an unknown id.
+    Frame collide_object(ObjectId id, const Options& options = {});
+    /// collide(), calling `on_contact` with each colliding object pair (a <=
+    /// b; a == b for a self-collision) and its result as soon as that pair's
+    /// narrow phase is done, in the frame's order, a batch of queries at a
+    /// time (Options::max_memory_mib sets the batches). Returning false stops
+    /// the frame there: nothing more is rendered, and the Frame says
+    /// `stopped`. The result is only valid during the call; the callback may
+    /// read the world but not change it (as a pair filter).
+    Frame collide(const Options& options, const ContactCallback& on_contact);
+    Frame collide_object(ObjectId id, const Options& options, const ContactCallback& on_contact);
 
 private:
     struct Impl;
+    Frame run_frame(const Options& options, const ObjectId* only, const ContactCallback& on_contact);
     std::unique_ptr<Impl> impl_;
 };
 
