@@ -56,9 +56,10 @@ glm::dvec2 meet(glm::dvec2 n0, double c0, glm::dvec2 n1, double c1)
 
 // How far the drawn triangle's edges lie outside the triangle's, in units
 // of their normal n (of any length: the square's reach along n is half
-// |n.x| + |n.y|, and a distance of m pixels is m |n|). Stencil routing needs every sample of a kept pixel
-// covered: half a pixel square's extent covers every pixel whose centre is
-// inside, the full extent every pixel the triangle touches (conservative).
+// |n.x| + |n.y|, and a distance of m pixels is m |n|). Stencil routing
+// needs every sample of a kept pixel covered: half a pixel square's extent
+// covers every pixel whose centre is inside, the full extent every pixel
+// the triangle touches (conservative).
 // One sample a pixel (the fragment lists) needs the centres of those
 // pixels covered only. The margins (1/64, 1/256 px) are above the
 // rasteriser's snapping of vertices (1/256 px on llvmpipe) and the float
