@@ -408,6 +408,38 @@ std::vector<glm::uvec3> packed_triangles(const abcd::TriangleArray& t)
     return out;
 }
 
+// World.collide and World.collide_object: the frame with the GIL released,
+// the world marked busy meanwhile, a pair filter's exception raised after.
+PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::ObjectId* only)
+{
+    w.require_idle(only ? "collide_object" : "collide");
+    abcd::Frame frame;
+    w.filter_error->reset();
+    {
+        w.colliding = true;
+        struct Idle {
+            bool& flag;
+            ~Idle() { flag = false; }  // with the GIL held again: the release below ends first
+        } idle{w.colliding};
+        py::gil_scoped_release release;
+        frame = only ? w.world.collide_object(*only, options) : w.world.collide(options);
+    }
+    if (w.filter_error->has_value()) {
+        py::error_already_set e = std::move(**w.filter_error);
+        w.filter_error->reset();
+        throw std::move(e);
+    }
+    PyFrame out{{},
+                frame.box_pairs,
+                frame.filtered_pairs,
+                frame.broadphase_ms,
+                frame.total_ms,
+                stats_dict(frame.stats, options)};
+    for (abcd::ObjectResult& r : frame.collisions)
+        out.collisions.push_back({r.a, r.b, to_python(std::move(r.result), options, 0)});
+    return out;
+}
+
 // World::add owns float32 positions and uint32 indices: other input is
 // converted on the way in (add_view reads it as it is).
 abcd::Mesh owned_mesh(py::handle vertices, py::handle triangles)
@@ -764,35 +796,17 @@ PYBIND11_MODULE(abcd, m)
         .def(
             "collide",
             [](PyWorld& w, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
-                const abcd::Options options = options_of(base, kwargs);
-                w.require_idle("collide");
-                abcd::Frame frame;
-                w.filter_error->reset();
-                {
-                    w.colliding = true;
-                    struct Idle {
-                        bool& flag;
-                        ~Idle() { flag = false; }  // with the GIL held again: the release below ends first
-                    } idle{w.colliding};
-                    py::gil_scoped_release release;
-                    frame = w.world.collide(options);
-                }
-                if (w.filter_error->has_value()) {
-                    py::error_already_set e = std::move(**w.filter_error);
-                    w.filter_error->reset();
-                    throw std::move(e);
-                }
-                PyFrame out{{},
-                            frame.box_pairs,
-                            frame.filtered_pairs,
-                            frame.broadphase_ms,
-                            frame.total_ms,
-                            stats_dict(frame.stats, options)};
-                for (abcd::ObjectResult& r : frame.collisions)
-                    out.collisions.push_back({r.a, r.b, to_python(std::move(r.result), options, 0)});
-                return out;
+                return world_frame(w, options_of(base, kwargs), nullptr);
             },
-            py::arg("options") = py::none(), "collide(options=None, **options) -> Frame");
+            py::arg("options") = py::none(), "collide(options=None, **options) -> Frame")
+        .def(
+            "collide_object",
+            [](PyWorld& w, abcd::ObjectId id, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
+                return world_frame(w, options_of(base, kwargs), &id);
+            },
+            py::arg("id"), py::arg("options") = py::none(),
+            "collide_object(id, options=None, **options) -> Frame: the part of a frame that involves object id "
+            "(its pairs with every object whose box overlaps its own, and its self-collision if marked)");
 
     py::class_<PyMesh>(m, "Mesh", "A mesh loaded by load_mesh: positions (n, 3) float32, triangles (m, 3) uint32.")
         .def_property_readonly("positions",

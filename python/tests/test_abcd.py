@@ -483,3 +483,21 @@ def test_add_view_refuses_arrays_it_would_copy(context, bunny, layout):
     assert len(world) == 0
     world.add(vertices, triangles)  # add copies any layout
     assert len(world) == 1
+
+
+def test_collide_object_is_the_frame_for_one_object(context, bunny):
+    v, t = bunny
+    world = abcd.World(context)
+    a = world.add(v, t)
+    b = world.add(v, t, pose_b())
+    far = np.eye(4)
+    far[0, 3] = 50.0
+    c = world.add(v, t, far)
+    whole = world.collide()
+    assert [(r.a, r.b) for r in whole.collisions] == [(a, b)]
+    mine = world.collide_object(b)
+    assert [(r.a, r.b) for r in mine.collisions] == [(a, b)]
+    assert mine.collisions[0].result.pairs.tolist() == whole.collisions[0].result.pairs.tolist()
+    assert world.collide_object(c).collisions == []
+    with pytest.raises(abcd.Error):
+        world.collide_object(99)
