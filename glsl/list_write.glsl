@@ -1,5 +1,5 @@
 // Fragment lists: a kept fragment into the lists, shared by the fragment
-// shader (surface.frag) and the compute rasteriser (surface_setup.comp).
+// shader (surface.frag) and the compute rasteriser (list_raster.comp).
 // TARGET (the includer's) picks how:
 //   TARGET_LIST_RECORD: counted in its pixel and recorded in arrival order
 //     with its pixel and its rank there (list_bucket.comp then files each

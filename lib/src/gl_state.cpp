@@ -176,7 +176,6 @@ GlStateGuard::GlStateGuard()
     draw_framebuffer_ = get(GL_DRAW_FRAMEBUFFER_BINDING);
     read_framebuffer_ = get(GL_READ_FRAMEBUFFER_BINDING);
     query_buffer_ = get(GL_QUERY_BUFFER_BINDING);
-    draw_indirect_buffer_ = get(GL_DRAW_INDIRECT_BUFFER_BINDING);
     storage_buffer_ = get(GL_SHADER_STORAGE_BUFFER_BINDING);
     storage_.resize(gpu::kBindingCount);
     for (GLuint i = 0; i < gpu::kBindingCount; ++i)
@@ -266,7 +265,6 @@ GlStateGuard::~GlStateGuard()
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_framebuffer_));
     glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_framebuffer_));
     glBindBuffer(GL_QUERY_BUFFER, static_cast<GLuint>(query_buffer_));
-    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, static_cast<GLuint>(draw_indirect_buffer_));
     // Indexed binds also set the generic point: it goes last.
     for (GLuint i = 0; i < gpu::kBindingCount; ++i)
         bind_range(GL_SHADER_STORAGE_BUFFER, i, storage_[i].buffer, storage_[i].start, storage_[i].size);

@@ -16,7 +16,7 @@ namespace abcd::detail {
 ///     transform feedback object, shader storage buffers (the generic point
 ///     and indexed points 0..gpu::kBindingCount-1 with their ranges), the
 ///     default transform feedback object's buffer 0 (range) and generic point,
-///     the query buffer, the draw indirect buffer, image unit 0 (texture, level, layering, access,
+///     the query buffer, image unit 0 (texture, level, layering, access,
 ///     format), texture units 0 and 1 for the 2D, 2D multisample and 2D
 ///     multisample array targets, the samplers of units 0 and 1, the active
 ///     texture unit;
@@ -77,7 +77,6 @@ private:
 
     GLint program_ = 0, vertex_array_ = 0, draw_framebuffer_ = 0, read_framebuffer_ = 0;
     GLint transform_feedback_ = 0, feedback_buffer_ = 0, storage_buffer_ = 0, query_buffer_ = 0;
-    GLint draw_indirect_buffer_ = 0;
     GLint active_texture_ = 0;
     Range feedback_range_;
     std::vector<Range> storage_;
