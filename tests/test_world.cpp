@@ -179,13 +179,23 @@ TEST_CASE("a pair filter that changes the world gets an abcd::Error, and the wor
     CHECK(world.collide(test::options()).collisions.size() == 1);
 }
 
+namespace {
+
+// Frame 40 of the bundled deforming scene, where many objects touch, put
+// into `world` and collided whole.
+Frame deforming_frame(World& world)
+{
+    Scene scene = Scene::load(test::data("scenes/b_deforming.json"));
+    scene.apply(40, world);
+    return world.collide(test::options());
+}
+
+}  // namespace
+
 TEST_CASE("collide_object gives exactly the frame's collisions that involve one object", "[world]")
 {
-    // The bundled deforming scene at a frame where many objects touch.
-    Scene scene = Scene::load(test::data("scenes/b_deforming.json"));
     World world(test::context());
-    scene.apply(40, world);
-    const Frame whole = world.collide(test::options());
+    const Frame whole = deforming_frame(world);
     REQUIRE(whole.collisions.size() > 2);
     std::size_t checked = 0;
     for (ObjectId id = 0; id < world.size(); ++id) {
@@ -212,10 +222,8 @@ TEST_CASE("collide_object gives exactly the frame's collisions that involve one 
 
 TEST_CASE("a contact callback sees each colliding object pair as it is found, and can stop the frame", "[world]")
 {
-    Scene scene = Scene::load(test::data("scenes/b_deforming.json"));
     World world(test::context());
-    scene.apply(40, world);
-    const Frame whole = world.collide(test::options());
+    const Frame whole = deforming_frame(world);
     REQUIRE(whole.collisions.size() > 2);
     std::vector<std::pair<ObjectId, ObjectId>> seen;
     std::size_t pairs = 0;

@@ -279,13 +279,6 @@ bool read_line(std::istream& in, std::string& text)
     return any;
 }
 
-// The error line of a line that was not run.
-void fail_line(const std::string& name, int line, int query, const std::string& message)
-{
-    std::fprintf(stderr, "collide: %s:%d: %s\n", name.c_str(), line, message.c_str());
-    std::cout << json{{"query", query}, {"line", line}, {"error", message}}.dump() << std::endl;
-}
-
 }  // namespace
 
 int run_batch(const std::string& path, const abcd::Options& defaults)
@@ -320,13 +313,6 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
     std::string text;
     int query = 0;
     for (int line = 1; read_line(in, text); ++line) {
-        if (text.size() > kMaxLineBytes) {
-            fail_line(name, line, query, "longer than " + std::to_string(kMaxLineBytes) + " bytes");
-            bad_input = true;
-            if (!std::cout) return check_stdout();
-            ++query;
-            continue;
-        }
         const auto first = text.find_first_not_of(" \t\r");
         if (first == std::string::npos || text[first] == '#') continue;
         json out = {{"query", query}, {"line", line}};
@@ -337,6 +323,8 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
             out["error"] = message;
         };
         try {
+            if (text.size() > kMaxLineBytes)
+                throw abcd::InputError("longer than " + std::to_string(kMaxLineBytes) + " bytes");
             out.update(run_query(query_of(text, folder, defaults), meshes, *detector, *context));
         } catch (const abcd::Error& e) {
             fail(e.what());

@@ -256,6 +256,15 @@ struct FrameQueries {
     std::size_t box_pairs = 0, filtered = 0;
 };
 
+// Whether objects i < j of `posed` may meet: their groups and masks, then
+// the pair filter.
+bool meet(const PosedObjects& posed, std::uint32_t i, std::uint32_t j, const PairFilter& pair_filter)
+{
+    const CollisionFilter &f = posed.objects[i]->filter, &g = posed.objects[j]->filter;
+    if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0) return false;
+    return !pair_filter || pair_filter(posed.ids[i], posed.ids[j]);
+}
+
 // Options::max_queries: self-collisions first, then the pairs the sweep
 // meets; the filters come before the bound, so that it counts real queries.
 // Self-collision of object i sorts before its pairs (i, j > i).
@@ -263,13 +272,9 @@ FrameQueries plan_queries(const PosedObjects& posed, std::size_t limit, const Pa
 {
     FrameQueries plan;
     for (const Object* object : posed.objects) plan.selves += object->self_collision ? 1 : 0;
-    const auto meet = [&](std::uint32_t i, std::uint32_t j) {
-        const CollisionFilter &f = posed.objects[i]->filter, &g = posed.objects[j]->filter;
-        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0) return false;
-        return !pair_filter || pair_filter(posed.ids[i], posed.ids[j]);
-    };
+    const auto meets = [&](std::uint32_t i, std::uint32_t j) { return meet(posed, i, j, pair_filter); };
     const auto overlapping = detail::overlapping_pairs(posed.boxes, limit - std::min(plan.selves, limit),
-                                                       &plan.box_pairs, meet, &plan.filtered);
+                                                       &plan.box_pairs, meets, &plan.filtered);
     std::size_t self_queries = 0, next_pair = 0;
     for (std::uint32_t i = 0; i < posed.ids.size(); ++i) {
         if (posed.objects[i]->self_collision && self_queries++ < limit) {
@@ -301,9 +306,7 @@ FrameQueries plan_object_queries(const PosedObjects& posed, std::uint32_t k, std
     for (std::uint32_t j = 0; j < posed.ids.size(); ++j) {
         if (j == k || !detail::overlap(posed.boxes[k], posed.boxes[j])) continue;
         const std::uint32_t i = std::min(j, k), l = std::max(j, k);
-        const CollisionFilter &f = posed.objects[i]->filter, &g = posed.objects[l]->filter;
-        if ((f.group & g.mask) == 0 || (g.group & f.mask) == 0 ||
-            (pair_filter && !pair_filter(posed.ids[i], posed.ids[l]))) {
+        if (!meet(posed, i, l, pair_filter)) {
             ++plan.filtered;
             continue;
         }
