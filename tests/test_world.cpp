@@ -220,6 +220,49 @@ TEST_CASE("collide_object gives exactly the frame's collisions that involve one 
     CHECK_THROWS_AS(world.collide_object(9999, test::options()), Error);
 }
 
+TEST_CASE("collide_sets gives exactly the frame's collisions between two sets of objects", "[world]")
+{
+    World world(test::context());
+    const Frame whole = deforming_frame(world);
+    const auto n = static_cast<ObjectId>(world.size());
+    REQUIRE(n > 3);
+    // Evens against the first half (some in both, so pairs inside the overlap
+    // and self-collisions of objects in both count once), and a set against itself.
+    std::vector<ObjectId> evens, low, all;
+    for (ObjectId id = 0; id < n; ++id) {
+        if (id % 2 == 0) evens.push_back(id);
+        if (id < n / 2) low.push_back(id);
+        all.push_back(id);
+    }
+    const auto in = [](const std::vector<ObjectId>& set, ObjectId id) {
+        return std::find(set.begin(), set.end(), id) != set.end();
+    };
+    struct Case {
+        std::vector<ObjectId> first, second;
+    };
+    std::size_t seen = 0;
+    for (const Case& c : {Case{evens, low}, Case{low, evens}, Case{all, all}, Case{evens, evens}, Case{{}, all}}) {
+        const Frame mine = world.collide_sets(c.first, c.second, test::options());
+        std::vector<const ObjectResult*> expected;
+        for (const ObjectResult& r : whole.collisions)
+            if ((in(c.first, r.a) && in(c.second, r.b)) || (in(c.first, r.b) && in(c.second, r.a)))
+                expected.push_back(&r);
+        REQUIRE(mine.collisions.size() == expected.size());
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            CHECK(mine.collisions[k].a == expected[k]->a);
+            CHECK(mine.collisions[k].b == expected[k]->b);
+            CHECK(mine.collisions[k].result.pairs == expected[k]->result.pairs);
+        }
+        seen += expected.size();
+    }
+    CHECK(seen > whole.collisions.size());  // the cases are not all empty
+    const ObjectId twice[] = {1, 1};
+    CHECK(world.collide_sets(twice, all, test::options()).collisions.size() ==
+          world.collide_object(1, test::options()).collisions.size());
+    const ObjectId unknown[] = {9999};
+    CHECK_THROWS_AS(world.collide_sets(unknown, all, test::options()), Error);
+}
+
 TEST_CASE("a contact callback sees each colliding object pair as it is found, and can stop the frame", "[world]")
 {
     World world(test::context());

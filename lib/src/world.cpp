@@ -290,29 +290,41 @@ FrameQueries plan_queries(const PosedObjects& posed, std::size_t limit, const Pa
     return plan;
 }
 
-// The queries of object `k` alone, as plan_queries would plan them: its
-// self-collision first, then its overlapping pairs in index order.
-FrameQueries plan_object_queries(const PosedObjects& posed, std::uint32_t k, std::size_t limit,
-                                 const PairFilter& pair_filter)
+// The queries between two sets of objects (flags over `posed`), as
+// plan_queries would plan them: each pair {i, j} with one in each set once,
+// and the self-collision of a marked object in both, sorted as plan_queries
+// sorts them (self-collision of i, then its pairs (i, j > i)).
+FrameQueries plan_set_queries(const PosedObjects& posed, const std::vector<bool>& first,
+                              const std::vector<bool>& second, std::size_t limit, const PairFilter& pair_filter)
 {
-    FrameQueries plan;
-    if (posed.objects[k]->self_collision) {
-        plan.selves = 1;
-        if (limit > 0) {
-            plan.queries.push_back(detail::Query::self_of(posed.meshes[k]));
-            plan.owners.emplace_back(posed.ids[k], posed.ids[k]);
-        }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted;
+    const auto n = static_cast<std::uint32_t>(posed.ids.size());
+    for (std::uint32_t k = 0; k < n; ++k) {
+        if (!first[k]) continue;
+        for (std::uint32_t j = 0; j < n; ++j)
+            if (second[j] && (j == k ? posed.objects[k]->self_collision
+                                     : detail::overlap(posed.boxes[k], posed.boxes[j]).has_value()))
+                wanted.emplace_back(std::min(j, k), std::max(j, k));
     }
-    for (std::uint32_t j = 0; j < posed.ids.size(); ++j) {
-        if (j == k || !detail::overlap(posed.boxes[k], posed.boxes[j])) continue;
-        const std::uint32_t i = std::min(j, k), l = std::max(j, k);
-        if (!meet(posed, i, l, pair_filter)) {
-            ++plan.filtered;
-            continue;
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    FrameQueries plan;
+    for (const auto& [i, l] : wanted) plan.selves += i == l ? 1 : 0;
+    // Self-collisions come first under the bound, as in plan_queries.
+    std::size_t self_queries = 0, pair_limit = limit - std::min(plan.selves, limit), pair_queries = 0;
+    for (const auto& [i, l] : wanted) {
+        if (i == l) {
+            if (self_queries++ >= limit) continue;
+            plan.queries.push_back(detail::Query::self_of(posed.meshes[i]));
+        } else {
+            if (!meet(posed, i, l, pair_filter)) {
+                ++plan.filtered;
+                continue;
+            }
+            ++plan.box_pairs;
+            if (pair_queries++ >= pair_limit) continue;
+            plan.queries.push_back(detail::Query::between(posed.meshes[i], posed.meshes[l]));
         }
-        ++plan.box_pairs;
-        if (plan.queries.size() >= limit) continue;
-        plan.queries.push_back(detail::Query::between(posed.meshes[i], posed.meshes[l]));
         plan.owners.emplace_back(posed.ids[i], posed.ids[l]);
     }
     return plan;
@@ -332,10 +344,26 @@ Frame World::collide_object(ObjectId id, const Options& options) { return collid
 Frame World::collide_object(ObjectId id, const Options& options, const ContactCallback& on_contact)
 {
     impl_->find(id);
-    return run_frame(options, &id, on_contact);
+    const ObjectId only[] = {id};
+    const Sets sets{only, {}, true};
+    return run_frame(options, &sets, on_contact);
 }
 
-Frame World::run_frame(const Options& options, const ObjectId* only, const ContactCallback& on_contact)
+Frame World::collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options)
+{
+    return collide_sets(first, second, options, {});
+}
+
+Frame World::collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options,
+                          const ContactCallback& on_contact)
+{
+    for (const auto set : {first, second})
+        for (const ObjectId id : set) impl_->find(id);
+    const Sets sets{first, second};
+    return run_frame(options, &sets, on_contact);
+}
+
+Frame World::run_frame(const Options& options, const Sets* sets, const ContactCallback& on_contact)
 {
     const auto start = Clock::now();
     impl_->require_idle("World::collide");
@@ -349,11 +377,17 @@ Frame World::run_frame(const Options& options, const ObjectId* only, const Conta
     options.validate();
     const PosedObjects posed(impl_->objects);
     const auto limit = static_cast<std::size_t>(options.max_queries);
-    const auto index = [&] {
-        return static_cast<std::uint32_t>(std::find(posed.ids.begin(), posed.ids.end(), *only) - posed.ids.begin());
+    const auto flags = [&](std::span<const ObjectId> set, bool everything) {
+        std::vector<bool> in(posed.ids.size(), everything);
+        for (const ObjectId id : set)
+            in[static_cast<std::size_t>(std::lower_bound(posed.ids.begin(), posed.ids.end(), id) - posed.ids.begin())] =
+                true;
+        return in;
     };
-    const FrameQueries plan = only ? plan_object_queries(posed, index(), limit, impl_->pair_filter)
-                                   : plan_queries(posed, limit, impl_->pair_filter);
+    const FrameQueries plan =
+        sets ? plan_set_queries(posed, flags(sets->first, false), flags(sets->second, sets->second_is_everything),
+                                limit, impl_->pair_filter)
+             : plan_queries(posed, limit, impl_->pair_filter);
     Frame frame;
     frame.box_pairs = plan.box_pairs;
     frame.filtered_pairs = plan.filtered;

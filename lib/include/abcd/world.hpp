@@ -139,10 +139,26 @@ public:
     /// read the world but not change it (as a pair filter).
     Frame collide(const Options& options, const ContactCallback& on_contact);
     Frame collide_object(ObjectId id, const Options& options, const ContactCallback& on_contact);
+    /// The queries between two sets of objects: every pair of objects, one
+    /// from each set, whose boxes overlap and whose filters meet (each pair
+    /// once, also where both objects are in both sets), and the
+    /// self-collision of a marked object that is in both sets. The same pairs
+    /// as those collide() lists for them; a set may repeat an id, and an
+    /// empty set meets nothing. collide_sets({id}, every id) is
+    /// collide_object(id). Throws abcd::Error for an unknown id.
+    Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options = {});
+    Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options,
+                       const ContactCallback& on_contact);
 
 private:
     struct Impl;
-    Frame run_frame(const Options& options, const ObjectId* only, const ContactCallback& on_contact);
+    // The objects a query of part of the world involves (collide_object: all
+    // objects as the second set).
+    struct Sets {
+        std::span<const ObjectId> first, second;
+        bool second_is_everything = false;
+    };
+    Frame run_frame(const Options& options, const Sets* sets, const ContactCallback& on_contact);
     std::unique_ptr<Impl> impl_;
 };
 
