@@ -190,6 +190,10 @@ if(ABCD_INSTALL)
   # The bundled mesh and scenes, for the installed programs (apps/bench/data_dir.hpp).
   install(FILES data/bunny.obj DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
   install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/abcd)
+  # The licence and the user-facing documents, in share/doc/abcd (named here:
+  # CMAKE_INSTALL_DOCDIR may be a parent project's, cached before abcd's).
+  install(FILES LICENSE README.md CHANGELOG.md CONTRIBUTING.md
+          DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/abcd)
 endif()
 
 if(ABCD_BUILD_APPS)
@@ -209,3 +213,5 @@ endif()
 if(ABCD_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+# collide's man page (help2man) and the API reference (Doxygen, the docs target).
+include(cmake/docs.cmake)

@@ -1,0 +1,58 @@
+# ctest: collide.1 (cmake/docs.cmake) is the page of the collide that was
+# built. Fails when the page is missing, names another version than
+# `collide --version`, lacks an option that `collide --help` lists, or when
+# man (if found) reports a roff problem while rendering it.
+# Usage: cmake -DPAGE=collide.1 -DCOLLIDE=path/to/collide [-DMAN=man] -P check_man_page.cmake
+if(NOT EXISTS "${PAGE}")
+  message(FATAL_ERROR "${PAGE} is missing: build the collide-man target (help2man)")
+endif()
+file(READ "${PAGE}" page)
+execute_process(COMMAND "${COLLIDE}" --version OUTPUT_VARIABLE version OUTPUT_STRIP_TRAILING_WHITESPACE
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "collide --version exited ${rc}")
+endif()
+string(REGEX MATCH "\n\\.TH COLLIDE \"1\" \"[^\"]*\" \"[^\"]*\"" th "${page}")
+string(FIND "${th}" "\"${version}\"" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${PAGE}: no .TH line for '${version}' (a page of another build?)")
+endif()
+if(NOT page MATCHES "\n\\.SH NAME\ncollide \\\\- [a-z]")
+  message(FATAL_ERROR "${PAGE}: no NAME line 'collide - ...'")
+endif()
+execute_process(COMMAND "${COLLIDE}" --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "collide --help exited ${rc}")
+endif()
+# Every option at the start of a --help line, as help2man writes it: each
+# '-' escaped, the name in bold.
+string(REGEX MATCHALL "\n  (-[a-z],)?--[a-z][a-z-]*" options "${help}")
+list(LENGTH options count)
+if(count LESS 10)
+  message(FATAL_ERROR "collide --help lists ${count} options: not the help this check reads")
+endif()
+set(missing "")
+foreach(option IN LISTS options)
+  string(REGEX REPLACE "^\n  " "" option "${option}")
+  string(REPLACE "-" "\\-" roff "${option}")
+  if(option MATCHES "^-[a-z],")  # -h,--help: the short name in bold
+    string(REGEX REPLACE "^(\\\\-[a-z])," "\\\\fB\\1\\\\fR," roff "${roff}")
+  else()
+    set(roff "\\fB${roff}\\fR")
+  endif()
+  string(FIND "${page}" "${roff}" at)
+  if(at EQUAL -1)
+    list(APPEND missing ${option})
+  endif()
+endforeach()
+if(missing)
+  message(FATAL_ERROR "${PAGE} lacks options that collide --help lists: ${missing}")
+endif()
+if(MAN)
+  execute_process(COMMAND "${MAN}" --warnings -l "${PAGE}" OUTPUT_QUIET ERROR_VARIABLE warnings
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT warnings STREQUAL "")
+    message(FATAL_ERROR "man -l ${PAGE}: exit ${rc}: ${warnings}")
+  endif()
+endif()
+message(STATUS "${PAGE}: ${count} options of collide --help, ${version}")
