@@ -20,7 +20,8 @@ if(TARGET collide)
       DEPENDS collide ${PROJECT_SOURCE_DIR}/cmake/collide.h2m
       COMMENT "Making collide.1 from collide --help (help2man)" VERBATIM)
     add_custom_target(collide-man ALL DEPENDS ${ABCD_MAN_PAGE})
-    install(FILES ${ABCD_MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+    # OPTIONAL: an install after a build of other targets only has no page.
+    install(FILES ${ABCD_MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 OPTIONAL)
     if(ABCD_BUILD_TESTS)
       # Fails when the page lacks an option that --help lists, names another
       # version, or is not valid roff for man (cmake/check_man_page.cmake).
