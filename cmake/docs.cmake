@@ -14,7 +14,7 @@ if(TARGET collide)
       OUTPUT ${ABCD_MAN_PAGE}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
       COMMAND ${ABCD_HELP2MAN} --no-info --section=1
-              "--name=the colliding triangle pairs of two meshes, by A-buffer collision detection"
+              "--name=find the triangle pairs where two meshes collide, on OpenGL 4.5 (headless EGL)"
               --include=${PROJECT_SOURCE_DIR}/cmake/collide.h2m
               --output=${ABCD_MAN_PAGE} $<TARGET_FILE:collide>
       DEPENDS collide ${PROJECT_SOURCE_DIR}/cmake/collide.h2m
