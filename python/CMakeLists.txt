@@ -1,15 +1,54 @@
-# The Python module `abcd` (docs/python.md), built into ${PROJECT_BINARY_DIR}/python
-# so that PYTHONPATH=build/python finds it. ABCD_PYTHON_FOUND and
+# The Python package `abcd` (docs/python.md): the extension abcd._abcd and
+# the typed layer over it (abcd/__init__.py), put together in
+# ${PROJECT_BINARY_DIR}/python/abcd so that PYTHONPATH=build/python finds
+# it; setup.py builds this target for `pip install .`. ABCD_PYTHON_FOUND and
 # Python3_EXECUTABLE come from the top-level CMakeLists.txt.
+set(abcd_package_dir ${PROJECT_BINARY_DIR}/python/abcd)
 pybind11_add_module(abcd_python MODULE abcd_module.cpp)
-# The module's file name must be abcd.<ext>: that is what `import abcd` loads.
-set_target_properties(abcd_python PROPERTIES OUTPUT_NAME abcd
-                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+# The file name must be _abcd.<ext>: that is what `from . import _abcd` loads.
+set_target_properties(abcd_python PROPERTIES OUTPUT_NAME _abcd LIBRARY_OUTPUT_DIRECTORY ${abcd_package_dir})
+foreach(file IN ITEMS __init__.py py.typed)
+  configure_file(abcd/${file} ${abcd_package_dir}/${file} COPYONLY)
+endforeach()
 # The static libabcd is position-independent (abcd_objects) and links in
 # whole; with a shared libabcd the module needs it at run time (RPATH of the
 # build tree, or the installed library).
 target_link_libraries(abcd_python PRIVATE abcd::abcd)
 target_compile_options(abcd_python PRIVATE -Wall -Wextra -Wshadow)
+
+# Under the sanitizers (tools/sanitize.sh) the interpreter itself is not
+# instrumented: ASan's runtime must be loaded first, with libstdc++ beside
+# it (ASan finds the __cxa_throw it intercepts at start-up, and python3
+# links no libstdc++), and LeakSanitizer stays off, since CPython keeps
+# objects alive to its exit by design.
+set(abcd_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+if(CMAKE_BUILD_TYPE STREQUAL "Asan")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE abcd_libasan
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE abcd_libstdcxx
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND abcd_python_env "LD_PRELOAD=${abcd_libasan}:${abcd_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+# The extension's stub, _abcd.pyi, from the module just built: mypy's
+# stubgen reads the signatures pybind11 writes (the types abcd_module.cpp
+# names, NumPy's among them), so the stub cannot drift from the module.
+# Debian's mypy is compiled: stubgen has no `python3 -m` entry, only main().
+# Without mypy (Debian: python3-mypy) the package has no stub: its Python
+# layer is still typed, the extension's classes are Any to a checker.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import mypy.stubgen" RESULT_VARIABLE abcd_stubgen_rc
+                OUTPUT_QUIET ERROR_QUIET)
+set(ABCD_PYTHON_STUBS OFF)
+if(abcd_stubgen_rc EQUAL 0)
+  set(ABCD_PYTHON_STUBS ON)
+  add_custom_command(TARGET abcd_python POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E env ${abcd_python_env}
+                             ${Python3_EXECUTABLE} -c "import sys, mypy.stubgen; sys.exit(mypy.stubgen.main())"
+                             -q -m abcd._abcd -o ${PROJECT_BINARY_DIR}/python
+                     COMMENT "stubgen: abcd/_abcd.pyi" VERBATIM)
+else()
+  message(STATUS "Python module: no .pyi stub: ${Python3_EXECUTABLE} has no mypy (Debian: python3-mypy)")
+endif()
 
 if(ABCD_INSTALL)
   # Relative to CMAKE_INSTALL_PREFIX, so that `cmake --install build --prefix
@@ -31,12 +70,39 @@ if(ABCD_INSTALL)
     set(ABCD_PYTHON_INSTALL_DIR ${abcd_python_site} CACHE PATH
         "Where the Python module is installed, relative to CMAKE_INSTALL_PREFIX")
   endif()
-  install(TARGETS abcd_python LIBRARY DESTINATION ${ABCD_PYTHON_INSTALL_DIR})
+  install(TARGETS abcd_python LIBRARY DESTINATION ${ABCD_PYTHON_INSTALL_DIR}/abcd)
+  install(FILES abcd/__init__.py abcd/py.typed DESTINATION ${ABCD_PYTHON_INSTALL_DIR}/abcd)
+  if(ABCD_PYTHON_STUBS)
+    install(FILES ${abcd_package_dir}/_abcd.pyi DESTINATION ${ABCD_PYTHON_INSTALL_DIR}/abcd)
+  endif()
   # A shared libabcd: the installed module finds it from its own place.
   if(BUILD_SHARED_LIBS)
-    file(RELATIVE_PATH abcd_module_to_lib /root/${ABCD_PYTHON_INSTALL_DIR} /root/${CMAKE_INSTALL_LIBDIR})
+    file(RELATIVE_PATH abcd_module_to_lib /root/${ABCD_PYTHON_INSTALL_DIR}/abcd /root/${CMAKE_INSTALL_LIBDIR})
     set_target_properties(abcd_python PROPERTIES INSTALL_RPATH "$ORIGIN/${abcd_module_to_lib}")
   endif()
+endif()
+
+if(ABCD_BUILD_TESTS AND ABCD_PYTHON_STUBS)
+  # The typed script passes mypy --strict against the package in the build
+  # tree (its annotations and the generated stub), then runs.
+  add_test(NAME "python: mypy --strict on python/tests/typed_use.py"
+           COMMAND ${Python3_EXECUTABLE} -m mypy --strict --no-incremental ${CMAKE_CURRENT_SOURCE_DIR}/tests/typed_use.py)
+  add_test(NAME "python: python/tests/typed_use.py runs"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/typed_use.py)
+  set_tests_properties("python: mypy --strict on python/tests/typed_use.py" "python: python/tests/typed_use.py runs"
+                       PROPERTIES ENVIRONMENT "${abcd_python_env};ABCD_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
+
+# `pip install .` as the README gives it, into a fresh environment under the
+# build tree, then the README's example with its interpreter: a build of
+# the library from nothing (about 3 minutes on 2 cores), so labelled slow
+# (ctest -L slow runs it, ctest -LE slow leaves it out).
+if(ABCD_BUILD_TESTS)
+  add_test(NAME "python: pip install . into a fresh venv runs the README example"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install_check.py ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/python-venv)
+  set_tests_properties("python: pip install . into a fresh venv runs the README example" PROPERTIES
+                       LABELS slow TIMEOUT 900)
 endif()
 
 if(ABCD_BUILD_TESTS)
@@ -45,21 +111,9 @@ if(ABCD_BUILD_TESTS)
   if(NOT abcd_pytest_rc EQUAL 0)
     message(WARNING "${Python3_EXECUTABLE} has no pytest (Debian: python3-pytest): the Python tests are not added")
   else()
-    # The module from the build tree; collide (when built) for the check
+    # The package from the build tree; collide (when built) for the check
     # against the C++ program's pairs; the bundled data.
-    set(abcd_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "ABCD_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
-    # Under the sanitizers (tools/sanitize.sh) the interpreter itself is not
-    # instrumented: ASan's runtime must be loaded first, with libstdc++
-    # beside it (ASan finds the __cxa_throw it intercepts at start-up, and
-    # python3 links no libstdc++), and LeakSanitizer stays off, since
-    # CPython keeps objects alive to its exit by design.
-    if(CMAKE_BUILD_TYPE STREQUAL "Asan")
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE abcd_libasan
-                      OUTPUT_STRIP_TRAILING_WHITESPACE)
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE abcd_libstdcxx
-                      OUTPUT_STRIP_TRAILING_WHITESPACE)
-      list(APPEND abcd_python_env "LD_PRELOAD=${abcd_libasan}:${abcd_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0")
-    endif()
+    list(APPEND abcd_python_env "ABCD_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
     if(TARGET collide)
       list(APPEND abcd_python_env "ABCD_COLLIDE_EXE=$<TARGET_FILE:collide>")
     endif()

@@ -1,5 +1,7 @@
-// The Python module `abcd`: Context, Detector, World, load_mesh and the
-// library's errors, over NumPy arrays (docs/python.md).
+// The extension `abcd._abcd`: Context, Detector, World, load_mesh and the
+// library's errors, over NumPy arrays (docs/python.md). The package
+// `abcd` (python/abcd/__init__.py) wraps it with typed signatures and the
+// call forms Python allows and C++ does not (mesh objects, poses left out).
 //
 // Meshes come in as (n, 3) vertex and (m, 3) index arrays. Where an array's
 // layout is one the library reads in place it is passed without a copy;
@@ -33,6 +35,38 @@
 namespace py = pybind11;
 
 namespace {
+
+// Types whose only purpose is their name in the signatures, which stubgen
+// turns into the package's _abcd.pyi: a NumPy array of a known dtype, and
+// any Python object (an option's value).
+template <typename T>
+struct NDArray : py::array {
+    explicit NDArray(py::array a) : py::array(std::move(a)) {}
+};
+struct AnyObject : py::object {
+    explicit AnyObject(py::object o) : py::object(std::move(o)) {}
+};
+
+}  // namespace
+
+namespace pybind11::detail {
+template <typename T>
+struct handle_type_name<NDArray<T>> {
+    static constexpr auto name = const_name("numpy.typing.NDArray[") + npy_format_descriptor<T>::name + const_name("]");
+};
+template <>
+struct handle_type_name<AnyObject> {
+    static constexpr auto name = const_name("typing.Any");
+};
+}  // namespace pybind11::detail
+
+namespace {
+
+// How errors name an argument, as Python's own TypeErrors do.
+std::string argument(const char* function, const char* name)
+{
+    return std::string(function) + "(): argument '" + name + "'";
+}
 
 // --- meshes from NumPy arrays ------------------------------------------------
 
@@ -166,13 +200,19 @@ MeshInput mesh_of(py::handle vertices, py::handle triangles, const std::string& 
     return {positions_of(vertices, v), triangles_of(triangles, t)};
 }
 
+// A mesh given as the arguments `vertices` and `triangles` of `function`.
+MeshInput mesh_arguments(py::handle vertices, py::handle triangles, const char* function)
+{
+    return mesh_of(vertices, triangles, argument(function, "vertices"), argument(function, "triangles"));
+}
+
 // add_view and set_view promise that writing into the arrays deforms the
 // object: a layout the library cannot read in place would be read from a
 // private copy, so it is refused, naming the argument and the way out.
 MeshInput in_place(MeshInput in, const char* method)
 {
     const auto refuse = [method](const char* name, const char* fits) {
-        throw abcd::InputError(std::string(name) + ": World." + method +
+        throw abcd::InputError(argument(method, name) + ": World." + method +
                                " reads the array in place, and this one would be converted (so that writing into it "
                                "would not reach the object): pass " +
                                fits + " rows in native byte order (e.g. .astype(...)), or use World.add to copy it");
@@ -368,6 +408,7 @@ struct PyFrame {
     std::vector<PyObjectResult> collisions;
     std::size_t box_pairs, filtered_pairs;
     double broadphase_ms, total_ms;
+    bool stopped;
     py::dict stats;
 };
 
@@ -409,10 +450,34 @@ std::vector<glm::uvec3> packed_triangles(const abcd::TriangleArray& t)
 }
 
 // World.collide and World.collide_object: the frame with the GIL released,
-// the world marked busy meanwhile, a pair filter's exception raised after.
-PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::ObjectId* only)
+// the world marked busy meanwhile, a pair filter's or contact callback's
+// exception raised after it.
+PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::ObjectId* only, py::object callback)
 {
-    w.require_idle(only ? "collide_object" : "collide");
+    const char* function = only ? "collide_object" : "collide";
+    w.require_idle(function);
+    if (!callback.is_none() && !PyCallable_Check(callback.ptr()))
+        throw py::type_error(argument(function, "callback") + " must be callable or None, got " +
+                             py::repr(callback).cast<std::string>());
+    // As the pair filter: called where the GIL is released, so it takes it;
+    // an exception stops the frame (false) and is raised once it has ended.
+    // The Result is only valid during the call, so Python gets a copy.
+    std::optional<py::error_already_set> callback_error;
+    abcd::ContactCallback on_contact;
+    if (!callback.is_none())
+        on_contact = [&](abcd::ObjectId a, abcd::ObjectId b, const abcd::Result& result) {
+            py::gil_scoped_acquire gil;
+            try {
+                const py::object verdict = callback(a, b, to_python(abcd::Result(result), options, 0));
+                if (verdict.is_none()) return true;  // a callback that returns nothing goes on
+                const int truth = PyObject_IsTrue(verdict.ptr());
+                if (truth < 0) throw py::error_already_set();
+                return truth == 1;
+            } catch (py::error_already_set& e) {
+                callback_error.emplace(std::move(e));
+            }
+            return false;
+        };
     abcd::Frame frame;
     w.filter_error->reset();
     {
@@ -422,18 +487,23 @@ PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::Object
             ~Idle() { flag = false; }  // with the GIL held again: the release below ends first
         } idle{w.colliding};
         py::gil_scoped_release release;
-        frame = only ? w.world.collide_object(*only, options) : w.world.collide(options);
+        if (on_contact)
+            frame = only ? w.world.collide_object(*only, options, on_contact) : w.world.collide(options, on_contact);
+        else
+            frame = only ? w.world.collide_object(*only, options) : w.world.collide(options);
     }
     if (w.filter_error->has_value()) {
         py::error_already_set e = std::move(**w.filter_error);
         w.filter_error->reset();
         throw std::move(e);
     }
+    if (callback_error) throw std::move(*callback_error);
     PyFrame out{{},
                 frame.box_pairs,
                 frame.filtered_pairs,
                 frame.broadphase_ms,
                 frame.total_ms,
+                frame.stopped,
                 stats_dict(frame.stats, options)};
     for (abcd::ObjectResult& r : frame.collisions)
         out.collisions.push_back({r.a, r.b, to_python(std::move(r.result), options, 0)});
@@ -442,9 +512,9 @@ PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::Object
 
 // World::add owns float32 positions and uint32 indices: other input is
 // converted on the way in (add_view reads it as it is).
-abcd::Mesh owned_mesh(py::handle vertices, py::handle triangles)
+abcd::Mesh owned_mesh(py::handle vertices, py::handle triangles, const char* function)
 {
-    const MeshInput in = mesh_of(vertices, triangles, "vertices", "triangles");
+    const MeshInput in = mesh_arguments(vertices, triangles, function);
     return {float_positions(in.positions.array), packed_triangles(in.triangles.array)};
 }
 
@@ -466,18 +536,22 @@ struct PyMesh {
 
 }  // namespace
 
-PYBIND11_MODULE(abcd, m)
+PYBIND11_MODULE(_abcd, m)
 {
-    m.doc() = "A-buffer collision detection of triangle meshes on OpenGL 4.5 (docs/python.md)";
+    m.doc() = "A-buffer collision detection of triangle meshes on OpenGL 4.5: the extension under the abcd package";
     m.attr("__version__") = ABCD_VERSION_STRING;
 
     // abcd.Error is a RuntimeError; abcd.InputError (the caller's input is at
     // fault) is an abcd.Error and a ValueError, so that either except clause
-    // catches it. Both carry the library's message.
-    static py::exception<abcd::Error> error(m, "Error", PyExc_RuntimeError);
+    // catches it. Both carry the library's message, and are named as the
+    // package exports them (abcd.Error, not abcd._abcd.Error).
+    py::object error = py::reinterpret_steal<py::object>(PyErr_NewException("abcd.Error", PyExc_RuntimeError, nullptr));
     py::object input_error = py::reinterpret_steal<py::object>(
         PyErr_NewException("abcd.InputError", py::make_tuple(error, py::handle(PyExc_ValueError)).ptr(), nullptr));
+    m.attr("Error") = error;
     m.attr("InputError") = input_error;
+    // The module holds both for the interpreter's life.
+    static PyObject* error_type = error.ptr();
     static PyObject* input_error_type = input_error.ptr();
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -485,7 +559,7 @@ PYBIND11_MODULE(abcd, m)
         } catch (const abcd::InputError& e) {
             PyErr_SetString(input_error_type, e.what());
         } catch (const abcd::Error& e) {
-            PyErr_SetString(error.ptr(), e.what());
+            PyErr_SetString(error_type, e.what());
         }
     });
 
@@ -526,10 +600,10 @@ PYBIND11_MODULE(abcd, m)
                  const auto& fields = option_fields();
                  const auto it = fields.find(name);
                  if (it == fields.end()) throw py::attribute_error("abcd.Options has no option '" + name + "'");
-                 return it->second.get(o);
+                 return AnyObject(it->second.get(o));
              })
         .def("__setattr__",
-             [](abcd::Options& o, const std::string& name, py::handle value) {
+             [](abcd::Options& o, const std::string& name, py::object value) {
                  abcd::Options changed = o;
                  set_option(changed, name, value);
                  changed.validate();
@@ -552,18 +626,22 @@ PYBIND11_MODULE(abcd, m)
         });
 
     py::class_<PyResult>(m, "Result", "Colliding triangle pairs, their segments (world coordinates) and stats.")
-        .def_readonly("pairs", &PyResult::pairs, "(n, 2) uint32: triangle of A, triangle of B; sorted, distinct")
-        .def_readonly("segments", &PyResult::segments, "(n, 2, 3) float64: where pair k meets, world coordinates")
-        .def_readonly("normals", &PyResult::normals,
-                      "(n, 2, 3) float64: the two triangles' unit normals, world coordinates (normals=True; "
-                      "else (0, 2, 3))")
+        .def_property_readonly(
+            "pairs", [](const PyResult& r) { return NDArray<std::uint32_t>(r.pairs); },
+            "(n, 2) uint32: triangle of A, triangle of B; sorted, distinct")
+        .def_property_readonly(
+            "segments", [](const PyResult& r) { return NDArray<double>(r.segments); },
+            "(n, 2, 3) float64: where pair k meets, world coordinates")
+        .def_property_readonly(
+            "normals", [](const PyResult& r) { return NDArray<double>(r.normals); },
+            "(n, 2, 3) float64: the two triangles' unit normals, world coordinates (normals=True; else (0, 2, 3))")
         .def_readonly("stats", &PyResult::stats, "dict: the names of collide --json's stats")
         .def("__len__", [](const PyResult& r) { return r.pairs.shape(0); })
         .def("__repr__",
              [](const PyResult& r) { return "<abcd.Result " + std::to_string(r.pairs.shape(0)) + " pairs>"; });
 
+    // No signature lines in the docstrings: stubgen would read them as overloads.
     const char* collide_doc =
-        "collide(vertices_a, triangles_a, pose_a, vertices_b, triangles_b, pose_b, options=None, **options)\n"
         "Colliding triangle pairs of mesh A posed by pose_a against mesh B posed by pose_b. Vertices: (n, 3) "
         "real numbers; triangles: (m, 3) integer indices; poses: 4x4 arrays (row-major math matrices) or None. "
         "Keyword options override `options` (abcd.Options).";
@@ -571,12 +649,15 @@ PYBIND11_MODULE(abcd, m)
         .def(py::init<const abcd::Context&>(), py::arg("context"), py::keep_alive<1, 2>())
         .def(
             "collide",
-            [](abcd::Detector& d, py::handle va, py::handle ta, py::handle pa, py::handle vb, py::handle tb,
-               py::handle pb, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
+            [](abcd::Detector& d, py::object va, py::object ta, py::object pa, py::object vb, py::object tb,
+               py::object pb, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
                 const abcd::Options options = options_of(base, kwargs);
-                const MeshInput a = mesh_of(va, ta, "vertices_a", "triangles_a");
-                const MeshInput b = mesh_of(vb, tb, "vertices_b", "triangles_b");
-                const abcd::Pose pose_a = pose_of(pa, "pose_a"), pose_b = pose_of(pb, "pose_b");
+                const MeshInput a =
+                    mesh_of(va, ta, argument("collide", "vertices_a"), argument("collide", "triangles_a"));
+                const MeshInput b =
+                    mesh_of(vb, tb, argument("collide", "vertices_b"), argument("collide", "triangles_b"));
+                const abcd::Pose pose_a = pose_of(pa, argument("collide", "pose_a")),
+                                 pose_b = pose_of(pb, argument("collide", "pose_b"));
                 abcd::Result result;
                 {
                     // `a` and `b` keep the arrays referenced; only the C++ side runs meanwhile.
@@ -589,11 +670,12 @@ PYBIND11_MODULE(abcd, m)
             py::arg("triangles_b"), py::arg("pose_b"), py::arg("options") = py::none(), collide_doc)
         .def(
             "collide_self",
-            [](abcd::Detector& d, py::handle v, py::handle t, py::handle p, std::optional<abcd::Options> base,
+            [](abcd::Detector& d, py::object v, py::object t, py::object p, std::optional<abcd::Options> base,
                const py::kwargs& kwargs) {
                 const abcd::Options options = options_of(base, kwargs);
-                const MeshInput mesh = mesh_of(v, t, "vertices", "triangles");
-                const abcd::Pose pose = pose_of(p, "pose");
+                const MeshInput mesh =
+                    mesh_of(v, t, argument("collide_self", "vertices"), argument("collide_self", "triangles"));
+                const abcd::Pose pose = pose_of(p, argument("collide_self", "pose"));
                 abcd::Result result;
                 {
                     py::gil_scoped_release release;
@@ -602,7 +684,6 @@ PYBIND11_MODULE(abcd, m)
                 return to_python(std::move(result), options, mesh.bytes_copied());
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("options") = py::none(),
-            "collide_self(vertices, triangles, pose=None, options=None, **options)\n"
             "Intersecting pairs (a < b) of triangles of one mesh that share no vertex index.")
         .def_property_readonly("samples", &abcd::Detector::samples);
 
@@ -620,14 +701,15 @@ PYBIND11_MODULE(abcd, m)
         .def_readonly("filtered_pairs", &PyFrame::filtered_pairs)
         .def_readonly("broadphase_ms", &PyFrame::broadphase_ms)
         .def_readonly("total_ms", &PyFrame::total_ms)
+        .def_readonly("stopped", &PyFrame::stopped, "a contact callback stopped the frame")
         .def_readonly("stats", &PyFrame::stats)
         .def(
             "find",
-            [](const PyFrame& f, abcd::ObjectId a, abcd::ObjectId b) -> py::object {
+            [](const PyFrame& f, abcd::ObjectId a, abcd::ObjectId b) -> std::optional<PyObjectResult> {
                 if (a > b) std::swap(a, b);
                 for (const PyObjectResult& r : f.collisions)
-                    if (r.a == a && r.b == b) return py::cast(r);
-                return py::none();
+                    if (r.a == a && r.b == b) return r;
+                return std::nullopt;
             },
             py::arg("a"), py::arg("b"), "The ObjectResult of objects a and b (either order), or None");
 
@@ -635,18 +717,19 @@ PYBIND11_MODULE(abcd, m)
         .def(py::init<const abcd::Context&>(), py::arg("context"), py::keep_alive<1, 2>())
         .def(
             "add",
-            [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
+            [](PyWorld& w, py::object v, py::object t, py::object pose, bool self_collision) {
                 w.require_idle("add");
-                return w.world.add(owned_mesh(v, t), pose_of(pose, "pose"), self_collision);
+                return w.world.add(owned_mesh(v, t, "add"), pose_of(pose, argument("add", "pose")), self_collision);
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("self_collision") = false,
             "Adds an object, its mesh copied in; returns its id.")
         .def(
             "add_view",
-            [](PyWorld& w, py::handle v, py::handle t, py::handle pose, bool self_collision) {
+            [](PyWorld& w, py::object v, py::object t, py::object pose, bool self_collision) {
                 w.require_idle("add_view");
-                MeshInput in = in_place(mesh_of(v, t, "vertices", "triangles"), "add_view");
-                const abcd::ObjectId id = w.world.add_view(in.arrays(), pose_of(pose, "pose"), self_collision);
+                MeshInput in = in_place(mesh_arguments(v, t, "add_view"), "add_view");
+                const abcd::ObjectId id =
+                    w.world.add_view(in.arrays(), pose_of(pose, argument("add_view", "pose")), self_collision);
                 w.views.insert_or_assign(id, std::move(in));
                 return id;
             },
@@ -656,9 +739,9 @@ PYBIND11_MODULE(abcd, m)
             "or reversed array) are refused: add() copies those.")
         .def(
             "set_view",
-            [](PyWorld& w, abcd::ObjectId id, py::handle v, py::handle t) {
+            [](PyWorld& w, abcd::ObjectId id, py::object v, py::object t) {
                 w.require_idle("set_view");
-                MeshInput in = in_place(mesh_of(v, t, "vertices", "triangles"), "set_view");
+                MeshInput in = in_place(mesh_arguments(v, t, "set_view"), "set_view");
                 w.world.set_view(id, in.arrays());
                 w.views.insert_or_assign(id, std::move(in));
             },
@@ -674,24 +757,26 @@ PYBIND11_MODULE(abcd, m)
             py::arg("id"))
         .def(
             "set_pose",
-            [](PyWorld& w, abcd::ObjectId id, py::handle pose) {
+            [](PyWorld& w, abcd::ObjectId id, py::object pose) {
                 w.require_idle("set_pose");
-                w.world.set_pose(id, pose_of(pose, "pose"));
+                w.world.set_pose(id, pose_of(pose, argument("set_pose", "pose")));
             },
             py::arg("id"), py::arg("pose"))
         .def(
             "set_positions",
-            [](PyWorld& w, abcd::ObjectId id, py::handle v) {
+            [](PyWorld& w, abcd::ObjectId id, py::object v) {
                 w.require_idle("set_positions");
-                w.world.set_positions(id, float_positions(positions_of(v, "vertices").array));
+                w.world.set_positions(id,
+                                      float_positions(positions_of(v, argument("set_positions", "vertices")).array));
                 w.views.erase(id);  // copied in: the object no longer reads the arrays
             },
             py::arg("id"), py::arg("vertices"))
         .def(
             "set_triangles",
-            [](PyWorld& w, abcd::ObjectId id, py::handle t) {
+            [](PyWorld& w, abcd::ObjectId id, py::object t) {
                 w.require_idle("set_triangles");
-                w.world.set_triangles(id, packed_triangles(triangles_of(t, "triangles").array));
+                w.world.set_triangles(id,
+                                      packed_triangles(triangles_of(t, argument("set_triangles", "triangles")).array));
                 w.views.erase(id);  // owned now, positions and all
             },
             py::arg("id"), py::arg("triangles"))
@@ -795,34 +880,39 @@ PYBIND11_MODULE(abcd, m)
         .def("__len__", [](const PyWorld& w) { return w.world.size(); })
         .def(
             "collide",
-            [](PyWorld& w, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
-                return world_frame(w, options_of(base, kwargs), nullptr);
+            [](PyWorld& w, std::optional<abcd::Options> base, py::object callback, const py::kwargs& kwargs) {
+                return world_frame(w, options_of(base, kwargs), nullptr, std::move(callback));
             },
-            py::arg("options") = py::none(), "collide(options=None, **options) -> Frame")
+            py::arg("options") = py::none(), py::arg("callback") = py::none(),
+            "One frame. callback(a, b, result) is called with each colliding object pair as its narrow phase "
+            "ends; False stops the frame (Frame.stopped).")
         .def(
             "collide_object",
-            [](PyWorld& w, abcd::ObjectId id, std::optional<abcd::Options> base, const py::kwargs& kwargs) {
-                return world_frame(w, options_of(base, kwargs), &id);
-            },
-            py::arg("id"), py::arg("options") = py::none(),
-            "collide_object(id, options=None, **options) -> Frame: the part of a frame that involves object id "
-            "(its pairs with every object whose box overlaps its own, and its self-collision if marked)");
+            [](PyWorld& w, abcd::ObjectId id, std::optional<abcd::Options> base, py::object callback,
+               const py::kwargs& kwargs) { return world_frame(w, options_of(base, kwargs), &id, std::move(callback)); },
+            py::arg("id"), py::arg("options") = py::none(), py::arg("callback") = py::none(),
+            "The part of a frame that involves object id (its pairs with every object whose box overlaps its own, and "
+            "its self-collision "
+            "if marked)");
 
+    // vertices and faces: the names trimesh gives the same arrays, so that
+    // code written for either reads both.
+    const auto positions = [](py::object self) {
+        const PyMesh& pm = self.cast<const PyMesh&>();
+        return NDArray<float>(py::array_t<float>({static_cast<py::ssize_t>(pm.mesh->positions.size()), py::ssize_t(3)},
+                                                 reinterpret_cast<const float*>(pm.mesh->positions.data()), self));
+    };
+    const auto triangles = [](py::object self) {
+        const PyMesh& pm = self.cast<const PyMesh&>();
+        return NDArray<std::uint32_t>(
+            py::array_t<std::uint32_t>({static_cast<py::ssize_t>(pm.mesh->triangles.size()), py::ssize_t(3)},
+                                       reinterpret_cast<const std::uint32_t*>(pm.mesh->triangles.data()), self));
+    };
     py::class_<PyMesh>(m, "Mesh", "A mesh loaded by load_mesh: positions (n, 3) float32, triangles (m, 3) uint32.")
-        .def_property_readonly("positions",
-                               [](py::object self) {
-                                   const PyMesh& pm = self.cast<const PyMesh&>();
-                                   return py::array_t<float>(
-                                       {static_cast<py::ssize_t>(pm.mesh->positions.size()), py::ssize_t(3)},
-                                       reinterpret_cast<const float*>(pm.mesh->positions.data()), self);
-                               })
-        .def_property_readonly("triangles",
-                               [](py::object self) {
-                                   const PyMesh& pm = self.cast<const PyMesh&>();
-                                   return py::array_t<std::uint32_t>(
-                                       {static_cast<py::ssize_t>(pm.mesh->triangles.size()), py::ssize_t(3)},
-                                       reinterpret_cast<const std::uint32_t*>(pm.mesh->triangles.data()), self);
-                               })
+        .def_property_readonly("positions", positions)
+        .def_property_readonly("triangles", triangles)
+        .def_property_readonly("vertices", positions, "positions (trimesh's name)")
+        .def_property_readonly("faces", triangles, "triangles (trimesh's name)")
         .def_property_readonly("report",
                                [](const PyMesh& pm) {
                                    py::dict d;
@@ -857,8 +947,8 @@ PYBIND11_MODULE(abcd, m)
 
     m.def(
         "validate",
-        [](py::handle v, py::handle t, const std::string& name) {
-            const MeshInput in = mesh_of(v, t, "vertices", "triangles");
+        [](py::object v, py::object t, const std::string& name) {
+            const MeshInput in = mesh_arguments(v, t, "validate");
             abcd::validate(in.arrays(), name);
         },
         py::arg("vertices"), py::arg("triangles"), py::arg("name") = "mesh",

@@ -1,6 +1,7 @@
-"""Tests of the Python module (python/abcd_module.cpp), run by ctest.
+"""Tests of the Python package (python/abcd/__init__.py over
+python/abcd_module.cpp), run by ctest.
 
-The module comes from PYTHONPATH (build/python), the bundled data from
+The package comes from PYTHONPATH (build/python), the bundled data from
 ABCD_DATA_DIR and collide from ABCD_COLLIDE_EXE (python/CMakeLists.txt sets
 all three); the tests that need collide are skipped without it.
 """
@@ -124,7 +125,7 @@ def test_poses_are_row_major_math_matrices(detector, bunny):
     # A list of lists is a pose too; None is the identity.
     assert detector.collide(v, t, np.eye(4).tolist(), v, t, pose_b()).pairs.tolist() == \
         detector.collide(v, t, None, v, t, pose_b()).pairs.tolist()
-    with pytest.raises(abcd.InputError, match=r"pose_b must have shape \(4, 4\), got \(3, 3\)"):
+    with pytest.raises(abcd.InputError, match=r"collide\(\): argument 'pose_b' must have shape \(4, 4\), got \(3, 3\)"):
         detector.collide(v, t, None, v, t, np.eye(3))
 
 
@@ -193,13 +194,13 @@ def test_results_own_their_arrays(context, bunny):
 
 def test_input_errors_carry_the_library_message(detector, bunny):
     v, t = bunny
-    with pytest.raises(abcd.InputError, match=r"vertices_a must have shape \(n, 3\).*got \(1839, 2\)"):
+    with pytest.raises(abcd.InputError, match=r"collide\(\): argument 'vertices_a' must have shape \(n, 3\).*got \(1839, 2\)"):
         detector.collide(v[:, :2], t, None, v, t, None)
-    with pytest.raises(abcd.InputError, match="triangles_b must hold integer vertex indices"):
+    with pytest.raises(abcd.InputError, match="argument 'triangles_b' must hold integer vertex indices"):
         detector.collide(v, t, None, v, t.astype(np.float32), None)
     bad = t.astype(np.int64)
     bad[7, 1] = -1
-    with pytest.raises(abcd.InputError, match="triangles_a holds the index -1"):
+    with pytest.raises(abcd.InputError, match="argument 'triangles_a' holds the index -1"):
         detector.collide(v, bad, None, v, t, None)
     bad[7, 1] = 2**33
     with pytest.raises(abcd.InputError, match="holds the index 8589934592"):
