@@ -95,7 +95,7 @@ endif()
 
 # `pip install .` as the README gives it, into a fresh environment under the
 # build tree, then the README's example with its interpreter: a build of
-# the library from nothing (about 3 minutes on 2 cores), so labelled slow
+# the library from nothing (2 to 3 minutes on 2 cores), so labelled slow
 # (ctest -L slow runs it, ctest -LE slow leaves it out).
 if(ABCD_BUILD_TESTS)
   add_test(NAME "python: pip install . into a fresh venv runs the README example"
