@@ -101,6 +101,7 @@ find_package(glm REQUIRED)
 find_package(assimp REQUIRED)
 pkg_check_modules(abcd_gmp REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(nlohmann_json 3 REQUIRED)   # scene files
+pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)  # abcd::write_png
 
 # --- shaders, embedded as string literals so an installed program needs no files
 file(GLOB ABCD_SHADERS CONFIGURE_DEPENDS
@@ -128,7 +129,7 @@ target_include_directories(abcd_objects
   PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_features(abcd_objects PUBLIC cxx_std_20)
 target_link_libraries(abcd_objects PUBLIC glm::glm PRIVATE PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_gmp
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json PkgConfig::abcd_png)
 target_compile_options(abcd_objects PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # Position-independent: a static libabcd links into plugins and Python
 # extensions too. Hidden by default: only ABCD_API declarations are exported.
@@ -143,7 +144,7 @@ function(abcd_usage target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_link_libraries(${target} PUBLIC glm::glm PRIVATE PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_gmp
-                        nlohmann_json::nlohmann_json)
+                        nlohmann_json::nlohmann_json PkgConfig::abcd_png)
 endfunction()
 add_library(abcd $<TARGET_OBJECTS:abcd_objects>)
 add_library(abcd::abcd ALIAS abcd)

@@ -1,14 +1,9 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# collide --picture: PNG files (docs/pictures.md).
-pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)
-
 add_executable(collide collide/main.cpp collide/batch.cpp collide/cli.cpp collide/report.cpp collide/scene_run.cpp
                collide/picture.cpp collide/export.cpp)
-# epoxy and assimp directly too: collide draws its pictures in the context
-# the library made current, and writes --export files with assimp's exporter.
-target_link_libraries(collide PRIVATE abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json
-                      PkgConfig::abcd_epoxy assimp::assimp PkgConfig::abcd_png)
+# assimp directly too: collide writes --export files with assimp's exporter.
+target_link_libraries(collide PRIVATE abcd::abcd CLI11::CLI11 nlohmann_json::nlohmann_json assimp::assimp)
 target_compile_options(collide PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 # lib/src for strict_json.hpp alone: --batch lines are read with the scene
 # files' strict JSON rules (header-only; collide links the public library).

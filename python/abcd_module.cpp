@@ -28,6 +28,7 @@
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
+#include "abcd/picture.hpp"
 #include "abcd/result.hpp"
 #include "abcd/version.hpp"
 #include "abcd/world.hpp"
@@ -361,9 +362,10 @@ py::dict stats_dict(const abcd::Stats& s, const abcd::Options& o)
 // What Python sees of an abcd::Result: arrays over its vectors, which the
 // arrays' base (a capsule owning the Result) keeps alive.
 struct PyResult {
-    py::array pairs;     // (n, 2) uint32
-    py::array segments;  // (n, 2, 3) float64
-    py::array normals;   // (n, 2, 3) float64 with Options::normals, else (0, 2, 3)
+    std::shared_ptr<const abcd::Result> owner;  // what the arrays view, for drawing it
+    py::array pairs;                            // (n, 2) uint32
+    py::array segments;                         // (n, 2, 3) float64
+    py::array normals;                          // (n, 2, 3) float64 with Options::normals, else (0, 2, 3)
     py::dict stats;
 };
 
@@ -386,6 +388,7 @@ PyResult to_python(abcd::Result&& result, const abcd::Options& options, std::siz
     static_assert(sizeof(abcd::Segment) == 6 * sizeof(double));
     static_assert(sizeof(abcd::ContactNormals) == 6 * sizeof(double));
     PyResult out;
+    out.owner = owner;
     out.pairs = view_of(owner, owner->pairs.data(), {n, 2}, {sizeof(abcd::TrianglePair), sizeof(std::uint32_t)},
                         py::dtype::of<std::uint32_t>());
     out.segments = view_of(owner, owner->segments.data(), {n, 2, 3},
@@ -449,12 +452,14 @@ std::vector<glm::uvec3> packed_triangles(const abcd::TriangleArray& t)
     return out;
 }
 
-// World.collide and World.collide_object: the frame with the GIL released,
+// World.collide, collide_object and collide_sets (`run`): the frame with the GIL released,
 // the world marked busy meanwhile, a pair filter's or contact callback's
 // exception raised after it.
-PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::ObjectId* only, py::object callback)
+using FrameRun = std::function<abcd::Frame(const abcd::ContactCallback*)>;
+
+PyFrame world_frame(PyWorld& w, const abcd::Options& options, const char* function, py::object callback,
+                    const FrameRun& run)
 {
-    const char* function = only ? "collide_object" : "collide";
     w.require_idle(function);
     if (!callback.is_none() && !PyCallable_Check(callback.ptr()))
         throw py::type_error(argument(function, "callback") + " must be callable or None, got " +
@@ -487,10 +492,7 @@ PyFrame world_frame(PyWorld& w, const abcd::Options& options, const abcd::Object
             ~Idle() { flag = false; }  // with the GIL held again: the release below ends first
         } idle{w.colliding};
         py::gil_scoped_release release;
-        if (on_contact)
-            frame = only ? w.world.collide_object(*only, options, on_contact) : w.world.collide(options, on_contact);
-        else
-            frame = only ? w.world.collide_object(*only, options) : w.world.collide(options);
+        frame = run(on_contact ? &on_contact : nullptr);
     }
     if (w.filter_error->has_value()) {
         py::error_already_set e = std::move(**w.filter_error);
@@ -533,6 +535,30 @@ struct PyMesh {
     std::shared_ptr<abcd::Mesh> mesh;
     abcd::LoadReport report;
 };
+
+// --- pictures ------------------------------------------------------------------
+
+abcd::PictureOptions picture_options(std::optional<double> azimuth, std::optional<double> elevation, int width,
+                                     int height, bool frame_contact)
+{
+    abcd::PictureOptions o;
+    o.azimuth = azimuth;
+    o.elevation = elevation;
+    o.width = width;
+    o.height = height;
+    o.frame_contact = frame_contact;
+    return o;
+}
+
+// An abcd::Image as NumPy's (height, width, 4) uint8, rows top first as the Image's.
+NDArray<std::uint8_t> image_array(const abcd::Image& image)
+{
+    py::array_t<std::uint8_t> out({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)});
+    std::memcpy(out.mutable_data(), image.rgba.data(), image.rgba.size());
+    return NDArray<std::uint8_t>(out);
+}
+
+const abcd::Result& result_of(const PyResult& r) { return *r.owner; }
 
 }  // namespace
 
@@ -881,7 +907,10 @@ PYBIND11_MODULE(_abcd, m)
         .def(
             "collide",
             [](PyWorld& w, std::optional<abcd::Options> base, py::object callback, const py::kwargs& kwargs) {
-                return world_frame(w, options_of(base, kwargs), nullptr, std::move(callback));
+                const abcd::Options options = options_of(base, kwargs);
+                return world_frame(w, options, "collide", std::move(callback), [&](const abcd::ContactCallback* c) {
+                    return c ? w.world.collide(options, *c) : w.world.collide(options);
+                });
             },
             py::arg("options") = py::none(), py::arg("callback") = py::none(),
             "One frame. callback(a, b, result) is called with each colliding object pair as its narrow phase "
@@ -889,11 +918,42 @@ PYBIND11_MODULE(_abcd, m)
         .def(
             "collide_object",
             [](PyWorld& w, abcd::ObjectId id, std::optional<abcd::Options> base, py::object callback,
-               const py::kwargs& kwargs) { return world_frame(w, options_of(base, kwargs), &id, std::move(callback)); },
+               const py::kwargs& kwargs) {
+                const abcd::Options options = options_of(base, kwargs);
+                return world_frame(
+                    w, options, "collide_object", std::move(callback), [&](const abcd::ContactCallback* c) {
+                        return c ? w.world.collide_object(id, options, *c) : w.world.collide_object(id, options);
+                    });
+            },
             py::arg("id"), py::arg("options") = py::none(), py::arg("callback") = py::none(),
             "The part of a frame that involves object id (its pairs with every object whose box overlaps its own, and "
-            "its self-collision "
-            "if marked)");
+            "its self-collision if marked)")
+        .def(
+            "collide_sets",
+            [](PyWorld& w, std::vector<abcd::ObjectId> first, std::vector<abcd::ObjectId> second,
+               std::optional<abcd::Options> base, py::object callback, const py::kwargs& kwargs) {
+                const abcd::Options options = options_of(base, kwargs);
+                return world_frame(w, options, "collide_sets", std::move(callback),
+                                   [&](const abcd::ContactCallback* c) {
+                                       return c ? w.world.collide_sets(first, second, options, *c)
+                                                : w.world.collide_sets(first, second, options);
+                                   });
+            },
+            py::arg("first"), py::arg("second"), py::arg("options") = py::none(), py::arg("callback") = py::none(),
+            "The queries between two sets of object ids: each pair with one object in each set whose boxes overlap "
+            "and whose filters meet, once, and the self-collision of a marked object in both")
+        .def(
+            "draw",
+            [](const PyWorld& w, const PyFrame& frame, std::optional<double> azimuth, std::optional<double> elevation,
+               int width, int height, bool frame_contact) {
+                abcd::Frame f;
+                for (const PyObjectResult& r : frame.collisions) f.collisions.push_back({r.a, r.b, *r.result.owner});
+                return image_array(w.world.draw(f, picture_options(azimuth, elevation, width, height, frame_contact)));
+            },
+            py::arg("frame"), py::arg("azimuth") = py::none(), py::arg("elevation") = py::none(),
+            py::arg("width") = 800, py::arg("height") = 600, py::arg("frame_contact") = true,
+            "A picture of every object as posed now, the frame's colliding triangles highlighted and its segments "
+            "drawn: (height, width, 4) uint8 RGBA, rows top first");
 
     // vertices and faces: the names trimesh gives the same arrays, so that
     // code written for either reads both.
@@ -932,6 +992,50 @@ PYBIND11_MODULE(_abcd, m)
                    std::to_string(pm.mesh->triangles.size()) + " triangles>";
         });
 
+    m.def(
+        "draw",
+        [](const abcd::Context& context, py::object va, py::object ta, py::object pa, py::object vb, py::object tb,
+           py::object pb, const PyResult& result, std::optional<double> azimuth, std::optional<double> elevation,
+           int width, int height, bool frame_contact) {
+            const MeshInput a = mesh_of(va, ta, argument("draw", "vertices_a"), argument("draw", "triangles_a"));
+            const MeshInput b = mesh_of(vb, tb, argument("draw", "vertices_b"), argument("draw", "triangles_b"));
+            const abcd::Pose pose_a = pose_of(pa, argument("draw", "pose_a")),
+                             pose_b = pose_of(pb, argument("draw", "pose_b"));
+            return image_array(abcd::draw(context, a.arrays(), pose_a, b.arrays(), pose_b, result_of(result),
+                                          picture_options(azimuth, elevation, width, height, frame_contact)));
+        },
+        py::arg("context"), py::arg("vertices_a"), py::arg("triangles_a"), py::arg("pose_a"), py::arg("vertices_b"),
+        py::arg("triangles_b"), py::arg("pose_b"), py::arg("result"), py::arg("azimuth") = py::none(),
+        py::arg("elevation") = py::none(), py::arg("width") = 800, py::arg("height") = 600,
+        py::arg("frame_contact") = true,
+        "A picture of a query: A and B shaded, the result's pairs highlighted, its segments drawn; (height, width, "
+        "4) uint8 RGBA, rows top first");
+    m.def(
+        "draw_self",
+        [](const abcd::Context& context, py::object v, py::object t, py::object p, const PyResult& result,
+           std::optional<double> azimuth, std::optional<double> elevation, int width, int height, bool frame_contact) {
+            const MeshInput mesh = mesh_of(v, t, argument("draw_self", "vertices"), argument("draw_self", "triangles"));
+            return image_array(abcd::draw_self(context, mesh.arrays(), pose_of(p, argument("draw_self", "pose")),
+                                               result_of(result),
+                                               picture_options(azimuth, elevation, width, height, frame_contact)));
+        },
+        py::arg("context"), py::arg("vertices"), py::arg("triangles"), py::arg("pose"), py::arg("result"),
+        py::arg("azimuth") = py::none(), py::arg("elevation") = py::none(), py::arg("width") = 800,
+        py::arg("height") = 600, py::arg("frame_contact") = true, "A picture of a self-collision query; as draw");
+    m.def(
+        "write_png",
+        [](py::object image, const std::string& path) {
+            const auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
+            if (!a || a.ndim() != 3 || a.shape(2) != 4)
+                throw py::type_error(argument("write_png", "image") +
+                                     " must be a (height, width, 4) uint8 array, as draw gives");
+            abcd::Image out;
+            out.height = static_cast<int>(a.shape(0));
+            out.width = static_cast<int>(a.shape(1));
+            out.rgba.assign(a.data(), a.data() + a.size());
+            abcd::write_png(out, path);
+        },
+        py::arg("image"), py::arg("path"), "Writes a (height, width, 4) uint8 RGBA image as an 8-bit RGB PNG");
     m.def(
         "load_mesh",
         [](const std::filesystem::path& path) {

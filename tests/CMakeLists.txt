@@ -37,7 +37,7 @@ if(TARGET collide)
   target_compile_definitions(abcd-tests PRIVATE ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
   add_dependencies(abcd-tests collide)
   # test_collide_picture.cpp reads collide's PNGs (libpng) and exports
-  # (assimp), looking for the colours of apps/collide/palette.hpp.
+  # (assimp), looking for the colours of abcd::palette (abcd/picture.hpp).
   pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)
   target_link_libraries(abcd-tests PRIVATE PkgConfig::abcd_png assimp::assimp)
   target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/collide)

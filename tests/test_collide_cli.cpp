@@ -17,9 +17,11 @@
 
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/pose.hpp"
 #include "abcd/version.hpp"
 #include "collide_run.hpp"
 #include "gl_fixture.hpp"
+#include "poses.hpp"
 #include "shapes.hpp"
 
 namespace {
@@ -125,7 +127,7 @@ TEST_CASE("collide --axis skew: the summary says skew, --json gives axis 3 and t
     const Run run = collide(args + " --json");
     REQUIRE(run.status == 0);
     const auto json = nlohmann::json::parse(run.out);
-    CHECK(json.at("stats").at("axis") == 3);
+    CHECK(json.at("stats").at("axis") == "skew");
     std::vector<abcd::TrianglePair> listed;
     for (const auto& pair : json.at("pairs"))
         listed.push_back({pair.at(0).get<std::uint32_t>(), pair.at(1).get<std::uint32_t>()});
@@ -354,6 +356,53 @@ TEST_CASE("collide takes every option a --batch line takes", "[cli]")
     CHECK(options["pixel_budget"] == 4096);
     CHECK(options["slope_aware"] == false);
     CHECK(collide(bunny + " " + bunny + " --pixel-budget 100").status == 2);
+}
+
+TEST_CASE("collide --pose-a, --pose-b, --scale-a and --scale-b pose both meshes as the library does", "[cli]")
+{
+    const abcd::Mesh& mesh = abcd::test::mesh(bunny);
+    const abcd::Pose pose_a = abcd::translation({0.1, -0.2, 0.3}) * abcd::rotation(30.0, {1, 0, 0});
+    const abcd::Pose pose_b = abcd::translation({0.4, 0.05, 0.1}) * abcd::rotation(40.0, {0, 1, 0});
+    abcd::Pose scale_a(1.0), scale_b(1.0);
+    scale_a[0][0] = scale_a[1][1] = scale_a[2][2] = 1.5;
+    scale_b[0][0] = 0.8, scale_b[1][1] = 1.0, scale_b[2][2] = 1.2;
+    const auto rows = [](const abcd::Pose& p) {
+        std::string text;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) {
+                char number[32];
+                std::snprintf(number, sizeof number, "%.17g", p[c][r]);
+                if (!text.empty()) text += ',';
+                text += number;
+            }
+        return text;
+    };
+    const Run run = collide(bunny + " " + bunny + " --json --pose-a " + rows(pose_a) + " --scale-a 1.5 --pose-b " +
+                            rows(pose_b) + " --scale-b 0.8,1,1.2");
+    REQUIRE(run.status == 0);
+    const auto out = nlohmann::json::parse(run.out);
+    const abcd::Result expected =
+        abcd::Detector(abcd::test::context()).collide(mesh, pose_a * scale_a, mesh, pose_b * scale_b, abcd::Options{});
+    REQUIRE(!expected.pairs.empty());
+    REQUIRE(out["pairs"].size() == expected.pairs.size());
+    for (std::size_t k = 0; k < expected.pairs.size(); ++k) {
+        CHECK(out["pairs"][k][0] == expected.pairs[k].a);
+        CHECK(out["pairs"][k][1] == expected.pairs[k].b);
+    }
+    const abcd::Pose composed = pose_a * scale_a;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) CHECK(out["pose_a"][4 * r + c].get<double>() == composed[c][r]);
+    // --pose-b is B's whole pose; --self is posed by -a.
+    CHECK(collide(bunny + " " + bunny + " --pose-b " + rows(pose_b) + " --rotate-b 10,0,1,0").status == 2);
+    CHECK(collide(bunny + " --self --scale-b 2").status == 2);
+    CHECK(collide(bunny + " --self --json --scale-a 2").status == 0);
+    CHECK(collide(bunny + " " + bunny + " --scale-a 0").status == 2);
+    CHECK(collide(bunny + " " + bunny + " --scale-a -1,1,1").status == 2);
+    CHECK(collide(bunny + " " + bunny + " --pose-a 1,2,3").status == 2);
+    const Run projective = collide(bunny + " " + bunny + " --pose-a 1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1");
+    CHECK(projective.status == 2);
+    CHECK_THAT(projective.err, Catch::Contains("not affine"));
+    CHECK(collide("--scene x.json --pose-a " + rows(pose_a)).status == 2);
 }
 
 TEST_CASE("collide --scene prints a table of the scene's frames, or one JSON object a frame", "[cli][scene]")

@@ -21,12 +21,12 @@
 #include <assimp/scene.h>
 #include <nlohmann/json.hpp>
 
+#include "abcd/picture.hpp"
 #include "collide_run.hpp"
-#include "palette.hpp"
 
 namespace {
 
-namespace palette = collide::palette;
+namespace palette = abcd::palette;
 
 using abcd::test::Run;
 using abcd::test::scratch;
@@ -183,6 +183,37 @@ TEST_CASE("collide --scene --picture-dir writes a picture a frame", "[cli][pictu
     std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("collide --batch --picture-dir writes a picture a query and names it in the query's line", "[cli][picture]")
+{
+    const std::string dir = scratch("-queries"), batch = scratch(".jsonl");
+    const std::string bunny = std::string(ABCD_DATA_DIR) + "/bunny.obj";
+    std::ofstream(batch) << "{\"a\": \"" << bunny << "\", \"b\": \"" << bunny
+                         << "\", \"pose_b\": [1,0,0,0.4, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n"
+                         << "{\"a\": \"" << bunny << "\", \"b\": \"" << bunny
+                         << "\", \"pose_b\": [1,0,0,40, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n"
+                         << "{\"a\": \"" << bunny << "\", \"self\": true}\n";
+    const Run run = run_collide("--batch " + batch + " --picture-dir " + dir + " --picture-size 160,120");
+    REQUIRE(run.status == 0);
+    std::istringstream lines(run.out);
+    std::vector<nlohmann::json> out;
+    for (std::string line; std::getline(lines, line);) out.push_back(nlohmann::json::parse(line));
+    REQUIRE(out.size() == 3);
+    for (int q = 0; q < 3; ++q) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/query_%05d.png", q);
+        CHECK(out[q]["picture"] == dir + name);
+        const Image image = read_png(dir + name);
+        CHECK(image.width == 160);
+        CHECK(image.height == 120);
+        CHECK(pixels_of(image, palette::kBaseA) > 0);
+        // Only the touching pair highlights B's triangles.
+        CHECK((pixels_of(image, palette::kHighlightB) > 0) == (q == 0));
+    }
+    std::filesystem::remove_all(dir);
+    std::filesystem::remove(batch);
+    CHECK(run_collide("--batch " + batch + " --picture x.png").status == 2);
+}
+
 TEST_CASE("collide's picture and export options refuse bad paths and values", "[cli][picture]")
 {
     const auto refused = [](const std::string& arguments, const std::string& reason) {
@@ -197,7 +228,7 @@ TEST_CASE("collide's picture and export options refuse bad paths and values", "[
     refused(quick_start + " --export out.nosuchformat", "assimp writes no format of extension '.nosuchformat'");
     refused(quick_start + " --picture out.png --picture-size 10,10", "from 16 to 8192");
     refused(quick_start + " --picture out.png --picture-view 0,95", "elevation");
-    refused(quick_start + " --picture-dir somewhere", "--picture-dir needs --scene");
+    refused(quick_start + " --picture-dir somewhere", "--picture-dir needs --scene or --batch");
     refused(quick_start + " --picture-size 100,100", "--picture-size needs --picture FILE");
     refused(quick_start + " --picture-view 10,10", "--picture-view needs --picture FILE");
     refused("--scene " + std::string(ABCD_DATA_DIR) + "/scenes/a_bunnies.json --picture out.png",

@@ -255,3 +255,27 @@ TEST_CASE("a degenerate needle through a triangle collides as the segment it is,
     CHECK(r.normals[0].b == glm::dvec3(0.0));
     CHECK(r.stats.complete());
 }
+
+TEST_CASE("max_passes is validated to 1..kMaxPasses, and the stencil runs at most 254/K passes whatever it asks",
+          "[robustness]")
+{
+    Options options = test::options();
+    for (const int bad : {0, -1, Options::kMaxPasses + 1}) {
+        options.max_passes = bad;
+        CHECK_THROWS_WITH(options.validate(), Catch::Contains("max_passes=" + std::to_string(bad)));
+    }
+    options.max_passes = Options::kMaxPasses;
+    CHECK_NOTHROW(options.validate());
+    // The bunny pair in one pixel: thousands of fragments deep, past what
+    // the stencil can route, so the passes stop at 254/K and say so.
+    Detector detector(test::context());
+    const BunnyPair pair;
+    options.abuffer = ABufferKind::Stencil;
+    options.mode = Mode::Conservative;
+    options.resolution = 1;
+    const Result r = detector.collide(pair.mesh, Pose(1.0), pair.mesh, pair.b, options);
+    CHECK(r.stats.max_depth_complexity > 254u);
+    CHECK(r.stats.passes == 254 / detector.samples());
+    CHECK(r.stats.overflowed_pixels > 0);
+    CHECK_FALSE(r.stats.complete());
+}

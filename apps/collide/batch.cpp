@@ -22,6 +22,7 @@
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
 #include "cli.hpp"
+#include "picture.hpp"
 #include "report.hpp"
 #include "strict_json.hpp"
 
@@ -245,18 +246,19 @@ const abcd::Mesh& input(Meshes& meshes, const std::string& path, json& inputs)
 }
 
 // All a query can throw comes through one call: the loop makes any abcd::Error the line's error record.
-json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const abcd::Context& context)
+json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const abcd::Context& context, int index,
+               const std::string& picture_dir, const abcd::PictureOptions& view)
 {
     json inputs = json::array();
     const abcd::Mesh& a = input(meshes, q.a, inputs);
-    abcd::Result result;
-    if (q.self) {
-        result = detector.collide_self(a, q.pose_a, q.options);
-    } else {
-        const abcd::Mesh& b = input(meshes, q.b, inputs);
-        result = detector.collide(a, q.pose_a, b, q.pose_b, q.options);
-    }
-    return result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
+    const abcd::Mesh* b = q.self ? &a : &input(meshes, q.b, inputs);
+    const abcd::Result result =
+        q.self ? detector.collide_self(a, q.pose_a, q.options) : detector.collide(a, q.pose_a, *b, q.pose_b, q.options);
+    json out = result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
+    if (!picture_dir.empty())
+        out["picture"] =
+            write_query_picture(picture_dir, index, context, view, a, q.pose_a, *b, q.pose_b, result, q.self);
+    return out;
 }
 
 // A line holds two paths, two poses and some options: far below this.
@@ -281,7 +283,8 @@ bool read_line(std::istream& in, std::string& text)
 
 }  // namespace
 
-int run_batch(const std::string& path, const abcd::Options& defaults)
+int run_batch(const std::string& path, const abcd::Options& defaults, const std::string& picture_dir,
+              const abcd::PictureOptions& view)
 {
     std::ifstream file;
     if (path != "-") {
@@ -300,6 +303,7 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
     std::optional<abcd::Context> context;
     std::optional<abcd::Detector> detector;
     try {
+        if (!picture_dir.empty()) make_picture_dir(picture_dir);
         context = abcd::Context::create();
         detector.emplace(*context);
     } catch (const abcd::Error& e) {
@@ -325,7 +329,8 @@ int run_batch(const std::string& path, const abcd::Options& defaults)
         try {
             if (text.size() > kMaxLineBytes)
                 throw abcd::InputError("longer than " + std::to_string(kMaxLineBytes) + " bytes");
-            out.update(run_query(query_of(text, folder, defaults), meshes, *detector, *context));
+            out.update(
+                run_query(query_of(text, folder, defaults), meshes, *detector, *context, query, picture_dir, view));
         } catch (const abcd::Error& e) {
             fail(e.what());
             (error_status(e) == kUsage ? bad_input : cannot_run) = true;

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "abcd/options.hpp"
+#include "abcd/picture.hpp"
 
 namespace collide {
 
@@ -12,7 +13,10 @@ namespace collide {
 /// "options" override field by field. A bad line prints an error line (and
 /// its reason on stderr) and the rest still run. Returns collide's exit
 /// status: 1 if the machine failed a query (or has no context), else 2 if
-/// any line was bad input (or the file cannot be read), else 0.
-int run_batch(const std::string& path, const abcd::Options& defaults);
+/// any line was bad input (or the file cannot be read), else 0. A
+/// `picture_dir` gets a picture a query (write_query_picture), from `view`,
+/// and each line says its file as "picture".
+int run_batch(const std::string& path, const abcd::Options& defaults, const std::string& picture_dir,
+              const abcd::PictureOptions& view);
 
 }  // namespace collide

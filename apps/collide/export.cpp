@@ -25,7 +25,7 @@ namespace {
 
 // Vertices unshared, so that every face has its own colour: the formats
 // assimp writes carry colours per vertex, none per face.
-aiMesh* coloured_mesh(const Object& o, std::size_t index)
+aiMesh* coloured_mesh(const abcd::PictureObject& o, std::size_t index)
 {
     auto mesh = std::make_unique<aiMesh>();
     mesh->mName = index == 0 ? "A" : index == 1 ? "B" : "object " + std::to_string(index);
@@ -43,7 +43,7 @@ aiMesh* coloured_mesh(const Object& o, std::size_t index)
         face.mNumIndices = 3;
         face.mIndices = new unsigned[3];
         for (unsigned k = 0; k < 3; ++k) {
-            const glm::dvec4 p = o.pose * glm::dvec4(glm::dvec3(o.mesh.positions[o.mesh.triangles[t][k]]), 1.0);
+            const glm::dvec4 p = o.pose * glm::dvec4(o.mesh.positions[o.mesh.triangles[t][k]], 1.0);
             const unsigned v = 3 * t + k;
             mesh->mVertices[v] = aiVector3D(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
             mesh->mColors[0][v] = aiColor4D(c.r, c.g, c.b, 1.0f);
@@ -121,7 +121,7 @@ public:
 
 }  // namespace
 
-void write_export(std::span<const Object> objects, const std::string& path)
+void write_export(std::span<const abcd::PictureObject> objects, const std::string& path)
 {
     std::string extension = std::filesystem::path(path).extension().string();
     if (!extension.empty()) extension.erase(0, 1);

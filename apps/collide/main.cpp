@@ -39,7 +39,7 @@ constexpr int kMaxFrames = 1000000;
 struct Arguments {
     std::string path_a, path_b, scene, batch;
     std::string mode = abcd::name(abcd::Options{}.mode), axis = "auto", abuffer = "lists", reduction = "compute";
-    std::string translate, rotate;
+    std::string translate, rotate, pose_a, pose_b, scale_a, scale_b;
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
     bool self = false, json = false, exit_status = false;
@@ -104,9 +104,11 @@ void add_options(CLI::App& app, Arguments& args)
                    "transform-feedback geometry shader)")
         ->capture_default_str()
         ->check(CLI::IsMember({"compute", "feedback"}));
-    app.add_option("--max-passes", options.max_passes, "bound on stencil-routing passes")
+    app.add_option("--max-passes", options.max_passes,
+                   "bound on stencil-routing passes (K fragments a pixel each; the 8-bit stencil runs at most "
+                   "254/K of them whatever the bound: 63 at K = 4)")
         ->capture_default_str()
-        ->check(number_in(1, 1 << 20, true));
+        ->check(number_in(1, abcd::Options::kMaxPasses, true));
     app.add_option("--max-memory-mib", options.max_memory_mib,
                    "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
                    "reported)")
@@ -117,6 +119,14 @@ void add_options(CLI::App& app, Arguments& args)
         ->check(number_in(1, 10000000, true));
     app.add_option("--translate-b", args.translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", args.rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
+    app.add_option("--pose-a", args.pose_a,
+                   "A's pose as 16 numbers, row by row (translation in the last column), as --batch's pose_a; "
+                   "with --self, the mesh's pose");
+    app.add_option("--pose-b", args.pose_b,
+                   "B's pose as 16 numbers, row by row, as --batch's pose_b (not with --rotate-b or --translate-b)");
+    app.add_option("--scale-a", args.scale_a, "scale A by S, or by SX,SY,SZ along its own axes, before its pose");
+    app.add_option("--scale-b", args.scale_b,
+                   "scale B by S, or by SX,SY,SZ along its own axes, before --rotate-b, --translate-b or --pose-b");
     app.add_option("--repeat", args.repeat,
                    "run the query N times and report the last: the first pays for llvmpipe's shader compilation")
         ->capture_default_str()
@@ -160,13 +170,44 @@ abcd::Options to_options(const Arguments& args)
     return options;
 }
 
-// B's pose from --translate-b and --rotate-b; throws CLI::ValidationError.
+// --scale-a or --scale-b: one positive factor or three; throws CLI::ValidationError.
+abcd::Pose scale_of(const std::string& text, const char* option)
+{
+    if (text.empty()) return abcd::Pose(1.0);
+    const bool uniform = text.find(',') == std::string::npos;
+    const auto s = numbers(text, uniform ? 1 : 3, option);
+    const glm::dvec3 factors = uniform ? glm::dvec3(s[0]) : glm::dvec3(s[0], s[1], s[2]);
+    if (!(factors.x > 0.0 && factors.y > 0.0 && factors.z > 0.0))
+        throw CLI::ValidationError(option, "'" + text + "': a scale must be positive");
+    abcd::Pose pose(1.0);
+    for (int k = 0; k < 3; ++k) pose[k][k] = factors[k];
+    return pose;
+}
+
+// --pose-a or --pose-b: 16 numbers, row by row; throws CLI::ValidationError.
+abcd::Pose rows_of(const std::string& text, const char* option)
+{
+    const auto m = numbers(text, 16, option);
+    return abcd::pose_from_rows(std::span<const double, 16>(m.data(), 16));
+}
+
+// A's pose from --pose-a and --scale-a; throws CLI::ValidationError.
+abcd::Pose pose_of_a(const Arguments& args)
+{
+    const abcd::Pose pose = args.pose_a.empty() ? abcd::Pose(1.0) : rows_of(args.pose_a, "--pose-a");
+    return pose * scale_of(args.scale_a, "--scale-a");
+}
+
+// B's pose from --pose-b, or --translate-b and --rotate-b, and --scale-b;
+// throws CLI::ValidationError.
 abcd::Pose pose_of_b(const Arguments& args)
 {
+    const abcd::Pose scale = scale_of(args.scale_b, "--scale-b");
+    if (!args.pose_b.empty()) return rows_of(args.pose_b, "--pose-b") * scale;
     const auto t = args.translate.empty() ? std::vector<double>() : numbers(args.translate, 3, "--translate-b");
     const auto r = args.rotate.empty() ? std::vector<double>() : numbers(args.rotate, 4, "--rotate-b");
     try {
-        return turn_then_move(t, r);
+        return turn_then_move(t, r) * scale;
     } catch (const abcd::InputError& e) {
         throw CLI::ValidationError("--rotate-b", e.what());
     }
@@ -199,28 +240,36 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv)
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
     if (!args.batch.empty()) {
-        const char* other = !args.path_a.empty()      ? "mesh files"
-                            : args.self               ? "--self"
-                            : !args.scene.empty()     ? "--scene"
-                            : args.frames > 0         ? "--frames"
-                            : !args.translate.empty() ? "--translate-b"
-                            : !args.rotate.empty()    ? "--rotate-b"
-                            : app.count("--repeat")   ? "--repeat"
-                            : args.exit_status        ? "--exit-status"
-                            : !args.picture.picture.empty() || !args.picture.picture_dir.empty() ||
-                                    !args.picture.view.empty() || !args.picture.size.empty()
-                                ? "--picture"
+        const char* other = !args.path_a.empty()                ? "mesh files"
+                            : args.self                         ? "--self"
+                            : !args.scene.empty()               ? "--scene"
+                            : args.frames > 0                   ? "--frames"
+                            : !args.translate.empty()           ? "--translate-b"
+                            : !args.rotate.empty()              ? "--rotate-b"
+                            : !args.pose_a.empty()              ? "--pose-a"
+                            : !args.pose_b.empty()              ? "--pose-b"
+                            : !args.scale_a.empty()             ? "--scale-a"
+                            : !args.scale_b.empty()             ? "--scale-b"
+                            : app.count("--repeat")             ? "--repeat"
+                            : args.exit_status                  ? "--exit-status"
+                            : !args.picture.picture.empty()     ? "--picture (--picture-dir DIR writes one a query)"
                             : !args.picture.export_path.empty() ? "--export"
                                                                 : nullptr;
         if (other) return std::string("--batch takes no ") + other + " (each line says what to run)";
-        return {};
+        return picture_misuse(args.picture, PictureUse::Batch);
     }
-    if (std::string wrong = picture_misuse(args.picture, !args.scene.empty()); !wrong.empty()) return wrong;
+    if (std::string wrong = picture_misuse(args.picture, args.scene.empty() ? PictureUse::Pair : PictureUse::Scene);
+        !wrong.empty())
+        return wrong;
     if (!args.scene.empty()) {
         const char* other = !args.path_a.empty()      ? "mesh files"
                             : args.self               ? "--self"
                             : !args.translate.empty() ? "--translate-b"
                             : !args.rotate.empty()    ? "--rotate-b"
+                            : !args.pose_a.empty()    ? "--pose-a"
+                            : !args.pose_b.empty()    ? "--pose-b"
+                            : !args.scale_a.empty()   ? "--scale-a"
+                            : !args.scale_b.empty()   ? "--scale-b"
                             : app.count("--repeat")   ? "--repeat"
                             : args.exit_status        ? "--exit-status"
                                                       : nullptr;
@@ -231,13 +280,17 @@ std::string misuse(const CLI::App& app, const Arguments& args)
     if (args.path_a.empty()) return "A is required (or --scene FILE)";
     if (args.self && !args.path_b.empty()) return "--self takes one mesh, not two";
     if (!args.self && args.path_b.empty()) return "B is required (or --self for one mesh)";
-    if (args.self && (!args.translate.empty() || !args.rotate.empty()))
-        return "--translate-b and --rotate-b need a mesh B, not --self";
+    if (args.self && (!args.translate.empty() || !args.rotate.empty() || !args.pose_b.empty() || !args.scale_b.empty()))
+        return "--translate-b, --rotate-b, --pose-b and --scale-b need a mesh B, not --self (--pose-a and --scale-a "
+               "pose the one mesh)";
+    if (!args.pose_b.empty() && (!args.translate.empty() || !args.rotate.empty()))
+        return "--pose-b is the whole pose of B: give it, or --rotate-b and --translate-b, not both";
     return {};
 }
 
 // A pair of meshes (or one, with --self): the summary or one JSON object.
-int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_b, const View& view)
+int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
+             const abcd::PictureOptions& view)
 {
     abcd::Mesh a, b;
     try {
@@ -252,19 +305,18 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
         abcd::Detector detector(context);
         abcd::Result result;
         for (int run = 0; run < args.repeat; ++run)
-            result = args.self ? detector.collide_self(a, abcd::Pose(1.0), options)
-                               : detector.collide(a, abcd::Pose(1.0), b, pose_b, options);
+            result =
+                args.self ? detector.collide_self(a, pose_a, options) : detector.collide(a, pose_a, b, pose_b, options);
         if (args.json) {
             nlohmann::json inputs = nlohmann::json::array({input_json(args.path_a, a)});
             if (!args.self) inputs.push_back(input_json(args.path_b, b));
-            write_result_json(std::cout, context, options, std::move(inputs), args.self, abcd::Pose(1.0), pose_b,
-                              result);
+            write_result_json(std::cout, context, options, std::move(inputs), args.self, pose_a, pose_b, result);
             if (const int failed = check_stdout(); failed != 0) return failed;
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
         }
-        write_pair_outputs(args.picture, view, a, b, pose_b, result, args.self);
+        write_pair_outputs(args.picture, context, view, a, pose_a, b, pose_b, result, args.self);
         if (args.exit_status && result.pairs.empty()) return kNothingCollides;
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());
@@ -288,22 +340,25 @@ int run(int argc, char** argv)
     } catch (const abcd::Error& e) {
         return usage(e.what());
     }
-    if (!args.batch.empty()) return run_batch(args.batch, options);
-    View view;
+    abcd::PictureOptions view;
     try {
         view = parse_view(args.picture);
     } catch (const CLI::ParseError& e) {
         return usage(e.what());
     }
+    if (!args.batch.empty()) return run_batch(args.batch, options, args.picture.picture_dir, view);
     if (!args.scene.empty())
         return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view);
-    abcd::Pose pose_b(1.0);
+    abcd::Pose pose_a(1.0), pose_b(1.0);
     try {
+        pose_a = pose_of_a(args);
         pose_b = pose_of_b(args);
     } catch (const CLI::ParseError& e) {
         return usage(e.what());
+    } catch (const abcd::InputError& e) {
+        return usage(e.what());
     }
-    return run_pair(args, options, pose_b, view);
+    return run_pair(args, options, pose_a, pose_b, view);
 }
 
 int main(int argc, char** argv)

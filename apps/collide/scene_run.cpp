@@ -33,7 +33,7 @@ struct SceneRun {
     abcd::World& world;
     const abcd::Options& options;
     const std::string& picture_dir;
-    const View& view;
+    const abcd::PictureOptions& view;
     std::vector<std::string> names;  // the objects' at frame 0, for the JSON lines' object pairs
     std::string renderer;
     nlohmann::json provenance;  // what produced the rows, in every JSON line so that each stands alone
@@ -82,7 +82,7 @@ int run_frame(const SceneRun& run, int f, abcd::Frame& frame, double& scene_ms)
     }
     try {
         frame = run.world.collide(run.options);
-        if (!run.picture_dir.empty()) write_frame_picture(run.picture_dir, f, run.view, run.scene.frame(f), frame);
+        if (!run.picture_dir.empty()) write_frame_picture(run.picture_dir, f, run.view, run.world, frame);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", run.path.c_str(), f, e.what());
         return error_status(e);
@@ -176,7 +176,7 @@ struct Tally {
 // Timed as the paper's Table 1: GPU (surface buffering and PCS reduction)
 // and CPU (broad and narrow phase).
 int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
-              const std::string& picture_dir, const View& view)
+              const std::string& picture_dir, const abcd::PictureOptions& view)
 {
     std::optional<abcd::Scene> scene;
     try {

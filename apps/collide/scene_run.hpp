@@ -12,6 +12,6 @@ namespace collide {
 /// failures cannot run (1), Ctrl-C ends after the current frame (130).
 /// A `picture_dir` gets a picture a frame (picture.hpp), seen from `view`.
 int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
-              const std::string& picture_dir, const View& view);
+              const std::string& picture_dir, const abcd::PictureOptions& view);
 
 }  // namespace collide

@@ -21,7 +21,9 @@ void Options::validate() const
         throw InputError("option pixel_budget=" + std::to_string(pixel_budget) + " must be at least 256 (16 x 16)");
     if (eps && !(std::isfinite(*eps) && *eps >= 0.0))
         throw InputError("option eps=" + number(*eps) + " must be finite and not negative");
-    if (max_passes < 1) throw InputError("option max_passes=" + std::to_string(max_passes) + " must be at least 1");
+    if (max_passes < 1 || max_passes > kMaxPasses)
+        throw InputError("option max_passes=" + std::to_string(max_passes) + " is outside 1.." +
+                         std::to_string(kMaxPasses) + " (the 8-bit stencil routes at most 254 fragments a pixel)");
     if (max_queries < 1 || max_queries > 10000000)
         throw InputError("option max_queries=" + std::to_string(max_queries) + " is outside 1..10000000");
     if (max_memory_mib < 1)

@@ -181,7 +181,7 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
     for (std::size_t i = 0; i < queries.size(); ++i) {
         const auto query_start = Clock::now();
         own[i].samples = samples();
-        add_cells(i, queries[i], options, own[i], work);
+        add_cells(i, queries[i], options, own[i], run.results[i], work);
         own[i].broadphase_ms = ms_since(query_start);
         if (work.prepared_bytes > budget.prepared) {
             render_prepared(options, work);
@@ -208,10 +208,12 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
 
 // Broad phase of one query: the ROI is where the world boxes overlap (for
 // self-collision, the object's own box), then a cell per view.
-void Pipeline::add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Work& work)
+void Pipeline::add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Result& result,
+                         Work& work)
 {
     const auto roi0 = overlap(q.box_a, q.box_b);
     if (!roi0) return;
+    result.roi = BoundingBox{roi0->lo, roi0->hi};
     const bool conservative = options.mode == Mode::Conservative;
     const double scale = roi_scale(*roi0, q.box_a, q.box_b);
     const bool automatic = options.resolution == 0 && !options.pixel_size;
@@ -250,6 +252,8 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
             q.self ? in_a : append_surface(q.world_b, q.triangles_b, roi, job.view, kObjectBit, job.vertices);
         // No triangle of one mesh reaches into the ROI: nothing can collide.
         if (in_a == 0 || in_b == 0 || (q.self && in_a < 2)) break;
+        const View& v = job.view;
+        result.cells.push_back({v.origin, v.basis.u, v.basis.v, v.basis.w, v.pixel, v.width, v.height, v.depth});
         if (stats.views++ == 0) {
             stats.point_sampled = !conservative;
             stats.triangles_rendered = q.self ? in_a : in_a + in_b;

@@ -71,7 +71,7 @@ private:
     struct CellJob;
     struct Work;
 
-    void add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Work& work);
+    void add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Result& result, Work& work);
     void render_prepared(const Options& options, Work& work);
     void render(const ABufferLayout& layout, const Options& options, Work& work);
     void split(const ABufferLayout& layout, const Options& options, Work& work);

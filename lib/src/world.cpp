@@ -13,6 +13,7 @@
 #include "broadphase.hpp"
 #include "context_binding.hpp"
 #include "gl_state.hpp"
+#include "picture_render.hpp"
 #include "pipeline.hpp"
 
 namespace abcd {
@@ -331,6 +332,54 @@ FrameQueries plan_set_queries(const PosedObjects& posed, const std::vector<bool>
 }
 
 }  // namespace
+
+Pose World::pose(ObjectId id) const { return impl_->find(id).pose; }
+
+Image World::draw(const Frame& frame, const PictureOptions& options) const
+{
+    impl_->context.require_current("World::draw");
+    std::vector<PictureObject> objects;
+    std::map<ObjectId, std::size_t> index;
+    for (const auto& [id, object] : impl_->objects) {
+        const bool even = objects.size() % 2 == 0;  // neighbours in id order tell apart
+        index[id] = objects.size();
+        objects.push_back({object.view, object.pose, std::vector<bool>(object.view.triangles.size()),
+                           even ? palette::kBaseA : palette::kBaseB,
+                           even ? palette::kHighlightA : palette::kHighlightB});
+    }
+    std::vector<Segment> segments;
+    for (const ObjectResult& c : frame.collisions) {
+        const auto a = index.find(c.a), b = index.find(c.b);
+        if (a == index.end() || b == index.end())
+            throw InputError("World::draw: the frame's object " + std::to_string(a == index.end() ? c.a : c.b) +
+                             " is not in the world");
+        std::vector<bool>&hit_a = objects[a->second].hit, &hit_b = objects[b->second].hit;
+        for (const TrianglePair& p : c.result.pairs) {
+            if (p.a >= hit_a.size() || p.b >= hit_b.size())
+                throw InputError("World::draw: the frame's pair (" + std::to_string(p.a) + ", " + std::to_string(p.b) +
+                                 ") of objects " + std::to_string(c.a) + " and " + std::to_string(c.b) +
+                                 " names a triangle their meshes lack");
+            hit_a[p.a] = true;
+            hit_b[p.b] = true;
+        }
+        segments.insert(segments.end(), c.result.segments.begin(), c.result.segments.end());
+    }
+    return detail::draw_on_current(objects, segments, options);
+}
+
+void World::debug_draw(const Frame& frame, DebugDraw& out, const DebugDrawOptions& options) const
+{
+    for (const ObjectResult& c : frame.collisions) {
+        const auto a = impl_->objects.find(c.a), b = impl_->objects.find(c.b);
+        if (a == impl_->objects.end() || b == impl_->objects.end())
+            throw InputError("World::debug_draw: the frame's object " +
+                             std::to_string(a == impl_->objects.end() ? c.a : c.b) + " is not in the world");
+        if (c.a == c.b)
+            abcd::debug_draw_self(out, a->second.view, a->second.pose, c.result, options);
+        else
+            abcd::debug_draw(out, a->second.view, a->second.pose, b->second.view, b->second.pose, c.result, options);
+    }
+}
 
 Frame World::collide(const Options& options) { return run_frame(options, nullptr, {}); }
 

@@ -24,7 +24,7 @@ __version__: str = _abcd.__version__  # type: ignore[attr-defined]
 
 __all__ = [
     "Context", "Detector", "Error", "Frame", "InputError", "Mesh", "MeshLike", "ObjectResult", "Options",
-    "PoseLike", "Result", "World", "load_mesh", "validate", "__version__",
+    "PoseLike", "Result", "World", "load_mesh", "validate", "write_png", "__version__",
 ]
 
 
@@ -44,6 +44,8 @@ PoseLike = Optional[npt.ArrayLike]
 # Called by World.collide with each colliding object pair (a <= b) and its
 # result; False stops the frame, True or None goes on.
 ContactCallback = Callable[[int, int, Result], Optional[bool]]
+# A picture: (height, width, 4) RGBA, rows top first.
+Image = npt.NDArray[np.uint8]
 
 
 def _is_mesh(value: object) -> bool:
@@ -120,6 +122,7 @@ class Detector(_abcd.Detector):
 
     def __init__(self, context: Context) -> None:
         super().__init__(context)
+        self._context = context  # what draw() renders on
 
     @overload
     def collide(self, a: MeshLike, b: MeshLike, /, *, pose_a: PoseLike = None, pose_b: PoseLike = None,
@@ -172,6 +175,35 @@ class Detector(_abcd.Detector):
         p = args.value("pose", pose)
         args.done()
         return super().collide_self(v, t, p, options, **option_values)
+
+    def draw(self, result: Result, *meshes_and_poses: Union[MeshLike, npt.ArrayLike, None], pose_a: PoseLike = None,
+             pose_b: PoseLike = None, azimuth: Optional[float] = None, elevation: Optional[float] = None,
+             width: int = 800, height: int = 600, frame_contact: bool = True) -> Image:
+        """A picture of `result`, a collide() of the meshes and poses that follow it (as collide takes them):
+        A and B shaded, the colliding triangles highlighted, the segments drawn. The camera's azimuth and
+        elevation in degrees (both None: the view that shows the most contact), the size in pixels.
+        Returns a (height, width, 4) uint8 RGBA array, rows top first (write_png writes it)."""
+        args = _Arguments("draw", meshes_and_poses)
+        va, ta = args.mesh("vertices_a", "triangles_a")
+        pa = args.value("pose_a", pose_a) if args.next_is_pose() else pose_a
+        vb, tb = args.mesh("vertices_b", "triangles_b")
+        pb = args.value("pose_b", pose_b)
+        args.done()
+        image: Image = _abcd.draw(self._context, va, ta, pa, vb, tb, pb, result, azimuth, elevation, width, height,
+                                  frame_contact)
+        return image
+
+    def draw_self(self, result: Result, *mesh_and_pose: Union[MeshLike, npt.ArrayLike, None],
+                  pose: PoseLike = None, azimuth: Optional[float] = None, elevation: Optional[float] = None,
+                  width: int = 800, height: int = 600, frame_contact: bool = True) -> Image:
+        """A picture of `result`, a collide_self() of the mesh and pose that follow it; as draw()."""
+        args = _Arguments("draw_self", mesh_and_pose)
+        v, t = args.mesh("vertices", "triangles")
+        p = args.value("pose", pose)
+        args.done()
+        image: Image = _abcd.draw_self(self._context, v, t, p, result, azimuth, elevation, width, height,
+                                       frame_contact)
+        return image
 
 
 class World(_abcd.World):
@@ -282,6 +314,25 @@ class World(_abcd.World):
         """The part of a frame that involves object id (its pairs with every object whose box overlaps its
         own, and its self-collision if marked); callback as for collide()."""
         return super().collide_object(id, options, callback, **option_values)
+
+    def collide_sets(self, first: Sequence[int], second: Sequence[int], options: Optional[Options] = None,
+                     callback: Optional[ContactCallback] = None, **option_values: Any) -> Frame:
+        """The queries between two sets of object ids: every pair with one object in each set whose boxes
+        overlap and whose filters meet (each pair once), and the self-collision of a marked object in both
+        sets; callback as for collide()."""
+        return super().collide_sets(list(first), list(second), options, callback, **option_values)
+
+    def draw(self, frame: Frame, azimuth: Optional[float] = None, elevation: Optional[float] = None,
+             width: int = 800, height: int = 600, frame_contact: bool = True) -> Image:
+        """A picture of every object as posed now, `frame`'s colliding triangles highlighted and its
+        segments drawn; as Detector.draw()."""
+        image: Image = super().draw(frame, azimuth, elevation, width, height, frame_contact)
+        return image
+
+
+def write_png(image: npt.ArrayLike, path: Union[str, os.PathLike[str]]) -> None:
+    """Writes a (height, width, 4) uint8 RGBA image (what draw gives) as an 8-bit RGB PNG."""
+    _abcd.write_png(image, os.fspath(path))
 
 
 def load_mesh(path: Union[str, os.PathLike[str]]) -> Mesh:

@@ -42,6 +42,9 @@ def main() -> None:
     frame: abcd.Frame = world.collide(callback=on_contact)
     hit: Optional[abcd.ObjectResult] = frame.find(a, b)
     assert frame.stopped and hit is not None and seen == [(a, b)]
+    picture: npt.NDArray[np.uint8] = detector.draw(r, bunny, bunny, pose_b=pose(0.3), width=64, height=48)
+    whole: npt.NDArray[np.uint8] = world.draw(world.collide_sets([a], [b]), width=64, height=48)
+    assert picture.shape == whole.shape == (48, 64, 4)
     print(len(pairs), "pairs;", len(frame.collisions), "object pair, stopped:", frame.stopped)
 
 

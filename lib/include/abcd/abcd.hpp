@@ -2,11 +2,13 @@
 #pragma once
 
 #include "abcd/context.hpp"
+#include "abcd/debug_draw.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
+#include "abcd/picture.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/result.hpp"
 #include "abcd/scene.hpp"

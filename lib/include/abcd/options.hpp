@@ -128,13 +128,16 @@ struct ABCD_API Options {
     bool slope_aware = true;
 
     /// Stencil routing only (fragment lists capture any depth in one pass):
-    /// upper bound on its passes (each captures K fragments a
-    /// pixel, K = GL_MAX_INTEGER_SAMPLES). Passes run only as the deepest
-    /// pixel needs them, so the bound costs nothing until it is reached;
-    /// pixels deeper than K*max_passes lose fragments, and
-    /// Stats::overflowed_pixels reports them. The 8-bit stencil caps it at
-    /// 254 / K (63 passes, 252 fragments, at K = 4), which the default asks
-    /// for: conservative mode at coarse resolutions needs tens of passes.
+    /// upper bound on its passes (each captures K fragments a pixel, K =
+    /// GL_MAX_INTEGER_SAMPLES), from 1 to kMaxPasses (validate()). Passes run
+    /// only as the deepest pixel needs them, so the bound costs nothing until
+    /// it is reached; pixels deeper than K*max_passes lose fragments, and
+    /// Stats::overflowed_pixels reports them. The 8-bit stencil routes at
+    /// most 254 fragments a pixel, so no more than 254 / K passes run
+    /// whatever the bound (63 at K = 4, 31 at K = 8): the default asks for
+    /// all of them at K = 4, since conservative mode at coarse resolutions
+    /// needs tens of passes.
+    static constexpr int kMaxPasses = 254;
     int max_passes = 64;
 
     /// Upper bound on the memory of a query or World frame, in MiB, shared

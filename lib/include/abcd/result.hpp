@@ -4,6 +4,7 @@
 
 #include <compare>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,25 @@ struct Segment {
 struct ContactNormals {
     glm::dvec3 a{0.0};
     glm::dvec3 b{0.0};
+};
+
+/// An axis-aligned box in world coordinates.
+struct BoundingBox {
+    glm::dvec3 min{0.0};
+    glm::dvec3 max{0.0};
+};
+
+/// One view of a query's region of interest as the A-buffer rendered it: an
+/// orthographic cell of width x height square pixels looking along w. World
+/// point p lies at pixel (dot(p - origin, u), dot(p - origin, v)) /
+/// pixel_size, at depth dot(p - origin, w) in [0, depth]. u, v, w are a
+/// right-handed orthonormal frame; an axis view's are coordinate axes.
+struct ViewCell {
+    glm::dvec3 origin{0.0};
+    glm::dvec3 u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, w{0.0, 0.0, 1.0};
+    double pixel_size = 0.0;
+    int width = 0, height = 0;
+    double depth = 0.0;  ///< the view volume's extent along w, world units
 };
 
 struct ABCD_API Stats {
@@ -100,7 +120,16 @@ struct ABCD_API Stats {
     Stats& add(const Stats& other);
 };
 
-/// Calls f(name, value) for every field of `stats` in declaration order,
+/// Stats::axis as the word collide --json and the Python module give it:
+/// "x", "y", "z" (Options::axis's spellings), "skew", or "none" where no
+/// view was rendered.
+constexpr const char* axis_word(int axis)
+{
+    return axis == 0 ? "x" : axis == 1 ? "y" : axis == 2 ? "z" : axis == 3 ? "skew" : "none";
+}
+
+/// Calls f(name, value) for every field of `stats` in declaration order
+/// (axis as its axis_word),
 /// then f("complete", stats.complete()) and f("incomplete",
 /// stats.incomplete_reasons()): the names collide --json and the Python
 /// module give them, so that a new field needs no edit there.
@@ -112,7 +141,7 @@ void for_each_field(const Stats& s, F&& f)
     f("resolution", s.resolution);
     f("width", s.width);
     f("height", s.height);
-    f("axis", s.axis);
+    f("axis", axis_word(s.axis));
     f("samples", s.samples);
     f("passes", s.passes);
     f("triangles_rendered", s.triangles_rendered);
@@ -145,6 +174,12 @@ struct Result {
     std::vector<TrianglePair> pairs;      ///< sorted, distinct, every one intersecting
     std::vector<Segment> segments;        ///< segments[k] belongs to pairs[k]
     std::vector<ContactNormals> normals;  ///< normals[k] belongs to pairs[k]; empty unless Options::normals
+    /// Where the boxes of the two meshes overlap (self-collision: the mesh's
+    /// box), which holds every intersection; unset where they do not.
+    std::optional<BoundingBox> roi;
+    /// The views rendered (Stats::views of them), each the ROI grown by a
+    /// pixel; for drawing what a query looked at (debug_draw).
+    std::vector<ViewCell> cells;
     Stats stats;
 };
 

@@ -8,7 +8,9 @@
 #include <span>
 #include <vector>
 
+#include "abcd/debug_draw.hpp"
 #include "abcd/detector.hpp"
+#include "abcd/picture.hpp"
 
 namespace abcd {
 
@@ -118,6 +120,8 @@ public:
     /// The mesh as the world reads it: its own arrays (valid until the
     /// object changes) or the caller's (add_view).
     MeshArrays mesh(ObjectId id) const;
+    /// The object's pose as last set.
+    Pose pose(ObjectId id) const;
     std::size_t size() const;
 
     /// One frame: the broad phase over all objects, then a query per
@@ -149,6 +153,17 @@ public:
     Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options = {});
     Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options,
                        const ContactCallback& on_contact);
+
+    /// A picture of every object as posed now, `frame`'s colliding triangles
+    /// highlighted and its segments drawn, objects in id order taking A's
+    /// and B's colours in turn; as abcd::draw (options, errors), on the
+    /// World's context. Throws abcd::InputError where the frame names an
+    /// object the world no longer has or a triangle its mesh lacks.
+    Image draw(const Frame& frame, const PictureOptions& options = {}) const;
+    /// abcd::debug_draw of each of `frame`'s collisions, in the frame's
+    /// order, with each object's mesh and pose as they are now. Throws as
+    /// draw() does.
+    void debug_draw(const Frame& frame, DebugDraw& out, const DebugDrawOptions& options = {}) const;
 
 private:
     struct Impl;
