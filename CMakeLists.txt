@@ -195,6 +195,9 @@ if(ABCD_INSTALL)
   # CMAKE_INSTALL_DOCDIR may be a parent project's, cached before abcd's).
   install(FILES LICENSE README.md CHANGELOG.md CONTRIBUTING.md
           DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/abcd)
+  # docs/ beside README.md, so that the installed README's links and the
+  # docs/*.md that collide --help and the headers name are there too.
+  install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/abcd)
 endif()
 
 if(ABCD_BUILD_APPS)

@@ -619,7 +619,8 @@ PYBIND11_MODULE(_abcd, m)
              [](const abcd::Context& c) { return "<abcd.Context " + c.platform() + ": " + c.renderer() + ">"; });
 
     py::class_<abcd::Options>(
-        m, "Options", "Query options by keyword, with the C++ names and defaults (lib/include/abcd/options.hpp).")
+        m, "Options",
+        "Query options by keyword, with the names and defaults of the C++ abcd::Options (<abcd/options.hpp>).")
         .def(py::init([](const py::kwargs& kwargs) { return options_of(std::nullopt, kwargs); }))
         .def("__getattr__",
              [](const abcd::Options& o, const std::string& name) {
@@ -1046,8 +1047,7 @@ PYBIND11_MODULE(_abcd, m)
             }
             return out;
         },
-        py::arg("path"),
-        "Every triangle of a mesh file assimp reads (OBJ, PLY, STL, OFF, ...), vertices welded (docs/meshes.md).");
+        py::arg("path"), "Every triangle of a mesh file assimp reads (OBJ, PLY, STL, OFF, ...), vertices welded.");
 
     m.def(
         "validate",

@@ -1,4 +1,4 @@
-"""A-buffer collision detection of triangle meshes on OpenGL 4.5 (docs/python.md).
+"""A-buffer collision detection of triangle meshes on OpenGL 4.5.
 
 The extension abcd._abcd does the work; this layer gives it inspectable,
 typed signatures (pybind11's functions have none) and the call forms a
@@ -337,7 +337,7 @@ def write_png(image: npt.ArrayLike, path: Union[str, os.PathLike[str]]) -> None:
 
 def load_mesh(path: Union[str, os.PathLike[str]]) -> Mesh:
     """Every triangle of a mesh file assimp reads (OBJ, PLY, STL, OFF, ...), vertices welded
-    (docs/meshes.md)."""
+    and triangles of zero area kept (abcd.Mesh.report says what loading changed)."""
     return _abcd.load_mesh(path)
 
 
