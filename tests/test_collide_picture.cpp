@@ -23,6 +23,7 @@
 
 #include "abcd/picture.hpp"
 #include "collide_run.hpp"
+#include "shaded_pixels.hpp"
 
 namespace {
 
@@ -56,22 +57,9 @@ Image read_png(const std::string& path)
     return out;
 }
 
-// Pixels of `colour` as shading leaves it: scaled by a factor from
-// kAmbient to 1, so the same hue and saturation (edge pixels, blended by
-// multisampling, mostly fall out).
 std::size_t pixels_of(const Image& image, const glm::vec3& colour)
 {
-    const float top = std::max({colour.r, colour.g, colour.b}) * 255.0f;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
-        const float r = image.rgb[i], g = image.rgb[i + 1], b = image.rgb[i + 2];
-        const float k = std::max({r, g, b}) / top;
-        if (k < palette::kAmbient - 0.03f || k > 1.02f) continue;
-        if (std::abs(r - colour.r * 255.0f * k) <= 5.0f && std::abs(g - colour.g * 255.0f * k) <= 5.0f &&
-            std::abs(b - colour.b * 255.0f * k) <= 5.0f)
-            ++count;
-    }
-    return count;
+    return abcd::test::shaded_pixels(image.rgb, 3, colour);
 }
 
 std::size_t segment_pixels(const Image& image)

@@ -24,6 +24,7 @@
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
+#include "shaded_pixels.hpp"
 #include "test_options.hpp"
 
 using namespace abcd;
@@ -43,21 +44,9 @@ struct BunnyPair {
     }
 };
 
-// Pixels of `colour` as shading leaves it: scaled by a factor from
-// kAmbient to 1 (edge pixels, blended by multisampling, mostly fall out).
 std::size_t pixels_of(const Image& image, const glm::vec3& colour)
 {
-    const float top = std::max({colour.r, colour.g, colour.b}) * 255.0f;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-        const float r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
-        const float k = std::max({r, g, b}) / top;
-        if (k < palette::kAmbient - 0.03f || k > 1.02f) continue;
-        if (std::abs(r - colour.r * 255.0f * k) <= 5.0f && std::abs(g - colour.g * 255.0f * k) <= 5.0f &&
-            std::abs(b - colour.b * 255.0f * k) <= 5.0f)
-            ++count;
-    }
-    return count;
+    return test::shaded_pixels(image.rgba, 4, colour);
 }
 
 // Counts what debug_draw hands out, and keeps it.

@@ -236,6 +236,19 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv)
     return std::nullopt;
 }
 
+// The first option given that poses a mesh, or nullptr: --batch lines and
+// scene files pose their own.
+const char* pose_option(const Arguments& args)
+{
+    return !args.translate.empty() ? "--translate-b"
+           : !args.rotate.empty()  ? "--rotate-b"
+           : !args.pose_a.empty()  ? "--pose-a"
+           : !args.pose_b.empty()  ? "--pose-b"
+           : !args.scale_a.empty() ? "--scale-a"
+           : !args.scale_b.empty() ? "--scale-b"
+                                   : nullptr;
+}
+
 // Which combinations of arguments make sense; empty when they do.
 std::string misuse(const CLI::App& app, const Arguments& args)
 {
@@ -244,12 +257,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
                             : args.self                         ? "--self"
                             : !args.scene.empty()               ? "--scene"
                             : args.frames > 0                   ? "--frames"
-                            : !args.translate.empty()           ? "--translate-b"
-                            : !args.rotate.empty()              ? "--rotate-b"
-                            : !args.pose_a.empty()              ? "--pose-a"
-                            : !args.pose_b.empty()              ? "--pose-b"
-                            : !args.scale_a.empty()             ? "--scale-a"
-                            : !args.scale_b.empty()             ? "--scale-b"
+                            : pose_option(args)                 ? pose_option(args)
                             : app.count("--repeat")             ? "--repeat"
                             : args.exit_status                  ? "--exit-status"
                             : !args.picture.picture.empty()     ? "--picture (--picture-dir DIR writes one a query)"
@@ -262,17 +270,12 @@ std::string misuse(const CLI::App& app, const Arguments& args)
         !wrong.empty())
         return wrong;
     if (!args.scene.empty()) {
-        const char* other = !args.path_a.empty()      ? "mesh files"
-                            : args.self               ? "--self"
-                            : !args.translate.empty() ? "--translate-b"
-                            : !args.rotate.empty()    ? "--rotate-b"
-                            : !args.pose_a.empty()    ? "--pose-a"
-                            : !args.pose_b.empty()    ? "--pose-b"
-                            : !args.scale_a.empty()   ? "--scale-a"
-                            : !args.scale_b.empty()   ? "--scale-b"
-                            : app.count("--repeat")   ? "--repeat"
-                            : args.exit_status        ? "--exit-status"
-                                                      : nullptr;
+        const char* other = !args.path_a.empty()    ? "mesh files"
+                            : args.self             ? "--self"
+                            : pose_option(args)     ? pose_option(args)
+                            : app.count("--repeat") ? "--repeat"
+                            : args.exit_status      ? "--exit-status"
+                                                    : nullptr;
         if (other) return std::string("--scene takes no ") + other + " (the scene file says what there is)";
         return {};
     }

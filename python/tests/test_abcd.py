@@ -34,23 +34,6 @@ def collide_json(*extra):
     return json.loads(out.stdout)
 
 
-# One context for the module's tests, as a program would have: the EGL
-# context is current on this (pytest's main) thread.
-@pytest.fixture(scope="module")
-def context():
-    return abcd.Context()
-
-
-@pytest.fixture(scope="module")
-def detector(context):
-    return abcd.Detector(context)
-
-
-@pytest.fixture(scope="module")
-def bunny():
-    return abcd.load_mesh(BUNNY)
-
-
 @needs_collide
 @pytest.mark.parametrize("mode", ["fast", "conservative"])
 def test_pairs_segments_and_stats_are_those_of_collide_json(detector, bunny, mode):

@@ -11,23 +11,6 @@ import pytest
 
 import abcd
 
-DATA = os.environ.get("ABCD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
-
-
-@pytest.fixture(scope="module")
-def context():
-    return abcd.Context()
-
-
-@pytest.fixture(scope="module")
-def detector(context):
-    return abcd.Detector(context)
-
-
-@pytest.fixture(scope="module")
-def bunny():
-    return abcd.load_mesh(os.path.join(DATA, "bunny.obj"))
-
 
 def moved(x):
     p = np.eye(4)

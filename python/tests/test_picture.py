@@ -10,8 +10,6 @@ import pytest
 
 import abcd
 
-DATA = os.environ.get("ABCD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
-
 # abcd::palette (lib/include/abcd/picture.hpp): A's highlight red, B's green.
 HIGHLIGHT_A = np.array([0.90, 0.12, 0.10])
 HIGHLIGHT_B = np.array([0.10, 0.70, 0.20])
@@ -19,24 +17,15 @@ BASE_A = np.array([0.55, 0.62, 0.74])
 
 
 @pytest.fixture(scope="module")
-def context():
-    return abcd.Context()
-
-
-@pytest.fixture(scope="module")
-def detector(context):
-    return abcd.Detector(context)
-
-
-@pytest.fixture(scope="module")
-def bunny():
-    return abcd.load_mesh(os.path.join(DATA, "bunny.obj"))
-
-
-@pytest.fixture(scope="module")
 def pose_b():
     c, s = np.cos(np.radians(40)), np.sin(np.radians(40))
     return np.array([[c, 0, s, 0.4], [0, 1, 0, 0.05], [-s, 0, c, 0.1], [0, 0, 0, 1]])
+
+
+def moved(x):
+    p = np.eye(4)
+    p[0, 3] = x
+    return p
 
 
 def pixels_of(image, colour):
@@ -62,16 +51,10 @@ def test_detector_draw_gives_an_rgba_image_of_the_query(detector, bunny, pose_b)
     again = detector.draw(r, v, t, None, v, t, pose_b, width=320, height=240)
     assert np.array_equal(again, image)
     # An empty result highlights nothing.
-    empty = detector.collide(bunny, bunny, pose_b=np.eye(4) + np.diag([0, 0, 0, 0]) + moved(10.0))
+    empty = detector.collide(bunny, bunny, pose_b=moved(10.0))
     assert len(empty) == 0
     plain = detector.draw(empty, bunny, bunny, pose_b=pose_b, width=320, height=240)
     assert pixels_of(plain, HIGHLIGHT_A) == 0 and pixels_of(plain, HIGHLIGHT_B) == 0
-
-
-def moved(x):
-    p = np.zeros((4, 4))
-    p[0, 3] = x
-    return p
 
 
 def test_draw_options_and_errors_name_what_is_wrong(detector, bunny, pose_b):
@@ -118,7 +101,7 @@ def test_world_draw_and_collide_sets(context, bunny, pose_b):
     world = abcd.World(context)
     a = world.add(bunny)
     b = world.add(bunny, pose_b)
-    c = world.add(bunny, moved(10.0) + np.eye(4))
+    c = world.add(bunny, moved(10.0))
     frame = world.collide()
     assert [(o.a, o.b) for o in frame.collisions] == [(a, b)]
     image = world.draw(frame, width=200, height=150)
