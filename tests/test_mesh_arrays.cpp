@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/error.hpp"
+#include "abcd/shapes.hpp"
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
@@ -282,4 +283,49 @@ TEST_CASE("world filters: groups and masks, a pair filter, user data, per-pair r
     Options first = test::options();
     first.first_contact = true;
     for (const ObjectResult& r : world.collide(first).collisions) CHECK(r.result.pairs.size() == 1);
+}
+
+TEST_CASE("validate_closed accepts closed outward meshes and names what makes another not one", "[mesh]")
+{
+    for (const Mesh& closed : {uv_sphere(), capsule(), spike()}) CHECK_NOTHROW(validate_closed(closed, "shape"));
+    // Real meshes: the bundled bunny is closed; the Wuson is open, the
+    // spider open and inconsistently wound.
+    CHECK_NOTHROW(validate_closed(test::mesh(test::data("bunny.obj")), "bunny"));
+    CHECK_THROWS_WITH(validate_closed(test::mesh(test::model("OFF/Wuson.off")), "Wuson"),
+                      Catch::Contains("412 boundary edges"));
+    CHECK_THROWS_WITH(validate_closed(test::mesh(test::model("OBJ/spider.obj")), "spider"),
+                      Catch::Contains("72 boundary edges") && Catch::Contains("10 edges that two triangles run"));
+    // A cube, then broken four ways.
+    const std::vector<glm::vec3> corners = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const std::vector<glm::uvec3> cube = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                                          {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
+    CHECK_NOTHROW(validate_closed(MeshView{corners, cube}, "cube"));
+    std::vector<glm::uvec3> open(cube.begin(), cube.end() - 1);
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, open}, "open"),
+                      Catch::Contains("mesh 'open'") && Catch::Contains("3 boundary edges") &&
+                          Catch::Contains("vertices 0 and 3, triangle 1)"));
+    std::vector<glm::uvec3> flipped = cube;
+    std::swap(flipped[3].y, flipped[3].z);
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, flipped}, "flipped"),
+                      Catch::Contains("3 edges that two triangles run in the same direction") &&
+                          Catch::Contains("inconsistent orientation"));
+    std::vector<glm::uvec3> fin = cube;
+    fin.push_back({0, 2, 4});  // a fin inside, on edges 0-2 and 0-4 of the faces
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, fin}, "fin"),
+                      Catch::Contains("1 boundary edges") &&
+                          Catch::Contains("2 non-manifold edges in more than two triangles") &&
+                          Catch::Contains("vertices 0 and 2, triangles 0, 1, 12"));
+    std::vector<glm::uvec3> inverted = cube;
+    for (glm::uvec3& t : inverted) std::swap(t.y, t.z);
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, inverted}, "inverted"), Catch::Contains("inside out"));
+    // A triangle with a repeated index bounds nothing and is left out; the
+    // bad index still fails as validate() says.
+    std::vector<glm::uvec3> sliver = cube;
+    sliver.push_back({1, 1, 2});
+    CHECK_NOTHROW(validate_closed(MeshView{corners, sliver}, "cube"));
+    sliver.push_back({1, 2, 99});
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, sliver}, "cube"), Catch::Contains("index 99"));
+    const std::vector<glm::uvec3> both_sides = {{0, 1, 2}, {0, 2, 1}};
+    CHECK_THROWS_WITH(validate_closed(MeshView{corners, both_sides}, "flat"), Catch::Contains("encloses no volume"));
 }

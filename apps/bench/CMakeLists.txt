@@ -6,7 +6,7 @@ find_package(fcl 0.7 REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(CGAL REQUIRED)
 
-add_library(abcd-bench-peers STATIC collect.cpp peer_fcl.cpp peer_bullet.cpp peer_exact.cpp)
+add_library(abcd-bench-peers STATIC collect.cpp peer_fcl.cpp peer_bullet.cpp peer_exact.cpp exact_volume.cpp)
 target_include_directories(abcd-bench-peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # reference.hpp, the exact oracle
 target_link_libraries(abcd-bench-peers PUBLIC ${ABCD_INTERNAL} PRIVATE fcl PkgConfig::BULLET CGAL::CGAL PkgConfig::abcd_gmp)

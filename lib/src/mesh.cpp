@@ -1,11 +1,16 @@
 // abcd: validation of caller meshes (see mesh.hpp).
 #include "abcd/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "abcd/error.hpp"
+#include "message.hpp"
 #include "zero_area.hpp"
 
 namespace abcd {
@@ -72,6 +77,73 @@ void validate(const MeshArrays& mesh, std::string_view name)
     }
     throw InputError(prefix(name) + ": every triangle is degenerate (zero area), all " +
                      std::to_string(mesh.triangles.size()) + " of them");
+}
+
+void validate_closed(const MeshArrays& mesh, std::string_view name)
+{
+    validate(mesh, name);
+    // Each undirected edge (lo < hi) with its uses: +1 where a triangle
+    // runs lo -> hi, -1 where it runs hi -> lo.
+    struct Use {
+        std::uint64_t edge;
+        int direction;
+        std::uint32_t triangle;
+        bool operator<(const Use& o) const { return edge != o.edge ? edge < o.edge : triangle < o.triangle; }
+    };
+    std::vector<Use> uses;
+    uses.reserve(mesh.triangles.size() * 3);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3 c = mesh.triangles[t];
+        if (c.x == c.y || c.y == c.z || c.z == c.x) continue;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t u = c[k], v = c[(k + 1) % 3];
+            const std::uint64_t lo = std::min(u, v), hi = std::max(u, v);
+            uses.push_back({lo << 32 | hi, u < v ? 1 : -1, static_cast<std::uint32_t>(t)});
+        }
+    }
+    std::sort(uses.begin(), uses.end());
+    struct Fault {
+        std::size_t count = 0;
+        std::string example;
+    } open, crowded, flipped;
+    for (std::size_t i = 0; i < uses.size();) {
+        std::size_t j = i;
+        int sum = 0;
+        for (; j < uses.size() && uses[j].edge == uses[i].edge; ++j) sum += uses[j].direction;
+        const std::size_t n = j - i;
+        Fault* fault = n == 1 ? &open : n > 2 ? &crowded : sum != 0 ? &flipped : nullptr;
+        if (fault && fault->count++ == 0) {
+            fault->example = "vertices " + std::to_string(uses[i].edge >> 32) + " and " +
+                             std::to_string(uses[i].edge & 0xFFFFFFFFu) + ", triangle" + (n > 1 ? "s " : " ");
+            for (std::size_t k = i; k < j && k < i + 4; ++k)
+                fault->example += (k > i ? ", " : "") + std::to_string(uses[k].triangle);
+            if (n > 4) fault->example += ", ...";
+        }
+        i = j;
+    }
+    if (open.count + crowded.count + flipped.count > 0) {
+        std::string what;
+        const auto add = [&](const Fault& f, const char* kind) {
+            if (f.count == 0) return;
+            what += (what.empty() ? "" : "; ") + std::to_string(f.count) + " " + kind + " (one: " + f.example + ")";
+        };
+        add(open, "boundary edges in one triangle only");
+        add(crowded, "non-manifold edges in more than two triangles");
+        add(flipped, "edges that two triangles run in the same direction (inconsistent orientation)");
+        throw InputError(prefix(name) + " is not a closed, consistently oriented surface: " + what);
+    }
+    // Closed and consistent: the signed volume (the divergence theorem over
+    // its triangles) says whether it faces outward.
+    double volume = 0.0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3 c = mesh.triangles[t];
+        volume += glm::dot(mesh.positions[c.x], glm::cross(mesh.positions[c.y], mesh.positions[c.z])) / 6.0;
+    }
+    if (volume < 0.0)
+        throw InputError(prefix(name) + " is inside out: its signed volume is " + detail::number(volume) +
+                         " (reverse every triangle's corner order)");
+    if (!(volume > 0.0))
+        throw InputError(prefix(name) + " encloses no volume (its signed volume is " + detail::number(volume) + ")");
 }
 
 }  // namespace abcd

@@ -25,8 +25,8 @@
 #include "context_binding.hpp"
 #include "gl.hpp"
 #include "gl_state.hpp"
-#include "picture_render.hpp"
 #include "message.hpp"
+#include "picture_render.hpp"
 #include "posed_mesh.hpp"
 
 namespace abcd {
@@ -371,10 +371,10 @@ Image detail::draw_on_current(std::span<const PictureObject> objects, std::span<
         for (const double elevation : {25.0, 60.0})
             for (int k = 0; k < 8; ++k) {
                 const double azimuth = 30.0 + 45.0 * k;
-                const std::size_t seen = highlight_pixels(
-                    renderer.render(camera(azimuth, elevation, probe_w, probe_h, g.reach), probe_w, probe_h, 0,
-                                    false, false),
-                    objects);
+                const std::size_t seen =
+                    highlight_pixels(renderer.render(camera(azimuth, elevation, probe_w, probe_h, g.reach), probe_w,
+                                                     probe_h, 0, false, false),
+                                     objects);
                 if (seen > best) best = seen, image.azimuth = azimuth, image.elevation = elevation;
             }
     }
@@ -387,8 +387,8 @@ Image detail::draw_on_current(std::span<const PictureObject> objects, std::span<
     const std::size_t row = std::size_t(image.width) * 4;
     image.rgba.resize(bottom_up.size());
     for (int y = 0; y < image.height; ++y)
-        std::memcpy(image.rgba.data() + std::size_t(y) * row, bottom_up.data() + std::size_t(image.height - 1 - y) * row,
-                    row);
+        std::memcpy(image.rgba.data() + std::size_t(y) * row,
+                    bottom_up.data() + std::size_t(image.height - 1 - y) * row, row);
     return image;
 }
 

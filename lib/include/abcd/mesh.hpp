@@ -153,6 +153,17 @@ struct MeshArrays {
 /// are; their normal in Result::normals is zero).
 ABCD_API void validate(const MeshArrays& mesh, std::string_view name);
 
+/// validate(), and that the mesh bounds a volume: closed (every edge,
+/// between two vertex indices, in exactly two triangles), consistently
+/// oriented (those two use it in opposite directions) and oriented outward
+/// (a positive signed volume). Throws abcd::InputError naming `name`, how
+/// many boundary, non-manifold or inconsistently oriented edges there are
+/// and one of each with its triangles. Triangles with a repeated index are
+/// left out (they bound nothing); weld a mesh (load_mesh does) so that
+/// neighbours share indices. A closed mesh may intersect itself: it then
+/// bounds what its winding number counts.
+ABCD_API void validate_closed(const MeshArrays& mesh, std::string_view name);
+
 /// What `load_mesh` had to change or leave out; nothing is dropped silently.
 struct LoadReport {
     std::size_t meshes = 0;                ///< meshes in the file, concatenated in file order

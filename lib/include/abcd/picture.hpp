@@ -29,8 +29,8 @@ inline constexpr glm::vec3 kBaseB{0.78f, 0.72f, 0.60f};       // grey-beige
 inline constexpr glm::vec3 kHighlightA{0.90f, 0.12f, 0.10f};  // red
 inline constexpr glm::vec3 kHighlightB{0.10f, 0.70f, 0.20f};  // green
 inline constexpr glm::vec3 kSegment{0.05f, 0.05f, 0.05f};     // near black, over both highlights
-inline constexpr glm::vec3 kRoi{0.45f, 0.45f, 0.45f};          // debug_draw: the region of interest
-inline constexpr glm::vec3 kCell{0.20f, 0.40f, 0.90f};         // debug_draw: the views' cells
+inline constexpr glm::vec3 kRoi{0.45f, 0.45f, 0.45f};         // debug_draw: the region of interest
+inline constexpr glm::vec3 kCell{0.20f, 0.40f, 0.90f};        // debug_draw: the views' cells
 inline constexpr float kAmbient = 0.35f;
 }  // namespace palette
 
@@ -75,8 +75,8 @@ struct Image {
 /// must be current on this thread; an adopted context's GL state is given
 /// back as it was. Throws abcd::InputError for a bad mesh or option,
 /// abcd::Error for a GL failure or a context that is not current.
-ABCD_API Image draw(const Context& context, std::span<const PictureObject> objects,
-                    std::span<const Segment> segments, const PictureOptions& options = {});
+ABCD_API Image draw(const Context& context, std::span<const PictureObject> objects, std::span<const Segment> segments,
+                    const PictureOptions& options = {});
 
 /// The picture of a Detector query: `a` in A's colours, `b` in B's, the
 /// result's pairs highlighted and its segments drawn.
