@@ -54,7 +54,7 @@ TEST_CASE("the exact intersection volume of two fine spheres is within 1% of the
 TEST_CASE("the exact intersection volume refuses a mesh that bounds no volume", "[volume]")
 {
     const std::vector<glm::uvec3> open(kCube.begin(), kCube.end() - 1);
-    CHECK_THROWS_AS(bench::exact_intersection_volume(MeshView{kCorners, open}, Pose(1.0), MeshView{kCorners, kCube},
-                                                     Pose(1.0)),
-                    std::runtime_error);
+    CHECK_THROWS_AS(
+        bench::exact_intersection_volume(MeshView{kCorners, open}, Pose(1.0), MeshView{kCorners, kCube}, Pose(1.0)),
+        std::runtime_error);
 }

@@ -43,8 +43,7 @@ Mesh exact_mesh(abcd::MeshView m, const abcd::Pose& pose, const char* name)
 
 }  // namespace
 
-double exact_intersection_volume(abcd::MeshView a, const abcd::Pose& pose_a, abcd::MeshView b,
-                                 const abcd::Pose& pose_b)
+double exact_intersection_volume(abcd::MeshView a, const abcd::Pose& pose_a, abcd::MeshView b, const abcd::Pose& pose_b)
 {
     Mesh ma = exact_mesh(a, pose_a, "a"), mb = exact_mesh(b, pose_b, "b"), both;
     if (!PMP::corefine_and_compute_intersection(ma, mb, both))

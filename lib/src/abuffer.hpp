@@ -44,8 +44,6 @@ public:
     int max_passes() const { return max_passes_hw_; }
     /// Fragments a pixel can hold after the last render: K * passes.
     std::uint32_t capacity() const;
-    int width() const { return width_; }
-    int height() const { return height_; }
     /// Binds the last render's fragments and counts for a reduction
     /// (abuffer_read.glsl) and says how to read them.
     FragmentSource bind_for_reading() const;

@@ -37,9 +37,6 @@ public:
     SurfaceReport render(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
                          bool slope_aware, bool conservative, std::uint64_t max_fragments, bool stop_if_short);
 
-    int width() const { return width_; }
-    int height() const { return height_; }
-
     /// Binds the last render's lists for a reduction (abuffer_read.glsl).
     FragmentSource bind_for_reading() const;
 

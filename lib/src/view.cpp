@@ -122,8 +122,7 @@ View make_view(const Aabb& roi, int resolution, Axis axis)
 }
 
 std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<const glm::uvec3> triangles,
-                           const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out,
-                           std::uint32_t cell)
+                           const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out)
 {
     std::size_t appended = 0;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -141,7 +140,7 @@ std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<cons
             // the world origin.
             const glm::dvec3 local = *p - view.origin;
             out.push_back({glm::dot(local, view.basis.u) / view.pixel, glm::dot(local, view.basis.v) / view.pixel,
-                           glm::dot(local, view.basis.w) / view.pixel, id, cell});
+                           glm::dot(local, view.basis.w) / view.pixel, id});
         }
         ++appended;
     }

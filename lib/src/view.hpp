@@ -101,9 +101,10 @@ struct SurfaceVertex {
 
 /// Appends the triangles of `triangles` (over world-space `positions`) whose
 /// bounding box touches `roi`, three vertices each, tagged `object_bit | i`,
-/// for `cell`. Only these reach the GPU. Returns how many were appended.
+/// in cell 0 (gathering the cells of an A-buffer numbers them). Only these
+/// reach the GPU. Returns how many were appended.
 std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<const glm::uvec3> triangles,
-                           const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out,
-                           std::uint32_t cell = 0);
+                           const Aabb& roi, const View& view, std::uint32_t object_bit,
+                           std::vector<SurfaceVertex>& out);
 
 }  // namespace abcd::detail
