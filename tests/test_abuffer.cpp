@@ -17,6 +17,7 @@
 #include "pcs.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "views.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -239,7 +240,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u));
 
-    const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 16);
+    const auto report = abuffer.render(test::window_cell(W, H, layers + 1.0), vertices, true, 16);
     CHECK(report.passes == (layers + K - 1) / K);
     CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     CHECK(report.fragments == static_cast<std::uint64_t>(layers) * W * H);
@@ -280,7 +281,7 @@ TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l));
-    const auto report = abuffer.render(View::cell(W, H, layers + 1.0), vertices, true, 2);
+    const auto report = abuffer.render(test::window_cell(W, H, layers + 1.0), vertices, true, 2);
     CHECK(report.passes == 2);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H));
     CHECK(report.fragments_captured == static_cast<std::uint64_t>(2 * K * W * H));
@@ -329,7 +330,7 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
         add_triangle(vertices, a, a + d + glm::dvec3(0, 0, z(rng) - a.z), a + 0.5 * d + glm::dvec3(0, 0, 1.0), t);
     }
     for (bool conservative : {false, true}) {
-        const auto check = against_cpu(abuffer, View::cell(W, H, depth), vertices, conservative);
+        const auto check = against_cpu(abuffer, test::window_cell(W, H, depth), vertices, conservative);
         INFO((conservative ? "conservative" : "fast")
              << ": pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
         CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
@@ -346,7 +347,7 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
     INFO(abuffer.name());
     const BunnyPair pair = bunny_pair();
     for (int resolution : {64, 200}) {
-        const View view = make_view(pair.roi, resolution, Axis::Auto);
+        const View view = test::axis_view(pair.roi, resolution, Axis::Auto);
         const std::vector<SurfaceVertex> vertices = pair.surface(view);
         for (bool conservative : {false, true}) {
             const auto check = against_cpu(abuffer, view, vertices, conservative);
@@ -375,7 +376,7 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
                std::bit_cast<std::uint32_t>(l.hi) == std::bit_cast<std::uint32_t>(r.hi) && l.cell == r.cell;
     };
     for (const bool conservative : {false, true}) {
-        const View view = make_view(pair.roi, 96, Axis::Auto);
+        const View view = test::axis_view(pair.roi, 96, Axis::Auto);
         const std::vector<SurfaceVertex> vertices = pair.surface(view);
         const auto routed = stencil.render(view, vertices, true, 63, conservative);
         const auto listed = lists.render(view, vertices, true, 63, conservative);
@@ -411,7 +412,7 @@ TEST_CASE("fragment lists under a memory bound keep a prefix and count every pix
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l));
-    const Cell cell{0, 0, View::cell(W, H, layers + 1.0)};
+    const Cell cell{0, 0, test::window_cell(W, H, layers + 1.0)};
     // Room for the first 100 pixels (row-major) and 4 fragments of the next.
     const std::uint64_t room = 100 * layers + 4;
     const auto report = lists.render({&cell, 1}, W, H, vertices, true, 1, false, room);
@@ -446,7 +447,7 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
         add_triangle(vertices, {W - 3.0, H - 3.0, l + 1.5}, {W + 1.0, H - 3.0, l + 1.5}, {W - 3.0, H + 1.0, l + 1.5},
                      static_cast<std::uint32_t>(l + 1) | kObjectBit);
     add_triangle(vertices, {-5, -5, 0.5}, {3 * W, -5, 0.5}, {-5, 3 * H, 0.5}, 0);
-    const auto report = abuffer.render(View::cell(W, H, layers + 2.0), vertices, false, 16);
+    const auto report = abuffer.render(test::window_cell(W, H, layers + 2.0), vertices, false, 16);
     CHECK(report.fragments == static_cast<std::uint64_t>(W) * H + layers * 8u);  // 8 pixel centres each
     CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers + 1));
     CHECK(report.fragments_captured == report.fragments);
@@ -482,7 +483,7 @@ TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a f
         vertices.push_back({a.x, a.y, 4.0, 7u});
         vertices.push_back({b.x, b.y, 4.0, 7u});
         vertices.push_back({d.x, d.y, 4.0, 7u});
-        abuffer.render(View::cell(W, H, 8.0), vertices, false, 63, true);
+        abuffer.render(test::window_cell(W, H, 8.0), vertices, false, 63, true);
         const auto counts = abuffer.read_counts();
         const std::uint32_t corner = counts[static_cast<std::size_t>(H - 1) * W + (W - 1)];
         if (away == 0.0) CHECK(corner == 1u);

@@ -16,6 +16,7 @@
 #include "poses.hpp"
 #include "reference.hpp"
 #include "test_options.hpp"
+#include "views.hpp"
 
 using namespace abcd;
 
@@ -76,7 +77,7 @@ TEST_CASE("accuracy sweep on a deep interpenetration (bunny x Wuson)", "[.][swee
     for (int resolution : {64, 128, 256}) {
         std::printf("| %d |", resolution);
         for (Axis axis : {Axis::X, Axis::Y, Axis::Z, Axis::Skew}) {
-            const auto view = detail::make_view(roi, resolution, axis);
+            const auto view = test::axis_view(roi, resolution, axis);
             const std::size_t seen = seen_by_centres(truth, deep.a, wa, deep.b, wb, view);
             std::printf(" %.1f%% |", 100.0 * double(seen) / double(truth.size()));
         }

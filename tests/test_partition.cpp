@@ -20,6 +20,7 @@
 #include "poses.hpp"
 #include "reference.hpp"
 #include "test_options.hpp"
+#include "views.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -76,7 +77,8 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
     std::vector<Cell> cells;
     std::vector<SurfaceVertex> vertices;
     for (std::uint32_t c = 0; c < 4; ++c) {
-        cells.push_back({static_cast<int>(c % 2) * side, static_cast<int>(c / 2) * side, View::cell(side, side, 1.0)});
+        cells.push_back(
+            {static_cast<int>(c % 2) * side, static_cast<int>(c / 2) * side, test::window_cell(side, side, 1.0)});
         const std::uint32_t object = (c % 2 == c / 2) ? 0u : kObjectBit;  // a checkerboard of objects
         for (std::uint32_t t = 0; t < 3; ++t) {
             const float d = 0.5f;

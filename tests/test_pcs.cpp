@@ -9,6 +9,7 @@
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "pcs.hpp"
+#include "views.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -61,7 +62,7 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
     }
     for (bool slope : {false, true}) {
         for (float eps : {0.0f, 0.05f, 0.5f}) {
-            const auto report = abuffer.render(View::cell(W, H, depth), vertices, slope, 64);
+            const auto report = abuffer.render(test::window_cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
             const auto reduced =
@@ -97,7 +98,7 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
         vertices.push_back({3 * W, -5, d, id});
         vertices.push_back({-5, 3 * H, d, id});
     }
-    const auto report = abuffer.render(View::cell(W, H, 1.0), vertices, false, 64);
+    const auto report = abuffer.render(test::window_cell(W, H, 1.0), vertices, false, 64);
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
     const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
@@ -137,7 +138,7 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
         vertices.push_back({50, -5, d, id});
         vertices.push_back({-5, 50, d, id});
     }
-    const auto report = lists.render(View::cell(W, H, 1.0), vertices, false, 1);
+    const auto report = lists.render(test::window_cell(W, H, 1.0), vertices, false, 1);
     REQUIRE(report.fragments == static_cast<std::uint64_t>(W * H * layers));
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
@@ -161,7 +162,7 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
     PcsReducer reducer;
     const int layers = 9000;
     const auto pixel_of = [&](const std::vector<SurfaceVertex>& vertices) {
-        const auto report = lists.render(View::cell(1, 1, 1.0), vertices, false, 1);
+        const auto report = lists.render(test::window_cell(1, 1, 1.0), vertices, false, 1);
         REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
         return report;
     };

@@ -15,6 +15,7 @@
 #include "poses.hpp"
 #include "reference.hpp"
 #include "view.hpp"
+#include "views.hpp"
 
 using namespace abcd;
 using namespace abcd::detail;
@@ -77,7 +78,7 @@ TEST_CASE("axis views pick coordinates exactly: origin, size and every vertex as
         for (Axis axis : {Axis::Auto, Axis::X, Axis::Y, Axis::Z}) {
             const int k = axis == Axis::Auto ? shortest : static_cast<int>(axis) - static_cast<int>(Axis::X);
             const int u = (k + 1) % 3, v = (k + 2) % 3;
-            const View view = make_view(roi, 64, axis);
+            const View view = test::axis_view(roi, 64, axis);
             INFO("axis " << k);
             CHECK(view.axis() == k);
             CHECK(view.origin == roi.lo);

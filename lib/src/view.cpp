@@ -116,11 +116,6 @@ View make_view(const Aabb& roi, int resolution, const Basis& basis)
     return view;
 }
 
-View make_view(const Aabb& roi, int resolution, Axis axis)
-{
-    return make_view(roi, resolution, view_bases(roi, axis, 1).front());
-}
-
 std::size_t append_surface(std::span<const glm::dvec3> positions, std::span<const glm::uvec3> triangles,
                            const Aabb& roi, const View& view, std::uint32_t object_bit, std::vector<SurfaceVertex>& out)
 {

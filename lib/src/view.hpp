@@ -57,18 +57,6 @@ struct View {
 
     /// Stats::axis: 0, 1 or 2 looking along that coordinate axis, else 3.
     int axis() const;
-
-    /// A width x height cell whose window coordinates are the world's own
-    /// (origin 0, one unit a pixel, depth along z): for geometry that is
-    /// already in window coordinates.
-    static View cell(int width, int height, double depth)
-    {
-        View view;
-        view.width = width;
-        view.height = height;
-        view.depth = depth;
-        return view;
-    }
 };
 
 /// The view along `basis` of the box around `roi` that is aligned with the
@@ -85,9 +73,6 @@ glm::dvec3 extent_in(const Aabb& box, const Basis& basis);
 /// `axis` (Axis::Auto: the ROI's shortest extent; Axis::Skew: skew_basis()),
 /// or three along x, y and z (skew_triple() for Axis::Skew).
 std::vector<Basis> view_bases(const Aabb& roi, Axis axis, int views);
-
-/// The view of `roi` along the one basis view_bases(roi, axis, 1) gives.
-View make_view(const Aabb& roi, int resolution, Axis axis);
 
 /// One vertex of a triangle for the A-buffer: position in pixels of its
 /// cell, depth in pixels, the triangle ID with the object bit, and the cell
