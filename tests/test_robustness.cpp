@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -278,4 +281,44 @@ TEST_CASE("max_passes is validated to 1..kMaxPasses, and the stencil runs at mos
     CHECK(r.stats.passes == 254 / detector.samples());
     CHECK(r.stats.overflowed_pixels > 0);
     CHECK_FALSE(r.stats.complete());
+}
+
+TEST_CASE("Stats::add merges each field by its rule in the field table, and for_each_field names them all",
+          "[robustness]")
+{
+    Stats a, b;
+    a.views = 1, b.views = 2;
+    a.max_depth_complexity = 7, b.max_depth_complexity = 3;
+    b.point_sampled = true;
+    b.resolution = 64, b.width = 64, b.height = 32, b.axis = 2, b.eps = 0.5;
+    a.total_ms = 1.5, b.total_ms = 2.0;
+    a.add(b);
+    CHECK(a.views == 3);
+    CHECK(a.max_depth_complexity == 7);
+    CHECK(a.point_sampled);
+    CHECK(a.resolution == 64);  // none of its own: the other's
+    CHECK(a.width == 64);
+    CHECK(a.height == 32);
+    CHECK(a.axis == 2);
+    CHECK(a.eps == 0.5);
+    CHECK(a.total_ms == 3.5);
+    Stats c;
+    c.resolution = 16, c.axis = 0;
+    c.add(b);
+    CHECK(c.resolution == 16);  // its own stands
+    CHECK(c.axis == 0);         // 0 is x, not "none yet"
+    std::vector<std::string> names;
+    for_each_field(a, [&](const char* name, const auto&) { names.push_back(name); });
+    std::size_t members = 0;
+    for_each_member([&](const char*, auto, Merge) { ++members; });
+    CHECK(names.size() == members + 2);  // and complete, incomplete
+    CHECK(names.front() == "views");
+    CHECK(names[names.size() - 2] == "complete");
+    CHECK(std::set<std::string>(names.begin(), names.end()).size() == names.size());
+    std::string axis;
+    for_each_field(a, [&](const char* name, const auto& value) {
+        if constexpr (std::is_convertible_v<decltype(value), std::string>)
+            if (std::string(name) == "axis") axis = value;
+    });
+    CHECK(axis == "z");
 }

@@ -2,45 +2,51 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace abcd {
 
+namespace {
+
+template <class M>
+constexpr bool is_axis(M member)
+{
+    if constexpr (std::is_same_v<M, int Stats::*>)
+        return member == &Stats::axis;
+    else
+        return false;
+}
+
+}  // namespace
+
 Stats& Stats::add(const Stats& o)
 {
-    views += o.views;
-    abuffers += o.abuffers;
-    passes += o.passes;
-    triangles_rendered += o.triangles_rendered;
-    fragments += o.fragments;
-    fragments_captured += o.fragments_captured;
-    max_depth_complexity = std::max(max_depth_complexity, o.max_depth_complexity);
-    overflowed_pixels += o.overflowed_pixels;
-    cells_skipped += o.cells_skipped;
-    pcs += o.pcs;
-    pcs_dropped += o.pcs_dropped;
-    queries_skipped += o.queries_skipped;
-    pcs_unique += o.pcs_unique;
-    collisions += o.collisions;
-    feedback_regrows += o.feedback_regrows;
-    bytes_copied += o.bytes_copied;
-    point_sampled = point_sampled || o.point_sampled;
-    broadphase_ms += o.broadphase_ms;
-    gpu_surface_ms += o.gpu_surface_ms;
-    gpu_pcs_ms += o.gpu_pcs_ms;
-    gpu_wall_ms += o.gpu_wall_ms;
-    narrowphase_ms += o.narrowphase_ms;
-    total_ms += o.total_ms;
-    // A sum of cell sizes or axes would mean nothing: the first one stands.
-    if (resolution == 0) resolution = o.resolution;
-    if (width == 0 && height == 0) {
-        width = o.width;
-        height = o.height;
-    }
-    if (axis < 0) axis = o.axis;
-    if (samples == 0) samples = o.samples;
-    if (eps == 0.0) eps = o.eps;
-    if (pixel_size == 0.0) pixel_size = o.pixel_size;
+    for_each_member([&](const char*, auto member, Merge merge) {
+        auto& mine = this->*member;
+        const auto theirs = o.*member;
+        using T = std::remove_reference_t<decltype(mine)>;
+        if constexpr (std::is_same_v<T, bool>) {
+            mine = mine || theirs;  // Merge::Any, the one rule for a flag
+        } else {
+            switch (merge) {
+            case Merge::Sum:
+                mine += theirs;
+                break;
+            case Merge::Max:
+                mine = std::max(mine, theirs);
+                break;
+            case Merge::Any:
+                mine = mine != T(0) || theirs != T(0) ? T(1) : T(0);
+                break;
+            // A sum of cell sizes or axes would mean nothing: the first one
+            // stands (axis -1, every other field 0, means "none yet").
+            case Merge::First:
+                if (is_axis(member) ? mine < T(0) : mine == T(0)) mine = theirs;
+                break;
+            }
+        }
+    });
     return *this;
 }
 

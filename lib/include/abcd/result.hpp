@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -113,10 +114,11 @@ struct ABCD_API Stats {
     /// Why complete() is false, one sentence a cause (empty where it is true).
     std::vector<std::string> incomplete_reasons() const;
 
-    /// Adds `other`'s work to this one's: counts and times add up,
-    /// max_depth_complexity is the larger; the fields that describe one view
-    /// or A-buffer (resolution, width, height, axis, samples, eps,
-    /// pixel_size) keep this one's where it has them, else take `other`'s.
+    /// Adds `other`'s work to this one's, each field by its Merge rule in
+    /// for_each_member: counts and times add up, max_depth_complexity is the
+    /// larger; the fields that describe one view or A-buffer (resolution,
+    /// width, height, axis, samples, eps, pixel_size) keep this one's where
+    /// it has them, else take `other`'s.
     Stats& add(const Stats& other);
 };
 
@@ -128,44 +130,65 @@ constexpr const char* axis_word(int axis)
     return axis == 0 ? "x" : axis == 1 ? "y" : axis == 2 ? "z" : axis == 3 ? "skew" : "none";
 }
 
+/// How Stats::add merges a field of another Stats into this one's.
+enum class Merge {
+    Sum,    ///< counts and times add up
+    Max,    ///< the larger
+    Any,    ///< true if either is
+    First,  ///< a field that describes one view or A-buffer: this one's where it has one (non-zero; axis: >= 0)
+};
+
+/// The table of Stats' fields, in declaration order: f(name, member, merge)
+/// for each. Stats::add and for_each_field come from it, and through
+/// for_each_field the names collide --json and the Python module give, so
+/// that a new field is its declaration and one line here.
+template <class F>
+constexpr void for_each_member(F&& f)
+{
+    f("views", &Stats::views, Merge::Sum);
+    f("abuffers", &Stats::abuffers, Merge::Sum);
+    f("resolution", &Stats::resolution, Merge::First);
+    f("width", &Stats::width, Merge::First);
+    f("height", &Stats::height, Merge::First);
+    f("axis", &Stats::axis, Merge::First);
+    f("samples", &Stats::samples, Merge::First);
+    f("passes", &Stats::passes, Merge::Sum);
+    f("triangles_rendered", &Stats::triangles_rendered, Merge::Sum);
+    f("fragments", &Stats::fragments, Merge::Sum);
+    f("fragments_captured", &Stats::fragments_captured, Merge::Sum);
+    f("max_depth_complexity", &Stats::max_depth_complexity, Merge::Max);
+    f("overflowed_pixels", &Stats::overflowed_pixels, Merge::Sum);
+    f("cells_skipped", &Stats::cells_skipped, Merge::Sum);
+    f("pcs", &Stats::pcs, Merge::Sum);
+    f("pcs_dropped", &Stats::pcs_dropped, Merge::Sum);
+    f("queries_skipped", &Stats::queries_skipped, Merge::Sum);
+    f("pcs_unique", &Stats::pcs_unique, Merge::Sum);
+    f("collisions", &Stats::collisions, Merge::Sum);
+    f("feedback_regrows", &Stats::feedback_regrows, Merge::Sum);
+    f("eps", &Stats::eps, Merge::First);
+    f("pixel_size", &Stats::pixel_size, Merge::First);
+    f("bytes_copied", &Stats::bytes_copied, Merge::Sum);
+    f("point_sampled", &Stats::point_sampled, Merge::Any);
+    f("broadphase_ms", &Stats::broadphase_ms, Merge::Sum);
+    f("gpu_surface_ms", &Stats::gpu_surface_ms, Merge::Sum);
+    f("gpu_pcs_ms", &Stats::gpu_pcs_ms, Merge::Sum);
+    f("gpu_wall_ms", &Stats::gpu_wall_ms, Merge::Sum);
+    f("narrowphase_ms", &Stats::narrowphase_ms, Merge::Sum);
+    f("total_ms", &Stats::total_ms, Merge::Sum);
+}
+
 /// Calls f(name, value) for every field of `stats` in declaration order
-/// (axis as its axis_word),
-/// then f("complete", stats.complete()) and f("incomplete",
-/// stats.incomplete_reasons()): the names collide --json and the Python
-/// module give them, so that a new field needs no edit there.
+/// (axis as its axis_word), then f("complete", stats.complete()) and
+/// f("incomplete", stats.incomplete_reasons()).
 template <class F>
 void for_each_field(const Stats& s, F&& f)
 {
-    f("views", s.views);
-    f("abuffers", s.abuffers);
-    f("resolution", s.resolution);
-    f("width", s.width);
-    f("height", s.height);
-    f("axis", axis_word(s.axis));
-    f("samples", s.samples);
-    f("passes", s.passes);
-    f("triangles_rendered", s.triangles_rendered);
-    f("fragments", s.fragments);
-    f("fragments_captured", s.fragments_captured);
-    f("max_depth_complexity", s.max_depth_complexity);
-    f("overflowed_pixels", s.overflowed_pixels);
-    f("cells_skipped", s.cells_skipped);
-    f("pcs", s.pcs);
-    f("pcs_dropped", s.pcs_dropped);
-    f("queries_skipped", s.queries_skipped);
-    f("pcs_unique", s.pcs_unique);
-    f("collisions", s.collisions);
-    f("feedback_regrows", s.feedback_regrows);
-    f("eps", s.eps);
-    f("pixel_size", s.pixel_size);
-    f("bytes_copied", s.bytes_copied);
-    f("point_sampled", s.point_sampled);
-    f("broadphase_ms", s.broadphase_ms);
-    f("gpu_surface_ms", s.gpu_surface_ms);
-    f("gpu_pcs_ms", s.gpu_pcs_ms);
-    f("gpu_wall_ms", s.gpu_wall_ms);
-    f("narrowphase_ms", s.narrowphase_ms);
-    f("total_ms", s.total_ms);
+    for_each_member([&](const char* name, auto member, Merge) {
+        if constexpr (std::is_same_v<decltype(member), int Stats::*>) {
+            if (member == &Stats::axis) return f(name, axis_word(s.axis));
+        }
+        f(name, s.*member);
+    });
     f("complete", s.complete());
     f("incomplete", s.incomplete_reasons());
 }
