@@ -190,6 +190,23 @@ Frame deforming_frame(World& world)
     return world.collide(test::options());
 }
 
+// That `part` of a frame holds exactly the collisions of `whole` that
+// `belongs` picks, in order and pair for pair; how many that is.
+template <class Belongs>
+std::size_t check_part(const Frame& part, const Frame& whole, Belongs belongs)
+{
+    std::vector<const ObjectResult*> expected;
+    for (const ObjectResult& c : whole.collisions)
+        if (belongs(c)) expected.push_back(&c);
+    REQUIRE(part.collisions.size() == expected.size());
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        CHECK(part.collisions[k].a == expected[k]->a);
+        CHECK(part.collisions[k].b == expected[k]->b);
+        CHECK(part.collisions[k].result.pairs == expected[k]->result.pairs);
+    }
+    return expected.size();
+}
+
 }  // namespace
 
 TEST_CASE("collide_object gives exactly the frame's collisions that involve one object", "[world]")
@@ -201,16 +218,7 @@ TEST_CASE("collide_object gives exactly the frame's collisions that involve one 
     for (ObjectId id = 0; id < world.size(); ++id) {
         INFO("object " << id);
         const Frame mine = world.collide_object(id, test::options());
-        std::vector<const ObjectResult*> expected;
-        for (const ObjectResult& c : whole.collisions)
-            if (c.a == id || c.b == id) expected.push_back(&c);
-        REQUIRE(mine.collisions.size() == expected.size());
-        for (std::size_t k = 0; k < expected.size(); ++k) {
-            CHECK(mine.collisions[k].a == expected[k]->a);
-            CHECK(mine.collisions[k].b == expected[k]->b);
-            CHECK(mine.collisions[k].result.pairs == expected[k]->result.pairs);
-        }
-        checked += expected.size();
+        checked += check_part(mine, whole, [&](const ObjectResult& c) { return c.a == id || c.b == id; });
     }
     CHECK(checked == 2 * whole.collisions.size() - [&] {
         std::size_t selves = 0;
@@ -243,17 +251,9 @@ TEST_CASE("collide_sets gives exactly the frame's collisions between two sets of
     std::size_t seen = 0;
     for (const Case& c : {Case{evens, low}, Case{low, evens}, Case{all, all}, Case{evens, evens}, Case{{}, all}}) {
         const Frame mine = world.collide_sets(c.first, c.second, test::options());
-        std::vector<const ObjectResult*> expected;
-        for (const ObjectResult& r : whole.collisions)
-            if ((in(c.first, r.a) && in(c.second, r.b)) || (in(c.first, r.b) && in(c.second, r.a)))
-                expected.push_back(&r);
-        REQUIRE(mine.collisions.size() == expected.size());
-        for (std::size_t k = 0; k < expected.size(); ++k) {
-            CHECK(mine.collisions[k].a == expected[k]->a);
-            CHECK(mine.collisions[k].b == expected[k]->b);
-            CHECK(mine.collisions[k].result.pairs == expected[k]->result.pairs);
-        }
-        seen += expected.size();
+        seen += check_part(mine, whole, [&](const ObjectResult& r) {
+            return (in(c.first, r.a) && in(c.second, r.b)) || (in(c.first, r.b) && in(c.second, r.a));
+        });
     }
     CHECK(seen > whole.collisions.size());  // the cases are not all empty
     const ObjectId twice[] = {1, 1};

@@ -96,6 +96,26 @@ class _Arguments:
             raise TypeError(f"{self.function}(): {len(self.args)} positional argument(s) too many")
 
 
+def _pair(function: str, args: Sequence[Any], pose_a: Any, pose_b: Any) -> Tuple[Any, Any, Any, Any, Any, Any]:
+    """Two meshes and their poses, as collide() and draw() take them: (va, ta, pa, vb, tb, pb)."""
+    a = _Arguments(function, args)
+    va, ta = a.mesh("vertices_a", "triangles_a")
+    pa = a.value("pose_a", pose_a) if a.next_is_pose() else pose_a
+    vb, tb = a.mesh("vertices_b", "triangles_b")
+    pb = a.value("pose_b", pose_b)
+    a.done()
+    return va, ta, pa, vb, tb, pb
+
+
+def _single(function: str, args: Sequence[Any], pose: Any) -> Tuple[Any, Any, Any]:
+    """One mesh and its pose, as collide_self() and draw_self() take them: (v, t, p)."""
+    a = _Arguments(function, args)
+    v, t = a.mesh("vertices", "triangles")
+    p = a.value("pose", pose)
+    a.done()
+    return v, t, p
+
+
 def _u32(value: int, function: str, name: str) -> int:
     """A 32-bit mask: negative ints are their two's complement (~2 is 0xFFFFFFFD)."""
     try:
@@ -151,12 +171,7 @@ class Detector(_abcd.Detector):
         by keyword, a 4x4 array (a row-major math matrix) or None (the identity). Keyword options override
         `options` (abcd.Options).
         """
-        args = _Arguments("collide", meshes_and_poses)
-        va, ta = args.mesh("vertices_a", "triangles_a")
-        pa = args.value("pose_a", pose_a) if args.next_is_pose() else pose_a
-        vb, tb = args.mesh("vertices_b", "triangles_b")
-        pb = args.value("pose_b", pose_b)
-        args.done()
+        va, ta, pa, vb, tb, pb = _pair("collide", meshes_and_poses, pose_a, pose_b)
         return super().collide(va, ta, pa, vb, tb, pb, options, **option_values)
 
     @overload
@@ -170,10 +185,7 @@ class Detector(_abcd.Detector):
     def collide_self(self, *mesh_and_pose: Union[MeshLike, npt.ArrayLike, None], pose: PoseLike = None,
                      options: Optional[Options] = None, **option_values: Any) -> Result:
         """Intersecting pairs (a < b) of triangles of one mesh that share no vertex index."""
-        args = _Arguments("collide_self", mesh_and_pose)
-        v, t = args.mesh("vertices", "triangles")
-        p = args.value("pose", pose)
-        args.done()
+        v, t, p = _single("collide_self", mesh_and_pose, pose)
         return super().collide_self(v, t, p, options, **option_values)
 
     def draw(self, result: Result, *meshes_and_poses: Union[MeshLike, npt.ArrayLike, None], pose_a: PoseLike = None,
@@ -183,12 +195,7 @@ class Detector(_abcd.Detector):
         A and B shaded, the colliding triangles highlighted, the segments drawn. The camera's azimuth and
         elevation in degrees (both None: the view that shows the most contact), the size in pixels.
         Returns a (height, width, 4) uint8 RGBA array, rows top first (write_png writes it)."""
-        args = _Arguments("draw", meshes_and_poses)
-        va, ta = args.mesh("vertices_a", "triangles_a")
-        pa = args.value("pose_a", pose_a) if args.next_is_pose() else pose_a
-        vb, tb = args.mesh("vertices_b", "triangles_b")
-        pb = args.value("pose_b", pose_b)
-        args.done()
+        va, ta, pa, vb, tb, pb = _pair("draw", meshes_and_poses, pose_a, pose_b)
         image: Image = _abcd.draw(self._context, va, ta, pa, vb, tb, pb, result, azimuth, elevation, width, height,
                                   frame_contact)
         return image
@@ -197,10 +204,7 @@ class Detector(_abcd.Detector):
                   pose: PoseLike = None, azimuth: Optional[float] = None, elevation: Optional[float] = None,
                   width: int = 800, height: int = 600, frame_contact: bool = True) -> Image:
         """A picture of `result`, a collide_self() of the mesh and pose that follow it; as draw()."""
-        args = _Arguments("draw_self", mesh_and_pose)
-        v, t = args.mesh("vertices", "triangles")
-        p = args.value("pose", pose)
-        args.done()
+        v, t, p = _single("draw_self", mesh_and_pose, pose)
         image: Image = _abcd.draw_self(self._context, v, t, p, result, azimuth, elevation, width, height,
                                        frame_contact)
         return image
