@@ -14,4 +14,5 @@
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
 #include "abcd/version.hpp"
+#include "abcd/volume.hpp"
 #include "abcd/world.hpp"

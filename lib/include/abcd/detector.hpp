@@ -10,6 +10,7 @@
 #include "abcd/options.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/result.hpp"
+#include "abcd/volume.hpp"
 
 namespace abcd {
 
@@ -45,6 +46,16 @@ public:
     /// must: weld the mesh (load_mesh does) so that neighbours share indices.
     /// The ROI is the mesh's whole box; the same options and stats apply.
     Result collide_self(const MeshArrays& mesh, const Pose& pose, const Options& options = {});
+
+    /// The volume of `a` posed by `pose_a` intersected with `b` posed by
+    /// `pose_b`, a bracket [lower, upper] that holds the exact volume, and
+    /// the volume's gradient at every vertex of both (docs/volume.md). Both
+    /// meshes must be closed and consistently oriented: validate_closed()'s
+    /// abcd::InputError otherwise, naming the mesh and an edge. Three axis
+    /// views of the ROI in conservative fragment lists, built on the first
+    /// call.
+    VolumeResult intersection_volume(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,
+                                     const Pose& pose_b, const VolumeOptions& options = {});
 
     /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
     int samples() const;

@@ -1,0 +1,108 @@
+// abcd: the intersection volume of two closed meshes, with a bracket that
+// holds the exact volume and its gradient at every vertex, for simulation
+// code that pushes objects apart (docs/volume.md).
+#pragma once
+#include "abcd/export.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "abcd/result.hpp"
+
+namespace abcd {
+
+/// What an intersection-volume query may vary, with documented defaults.
+struct ABCD_API VolumeOptions {
+    /// Pixels across the ROI's longer side in each of the three axis views
+    /// (x, y, z; each gives one component of the gradient). Range 8 to
+    /// 4096. 128 by default: within 1% on the bundled test pairs
+    /// (docs/volume.md has the measurements).
+    int resolution = 128;
+
+    /// The bracket's relative width (upper - lower) / volume asked for: 0
+    /// (the default) runs once at `resolution`; above 0 the resolution is
+    /// doubled from `resolution` until the bracket is that narrow or
+    /// `max_resolution` is reached (VolumeStats::precision_met says which).
+    double precision = 0.0;
+
+    /// The most pixels a side that `precision` may raise the resolution to.
+    /// Range resolution to 4096.
+    int max_resolution = 1024;
+
+    /// The gradient of the volume with respect to every vertex (and the
+    /// wrenches from it). Off: the volume and bracket alone, for the same
+    /// GPU work and less CPU.
+    bool gradient = true;
+
+    /// Upper bound on the fragment lists' memory, in MiB. Pixels whose
+    /// fragments do not fit are counted (VolumeStats::lost_pixels) and the
+    /// bracket widened over them, so that it still holds.
+    int max_memory_mib = 1024;
+
+    /// Where the torques of VolumeResult are taken about, world units;
+    /// unset: each mesh's pose translation (the origin of its own frame).
+    std::optional<glm::dvec3> about_a, about_b;
+
+    /// Throws abcd::InputError naming the first option out of range.
+    void validate() const;
+};
+
+/// What one intersection-volume query did.
+struct ABCD_API VolumeStats {
+    int resolution = 0;                     ///< pixels across the ROI's longer side, the last round's
+    int rounds = 0;                         ///< renders at growing resolution (precision > 0), 0 without a ROI
+    int views = 0;                          ///< views rendered in the last round (3, or 0 without a ROI)
+    std::uint64_t triangles_rendered = 0;   ///< triangles of both meshes in the views, last round
+    std::uint64_t fragments = 0;            ///< fragments the views held, last round
+    std::uint32_t max_depth_complexity = 0; ///< most fragments of one pixel, last round
+    /// Pixels whose fragments of one object passed the per-pixel bound of
+    /// the volume pass (VolumeStats are the last round's): their whole depth
+    /// counts as possibly inside, in `upper`.
+    std::uint64_t deep_pixels = 0;
+    /// Pixels that lost fragments to max_memory_mib: as deep_pixels.
+    std::uint64_t lost_pixels = 0;
+    /// Pixels where the triangles' coverage did not add up to a whole
+    /// number of crossings (float rounding): from there their depth counts
+    /// as possibly inside.
+    std::uint64_t unsettled_pixels = 0;
+    std::uint64_t boundary_samples = 0;  ///< pixel centres on one mesh inside the other (the gradient's samples)
+    bool precision_met = true;           ///< the bracket is as narrow as VolumeOptions::precision asked
+    double setup_ms = 0.0;               ///< posing, closedness checks, views and triangle selection (CPU)
+    double gpu_wall_ms = 0.0;            ///< rendering and the volume pass as the CPU saw them
+    double gradient_ms = 0.0;            ///< summing the gradient's samples (CPU)
+    double total_ms = 0.0;               ///< the whole call
+};
+
+/// The net effect of a gradient on a rigid object: `force` = -(sum of the
+/// vertices' gradients), the translation that shrinks the volume fastest,
+/// and `torque` = sum of (x - about) x (-gradient), the same for rotation
+/// about `about`. Scaled by a stiffness they are a penalty response.
+struct Wrench {
+    glm::dvec3 force{0.0};
+    glm::dvec3 torque{0.0};
+};
+
+/// The intersection volume of two closed meshes. The meshes bound what
+/// their winding number counts as inside: a point is in a mesh where its
+/// winding number is positive (for a closed, outward-oriented mesh that
+/// does not intersect itself, its interior).
+struct ABCD_API VolumeResult {
+    double volume = 0.0;  ///< the estimate: each pixel centre's ray, averaged over the three views
+    double lower = 0.0;   ///< the exact volume is at least this ...
+    double upper = 0.0;   ///< ... and at most this: a promise, as Stats::complete() is
+    /// d volume / d position of each vertex, world units (area), in the
+    /// meshes' vertex order; empty with VolumeOptions::gradient off.
+    std::vector<glm::dvec3> gradient_a, gradient_b;
+    Wrench wrench_a, wrench_b;  ///< each mesh's, about VolumeOptions::about_a, about_b
+    std::optional<BoundingBox> roi;  ///< where the boxes overlap, which holds A ∩ B; unset where they do not
+    VolumeStats stats;
+};
+
+/// The wrench of `gradient` (one per vertex of `positions`) about `about`.
+ABCD_API Wrench wrench_of(const std::vector<glm::dvec3>& gradient, const std::vector<glm::dvec3>& positions,
+                          const glm::dvec3& about);
+
+}  // namespace abcd
