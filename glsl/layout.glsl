@@ -22,6 +22,11 @@
 #define BINDING_LIST_RANKS 18   // fragment lists deeper than list_sort.comp's CHUNK: each slot's ranks (uvec4)
 #define BINDING_LIST_RUN_SOURCES 19 // fragment lists: per slot of the runs in arrival order, its record
 #define BINDING_LIST_SORTED 20  // fragment lists: the runs, each sorted (list_sort.comp): the A-buffer
+#define BINDING_VOLUME_CELLS 21    // volume.comp: per cell its corner, size, depth and vertex bases
+#define BINDING_VOLUME_VERTICES 22 // volume.comp: both objects' vertices in each cell's pixels
+#define BINDING_VOLUME_INDICES 23  // volume.comp: both objects' triangles, 3 uints each
+#define BINDING_VOLUME_PIXELS 24   // volume.comp: per pixel its depths inside both (vec4)
+#define BINDING_VOLUME_SAMPLES 25  // volume.comp: the gradient's samples
 
 // Bit 31 of a fragment's triangle ID tells the object (view.hpp's kObjectBit).
 #define OBJECT_BIT 0x80000000u

@@ -10,12 +10,16 @@
 #include "context_binding.hpp"
 #include "gl_state.hpp"
 #include "pipeline.hpp"
+#include "volume.hpp"
 
 namespace abcd {
 
 struct Detector::Impl {
     detail::ContextBinding context;
     detail::Pipeline pipeline;
+    // Built on the first volume query: pair queries never pay for it.
+    std::unique_ptr<detail::VolumePass> volume;
+    detail::ClosedMeshes closed;
 
     explicit Impl(detail::ContextBinding binding) : context(std::move(binding)) {}
 };
@@ -73,6 +77,22 @@ Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Op
     result.stats.bytes_copied = posed.bytes_copied();
     result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;
+}
+
+VolumeResult Detector::intersection_volume(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,
+                                           const Pose& pose_b, const VolumeOptions& options)
+{
+    const auto start = std::chrono::steady_clock::now();
+    impl_->context.require_current("Detector::intersection_volume");
+    const detail::GlStateGuard gl_state;
+    options.validate();
+    validate(a, "a");
+    validate(b, "b");
+    detail::check_pose(pose_a, "mesh a");
+    detail::check_pose(pose_b, "mesh b");
+    const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
+    if (!impl_->volume) impl_->volume = std::make_unique<detail::VolumePass>();
+    return detail::intersection_volume(*impl_->volume, posed_a, posed_b, options, pose_a, pose_b, impl_->closed, start);
 }
 
 }  // namespace abcd

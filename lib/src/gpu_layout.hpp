@@ -28,16 +28,30 @@ enum Binding : unsigned {
     kListRanks = 18,
     kListRunSources = 19,
     kListSorted = 20,
+    kVolumeCells = 21,
+    kVolumeVertices = 22,
+    kVolumeIndices = 23,
+    kVolumePixels = 24,
+    kVolumeSamples = 25,
 };
 // One past the highest binding point (GlStateGuard restores that many; the
 // A-buffer dumps also use point 1).
-constexpr unsigned kBindingCount = kListSorted + 1;
+constexpr unsigned kBindingCount = kVolumeSamples + 1;
 
 struct Cell {
     std::int32_t x, y, width, height;
     float depth, pad;
 };
 static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
+
+// volume.comp's cell: corner, size, depth (pixels), each object's first vertex.
+struct VolumeCell {
+    std::int32_t x, y, width, height;
+    float depth;
+    std::uint32_t vertex_base[2];
+    std::uint32_t pad;
+};
+static_assert(sizeof(VolumeCell) == 32 && offsetof(VolumeCell, vertex_base) == 20);
 
 struct Totals {
     std::uint32_t max_depth_complexity, fragments;

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "abcd/error.hpp"
+#include "mesh_checks.hpp"
 #include "message.hpp"
 #include "zero_area.hpp"
 
@@ -79,9 +80,8 @@ void validate(const MeshArrays& mesh, std::string_view name)
                      std::to_string(mesh.triangles.size()) + " of them");
 }
 
-void validate_closed(const MeshArrays& mesh, std::string_view name)
+void detail::check_closed(const MeshArrays& mesh, std::string_view name)
 {
-    validate(mesh, name);
     // Each undirected edge (lo < hi) with its uses: +1 where a triangle
     // runs lo -> hi, -1 where it runs hi -> lo.
     struct Use {
@@ -132,6 +132,21 @@ void validate_closed(const MeshArrays& mesh, std::string_view name)
         add(flipped, "edges that two triangles run in the same direction (inconsistent orientation)");
         throw InputError(prefix(name) + " is not a closed, consistently oriented surface: " + what);
     }
+}
+
+void detail::check_encloses(double volume, std::string_view name)
+{
+    if (volume < 0.0)
+        throw InputError(prefix(name) + " is inside out: its signed volume is " + detail::number(volume) +
+                         " (reverse every triangle's corner order)");
+    if (!(volume > 0.0))
+        throw InputError(prefix(name) + " encloses no volume (its signed volume is " + detail::number(volume) + ")");
+}
+
+void validate_closed(const MeshArrays& mesh, std::string_view name)
+{
+    validate(mesh, name);
+    detail::check_closed(mesh, name);
     // Closed and consistent: the signed volume (the divergence theorem over
     // its triangles) says whether it faces outward.
     double volume = 0.0;
@@ -139,11 +154,7 @@ void validate_closed(const MeshArrays& mesh, std::string_view name)
         const glm::uvec3 c = mesh.triangles[t];
         volume += glm::dot(mesh.positions[c.x], glm::cross(mesh.positions[c.y], mesh.positions[c.z])) / 6.0;
     }
-    if (volume < 0.0)
-        throw InputError(prefix(name) + " is inside out: its signed volume is " + detail::number(volume) +
-                         " (reverse every triangle's corner order)");
-    if (!(volume > 0.0))
-        throw InputError(prefix(name) + " encloses no volume (its signed volume is " + detail::number(volume) + ")");
+    detail::check_encloses(volume, name);
 }
 
 }  // namespace abcd

@@ -54,8 +54,8 @@ public:
     /// abcd::InputError otherwise, naming the mesh and an edge. Three axis
     /// views of the ROI in conservative fragment lists, built on the first
     /// call.
-    VolumeResult intersection_volume(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,
-                                     const Pose& pose_b, const VolumeOptions& options = {});
+    VolumeResult intersection_volume(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,
+                                     const VolumeOptions& options = {});
 
     /// K: fragments per pixel per pass (GL_MAX_INTEGER_SAMPLES, at most 8).
     int samples() const;

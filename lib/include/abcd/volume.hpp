@@ -52,12 +52,12 @@ struct ABCD_API VolumeOptions {
 
 /// What one intersection-volume query did.
 struct ABCD_API VolumeStats {
-    int resolution = 0;                     ///< pixels across the ROI's longer side, the last round's
-    int rounds = 0;                         ///< renders at growing resolution (precision > 0), 0 without a ROI
-    int views = 0;                          ///< views rendered in the last round (3, or 0 without a ROI)
-    std::uint64_t triangles_rendered = 0;   ///< triangles of both meshes in the views, last round
-    std::uint64_t fragments = 0;            ///< fragments the views held, last round
-    std::uint32_t max_depth_complexity = 0; ///< most fragments of one pixel, last round
+    int resolution = 0;                      ///< pixels across the ROI's longer side, the last round's
+    int rounds = 0;                          ///< renders at growing resolution (precision > 0), 0 without a ROI
+    int views = 0;                           ///< views rendered in the last round (3, or 0 without a ROI)
+    std::uint64_t triangles_rendered = 0;    ///< triangles of both meshes in the views, last round
+    std::uint64_t fragments = 0;             ///< fragments the views held, last round
+    std::uint32_t max_depth_complexity = 0;  ///< most fragments of one pixel, last round
     /// Pixels whose fragments of one object passed the per-pixel bound of
     /// the volume pass (VolumeStats are the last round's): their whole depth
     /// counts as possibly inside, in `upper`.
@@ -96,7 +96,7 @@ struct ABCD_API VolumeResult {
     /// d volume / d position of each vertex, world units (area), in the
     /// meshes' vertex order; empty with VolumeOptions::gradient off.
     std::vector<glm::dvec3> gradient_a, gradient_b;
-    Wrench wrench_a, wrench_b;  ///< each mesh's, about VolumeOptions::about_a, about_b
+    Wrench wrench_a, wrench_b;       ///< each mesh's, about VolumeOptions::about_a, about_b
     std::optional<BoundingBox> roi;  ///< where the boxes overlap, which holds A ∩ B; unset where they do not
     VolumeStats stats;
 };

@@ -1,0 +1,29 @@
+// The intersection-volume query behind Detector::intersection_volume.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "abcd/pose.hpp"
+#include "abcd/volume.hpp"
+#include "posed_mesh.hpp"
+#include "volume_pass.hpp"
+
+namespace abcd::detail {
+
+/// The index arrays a Detector found closed, by fingerprint, so that a mesh
+/// that only moves or deforms is checked once (the latest kMost).
+struct ClosedMeshes {
+    static constexpr std::size_t kMost = 64;
+    std::vector<std::uint64_t> checked;
+};
+
+/// Checks that both posed meshes are closed and outward, then measures
+/// their intersection (volume.hpp). `start`: when the call began, for
+/// VolumeStats::total_ms.
+VolumeResult intersection_volume(VolumePass& pass, const PosedMesh& a, const PosedMesh& b,
+                                 const VolumeOptions& options, const Pose& pose_a, const Pose& pose_b,
+                                 ClosedMeshes& closed, std::chrono::steady_clock::time_point start);
+
+}  // namespace abcd::detail
