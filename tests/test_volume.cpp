@@ -16,6 +16,7 @@
 #include "abcd/error.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/shapes.hpp"
+#include "abcd/world.hpp"
 #include "exact_volume.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
@@ -186,8 +187,7 @@ TEST_CASE("volume: the gradient against finite differences of the exact volume",
                 const VolumeResult r = measure(p, resolution);
                 REQUIRE(r.gradient_b.size() == world.size());
                 double derivative = 0.0;
-                for (std::size_t i = 0; i < world.size(); ++i)
-                    derivative += glm::dot(r.gradient_b[i], displacement[i]);
+                for (std::size_t i = 0; i < world.size(); ++i) derivative += glm::dot(r.gradient_b[i], displacement[i]);
                 const double error = std::abs(derivative - exact_derivative) / std::abs(exact_derivative);
                 std::printf("gradient %-16s field %d at %4d: %.6f exact %.6f error %.2e\n", p.name.c_str(), field,
                             resolution, derivative, exact_derivative, error);
@@ -322,4 +322,31 @@ TEST_CASE("volume: 1,000 random poses of closed pairs, the bracket holds CGAL's 
     }
     CHECK(checked == 1000);
     CHECK(overlapping > 500);
+}
+
+TEST_CASE("volume: a World gives every colliding object pair's volume, as the Detector does", "[volume]")
+{
+    World world(test::context());
+    const Pair p = pairs()[5];
+    const ObjectId a = world.add(p.a, p.pose_a);
+    const ObjectId far = world.add(cube(), translation({10, 0, 0}));
+    const ObjectId b = world.add(p.b, p.pose_b);
+    const Frame frame = world.collide();
+    REQUIRE(frame.find(a, b));
+    const std::vector<ObjectVolume> volumes = world.intersection_volumes(frame);
+    REQUIRE(volumes.size() == 1);
+    CHECK(volumes[0].a == a);
+    CHECK(volumes[0].b == b);
+    const VolumeResult alone = detector().intersection_volume(p.a, p.pose_a, p.b, p.pose_b);
+    CHECK(volumes[0].result.volume == alone.volume);
+    CHECK(volumes[0].result.upper == alone.upper);
+    CHECK(volumes[0].result.gradient_b == alone.gradient_b);
+    // An open object colliding is refused by its name.
+    Mesh open = cube();
+    open.triangles.pop_back();
+    world.set_mesh(far, open);
+    world.set_pose(far, p.pose_a);
+    const Frame with_open = world.collide();
+    REQUIRE(with_open.find(a, far));
+    CHECK_THROWS_WITH(world.intersection_volumes(with_open), Catch::Contains("object 1"));
 }

@@ -92,7 +92,8 @@ VolumeResult Detector::intersection_volume(const MeshArrays& a, const Pose& pose
     detail::check_pose(pose_b, "mesh b");
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
     if (!impl_->volume) impl_->volume = std::make_unique<detail::VolumePass>();
-    return detail::intersection_volume(*impl_->volume, posed_a, posed_b, options, pose_a, pose_b, impl_->closed, start);
+    return detail::intersection_volume(*impl_->volume, {posed_a, pose_a, "a"}, {posed_b, pose_b, "b"}, options,
+                                       impl_->closed, start);
 }
 
 }  // namespace abcd

@@ -31,8 +31,8 @@ void VolumeOptions::validate() const
     if (max_memory_mib < 1)
         throw InputError("volume option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
     for (const auto* about : {&about_a, &about_b}) {
-        if (*about && !(std::isfinite(about->value().x) && std::isfinite(about->value().y) &&
-                        std::isfinite(about->value().z)))
+        if (*about &&
+            !(std::isfinite(about->value().x) && std::isfinite(about->value().y) && std::isfinite(about->value().z)))
             throw InputError(std::string("volume option ") + (about == &about_a ? "about_a" : "about_b") +
                              " must be finite");
     }
@@ -119,21 +119,23 @@ void add_samples(const ViewVolume& v, int axis, const VolumeObject (&objects)[2]
 
 }  // namespace
 
-VolumeResult intersection_volume(VolumePass& pass, const PosedMesh& a, const PosedMesh& b,
-                                 const VolumeOptions& options, const Pose& pose_a, const Pose& pose_b,
-                                 ClosedMeshes& closed, Clock::time_point start)
+VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& mesh_a, const VolumeMesh& mesh_b,
+                                 const VolumeOptions& options, ClosedMeshes& closed, Clock::time_point start)
 {
     VolumeResult result;
     VolumeStats& stats = result.stats;
-    for (const auto& [mesh, name] : {std::pair{&a, "a"}, std::pair{&b, "b"}}) {
-        const std::uint64_t key = fingerprint(mesh->triangles.span());
+    for (const VolumeMesh* mesh : {&mesh_a, &mesh_b}) {
+        const std::uint64_t key = fingerprint(mesh->posed.triangles.span());
         if (std::find(closed.checked.begin(), closed.checked.end(), key) == closed.checked.end()) {
-            check_closed(MeshArrays(PositionArray(mesh->world), TriangleArray(mesh->triangles.span())), name);
+            check_closed(MeshArrays(PositionArray(mesh->posed.world), TriangleArray(mesh->posed.triangles.span())),
+                         mesh->name);
             closed.checked.push_back(key);
             if (closed.checked.size() > ClosedMeshes::kMost) closed.checked.erase(closed.checked.begin());
         }
-        check_encloses(signed_volume(*mesh), name);
+        check_encloses(signed_volume(mesh->posed), mesh->name);
     }
+    const PosedMesh &a = mesh_a.posed, &b = mesh_b.posed;
+    const Pose &pose_a = mesh_a.pose, &pose_b = mesh_b.pose;
     if (options.gradient) {
         result.gradient_a.assign(a.world.size(), glm::dvec3(0.0));
         result.gradient_b.assign(b.world.size(), glm::dvec3(0.0));
@@ -181,8 +183,8 @@ VolumeResult intersection_volume(VolumePass& pass, const PosedMesh& a, const Pos
         }
         if (lower > upper) {
             // Every view's bracket holds the volume, so they must meet.
-            log(LogLevel::Warning, "internal error: the views' volume brackets do not meet (" + number(lower) +
-                                       " > " + number(upper) + "): their union is given");
+            log(LogLevel::Warning, "internal error: the views' volume brackets do not meet (" + number(lower) + " > " +
+                                       number(upper) + "): their union is given");
             lower = upper = estimate;
             for (const ViewVolume& v : report.views) {
                 lower = std::min(lower, v.lower);

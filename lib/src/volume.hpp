@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "abcd/pose.hpp"
@@ -19,11 +20,18 @@ struct ClosedMeshes {
     std::vector<std::uint64_t> checked;
 };
 
+/// One mesh of a volume query: posed, its pose, and what errors call it.
+struct VolumeMesh {
+    const PosedMesh& posed;
+    const Pose& pose;
+    std::string_view name;
+};
+
 /// Checks that both posed meshes are closed and outward, then measures
 /// their intersection (volume.hpp). `start`: when the call began, for
 /// VolumeStats::total_ms.
-VolumeResult intersection_volume(VolumePass& pass, const PosedMesh& a, const PosedMesh& b,
-                                 const VolumeOptions& options, const Pose& pose_a, const Pose& pose_b,
-                                 ClosedMeshes& closed, std::chrono::steady_clock::time_point start);
+VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& a, const VolumeMesh& b,
+                                 const VolumeOptions& options, ClosedMeshes& closed,
+                                 std::chrono::steady_clock::time_point start);
 
 }  // namespace abcd::detail

@@ -84,8 +84,7 @@ void VolumePass::upload(const VolumeObject& a, const VolumeObject& b, std::span<
         }
     }
     reserve(vertices_, vertex_capacity_, vertices.size(), sizeof(float), "abcd volume vertices");
-    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
-                         vertices.data());
+    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data());
     const std::size_t indices = 3 * (a.triangles.size() + b.triangles.size());
     reserve(indices_, index_capacity_, indices, sizeof(std::uint32_t), "abcd volume indices");
     glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(a.triangles.size() * sizeof(glm::uvec3)),
@@ -129,9 +128,13 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                 v.cell = static_cast<std::uint32_t>(c);
                 drawn.push_back(v);
             }
-            gpu_cells.push_back({layout.corners[c].x, layout.corners[c].y, view.width, view.height,
+            gpu_cells.push_back({layout.corners[c].x,
+                                 layout.corners[c].y,
+                                 view.width,
+                                 view.height,
                                  static_cast<float>(view.depth / view.pixel),
-                                 {vertex_bases_[2 * k], vertex_bases_[2 * k + 1]}, 0});
+                                 {vertex_bases_[2 * k], vertex_bases_[2 * k + 1]},
+                                 0});
         }
         const double pixels = double(layout.width) * layout.height;
         const double room = std::max(0.0, max_bytes - pixels * 2.0 * sizeof(std::uint32_t));
@@ -146,8 +149,8 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                              gpu_cells.data());
         const std::size_t pixel_count = static_cast<std::size_t>(layout.width) * layout.height;
         reserve(pixels_, pixel_capacity_, pixel_count, sizeof(glm::vec4), "abcd volume pixels");
-        if (!samples_) reserve(samples_, sample_capacity_, 4096, sizeof(glm::uvec2), "abcd volume samples",
-                               kSampleHeader);
+        if (!samples_)
+            reserve(samples_, sample_capacity_, 4096, sizeof(glm::uvec2), "abcd volume samples", kSampleHeader);
 
         // The pass keeps each object's fragments of a pixel in arrays of a
         // size fixed at link time, which llvmpipe pays for in every
@@ -155,11 +158,12 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
         // from 8 to kMostFragments (deeper pixels are counted as deep).
         const int bound = static_cast<int>(std::clamp<std::uint32_t>(
             std::bit_ceil(std::max<std::uint32_t>(surface.max_depth_complexity, 1)), 8, kMostFragments));
-        const GLuint program = programs_
-                                   .get("abcd intersection volume", {"volume.comp"},
-                                        "#define ABUFFER_LISTS 1\n#define GRADIENT " + std::string(gradient ? "1" : "0") +
-                                            "\n#define MAX_FRAGMENTS " + std::to_string(bound) + "\n")
-                                   .id();
+        const GLuint program =
+            programs_
+                .get("abcd intersection volume", {"volume.comp"},
+                     "#define ABUFFER_LISTS 1\n#define GRADIENT " + std::string(gradient ? "1" : "0") +
+                         "\n#define MAX_FRAGMENTS " + std::to_string(bound) + "\n")
+                .id();
         const FragmentSource source = lists_.bind_for_reading();
         glProgramUniform1i(program, uniform(program, "u_width"), source.width);
         glProgramUniform1i(program, uniform(program, "u_height"), source.height);
@@ -175,8 +179,7 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
             const GLuint zeros[2] = {0, 0};
             glClearNamedBufferSubData(samples_.id(), GL_RG32UI, 0, kSampleHeader, GL_RG_INTEGER, GL_UNSIGNED_INT,
                                       zeros);
-            glProgramUniform1ui(program, uniform(program, "u_sample_capacity"),
-                                static_cast<GLuint>(sample_capacity_));
+            glProgramUniform1ui(program, uniform(program, "u_sample_capacity"), static_cast<GLuint>(sample_capacity_));
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeSamples, samples_.id());
             glDispatchCompute(static_cast<GLuint>((layout.width + 7) / 8), static_cast<GLuint>((layout.height + 7) / 8),
                               1);
@@ -234,8 +237,8 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                 const View& view = views[layout.cells[c]];
                 const glm::ivec2 at = glm::ivec2(x, y) - layout.corners[c];
                 if (at.x < 0 || at.y < 0 || at.x >= view.width || at.y >= view.height) continue;
-                report.views[layout.cells[c]].samples.emplace_back(
-                    static_cast<std::uint32_t>(at.y * view.width + at.x), s.y);
+                report.views[layout.cells[c]].samples.emplace_back(static_cast<std::uint32_t>(at.y * view.width + at.x),
+                                                                   s.y);
                 break;
             }
         }

@@ -67,7 +67,8 @@ private:
     FragmentLists lists_;
     ProgramCache programs_;
     Buffer cells_, vertices_, indices_, pixels_, samples_;
-    std::size_t cell_capacity_ = 0, vertex_capacity_ = 0, index_capacity_ = 0, pixel_capacity_ = 0, sample_capacity_ = 0;
+    std::size_t cell_capacity_ = 0, vertex_capacity_ = 0, index_capacity_ = 0, pixel_capacity_ = 0,
+                sample_capacity_ = 0;
     std::vector<std::uint32_t> vertex_bases_;
     std::uint32_t index_base_b_ = 0;
 };

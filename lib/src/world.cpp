@@ -15,6 +15,7 @@
 #include "gl_state.hpp"
 #include "picture_render.hpp"
 #include "pipeline.hpp"
+#include "volume.hpp"
 
 namespace abcd {
 
@@ -49,6 +50,8 @@ struct Object {
 struct World::Impl {
     detail::ContextBinding context;
     detail::Pipeline pipeline;
+    std::unique_ptr<detail::VolumePass> volume;  // built on the first intersection_volumes()
+    detail::ClosedMeshes closed;
     std::map<ObjectId, Object> objects;  // ordered: frames list pairs by id
     ObjectId next = 0;
     PairFilter pair_filter;
@@ -462,6 +465,30 @@ Frame World::run_frame(const Options& options, const Sets* sets, const ContactCa
     frame.stats.broadphase_ms += frame.broadphase_ms;
     frame.total_ms = frame.stats.total_ms = ms_since(start);
     return frame;
+}
+
+std::vector<ObjectVolume> World::intersection_volumes(const Frame& frame, const VolumeOptions& options)
+{
+    impl_->require_idle("World::intersection_volumes");
+    impl_->context.require_current("World::intersection_volumes");
+    const detail::GlStateGuard gl_state;
+    options.validate();
+    std::vector<ObjectVolume> volumes;
+    for (const ObjectResult& collision : frame.collisions) {
+        if (collision.a == collision.b) continue;
+        const auto start = Clock::now();
+        const Object &a = impl_->find(collision.a), &b = impl_->find(collision.b);
+        const std::string name_a = "object " + std::to_string(collision.a);
+        const std::string name_b = "object " + std::to_string(collision.b);
+        if (a.borrowed) validate(a.view, name_a);
+        if (b.borrowed) validate(b.view, name_b);
+        const detail::PosedMesh posed_a(a.view, a.pose, name_a), posed_b(b.view, b.pose, name_b);
+        if (!impl_->volume) impl_->volume = std::make_unique<detail::VolumePass>();
+        volumes.push_back({collision.a, collision.b,
+                           detail::intersection_volume(*impl_->volume, {posed_a, a.pose, name_a},
+                                                       {posed_b, b.pose, name_b}, options, impl_->closed, start)});
+    }
+    return volumes;
 }
 
 }  // namespace abcd

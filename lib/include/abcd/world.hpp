@@ -11,6 +11,7 @@
 #include "abcd/debug_draw.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/picture.hpp"
+#include "abcd/volume.hpp"
 
 namespace abcd {
 
@@ -43,6 +44,12 @@ struct ABCD_API Frame {
     /// self-collision), or nullptr where they do not collide this frame.
     /// A binary search: collisions are sorted.
     const ObjectResult* find(ObjectId a, ObjectId b) const;
+};
+
+/// The intersection volume of two colliding objects (a < b).
+struct ObjectVolume {
+    ObjectId a = 0, b = 0;
+    VolumeResult result;
 };
 
 /// Which objects may meet, as in Bullet's and FCL's broad phases: objects i
@@ -153,6 +160,15 @@ public:
     Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options = {});
     Frame collide_sets(std::span<const ObjectId> first, std::span<const ObjectId> second, const Options& options,
                        const ContactCallback& on_contact);
+
+    /// The intersection volume (Detector::intersection_volume) of every
+    /// colliding pair of distinct objects in `frame`, in the frame's order,
+    /// of the objects as they are posed now (normally: right after the
+    /// collide() that made `frame`); self-collisions have none. Each object
+    /// must be closed: abcd::InputError naming it otherwise (the check runs
+    /// once per triangle array). Volume's GL objects are built on the first
+    /// call.
+    std::vector<ObjectVolume> intersection_volumes(const Frame& frame, const VolumeOptions& options = {});
 
     /// A picture of every object as posed now, `frame`'s colliding triangles
     /// highlighted and its segments drawn, objects in id order taking A's
