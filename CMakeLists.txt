@@ -107,7 +107,8 @@ pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)  # abcd::write_png
 file(GLOB ABCD_SHADERS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/glsl/*.vert ${PROJECT_SOURCE_DIR}/glsl/*.geom
      ${PROJECT_SOURCE_DIR}/glsl/*.frag ${PROJECT_SOURCE_DIR}/glsl/*.comp
-     ${PROJECT_SOURCE_DIR}/glsl/*.glsl)  # .glsl: shared declarations, #include-d
+     ${PROJECT_SOURCE_DIR}/glsl/*.glsl   # .glsl: shared declarations, #include-d
+     ${PROJECT_SOURCE_DIR}/glsl/*.h)     # .h: shared with the C++ side too
 set(ABCD_SHADER_CPP ${PROJECT_BINARY_DIR}/generated/shaders.cpp)
 string(REPLACE ";" "|" ABCD_SHADER_LIST "${ABCD_SHADERS}")
 add_custom_command(

@@ -1,14 +1,16 @@
 // Copies every pixel's captured fragments into a buffer, in arrival order
 // (tests and the CPU reference reduction only).
+#include "shared_constants.h"
+
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(binding = 0) uniform usampler2DMSArray u_fragments;
-layout(binding = 1) uniform usampler2D u_counts;
+layout(binding = TEXTURE_UNIT_FRAGMENTS) uniform usampler2DMSArray u_fragments;
+layout(binding = TEXTURE_UNIT_COUNTS) uniform usampler2D u_counts;
 uniform ivec2 u_cell;
 uniform int u_samples;
 uniform uint u_capacity;
 
-layout(std430, binding = 1) writeonly buffer Out
+layout(std430, binding = BINDING_DUMP) writeonly buffer Out
 {
     uvec4 fragments[];
 };

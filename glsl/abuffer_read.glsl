@@ -35,8 +35,8 @@ uvec2 sweep_of(uint s) { return list_sweeps[s]; }
 
 uvec4 fragment(uint f) { return list_sorted[g_first + f]; }
 #else
-layout(binding = 0) uniform usampler2DMSArray u_fragments;
-layout(binding = 1) uniform usampler2D u_counts;
+layout(binding = TEXTURE_UNIT_FRAGMENTS) uniform usampler2DMSArray u_fragments;
+layout(binding = TEXTURE_UNIT_COUNTS) uniform usampler2D u_counts;
 uniform int u_samples;
 
 ivec2 g_pixel;

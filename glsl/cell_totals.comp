@@ -11,7 +11,7 @@
 // iterations in all, shared by the SIMD groups of a workgroup. Workgroup
 // (c, k) sums pixels [k * CHUNK, (k + 1) * CHUNK) of cell c.
 layout(local_size_x = 8) in;
-const uint CHUNK = 8u * 512u;
+const uint CHUNK = CELL_TOTALS_CHUNK;
 
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = BINDING_TOTALS) buffer CellTotals { Totals totals[]; };
@@ -21,7 +21,7 @@ layout(std430, binding = BINDING_LIST_COUNTS) readonly buffer ListCounts { uint 
 uniform int u_width;
 uint count_at(ivec2 p) { return list_counts[uint(p.y) * uint(u_width) + uint(p.x)]; }
 #else
-layout(binding = 1) uniform usampler2D u_counts;
+layout(binding = TEXTURE_UNIT_COUNTS) uniform usampler2D u_counts;
 uint count_at(ivec2 p) { return texelFetch(u_counts, p, 0).r; }
 #endif
 

@@ -22,7 +22,7 @@
 // which, into list_ranks (CHUNKED 1), and a second step (u_step 2) files
 // the fragments.
 layout(local_size_x = 64) in;
-const uint CHUNK = 4096u;
+const uint CHUNK = LIST_SORT_CHUNK;
 
 layout(std430, binding = BINDING_LIST_COUNTS) readonly buffer ListCounts { uint list_counts[]; };
 layout(std430, binding = BINDING_LIST_HEADS) readonly buffer ListHeads { uint list_heads[]; };

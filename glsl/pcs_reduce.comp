@@ -18,7 +18,7 @@
 // a workgroup, hold at most 252 fragments, some 32,000 pairs.
 #if ABUFFER_LISTS
 layout(local_size_x = 64) in;
-const uint CHUNK = 4096u;
+const uint CHUNK = PCS_REDUCE_CHUNK;
 #else
 layout(local_size_x = 8, local_size_y = 1) in;
 #endif

@@ -14,7 +14,7 @@ flat in ivec2 v_pixel[];
 flat in int v_round[];
 
 // (cell, triangle of object 0, of object 1), or (cell, lower, higher)
-layout(xfb_buffer = 0, xfb_offset = 0) out uvec3 o_pcs;
+layout(xfb_buffer = FEEDBACK_BUFFER, xfb_offset = 0) out uvec3 o_pcs;
 
 int g_emitted = 0;
 

@@ -1,11 +1,13 @@
 // Copies every sample's routing stencil into a buffer (tests only).
+#include "shared_constants.h"
+
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(binding = 0) uniform usampler2DMS u_stencil;
+layout(binding = TEXTURE_UNIT_STENCIL) uniform usampler2DMS u_stencil;
 uniform ivec2 u_cell;
 uniform int u_samples;
 
-layout(std430, binding = 1) writeonly buffer Out
+layout(std430, binding = BINDING_DUMP) writeonly buffer Out
 {
     uint stencil[];
 };

@@ -26,7 +26,7 @@ layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 
 #if TARGET == TARGET_ROUTE || TARGET == TARGET_ROUTE_COUNT
 layout(location = 0) out uvec4 o_fragment;
-layout(binding = 0, r32ui) uniform coherent uimage2D u_counts;
+layout(binding = IMAGE_UNIT_COUNTS, r32ui) uniform coherent uimage2D u_counts;
 #else
 #include "list_write.glsl"
 #endif

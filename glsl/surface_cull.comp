@@ -11,7 +11,7 @@ layout(local_size_x = 64) in;
 layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
 layout(std430, binding = BINDING_CELLS) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = BINDING_DRAWN) writeonly buffer Drawn { vec2 drawn[]; };
-layout(binding = 1) uniform usampler2D u_counts;
+layout(binding = TEXTURE_UNIT_COUNTS) uniform usampler2D u_counts;
 
 uniform uint u_count;           // triangles
 uniform uint u_threshold;       // K * p: pixels with more fragments still receive some

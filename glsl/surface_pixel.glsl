@@ -7,14 +7,12 @@
 // slack and the plane's error bound cover (docs/conservative.md,
 // "Rounding"). The includer defines CONSERVATIVE and SLOPE_AWARE (0 or 1).
 
-// Conservative mode: how far a pixel square is grown, above the rounding of
-// an edge test at any pixel of a cell up to 10,922 px wide (1.95e-3 px;
-// triangle_setup.hpp's kConservativeSlack). Fast mode: a centre on a shared
-// edge goes to both triangles, never to neither.
+// How far a pixel square (conservative mode) or a centre's edge test (fast
+// mode) is widened: shared_constants.h says why.
 #if CONSERVATIVE
-const float kPixelSlack = 1.0 / 256.0;
+const float kPixelSlack = CONSERVATIVE_SLACK;
 #else
-const float kPixelSlack = 1.0 / 4096.0;
+const float kPixelSlack = FAST_SLACK;
 #endif
 
 // True where `pixel` (of the triangle's cell) keeps a fragment: in fast mode

@@ -13,18 +13,6 @@ add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 target_link_libraries(abcd-tests PRIVATE ${ABCD_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp
                       PkgConfig::abcd_epoxy nlohmann_json::nlohmann_json
                       abcd-bench-peers)  # test_peers.cpp: FCL, Bullet and the exact peer of apps/bench
-# exact_predicates.cpp once more, with the slow-path counters that
-# test_tritri.cpp reads (ABCD_COUNT_PREDICATES); libabcd's copy has none.
-# Objects given to the link come before the library, so the library's own
-# exact_predicates.o is never pulled in beside it.
-add_library(abcd_counted_predicates OBJECT ${PROJECT_SOURCE_DIR}/lib/src/exact_predicates.cpp)
-target_compile_definitions(abcd_counted_predicates PUBLIC ABCD_COUNT_PREDICATES)
-target_include_directories(abcd_counted_predicates PRIVATE ${PROJECT_SOURCE_DIR}/lib/src
-                           ${PROJECT_SOURCE_DIR}/lib/include)
-target_link_libraries(abcd_counted_predicates PRIVATE glm::glm PkgConfig::abcd_gmp)
-target_compile_features(abcd_counted_predicates PRIVATE cxx_std_20)
-target_sources(abcd-tests PRIVATE $<TARGET_OBJECTS:abcd_counted_predicates>)
-target_compile_definitions(abcd-tests PRIVATE ABCD_COUNT_PREDICATES)
 # Tests reach internal stages (the A-buffer, the reduction) through lib/src headers.
 target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(abcd-tests PRIVATE -Wall -Wextra)

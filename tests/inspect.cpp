@@ -30,7 +30,7 @@ std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
     Buffer out = make_buffer("abcd dump");
     glNamedBufferStorage(out.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(elements, 1) * sizeof(T)), nullptr, 0);
     glUseProgram(program);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kDump, out.id());
     glDispatchCompute(static_cast<GLuint>((width + 7) / 8), static_cast<GLuint>((height + 7) / 8), 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     std::vector<T> data(elements);
@@ -49,8 +49,8 @@ std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
     glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
     glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
     glProgramUniform1ui(program.id(), uniform(program.id(), "u_capacity"), static_cast<GLuint>(per_pixel));
-    glBindTextureUnit(0, colour_.id());
-    glBindTextureUnit(1, counts_.id());
+    glBindTextureUnit(gpu::kUnitFragments, colour_.id());
+    glBindTextureUnit(gpu::kUnitCounts, counts_.id());
     const auto raw = dump<glm::uvec4>(program.id(), pixels * per_pixel, width_, height_);
     const auto counts = read_counts();
     std::vector<std::vector<Fragment>> pixels_out(pixels);
@@ -70,7 +70,7 @@ std::vector<std::uint8_t> ABuffer::read_stencil() const
     const Program program = link_program("abcd stencil dump", {"stencil_dump.comp"});
     glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
     glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
-    glBindTextureUnit(0, stencil_.id());
+    glBindTextureUnit(gpu::kUnitStencil, stencil_.id());
     const auto raw = dump<std::uint32_t>(program.id(), pixels * samples_, width_, height_);
     return {raw.begin(), raw.end()};
 }

@@ -17,6 +17,7 @@
 #include "pcs.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
+#include "triangle_setup.hpp"
 #include "views.hpp"
 
 using namespace abcd;
@@ -64,7 +65,8 @@ Coverage cover(const SurfaceVertex* t, double px, double py, double depth_max)
 // the pixel (its whole range if edge-on) meets the ROI's.
 Coverage touch(const SurfaceVertex* t, double px, double py, double depth_max)
 {
-    const double tol = 6e-3;  // the shader grows the square by 1/256 px: up to 1/256 * sqrt(2) along a normal
+    // The shader grows the square by the slack: up to sqrt(2) times that along a normal.
+    const double tol = 1.5 * kConservativeSlack;
     const glm::dvec3 p[3] = {{t[0].x, t[0].y, t[0].depth}, {t[1].x, t[1].y, t[1].depth}, {t[2].x, t[2].y, t[2].depth}};
     const glm::dvec2 c{px, py};
     glm::dvec2 lo(1e300), hi(-1e300);
@@ -104,7 +106,8 @@ Coverage touch(const SurfaceVertex* t, double px, double py, double depth_max)
         return std::max(z0 - depth_max, -z1);
     };
     const double depth_tol = tol * (1.0 + depth_max);
-    return {gap < -tol && depth_gap(0.5) < -depth_tol, gap < tol && depth_gap(0.5 + 1.0 / 128.0) < depth_tol};
+    return {gap < -tol && depth_gap(0.5) < -depth_tol,
+            gap < tol && depth_gap(0.5 + 2 * kConservativeSlack) < depth_tol};
 }
 
 struct CpuCheck {
@@ -466,16 +469,16 @@ TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a f
     // from the cell's centre as a pixel can be (where the shader's float
     // products err most, docs/conservative.md "Rounding"), touched only at
     // its corner (W-1, H) by the edge x - y = W-1-H of a triangle whose
-    // corners lie 1e8 px away. Moved 0.02 px away (five times the slack) the
-    // triangle must not reach the pixel; at 0.002 px (half the slack) it
-    // still may.
+    // corners lie 1e8 px away. Moved five times the slack away the triangle
+    // must not reach the pixel; at half the slack it still may.
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
     test::AnyABuffer abuffer(kind);
     INFO(abuffer.name());
     const int W = 4096, H = 8;
     const double L = 1e8;
-    for (const double away : {0.0, 0.002, 0.02}) {
+    const double far = 5 * kConservativeSlack;
+    for (const double away : {0.0, kConservativeSlack / 2, far}) {
         INFO("moved " << away << " px away");
         const glm::dvec2 c = glm::dvec2(W - 1, H) + away * glm::dvec2(-1, 1) / std::sqrt(2.0);
         std::vector<SurfaceVertex> vertices;
@@ -487,7 +490,7 @@ TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a f
         const auto counts = abuffer.read_counts();
         const std::uint32_t corner = counts[static_cast<std::size_t>(H - 1) * W + (W - 1)];
         if (away == 0.0) CHECK(corner == 1u);
-        if (away == 0.02) CHECK(corner == 0u);
+        if (away == far) CHECK(corner == 0u);
         // Its neighbour to the left is inside by a whole pixel's diagonal.
         CHECK(counts[static_cast<std::size_t>(H - 1) * W + (W - 3)] == 1u);
     }

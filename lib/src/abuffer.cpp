@@ -187,7 +187,7 @@ void ABuffer::draw_pass(int pass, bool slope_aware)
     const GLuint cull = cull_program_.id();
     if (pass > 0) {
         glProgramUniform1ui(cull, uniform(cull, "u_threshold"), static_cast<GLuint>(samples_ * pass));
-        glBindTextureUnit(1, counts_.id());
+        glBindTextureUnit(gpu::kUnitCounts, counts_.id());
         raster_.bind_storage();
         glUseProgram(cull);
         glDispatchCompute(static_cast<GLuint>((raster_.triangles() + 63) / 64), 1, 1);
@@ -205,7 +205,7 @@ void ABuffer::draw_pass(int pass, bool slope_aware)
     glStencilMask(0xFF);
     init_stencil(pass);
     glUseProgram(program);
-    if (pass == 0) glBindImageTexture(0, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    if (pass == 0) glBindImageTexture(gpu::kImageCounts, counts_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
     glStencilFunc(GL_EQUAL, 2, 0xFF);
     glStencilOp(GL_DECR, GL_DECR, GL_DECR);
     raster_.draw();
@@ -246,8 +246,8 @@ void ABuffer::count_lost(std::span<const Cell> cells, Report& report) const
 
 FragmentSource ABuffer::bind_for_reading() const
 {
-    glBindTextureUnit(0, colour_.id());
-    glBindTextureUnit(1, counts_.id());
+    glBindTextureUnit(gpu::kUnitFragments, colour_.id());
+    glBindTextureUnit(gpu::kUnitCounts, counts_.id());
     return {false, width_, height_, samples_, capacity()};
 }
 

@@ -29,7 +29,6 @@
 #include "exact_predicates.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cassert>
 #include <limits>
 
@@ -39,12 +38,10 @@ namespace abcd::detail {
 
 namespace {
 
-#ifdef ABCD_COUNT_PREDICATES
-std::atomic<std::uint64_t> g_o3d_exact{0}, g_o3d_gmp{0}, g_o2d_exact{0}, g_o2d_gmp{0}, g_crossing_exact{0};
-#define ABCD_COUNT(counter) counter.fetch_add(1, std::memory_order_relaxed)
-#else
-#define ABCD_COUNT(counter) ((void)0)
-#endif
+// Per thread, so that counting shares no cache line between threads; on
+// paths that cost hundreds of flops or GMP's allocations an increment is
+// free.
+thread_local PredicateStats t_stats;
 
 /// Knuth's TwoSum: s + e == a + b exactly, s = fl(a + b).
 inline void two_sum(double a, double b, double& s, double& e)
@@ -206,7 +203,7 @@ inline bool fast_parameter(double dx, double ex, double dy, double ey, double& t
 /// The same, exactly from the exact values (rounded once at the end).
 double exact_parameter(const mpq_class& dx, const mpq_class& dy)
 {
-    ABCD_COUNT(g_crossing_exact);
+    ++t_stats.crossing_exact;
     const mpq_class den = dx - dy;
     if (sgn(den) == 0) return 0.5;  // not a crossing (callers exclude it)
     const mpq_class t = dx / den;
@@ -217,7 +214,7 @@ double exact_parameter(const mpq_class& dx, const mpq_class& dy)
 
 int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
 {
-    ABCD_COUNT(g_o3d_exact);
+    ++t_stats.orient3d_exact;
     if (a == b || a == c || a == d || b == c || b == d || c == d) return 0;
     for (int k = 0; k < 3; ++k)
         if (a[k] == b[k] && a[k] == c[k] && a[k] == d[k]) return 0;
@@ -255,7 +252,7 @@ int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
         if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
-    ABCD_COUNT(g_o3d_gmp);
+    ++t_stats.orient3d_gmp;
     const double x[12] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z};
     mpz_class z[12];
     to_common_integers(x, z);
@@ -268,7 +265,7 @@ int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
 
 int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c)
 {
-    ABCD_COUNT(g_o2d_exact);
+    ++t_stats.orient2d_exact;
     if (a == b || a == c || b == c) return 0;
     if ((a.x == b.x && a.x == c.x) || (a.y == b.y && a.y == c.y)) return 0;
 
@@ -299,7 +296,7 @@ int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
         if (n > 0 && std::fabs(e[n - 1]) > kStageCBound * perm) return expansion_sign(e, n);
     }
 
-    ABCD_COUNT(g_o2d_gmp);
+    ++t_stats.orient2d_gmp;
     const double x[6] = {a.x, a.y, b.x, b.y, c.x, c.y};
     mpz_class z[6];
     to_common_integers(x, z);
@@ -325,17 +322,6 @@ double line_crossing(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2&
     return exact_parameter(det2(a, b, x), det2(a, b, y));
 }
 
-#ifdef ABCD_COUNT_PREDICATES
-PredicateStats predicate_stats()
-{
-    PredicateStats s;
-    s.orient3d_exact = g_o3d_exact.load(std::memory_order_relaxed);
-    s.orient3d_gmp = g_o3d_gmp.load(std::memory_order_relaxed);
-    s.orient2d_exact = g_o2d_exact.load(std::memory_order_relaxed);
-    s.orient2d_gmp = g_o2d_gmp.load(std::memory_order_relaxed);
-    s.crossing_exact = g_crossing_exact.load(std::memory_order_relaxed);
-    return s;
-}
-#endif
+PredicateStats predicate_stats() { return t_stats; }
 
 }  // namespace abcd::detail

@@ -71,10 +71,8 @@ inline constexpr double kUnderflowGuard = 0x1p-1000;
 int orient3d_exact(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d);
 int orient2d_exact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c);
 
-#ifdef ABCD_COUNT_PREDICATES
-/// Counters of the slow paths, for the tests that check a case took the
-/// path it was built for: compiled only into the tests' copy of
-/// exact_predicates.cpp (tests/CMakeLists.txt), never into libabcd.
+/// Counts of the slow paths the calling thread took, for the tests that
+/// check a case took the path it was built for.
 struct PredicateStats {
     std::uint64_t orient3d_exact = 0;  ///< orient3d calls the filter could not decide
     std::uint64_t orient3d_gmp = 0;    ///< ... of which the expansions could not decide either (GMP)
@@ -83,7 +81,6 @@ struct PredicateStats {
     std::uint64_t crossing_exact = 0;  ///< crossing parameters computed exactly (ill-conditioned)
 };
 PredicateStats predicate_stats();
-#endif
 
 /// orient3d(a, b, c, .) for a fixed plane a, b, c: the minors of b - a and c - a
 /// (the plane's normal) and their permanents are computed once, so each query

@@ -200,8 +200,7 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
     const std::uint64_t groups = (slots + 63) / 64;
     const auto columns = static_cast<GLuint>(std::min<std::uint64_t>(groups, 65535));
     const auto rows = static_cast<GLuint>((groups + columns - 1) / columns);
-    constexpr std::uint32_t kChunk = 4096;  // list_sort.comp's CHUNK
-    const bool chunked = deepest > kChunk;
+    const bool chunked = deepest > gpu::kListSortChunk;
     const GLuint program = chunked ? chunked_sort_program_.id() : sort_program_.id();
     glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(slots));
     glUseProgram(program);
@@ -216,7 +215,7 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRanks, ranks_.id());
     glProgramUniform1i(program, uniform(program, "u_step"), 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    glDispatchCompute(columns, rows, (deepest + kChunk - 1) / kChunk);
+    glDispatchCompute(columns, rows, (deepest + gpu::kListSortChunk - 1) / gpu::kListSortChunk);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     glProgramUniform1i(program, uniform(program, "u_step"), 2);
     glDispatchCompute(columns, rows, 1);

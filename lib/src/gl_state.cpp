@@ -187,15 +187,16 @@ GlStateGuard::GlStateGuard()
     transform_feedback_ = get(GL_TRANSFORM_FEEDBACK_BINDING);
     glBindTransformFeedback(GL_TRANSFORM_FEEDBACK, 0);
     feedback_buffer_ = get(GL_TRANSFORM_FEEDBACK_BUFFER_BINDING);
-    feedback_range_ = {get(GL_TRANSFORM_FEEDBACK_BUFFER_BINDING, 0), get64(GL_TRANSFORM_FEEDBACK_BUFFER_START, 0),
-                       get64(GL_TRANSFORM_FEEDBACK_BUFFER_SIZE, 0)};
+    feedback_range_ = {get(GL_TRANSFORM_FEEDBACK_BUFFER_BINDING, gpu::kFeedbackBuffer),
+                       get64(GL_TRANSFORM_FEEDBACK_BUFFER_START, gpu::kFeedbackBuffer),
+                       get64(GL_TRANSFORM_FEEDBACK_BUFFER_SIZE, gpu::kFeedbackBuffer)};
 
-    image_.texture = get(GL_IMAGE_BINDING_NAME, 0);
-    image_.level = get(GL_IMAGE_BINDING_LEVEL, 0);
-    image_.layer = get(GL_IMAGE_BINDING_LAYER, 0);
-    image_.access = get(GL_IMAGE_BINDING_ACCESS, 0);
-    image_.format = get(GL_IMAGE_BINDING_FORMAT, 0);
-    glGetBooleani_v(GL_IMAGE_BINDING_LAYERED, 0, &image_.layered);
+    image_.texture = get(GL_IMAGE_BINDING_NAME, gpu::kImageCounts);
+    image_.level = get(GL_IMAGE_BINDING_LEVEL, gpu::kImageCounts);
+    image_.layer = get(GL_IMAGE_BINDING_LAYER, gpu::kImageCounts);
+    image_.access = get(GL_IMAGE_BINDING_ACCESS, gpu::kImageCounts);
+    image_.format = get(GL_IMAGE_BINDING_FORMAT, gpu::kImageCounts);
+    glGetBooleani_v(GL_IMAGE_BINDING_LAYERED, gpu::kImageCounts, &image_.layered);
 
     // Texture bindings per unit are only readable through the active unit.
     active_texture_ = get(GL_ACTIVE_TEXTURE);
@@ -269,12 +270,13 @@ GlStateGuard::~GlStateGuard()
     for (GLuint i = 0; i < gpu::kBindingCount; ++i)
         bind_range(GL_SHADER_STORAGE_BUFFER, i, storage_[i].buffer, storage_[i].start, storage_[i].size);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, static_cast<GLuint>(storage_buffer_));
-    bind_range(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_range_.buffer, feedback_range_.start, feedback_range_.size);
+    bind_range(GL_TRANSFORM_FEEDBACK_BUFFER, gpu::kFeedbackBuffer, feedback_range_.buffer, feedback_range_.start,
+               feedback_range_.size);
     glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, static_cast<GLuint>(feedback_buffer_));
     glBindTransformFeedback(GL_TRANSFORM_FEEDBACK, static_cast<GLuint>(transform_feedback_));
 
-    glBindImageTexture(0, static_cast<GLuint>(image_.texture), image_.level, image_.layered, image_.layer,
-                       static_cast<GLenum>(image_.access), static_cast<GLenum>(image_.format));
+    glBindImageTexture(gpu::kImageCounts, static_cast<GLuint>(image_.texture), image_.level, image_.layered,
+                       image_.layer, static_cast<GLenum>(image_.access), static_cast<GLenum>(image_.format));
     // glBindTextureUnit would clear the unit's other targets: bind per target.
     for (int u = 0; u < kTextureUnits; ++u) {
         glActiveTexture(GL_TEXTURE0 + u);

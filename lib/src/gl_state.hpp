@@ -8,6 +8,8 @@
 #include <array>
 #include <vector>
 
+#include "gpu_layout.hpp"
+
 namespace abcd::detail {
 
 /// Saves on construction, and restores on destruction (also when a query
@@ -59,7 +61,7 @@ public:
     GlStateGuard& operator=(const GlStateGuard&) = delete;
 
     /// The texture units the library binds (glBindTextureUnit).
-    static constexpr int kTextureUnits = 2;
+    static constexpr int kTextureUnits = gpu::kTextureUnitCount;
 
 private:
     struct Range {

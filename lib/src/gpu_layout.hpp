@@ -1,42 +1,62 @@
-// The C++ side of glsl/layout.glsl: the std430 structs and binding points the
-// library shares with its shaders. Change both together; the asserts catch a
-// size or offset that drifted.
+// The C++ side of glsl/layout.glsl and glsl/shared_constants.h: the std430
+// structs the library shares with its shaders, and the shared numbers with
+// their types. Change the structs together with layout.glsl; the asserts
+// catch a size or offset that drifted.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+// Relative, so that every target that reaches lib/src's headers finds it.
+#include "../../glsl/shared_constants.h"
+
 namespace abcd::detail::gpu {
 
-// Shader storage binding points (layout.glsl's BINDING_*).
+// Shader storage binding points.
 enum Binding : unsigned {
-    kTotals = 0,
-    kTriangles = 3,
-    kDrawn = 4,
-    kIndices = 5,
-    kCells = 6,
-    kPairings = 7,
-    kListCounts = 8,
-    kListHeads = 9,
-    kListRows = 10,
-    kListFragments = 11,
-    kPcs = 12,
-    kListPixels = 13,
-    kListRunKeys = 14,
-    kListRecorded = 15,
-    kListRunPixels = 16,
-    kListRanks = 18,
-    kListRunSources = 19,
-    kListSorted = 20,
-    kVolumeCells = 21,
-    kVolumeVertices = 22,
-    kVolumeIndices = 23,
-    kVolumePixels = 24,
-    kVolumeSamples = 25,
+    kTotals = BINDING_TOTALS,
+    kDump = BINDING_DUMP,
+    kTriangles = BINDING_TRIANGLES,
+    kDrawn = BINDING_DRAWN,
+    kIndices = BINDING_INDICES,
+    kCells = BINDING_CELLS,
+    kPairings = BINDING_PAIRINGS,
+    kListCounts = BINDING_LIST_COUNTS,
+    kListHeads = BINDING_LIST_HEADS,
+    kListRows = BINDING_LIST_ROWS,
+    kListFragments = BINDING_LIST_FRAGMENTS,
+    kPcs = BINDING_PCS,
+    kListPixels = BINDING_LIST_PIXELS,
+    kListRunKeys = BINDING_LIST_RUN_KEYS,
+    kListRecorded = BINDING_LIST_RECORDED,
+    kListRunPixels = BINDING_LIST_RUN_PIXELS,
+    kListRanks = BINDING_LIST_RANKS,
+    kListRunSources = BINDING_LIST_RUN_SOURCES,
+    kListSorted = BINDING_LIST_SORTED,
+    kVolumeCells = BINDING_VOLUME_CELLS,
+    kVolumeVertices = BINDING_VOLUME_VERTICES,
+    kVolumeIndices = BINDING_VOLUME_INDICES,
+    kVolumePixels = BINDING_VOLUME_PIXELS,
+    kVolumeSamples = BINDING_VOLUME_SAMPLES,
 };
-// One past the highest binding point (GlStateGuard restores that many; the
-// A-buffer dumps also use point 1).
+// One past the highest binding point (GlStateGuard restores that many).
 constexpr unsigned kBindingCount = kVolumeSamples + 1;
+
+constexpr unsigned kFeedbackBuffer = FEEDBACK_BUFFER;
+
+// Texture and image units.
+constexpr unsigned kUnitFragments = TEXTURE_UNIT_FRAGMENTS;
+constexpr unsigned kUnitStencil = TEXTURE_UNIT_STENCIL;
+constexpr unsigned kUnitCounts = TEXTURE_UNIT_COUNTS;
+constexpr unsigned kImageCounts = IMAGE_UNIT_COUNTS;
+// One past the highest texture unit (GlStateGuard restores that many).
+constexpr unsigned kTextureUnitCount = kUnitCounts + 1;
+static_assert(kUnitFragments < kTextureUnitCount && kUnitStencil < kTextureUnitCount);
+
+// The chunks of the shaders' long loops.
+constexpr std::uint32_t kCellTotalsChunk = CELL_TOTALS_CHUNK;
+constexpr std::uint32_t kListSortChunk = LIST_SORT_CHUNK;
+constexpr std::uint32_t kPcsReduceChunk = PCS_REDUCE_CHUNK;
 
 struct Cell {
     std::int32_t x, y, width, height;

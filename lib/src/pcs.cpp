@@ -156,7 +156,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
             glNamedBufferStorage(feedback_.id(), static_cast<GLsizeiptr>(feedback_capacity_ * sizeof(glm::uvec3)),
                                  nullptr, 0);
         }
-        glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_.id());
+        glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, gpu::kFeedbackBuffer, feedback_.id());
         glBeginQuery(GL_PRIMITIVES_GENERATED, generated_.id());
         glBeginQuery(GL_TRANSFORM_FEEDBACK_PRIMITIVES_WRITTEN, written_.id());
         glBeginTransformFeedback(GL_POINTS);
@@ -180,7 +180,7 @@ PcsReducer::Report PcsReducer::reduce_by_feedback(const FragmentSource& source, 
                              0);
     }
     glDisable(GL_RASTERIZER_DISCARD);
-    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, gpu::kFeedbackBuffer, 0);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     if (written != generated && written != feedback_capacity_)
         throw Error("transform feedback wrote " + std::to_string(written) + " of " + std::to_string(generated) +
@@ -224,11 +224,12 @@ PcsReducer::Report PcsReducer::reduce_by_compute(const FragmentSource& source, s
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kPcs, appended_.id());
         if (source.lists) {
             // pcs_reduce.comp: 64 slots a workgroup, rows of 65535 workgroups,
-            // and a layer per 4096 later fragments of the deepest pixel.
+            // and a layer per chunk of later fragments of the deepest pixel.
             const std::uint64_t groups = std::max<std::uint64_t>((source.capacity + 63) / 64, 1);
             const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
-            glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
-                              std::max<GLuint>(1, (max_depth_complexity + 4095) / 4096));
+            glDispatchCompute(
+                static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
+                std::max<GLuint>(1, (max_depth_complexity + gpu::kPcsReduceChunk - 1) / gpu::kPcsReduceChunk));
         } else {
             glDispatchCompute(static_cast<GLuint>((source.width + 7) / 8), static_cast<GLuint>(source.height), 1);
         }

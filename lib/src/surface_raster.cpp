@@ -148,7 +148,7 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
         glProgramUniform1i(program, uniform(program, "u_width"), width_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts);
     } else {
-        glBindTextureUnit(1, counts);
+        glBindTextureUnit(gpu::kUnitCounts, counts);
     }
     const GLuint zero = 0;
     glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(cells_in_use_ * sizeof(gpu::Totals)),
@@ -157,8 +157,8 @@ std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kTotals, totals_.id());
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
     glUseProgram(program);
-    // cell_totals.comp's chunks: 4096 pixels a workgroup.
-    glDispatchCompute(static_cast<GLuint>(cells_in_use_), static_cast<GLuint>((most_cell_pixels_ + 4095) / 4096), 1);
+    glDispatchCompute(static_cast<GLuint>(cells_in_use_),
+                      static_cast<GLuint>((most_cell_pixels_ + gpu::kCellTotalsChunk - 1) / gpu::kCellTotalsChunk), 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     std::vector<gpu::Totals> totals(cells_in_use_);
     glGetNamedBufferSubData(totals_.id(), 0, static_cast<GLsizeiptr>(totals.size() * sizeof(gpu::Totals)),

@@ -64,10 +64,10 @@ struct FragmentSource {
 
 /// Where a pass sends the fragments it keeps (surface.frag's TARGET).
 enum class SurfaceTarget {
-    Route = 0,        ///< stencil routing: the routed sample
-    RouteCount = 1,   ///< stencil routing's pass 0: that, and counted per pixel
-    ListRecord = 2,   ///< fragment lists: counted per pixel and recorded in arrival order
-    ListScatter = 3,  ///< fragment lists: straight into the pixel's run
+    Route = TARGET_ROUTE,               ///< stencil routing: the routed sample
+    RouteCount = TARGET_ROUTE_COUNT,    ///< stencil routing's pass 0: that, and counted per pixel
+    ListRecord = TARGET_LIST_RECORD,    ///< fragment lists: counted per pixel and recorded in arrival order
+    ListScatter = TARGET_LIST_SCATTER,  ///< fragment lists: straight into the pixel's run
 };
 
 class SurfaceRaster {

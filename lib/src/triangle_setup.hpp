@@ -28,8 +28,8 @@ constexpr double kDoubleUnit = 0x1p-53;
 /// (fast) against rounding, in pixels; above the largest error the setup's
 /// floats can make at any pixel of a cell of kMaxCellSide (3 * 2^-24 *
 /// kMaxCellSide = 1.95e-3 px).
-constexpr double kConservativeSlack = 1.0 / 256.0;
-constexpr double kFastSlack = 1.0 / 4096.0;
+constexpr double kConservativeSlack = CONSERVATIVE_SLACK;
+constexpr double kFastSlack = FAST_SLACK;
 /// The widest cell for which kConservativeSlack bounds the rounding.
 constexpr int kMaxCellSide = 10922;
 

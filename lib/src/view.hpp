@@ -12,12 +12,12 @@
 
 #include "abcd/options.hpp"
 #include "broadphase.hpp"
+#include "gpu_layout.hpp"
 
 namespace abcd::detail {
 
 /// Bit 31 of a fragment's triangle ID tells the object (0: first, 1: second).
-constexpr std::uint32_t kObjectBit = 1u << 31;
-static_assert(kObjectBit == 0x80000000u, "layout.glsl's OBJECT_BIT");
+constexpr std::uint32_t kObjectBit = OBJECT_BIT;
 
 /// A right-handed orthonormal frame (u x v = w): a view looks along w, and u
 /// and v span its pixels.
