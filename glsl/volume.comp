@@ -106,10 +106,18 @@ float edge_share(vec2 p, vec2 q)
 // where it runs counter-clockwise.
 float clipped_area(vec2 a, vec2 b, vec2 c) { return edge_share(a, b) + edge_share(b, c) + edge_share(c, a); }
 
-// A point on an edge goes to one of the two triangles sharing it: to the
-// one that runs the edge (counter-clockwise) downwards, or leftwards if it
-// is horizontal.
-bool owns(float e, vec2 d) { return e > 0.0 || (e == 0.0 && (d.y < 0.0 || (d.y == 0.0 && d.x < 0.0))); }
+// Twice the signed area of (a, b, p), and whether its sign is certain: the
+// products of the differences, which swapping a and b negates exactly (so
+// that the two triangles of an edge always disagree on which side p is),
+// and Shewchuk's bound on their rounding (floats are correctly rounded in
+// GLSL 4.5; precise keeps them from being fused).
+bool orient(vec2 a, vec2 b, out float e)
+{
+    precise float left = (a.x - 0.5) * (b.y - 0.5);
+    precise float right = (a.y - 0.5) * (b.x - 0.5);
+    e = left - right;
+    return abs(e) > 3.0001 * 5.9604645e-8 * (abs(left) + abs(right));
+}
 
 bool push_piece(int o, float end, ivec3 w)
 {
@@ -120,9 +128,36 @@ bool push_piece(int o, float end, ivec3 w)
     return true;
 }
 
+// The current cluster's centre crossings, by depth.
+float centre_depth[MAX_FRAGMENTS];
+int centre_sign[MAX_FRAGMENTS];
+
+// The net crossings of object o's fragments first..last of the pixel (one
+// cluster) from the area they cover in the pixel square, for a cluster
+// where some centre test was too close to call; `settled` false where the
+// areas' sum is not near a whole number.
+int covered_crossings(uint o, VolumeCell cell, vec2 square, uint first, uint last, out bool settled)
+{
+    const uint index_base = o == 0u ? 0u : u_index_base_b;
+    float coverage = 0.0;
+    for (uint f = first; f <= last; ++f) {
+        const uvec4 frag = fragment(f);
+        if (((frag.x & OBJECT_BIT) != 0u) != (o == 1u)) continue;
+        const uint at = index_base + 3u * (frag.x & ~OBJECT_BIT);
+        const vec2 pa = corner(cell, o, volume_indices[at]).xy - square;
+        const vec2 pb = corner(cell, o, volume_indices[at + 1u]).xy - square;
+        const vec2 pc = corner(cell, o, volume_indices[at + 2u]).xy - square;
+        // Counter-clockwise seen along +w: the ray leaves there.
+        coverage -= clipped_area(pa, pb, pc);
+    }
+    const float whole = round(coverage);
+    settled = abs(coverage - whole) <= 0.25;
+    return int(whole);
+}
+
 // Object o's pieces from the pixel's n fragments; false where they pass
-// the bounds (a deep pixel). `unsettled` is set where coverage did not add
-// up to whole crossings.
+// the bounds (a deep pixel). `unsettled` is set where a cluster's crossings
+// could not be counted.
 bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unsettled)
 {
     const int k = int(o);
@@ -130,13 +165,10 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
     crossings[k] = 0;
     int w = 0;  // the winding number in the gap being crossed
     bool known = true;
-    bool open = false;
-    float start = 0.0, end = 0.0, coverage = 0.0;
-    int entries = 0, exits = 0;
-    // The cluster's centre crossings, by depth.
-    float centre_depth[MAX_FRAGMENTS];
-    int centre_sign[MAX_FRAGMENTS];
-    int centres = 0;
+    bool open = false, close_call = false;
+    float start = 0.0, end = 0.0;
+    uint first = 0u, last = 0u;
+    int entries = 0, exits = 0, centres = 0, net = 0;
     const uint index_base = o == 0u ? 0u : u_index_base_b;
     for (uint f = 0u; f <= n; ++f) {
         uvec4 frag = uvec4(0u);
@@ -159,36 +191,41 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
                 centre += centre_sign[i];
             }
             if (!push_piece(k, end, ivec3(least, most, clamp(centre, least, most)))) return false;
-            // A cluster that reaches past the cell's far side may have lost
-            // triangles there, and nothing after it counts.
-            const float whole = round(coverage);
-            if (abs(coverage - whole) > 0.25 && end < cell.depth) known = false;
+            // The centre's crossings count the cluster's for every ray of
+            // the pixel where each test was certain; else the covered areas
+            // do. A cluster that reaches past the cell's far side may have
+            // lost triangles there, and nothing after it counts.
+            if (close_call && end < cell.depth) {
+                bool settled;
+                net = covered_crossings(o, cell, square, first, last, settled);
+                if (!settled) known = false;
+            }
             if (!known) unsettled = true;
-            w += int(whole);
+            w += net;
             open = false;
         }
         if (f == n) break;
         if (crossings[k] >= MAX_FRAGMENTS || centres >= MAX_FRAGMENTS) return false;
         if (!open) {
             open = true;
+            close_call = false;
             start = lo;
             end = hi;
-            coverage = 0.0;
-            entries = exits = 0;
-            centres = 0;
+            first = f;
+            entries = exits = centres = net = 0;
         }
         end = max(end, hi);
+        last = f;
 
-        const uint triangle = frag.x & ~OBJECT_BIT;
-        const uint at = index_base + 3u * triangle;
+        const uint at = index_base + 3u * (frag.x & ~OBJECT_BIT);
         const vec3 a = corner(cell, o, volume_indices[at]);
         const vec3 b = corner(cell, o, volume_indices[at + 1u]);
         const vec3 c = corner(cell, o, volume_indices[at + 2u]);
         const vec2 pa = a.xy - square, pb = b.xy - square, pc = c.xy - square;
-        const float doubled = cross2(pb - pa, pc - pa);
         // Seen along +w, a counter-clockwise triangle faces away from the
         // eye: the ray leaves the object there. A nearly edge-on triangle
         // may be either.
+        const float doubled = cross2(pb - pa, pc - pa);
         const vec2 extent = max(pa, max(pb, pc)) - min(pa, min(pb, pc));
         if (abs(doubled) <= 1e-6 * dot(extent, extent)) {
             ++entries;
@@ -198,28 +235,33 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
         } else {
             ++entries;
         }
-        coverage -= clipped_area(pa, pb, pc);
 
-        // The centre's crossing, if it holds the centre (counter-clockwise
-        // edge functions, shared edges to one side).
-        const float s = doubled > 0.0 ? 1.0 : -1.0;
-        const vec2 p = vec2(0.5);
-        const vec2 da = s * (pb - pa), db = s * (pc - pb), dc = s * (pa - pc);
-        const float ea = cross2(da, p - pa), eb = cross2(db, p - pb), ec = cross2(dc, p - pc);
-        if (doubled != 0.0 && owns(ea, da) && owns(eb, db) && owns(ec, dc)) {
-            // Barycentric depth: the weight of a corner is the opposite edge's function.
-            const float depth = clamp((eb * a.z + ec * b.z + ea * c.z) / (ea + eb + ec), lo, hi);
-            int i = centres++;
-            for (; i > 0 && centre_depth[i - 1] > depth; --i) {
-                centre_depth[i] = centre_depth[i - 1];
-                centre_sign[i] = centre_sign[i - 1];
-            }
-            centre_depth[i] = depth;
-            centre_sign[i] = doubled > 0.0 ? -1 : 1;
-            crossing_depth[k][crossings[k]] = depth;
-            crossing_id[k][crossings[k]] = frag.x;
-            ++crossings[k];
+        // Does the triangle hold the pixel centre? Its three edges' signs
+        // there, each certain or not.
+        float ea, eb, ec;
+        const bool certain = orient(pb, pc, ea) && orient(pc, pa, eb) && orient(pa, pb, ec);
+        if (!certain) {
+            close_call = true;
+            continue;
         }
+        const bool inside = (ea > 0.0 && eb > 0.0 && ec > 0.0) || (ea < 0.0 && eb < 0.0 && ec < 0.0);
+        if (!inside) continue;
+        const int sign = ea > 0.0 ? -1 : 1;
+        net += sign;
+        // Barycentric depth: a corner's weight is the opposite edge's function.
+        const float depth = clamp((ea * a.z + eb * b.z + ec * c.z) / (ea + eb + ec), lo, hi);
+        // Sorted in by depth: the cluster's crossings are few.
+        centre_depth[centres] = depth;
+        centre_sign[centres] = sign;
+        for (int i = centres++; i > 0 && centre_depth[i - 1] > depth; --i) {
+            centre_depth[i] = centre_depth[i - 1];
+            centre_sign[i] = centre_sign[i - 1];
+            centre_depth[i - 1] = depth;
+            centre_sign[i - 1] = sign;
+        }
+        crossing_depth[k][crossings[k]] = depth;
+        crossing_id[k][crossings[k]] = frag.x;
+        ++crossings[k];
     }
     const ivec3 after = known ? ivec3(w) : ivec3(0, 1, clamp(w, 0, 1));
     return push_piece(k, kFar, after);
@@ -240,6 +282,13 @@ void main()
     const uint pixel = uint(p.y) * uint(u_width) + uint(p.x);
     const uint n = open_pixel(p);
     if (n == 0u) {
+        volume_pixels[pixel] = vec4(0.0);
+        return;
+    }
+    // Where one object has no fragment, nothing is inside both.
+    uint objects = 0u;
+    for (uint f = 0u; f < n && objects != 3u; ++f) objects |= (fragment(f).x & OBJECT_BIT) != 0u ? 2u : 1u;
+    if (objects != 3u && n == list_counts[pixel]) {
         volume_pixels[pixel] = vec4(0.0);
         return;
     }

@@ -179,7 +179,7 @@ VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& mesh_a, con
         for (const ViewVolume& v : report.views) {
             lower = std::max(lower, v.lower);
             upper = std::min(upper, v.upper);
-            estimate += v.estimate / 3.0;
+            estimate += v.estimate / double(report.views.size());
         }
         if (lower > upper) {
             // Every view's bracket holds the volume, so they must meet.
@@ -198,7 +198,7 @@ VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& mesh_a, con
         stats.precision_met = options.precision == 0.0 || width <= options.precision * result.volume || width == 0.0;
         if (stats.precision_met || resolution >= options.max_resolution) break;
     }
-    stats.views = 3;
+    stats.views = static_cast<int>(report.views.size());
     stats.triangles_rendered = report.triangles;
     stats.fragments = report.fragments;
     stats.max_depth_complexity = report.max_depth_complexity;
@@ -212,9 +212,9 @@ VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& mesh_a, con
     if (options.gradient) {
         const auto gradient_start = Clock::now();
         std::vector<glm::dvec3> gradient[2] = {std::move(result.gradient_a), std::move(result.gradient_b)};
-        for (int k = 0; k < 3; ++k) {
-            stats.boundary_samples += report.views[std::size_t(k)].samples.size();
-            add_samples(report.views[std::size_t(k)], k, objects, gradient);
+        for (const ViewVolume& v : report.views) {
+            stats.boundary_samples += v.samples.size();
+            add_samples(v, v.axis, objects, gradient);
         }
         result.gradient_a = std::move(gradient[0]);
         result.gradient_b = std::move(gradient[1]);

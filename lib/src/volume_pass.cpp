@@ -17,6 +17,8 @@ namespace abcd::detail {
 
 namespace {
 
+int view_axis(const Basis& basis) { return basis.w.x == 1.0 ? 0 : basis.w.y == 1.0 ? 1 : 2; }
+
 Buffer storage(std::string_view label, std::size_t bytes, GLbitfield flags = GL_DYNAMIC_STORAGE_BIT)
 {
     Buffer buffer = make_buffer(label);
@@ -98,14 +100,20 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                              const Aabb& roi, int resolution, bool gradient, double max_bytes)
 {
     VolumeReport report;
+    // The gradient needs each axis's view for its component; the volume
+    // alone, one view, along the ROI's shortest extent (the most pixels
+    // across it, as Axis::Auto).
+    std::vector<int> axes = {0, 1, 2};
+    if (!gradient) axes = {view_axis(view_bases(roi, Axis::Auto, 1).front())};
     std::vector<View> views;
-    std::vector<std::vector<SurfaceVertex>> vertices(3);
-    for (int k = 0; k < 3; ++k) {
+    std::vector<std::vector<SurfaceVertex>> vertices(axes.size());
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+        const int k = axes[i];
         const View view = make_view(view_box(roi, box_a, box_b, k), resolution, axis_basis(k));
         const Aabb selected = pixel_box(view, k);
-        append_surface(a.world, a.triangles, selected, view, 0, vertices[k]);
-        append_surface(b.world, b.triangles, selected, view, kObjectBit, vertices[k]);
-        report.views[static_cast<std::size_t>(k)].view = view;
+        append_surface(a.world, a.triangles, selected, view, 0, vertices[i]);
+        append_surface(b.world, b.triangles, selected, view, kObjectBit, vertices[i]);
+        report.views.push_back({view, k, 0.0, 0.0, 0.0, {}});
         views.push_back(view);
     }
     upload(a, b, views);

@@ -6,7 +6,6 @@
 // the gradient at pixel centres.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -37,6 +36,7 @@ struct VolumeObject {
 /// What one view of the volume pass measured, in world units.
 struct ViewVolume {
     View view;
+    int axis = 0;  ///< the coordinate axis it looks along
     double lower = 0.0, upper = 0.0, estimate = 0.0;
     /// Centre crossings of one object inside the other: (pixel of the view,
     /// row-major, and the fragment ID with the object bit), sorted.
@@ -44,7 +44,7 @@ struct ViewVolume {
 };
 
 struct VolumeReport {
-    std::array<ViewVolume, 3> views;
+    std::vector<ViewVolume> views;  ///< x, y and z; with no gradient asked for, one
     std::uint64_t triangles = 0, fragments = 0;
     std::uint32_t max_depth_complexity = 0;
     std::uint64_t deep_pixels = 0, lost_pixels = 0, unsettled_pixels = 0;
@@ -54,7 +54,8 @@ class VolumePass {
 public:
     VolumePass();
 
-    /// The three views of `roi` (the boxes' overlap, non-empty) at
+    /// The three axis views of `roi` (the boxes' overlap, non-empty), or
+    /// without `gradient` the one along its shortest extent, at
     /// `resolution` pixels across its longer side, each reaching from the
     /// nearer object's near side to the ROI's far side along its axis.
     /// `max_bytes` bounds the fragment lists.

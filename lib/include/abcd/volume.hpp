@@ -33,8 +33,10 @@ struct ABCD_API VolumeOptions {
     int max_resolution = 1024;
 
     /// The gradient of the volume with respect to every vertex (and the
-    /// wrenches from it). Off: the volume and bracket alone, for the same
-    /// GPU work and less CPU.
+    /// wrenches from it), which takes the three axis views. Off: the volume
+    /// and bracket alone, from the one view along the ROI's shortest
+    /// extent, for about a third of the work (and an estimate that averages
+    /// one view, not three).
     bool gradient = true;
 
     /// Upper bound on the fragment lists' memory, in MiB. Pixels whose
@@ -54,7 +56,7 @@ struct ABCD_API VolumeOptions {
 struct ABCD_API VolumeStats {
     int resolution = 0;                      ///< pixels across the ROI's longer side, the last round's
     int rounds = 0;                          ///< renders at growing resolution (precision > 0), 0 without a ROI
-    int views = 0;                           ///< views rendered in the last round (3, or 0 without a ROI)
+    int views = 0;                           ///< views rendered, last round: 3, 1 without the gradient, 0 without a ROI
     std::uint64_t triangles_rendered = 0;    ///< triangles of both meshes in the views, last round
     std::uint64_t fragments = 0;             ///< fragments the views held, last round
     std::uint32_t max_depth_complexity = 0;  ///< most fragments of one pixel, last round
