@@ -39,6 +39,7 @@ const float kFar = 3.0e38;
 const uint FLAG_DEEP = 1u;
 const uint FLAG_LOST = 2u;
 const uint FLAG_UNSETTLED = 4u;
+const uint FLAG_COVERED = 8u;
 
 struct VolumeCell {
     int x, y, width, height;
@@ -158,7 +159,7 @@ int covered_crossings(uint o, VolumeCell cell, vec2 square, uint first, uint las
 // Object o's pieces from the pixel's n fragments; false where they pass
 // the bounds (a deep pixel). `unsettled` is set where a cluster's crossings
 // could not be counted.
-bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unsettled)
+bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unsettled, inout bool covered)
 {
     const int k = int(o);
     pieces[k] = 0;
@@ -198,6 +199,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
             if (close_call && end < cell.depth) {
                 bool settled;
                 net = covered_crossings(o, cell, square, first, last, settled);
+                covered = true;
                 if (!settled) known = false;
             }
             if (!known) unsettled = true;
@@ -295,11 +297,13 @@ void main()
     const VolumeCell cell = volume_cells[fragment(0u).w];
     const vec2 square = vec2(p - ivec2(cell.x, cell.y));
     uint flags = n < list_counts[pixel] ? FLAG_LOST : 0u;
-    bool unsettled = false;
-    const bool fits = build_pieces(0u, cell, square, n, unsettled) && build_pieces(1u, cell, square, n, unsettled);
+    bool unsettled = false, covered = false;
+    const bool fits = build_pieces(0u, cell, square, n, unsettled, covered) &&
+                      build_pieces(1u, cell, square, n, unsettled, covered);
     if (unsettled) flags |= FLAG_UNSETTLED;
+    if (covered) flags |= FLAG_COVERED;
     if (!fits) flags |= FLAG_DEEP;
-    if (flags != 0u && (flags & FLAG_UNSETTLED) != flags) {
+    if ((flags & (FLAG_DEEP | FLAG_LOST)) != 0u) {
         // Fragments left out: only the trivial bounds hold.
         volume_pixels[pixel] = vec4(0.0, cell.depth, 0.0, uintBitsToFloat(flags));
         return;

@@ -138,6 +138,21 @@ TEST_CASE("volume: the bracket holds CGAL's exact volume and narrows as the reso
     }
 }
 
+TEST_CASE("volume: edges through pixel centres are counted from covered areas", "[volume]")
+{
+    // The boxes' corners fall on the pixel grid, so their faces' diagonals
+    // pass through pixel centres, where no edge test can say which
+    // triangle holds the centre.
+    const Pair p = pairs()[0];
+    const VolumeResult r = measure(p, 64);
+    CHECK(r.stats.covered_pixels > 0);
+    CHECK(r.stats.unsettled_pixels == 0);
+    const double v = exact(p);
+    CHECK(r.lower <= v);
+    CHECK(v <= r.upper);
+    CHECK(std::abs(r.volume - v) <= 0.01 * v);
+}
+
 TEST_CASE("volume: two spheres' lens, against the closed form", "[volume]")
 {
     const double radius = 0.5;

@@ -205,6 +205,7 @@ VolumeResult intersection_volume(VolumePass& pass, const VolumeMesh& mesh_a, con
     stats.deep_pixels = report.deep_pixels;
     stats.lost_pixels = report.lost_pixels;
     stats.unsettled_pixels = report.unsettled_pixels;
+    stats.covered_pixels = report.covered_pixels;
     if (stats.lost_pixels > 0)
         log(LogLevel::Warning, std::to_string(stats.lost_pixels) +
                                    " pixels lost fragments to max_memory_mib: the volume's bracket is widened there");

@@ -225,6 +225,7 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                     if (flags & kVolumeDeep) ++report.deep_pixels;
                     if (flags & kVolumeLost) ++report.lost_pixels;
                     if (flags & kVolumeUnsettled) ++report.unsettled_pixels;
+                    if (flags & kVolumeCovered) ++report.covered_pixels;
                     lower += r.x;
                     upper += r.y;
                     estimate += r.z;

@@ -25,6 +25,7 @@ enum VolumeFlag : std::uint32_t {
     kVolumeDeep = 1,       ///< an object's fragments passed the pass's per-pixel bound
     kVolumeLost = 2,       ///< fragments lost to the memory bound
     kVolumeUnsettled = 4,  ///< coverage did not add up to whole crossings
+    kVolumeCovered = 8,    ///< a cluster's crossings counted from covered areas
 };
 
 /// One object as the volume pass takes it: posed positions and triangles.
@@ -47,7 +48,7 @@ struct VolumeReport {
     std::vector<ViewVolume> views;  ///< x, y and z; with no gradient asked for, one
     std::uint64_t triangles = 0, fragments = 0;
     std::uint32_t max_depth_complexity = 0;
-    std::uint64_t deep_pixels = 0, lost_pixels = 0, unsettled_pixels = 0;
+    std::uint64_t deep_pixels = 0, lost_pixels = 0, unsettled_pixels = 0, covered_pixels = 0;
 };
 
 class VolumePass {

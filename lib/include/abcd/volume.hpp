@@ -66,6 +66,10 @@ struct ABCD_API VolumeStats {
     std::uint64_t deep_pixels = 0;
     /// Pixels that lost fragments to max_memory_mib: as deep_pixels.
     std::uint64_t lost_pixels = 0;
+    /// Pixels where a centre test was too close to call (an edge through
+    /// the pixel centre, as where a mesh's vertices lie on the pixel grid):
+    /// there the crossings are counted from the areas the triangles cover.
+    std::uint64_t covered_pixels = 0;
     /// Pixels where the triangles' coverage did not add up to a whole
     /// number of crossings (float rounding): from there their depth counts
     /// as possibly inside.
