@@ -1,11 +1,11 @@
 // abcd-bench: the bundled scenes frame by frame with abcd (each mode, several
 // resolutions, one or three views), FCL, Bullet and the exact CGAL
 // reference, interleaved, on the same machine in one run; then time against
-// triangle count. Wall and process CPU time per frame for every method.
+// triangle count, and the intersection volume's table (volume_table.cpp).
+// Wall and process CPU time per frame for every method.
 // Writes CSV and JSON under build/bench-results/<machine>-<renderer>/ (or
 // --out: docs/results/ for the committed runs) and the charts (gnuplot)
 // beside them.
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,11 +35,15 @@
 #include "abcd/world.hpp"
 #include "data_dir.hpp"
 #include "peer.hpp"
+#include "timing.hpp"
+#include "volume_table.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using bench::cpu_ms;
+using bench::median;
 using Clock = std::chrono::steady_clock;
 
 // abcd as a peer: a World brought up to date from the frame's objects.
@@ -226,22 +230,6 @@ Score score(const bench::FrameResult& got, const bench::FrameResult& reference)
         s.false_positives += c.pairs.size() - hit;
     }
     return s;
-}
-
-// Process CPU time: every thread's, llvmpipe's workers included.
-double cpu_ms()
-{
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-double median(std::vector<double> v)
-{
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // A progress bar on a terminal, nothing otherwise (CI logs stay clean).
@@ -603,7 +591,7 @@ std::vector<std::string> write_charts(const fs::path& dir, const std::vector<std
 struct Settings {
     std::vector<std::string> scene_files;
     std::string out_dir, methods;
-    bool quick = false, charts = true, scaling = true;
+    bool quick = false, charts = true, scaling = true, volume = true, volume_only = false;
     int frames = 0;
 };
 
@@ -626,6 +614,9 @@ std::optional<int> parse(int argc, char** argv, Settings& s)
                    "only the methods whose name holds one of these comma-separated words (e.g. 'default,FCL')");
     app.add_flag("!--no-charts", s.charts, "skip running gnuplot");
     app.add_flag("!--no-scaling", s.scaling, "skip the triangle-count sweep");
+    app.add_flag("!--no-volume", s.volume, "skip the intersection-volume table");
+    app.add_flag("--volume-only", s.volume_only,
+                 "the intersection-volume table alone (its files only: the scenes' files in --out stay)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -926,6 +917,10 @@ int main(int argc, char** argv)
         const std::string machine = machine_name(renderer);
         const fs::path dir = out_folder(settings, machine);
         fs::create_directories(dir);
+        if (settings.volume_only) {
+            bench::run_volume_table(context, settings.quick, dir, machine);
+            return settings.charts && !bench::draw_volume_chart(dir) ? 1 : 0;
+        }
         const auto list = chosen(methods(context, settings.quick), settings.methods);
         std::vector<abcd::Scene> scenes = load_scenes(settings.scene_files);
         Progress progress(steps(scenes, settings));
@@ -947,7 +942,11 @@ int main(int argc, char** argv)
         }
         write_run_json(dir / "run.json", context, machine, settings, list);
         print_table(summary, dir, renderer);
-        if (settings.charts) return draw_charts(dir, names_of(scenes), summary, labels, machine, settings.scaling);
+        if (settings.volume) bench::run_volume_table(context, settings.quick, dir, machine);
+        if (settings.charts) {
+            const int status = draw_charts(dir, names_of(scenes), summary, labels, machine, settings.scaling);
+            return settings.volume && !bench::draw_volume_chart(dir) ? 1 : status;
+        }
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "abcd-bench: %s\n", e.what());
         return 2;
