@@ -9,3 +9,13 @@ target_compile_options(collide PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 # files' strict JSON rules (header-only; collide links the public library).
 target_include_directories(collide PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 install(TARGETS collide)
+
+# The response example (docs/volume.md, "Pushing objects apart"); its test
+# is in tests/CMakeLists.txt.
+add_executable(abcd-push-apart push_apart/main.cpp)
+target_link_libraries(abcd-push-apart PRIVATE abcd::abcd CLI11::CLI11)
+# apps/bench for data_dir.hpp: the bundled bunny, installed or in the source tree.
+target_include_directories(abcd-push-apart PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_compile_definitions(abcd-push-apart PRIVATE ABCD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(abcd-push-apart PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+install(TARGETS abcd-push-apart)

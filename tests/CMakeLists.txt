@@ -106,3 +106,12 @@ add_test(NAME "World::add_view of a named mesh compiles (the control)"
          COMMAND ${CMAKE_CXX_COMPILER} ${ABCD_COMPILE_FLAGS} -DABCD_LVALUE_CONTROL
                  ${CMAKE_CURRENT_SOURCE_DIR}/compile/add_view_temporary.cpp
          COMMAND_EXPAND_LISTS)
+
+# The response example pushes two spheres apart; it fails itself where the
+# upper bound is not zero within the frame cap or the volume rises by more
+# than the previous frame's bracket width (apps/push_apart/main.cpp).
+if(TARGET abcd-push-apart)
+  add_test(NAME "push-apart: two spheres apart, rigidly" COMMAND abcd-push-apart --spheres --frames 60)
+  add_test(NAME "push-apart: two spheres apart, vertex by vertex" COMMAND abcd-push-apart --spheres --deformable
+           --both --frames 80)
+endif()

@@ -1,5 +1,5 @@
-// Where abcd-bench finds the bundled scenes: installed beside the program,
-// or in the source tree it was built from.
+// Where abcd-bench and abcd-push-apart find the bundled data: installed
+// beside the program, or in the source tree it was built from.
 #pragma once
 #include <cstdlib>
 #include <filesystem>
