@@ -128,6 +128,7 @@ TEST_CASE("volume: the bracket holds CGAL's exact volume and narrows as the reso
             CHECK(r.volume <= r.upper);
             CHECK(r.stats.deep_pixels == 0);
             CHECK(r.stats.lost_pixels == 0);
+            CHECK(r.stats.unsettled_pixels == 0);
             CHECK(r.stats.resolution == resolution);
             if (resolution == 128) CHECK(std::abs(r.volume - v) <= 0.01 * v);
             const double width = r.upper - r.lower;
