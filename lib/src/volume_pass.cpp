@@ -1,6 +1,7 @@
 #include "volume_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <string>
@@ -71,8 +72,8 @@ VolumePass::VolumePass() { check_errors("volume pass set-up"); }
 void VolumePass::upload(const VolumeObject& a, const VolumeObject& b, std::span<const View> views)
 {
     // Each view's projection of every vertex of both objects, in its pixels.
-    std::vector<float> vertices;
-    vertices.reserve(3 * views.size() * (a.world.size() + b.world.size()));
+    std::vector<float>& vertices = projected_;
+    vertices.clear();
     vertex_bases_.clear();
     for (const View& view : views) {
         for (const VolumeObject* object : {&a, &b}) {
@@ -106,8 +107,9 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
     std::vector<int> axes = {0, 1, 2};
     if (!gradient) axes = {view_axis(view_bases(roi, Axis::Auto, 1).front())};
     std::vector<View> views;
-    std::vector<std::vector<SurfaceVertex>> vertices(axes.size());
+    std::array<std::vector<SurfaceVertex>, 3>& vertices = view_vertices_;
     for (std::size_t i = 0; i < axes.size(); ++i) {
+        vertices[i].clear();
         const int k = axes[i];
         const View view = make_view(view_box(roi, box_a, box_b, k), resolution, axis_basis(k));
         const Aabb selected = pixel_box(view, k);
@@ -126,7 +128,8 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
     }
     for (const ABufferLayout& layout : partition(sizes, side)) {
         std::vector<Cell> cells;
-        std::vector<SurfaceVertex> drawn;
+        std::vector<SurfaceVertex>& drawn = drawn_;
+        drawn.clear();
         std::vector<gpu::VolumeCell> gpu_cells;
         for (std::size_t c = 0; c < layout.cells.size(); ++c) {
             const std::size_t k = layout.cells[c];
@@ -201,10 +204,12 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
             sample_capacity_ = 0;
             reserve(samples_, sample_capacity_, need, sizeof(glm::uvec2), "abcd volume samples", kSampleHeader);
         }
-        std::vector<glm::vec4> results(pixel_count);
+        std::vector<glm::vec4>& results = results_;
+        results.resize(pixel_count);
         glGetNamedBufferSubData(pixels_.id(), 0, static_cast<GLsizeiptr>(pixel_count * sizeof(glm::vec4)),
                                 results.data());
-        std::vector<glm::uvec2> samples(header[0]);
+        std::vector<glm::uvec2>& samples = samples_read_;
+        samples.resize(header[0]);
         if (!samples.empty())
             glGetNamedBufferSubData(samples_.id(), kSampleHeader,
                                     static_cast<GLsizeiptr>(samples.size() * sizeof(glm::uvec2)), samples.data());

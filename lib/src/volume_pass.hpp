@@ -6,12 +6,14 @@
 // the gradient at pixel centres.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "broadphase.hpp"
 #include "fragment_lists.hpp"
@@ -72,6 +74,13 @@ private:
     std::size_t cell_capacity_ = 0, vertex_capacity_ = 0, index_capacity_ = 0, pixel_capacity_ = 0,
                 sample_capacity_ = 0;
     std::vector<std::uint32_t> vertex_bases_;
+    // Scratch of one run, kept for its storage: fresh pages for these cost
+    // more than filling them (a quarter of a bunny pair's query).
+    std::vector<float> projected_;
+    std::array<std::vector<SurfaceVertex>, 3> view_vertices_;
+    std::vector<SurfaceVertex> drawn_;
+    std::vector<glm::vec4> results_;
+    std::vector<glm::uvec2> samples_read_;
     std::uint32_t index_base_b_ = 0;
 };
 
