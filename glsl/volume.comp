@@ -45,7 +45,9 @@ struct VolumeCell {
     int x, y, width, height;
     float depth;
     uint vertex_base[2];  // each object's first vertex in volume_vertices (3 floats a vertex)
-    uint pad;
+    uint backward;        // bit o: object o's winding numbers are counted from behind
+    float roi_near, roi_far;  // the ROI's depth range, pixels, where the volume is integrated
+    float pad[2];
 };
 
 layout(std430, binding = BINDING_VOLUME_CELLS) readonly buffer VolumeCells { VolumeCell volume_cells[]; };
@@ -65,6 +67,7 @@ ivec3 piece_w[2][MAX_PIECES];  // lowest, highest, centre winding number
 int pieces[2];
 float crossing_depth[2][MAX_FRAGMENTS];
 uint crossing_id[2][MAX_FRAGMENTS];
+int crossing_sign[2][MAX_FRAGMENTS];
 int crossings[2];
 
 vec3 corner(VolumeCell cell, uint object, uint index)
@@ -129,10 +132,6 @@ bool push_piece(int o, float end, ivec3 w)
     return true;
 }
 
-// The current cluster's centre crossings, by depth.
-float centre_depth[MAX_FRAGMENTS];
-int centre_sign[MAX_FRAGMENTS];
-
 // The net crossings of object o's fragments first..last of the pixel (one
 // cluster) from the area they cover in the pixel square, for a cluster
 // where some centre test was too close to call; `settled` false where the
@@ -156,21 +155,40 @@ int covered_crossings(uint o, VolumeCell cell, vec2 square, uint first, uint las
     return int(whole);
 }
 
+// One object's clusters (one object at a time): depth range, net crossings,
+// entries and exits (each a bound on what part of the cluster a ray
+// crosses), whether the net is a whole number, where its centre crossings
+// end in crossing_*[o].
+float cluster_start[MAX_FRAGMENTS], cluster_end[MAX_FRAGMENTS];
+int cluster_net[MAX_FRAGMENTS], cluster_entries[MAX_FRAGMENTS], cluster_exits[MAX_FRAGMENTS];
+int cluster_crossings[MAX_FRAGMENTS];
+bool cluster_settled[MAX_FRAGMENTS];
+
+// Margin for depth comparisons against the ROI's sides: eight units of
+// the last place of the cell's depth, above the rounding of any depth in it.
+float depth_margin(VolumeCell cell) { return max(cell.depth, 1.0) * 1e-6; }
+// "Any winding number": neither surely nor possibly ruled out.
+const int kUnknown = 1 << 20;
+
 // Object o's pieces from the pixel's n fragments; false where they pass
-// the bounds (a deep pixel). `unsettled` is set where a cluster's crossings
-// could not be counted.
+// the bounds (a deep pixel). Forward (the object's triangles taken from
+// its near side), a gap's winding number is that of the gap before it plus
+// the cluster's net crossings; backward (taken from the ROI's near side to
+// its far side), minus those of every cluster behind it, since past its far
+// side nothing is inside it. `unsettled` is set where a cluster's crossings
+// that count could not be counted.
 bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unsettled, inout bool covered)
 {
     const int k = int(o);
+    const bool backward = (cell.backward & (1u << o)) != 0u;
     pieces[k] = 0;
     crossings[k] = 0;
-    int w = 0;  // the winding number in the gap being crossed
-    bool known = true;
+    int clusters = 0;
     bool open = false, close_call = false;
-    float start = 0.0, end = 0.0;
     uint first = 0u, last = 0u;
-    int entries = 0, exits = 0, centres = 0, net = 0;
+    int entries = 0, exits = 0, net = 0, cluster_first = 0;
     const uint index_base = o == 0u ? 0u : u_index_base_b;
+    const float margin = depth_margin(cell);
     for (uint f = 0u; f <= n; ++f) {
         uvec4 frag = uvec4(0u);
         float lo = kFar, hi = kFar;
@@ -180,43 +198,35 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
             lo = uintBitsToFloat(frag.y);
             hi = uintBitsToFloat(frag.z);
         }
-        if (open && (f == n || lo > end)) {
-            // The cluster [start, end] closes: the gap before it, then its
-            // pieces between centre crossings.
-            const ivec3 gap = known ? ivec3(w) : ivec3(0, 1, clamp(w, 0, 1));
-            if (!push_piece(k, start, gap)) return false;
-            const int least = known ? w + exits : 0, most = known ? w + entries : max(w + entries, 1);
-            int centre = w;
-            for (int i = 0; i < centres; ++i) {
-                if (!push_piece(k, centre_depth[i], ivec3(least, most, clamp(centre, least, most)))) return false;
-                centre += centre_sign[i];
-            }
-            if (!push_piece(k, end, ivec3(least, most, clamp(centre, least, most)))) return false;
-            // The centre's crossings count the cluster's for every ray of
-            // the pixel where each test was certain; else the covered areas
-            // do. A cluster that reaches past the cell's far side may have
-            // lost triangles there, and nothing after it counts.
-            if (close_call && end < cell.depth) {
-                bool settled;
+        if (open && (f == n || lo > cluster_end[clusters])) {
+            // The cluster closes. The centre's crossings count its net
+            // crossings for every ray of the pixel where each test was
+            // certain; else the covered areas do.
+            bool settled = true;
+            if (close_call) {
                 net = covered_crossings(o, cell, square, first, last, settled);
                 covered = true;
-                if (!settled) known = false;
             }
-            if (!known) unsettled = true;
-            w += net;
+            cluster_net[clusters] = net;
+            cluster_entries[clusters] = entries;
+            cluster_exits[clusters] = exits;
+            cluster_settled[clusters] = settled;
+            cluster_crossings[clusters] = crossings[k];
+            ++clusters;
             open = false;
         }
         if (f == n) break;
-        if (crossings[k] >= MAX_FRAGMENTS || centres >= MAX_FRAGMENTS) return false;
+        if (crossings[k] >= MAX_FRAGMENTS || clusters >= MAX_FRAGMENTS) return false;
         if (!open) {
             open = true;
             close_call = false;
-            start = lo;
-            end = hi;
+            cluster_start[clusters] = lo;
+            cluster_end[clusters] = hi;
             first = f;
-            entries = exits = centres = net = 0;
+            entries = exits = net = 0;
+            cluster_first = crossings[k];
         }
-        end = max(end, hi);
+        cluster_end[clusters] = max(cluster_end[clusters], hi);
         last = f;
 
         const uint at = index_base + 3u * (frag.x & ~OBJECT_BIT);
@@ -252,21 +262,78 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
         net += sign;
         // Barycentric depth: a corner's weight is the opposite edge's function.
         const float depth = clamp((ea * a.z + eb * b.z + ec * c.z) / (ea + eb + ec), lo, hi);
-        // Sorted in by depth: the cluster's crossings are few.
-        centre_depth[centres] = depth;
-        centre_sign[centres] = sign;
-        for (int i = centres++; i > 0 && centre_depth[i - 1] > depth; --i) {
-            centre_depth[i] = centre_depth[i - 1];
-            centre_sign[i] = centre_sign[i - 1];
-            centre_depth[i - 1] = depth;
-            centre_sign[i - 1] = sign;
+        // Sorted into the cluster's crossings by depth: they are few.
+        int i = crossings[k]++;
+        crossing_depth[k][i] = depth;
+        crossing_sign[k][i] = sign;
+        crossing_id[k][i] = frag.x;
+        for (; i > cluster_first && crossing_depth[k][i - 1] > depth; --i) {
+            crossing_depth[k][i] = crossing_depth[k][i - 1];
+            crossing_sign[k][i] = crossing_sign[k][i - 1];
+            crossing_id[k][i] = crossing_id[k][i - 1];
+            crossing_depth[k][i - 1] = depth;
+            crossing_sign[k][i - 1] = sign;
+            crossing_id[k][i - 1] = frag.x;
         }
-        crossing_depth[k][crossings[k]] = depth;
-        crossing_id[k][crossings[k]] = frag.x;
-        ++crossings[k];
     }
-    const ivec3 after = known ? ivec3(w) : ivec3(0, 1, clamp(w, 0, 1));
-    return push_piece(k, kFar, after);
+
+    // A cluster lacks triangles where the object's were not all taken:
+    // forward, one reaching past the ROI's far side; backward, one reaching
+    // in front of its near side. Its net then says nothing past (in front
+    // of) it, but nothing there is integrated; its bound from the side
+    // that was taken holds wherever it is integrated.
+    // Forward: the winding numbers from the front, known until a cluster
+    // that counts is unsettled. Backward: from behind, known from the last
+    // unsettled cluster that counts on.
+    int total = 0;
+    int last_unknown = -1;  // backward: the last cluster whose net could not be counted
+    for (int i = 0; i < clusters; ++i) {
+        total += cluster_net[i];
+        const bool counts = backward ? cluster_start[i] > cell.roi_near + margin
+                                     : cluster_end[i] < cell.roi_far - margin;
+        if (!cluster_settled[i] && counts) {
+            unsettled = true;
+            last_unknown = i;
+        }
+    }
+    // The relative winding number (0 in front of every fragment) plus
+    // `shift` is the true one where known.
+    const int shift = backward ? -total : 0;
+    int relative = 0;
+    bool known = true;  // forward: no unsettled cluster so far
+    int crossing = 0;
+    for (int i = 0; i < clusters; ++i) {
+        // Known before and after the cluster?
+        const bool before = backward ? i > last_unknown : known;
+        const bool complete_front = !backward || cluster_start[i] > cell.roi_near + margin;
+        const bool complete_back = backward || cluster_end[i] < cell.roi_far - margin;
+        const bool settled = cluster_settled[i] || (backward ? !complete_front : !complete_back);
+        const bool after = backward ? i >= last_unknown : known && settled;
+        const int wb = relative + shift, wa = wb + cluster_net[i];
+        if (!push_piece(k, cluster_start[i], before ? ivec3(wb) : ivec3(-kUnknown, kUnknown, 0))) return false;
+        int least = -kUnknown, most = kUnknown;
+        // Each side's bound needs the cluster's triangles all there.
+        if (before && complete_front) {
+            least = wb + cluster_exits[i];
+            most = wb + cluster_entries[i];
+        }
+        if (after && complete_back) {
+            least = max(least, wa - cluster_entries[i]);
+            most = min(most, wa + -cluster_exits[i]);
+        }
+        most = max(most, least);
+        int centre = wb;
+        for (; crossing < cluster_crossings[i]; ++crossing) {
+            if (!push_piece(k, crossing_depth[k][crossing], ivec3(least, most, clamp(centre, least, most))))
+                return false;
+            centre += crossing_sign[k][crossing];
+        }
+        if (!push_piece(k, cluster_end[i], ivec3(least, most, clamp(centre, least, most)))) return false;
+        relative += cluster_net[i];
+        known = known && settled;
+    }
+    const bool beyond = backward || known;
+    return push_piece(k, kFar, beyond ? ivec3(relative + shift) : ivec3(-kUnknown, kUnknown, 0));
 }
 
 // Object o's centre winding number at depth z.
@@ -305,20 +372,27 @@ void main()
     if (!fits) flags |= FLAG_DEEP;
     if ((flags & (FLAG_DEEP | FLAG_LOST)) != 0u) {
         // Fragments left out: only the trivial bounds hold.
-        volume_pixels[pixel] = vec4(0.0, cell.depth, 0.0, uintBitsToFloat(flags));
+        volume_pixels[pixel] =
+            vec4(0.0, cell.roi_far - cell.roi_near + 4.0 * depth_margin(cell), 0.0, uintBitsToFloat(flags));
         return;
     }
 
     // Both objects' pieces merged over the cell's depth.
     float lower = 0.0, upper = 0.0, estimate = 0.0;
-    float z = 0.0;
+    // Only the ROI's depth: outside it nothing is inside both, and there
+    // an object's winding numbers may lack triangles that were not taken.
+    // Within a margin of its sides they may too: the lower bound leaves the
+    // margins out, the upper bound counts them whole.
+    const float margin = depth_margin(cell);
+    const float near = cell.roi_near - margin, far = cell.roi_far + margin;
+    float z = near;
     int i = 0, j = 0;
-    while (z < cell.depth && i < pieces[0] && j < pieces[1]) {
-        const float e = min(min(piece_end[0][i], piece_end[1][j]), cell.depth);
+    while (z < far && i < pieces[0] && j < pieces[1]) {
+        const float e = min(min(piece_end[0][i], piece_end[1][j]), far);
         if (e > z) {
             const ivec3 a = piece_w[0][i], b = piece_w[1][j];
             const float length = e - z;
-            if (a.x > 0 && b.x > 0) lower += length;
+            if (a.x > 0 && b.x > 0) lower += max(min(e, far - 2.0 * margin) - max(z, near + 2.0 * margin), 0.0);
             if (a.y > 0 && b.y > 0) upper += length;
             if (a.z > 0 && b.z > 0) estimate += length;
             z = e;
@@ -326,6 +400,7 @@ void main()
         if (piece_end[0][i] <= e) ++i;
         if (piece_end[1][j] <= e) ++j;
     }
+    upper += 4.0 * margin;
     volume_pixels[pixel] = vec4(lower, upper, estimate, uintBitsToFloat(flags | uint(pieces[0] + pieces[1]) << 8));
 
 #if GRADIENT

@@ -64,14 +64,18 @@ struct Cell {
 };
 static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
 
-// volume.comp's cell: corner, size, depth (pixels), each object's first vertex.
+// volume.comp's cell: corner, size, depth (pixels), each object's first vertex,
+// which objects are counted from behind, the ROI's depth range (pixels).
 struct VolumeCell {
     std::int32_t x, y, width, height;
     float depth;
     std::uint32_t vertex_base[2];
-    std::uint32_t pad;
+    std::uint32_t backward;
+    float roi_near, roi_far;
+    float pad[2];
 };
-static_assert(sizeof(VolumeCell) == 32 && offsetof(VolumeCell, vertex_base) == 20);
+static_assert(sizeof(VolumeCell) == 48 && offsetof(VolumeCell, vertex_base) == 20 &&
+              offsetof(VolumeCell, roi_near) == 32);
 
 struct Totals {
     std::uint32_t max_depth_complexity, fragments;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -37,28 +38,61 @@ void reserve(Buffer& buffer, std::size_t& capacity, std::size_t need, std::size_
     buffer = storage(label, header + capacity * size);
 }
 
-// The box the view of axis `axis` sees: the ROI across it, and along it from
-// the nearer object's near side, so that every crossing in front of the ROI
-// is counted, to the ROI's far side, past which nothing is inside both.
-Aabb view_box(const Aabb& roi, const Aabb& box_a, const Aabb& box_b, int axis)
+// How far along a view's axis an object's triangles are taken. A ray's
+// winding number at a depth needs every crossing in front of it, or every
+// crossing behind it (past its far side nothing is inside the object):
+// forward, from the object's near side to the ROI's far side; backward, from
+// the ROI's near side to the object's far side. Whichever takes fewer
+// triangles; one of the two objects always starts at the ROI's near side
+// (forward, nothing extra) and the other mostly ends before its far side.
+struct Reach {
+    double start, end;
+    bool backward;
+};
+
+Reach reach_of(const VolumeObject& object, const Aabb& box, const Aabb& roi, int axis)
 {
-    Aabb box = roi;
-    box.lo[axis] = std::min(box_a.lo[axis], box_b.lo[axis]);
-    return box;
+    const Reach forward{box.lo[axis], roi.hi[axis], false}, backward{roi.lo[axis], box.hi[axis], true};
+    if (box.lo[axis] >= roi.lo[axis]) return forward;
+    if (box.hi[axis] <= roi.hi[axis]) return backward;
+    // Past the ROI both ways: count the triangles each way takes beyond it,
+    // those across from the ROI.
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    std::size_t in_front = 0, behind = 0;
+    for (const glm::uvec3& t : object.triangles) {
+        const glm::dvec3 &p = object.world[t.x], &q = object.world[t.y], &r = object.world[t.z];
+        const glm::dvec3 lo = glm::min(p, glm::min(q, r)), hi = glm::max(p, glm::max(q, r));
+        if (lo[u] > roi.hi[u] || hi[u] < roi.lo[u] || lo[v] > roi.hi[v] || hi[v] < roi.lo[v]) continue;
+        if (hi[axis] < roi.lo[axis]) ++in_front;
+        if (lo[axis] > roi.hi[axis]) ++behind;
+    }
+    return in_front <= behind ? forward : backward;
 }
 
-// The world box of `view`'s whole pixels and depth: a triangle touching any
-// pixel square there must reach the GPU, or that pixel's gaps are wrong.
-Aabb pixel_box(const View& view, int axis)
+// The world box of `view`'s whole pixels, along its axis from `start` to
+// `end`: a triangle touching any pixel square there must reach the GPU, or
+// that pixel's gaps are wrong.
+Aabb pixel_box(const View& view, int axis, double start, double end)
 {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
     Aabb box;
     box.lo = box.hi = view.origin;
     box.hi[u] += view.width * view.pixel;
     box.hi[v] += view.height * view.pixel;
-    box.hi[axis] += view.depth;
+    box.lo[axis] = start;
+    box.hi[axis] = end;
     const glm::dvec3 margin = 1e-9 * (glm::abs(box.lo) + glm::abs(box.hi)) + 1e-300;
     return {box.lo - margin, box.hi + margin};
+}
+
+// A depth in `view`'s pixels, rounded down (up) to a float.
+float depth_down(const View& view, double w, int axis)
+{
+    return std::nextafter(static_cast<float>((w - view.origin[axis]) / view.pixel), -HUGE_VALF);
+}
+float depth_up(const View& view, double w, int axis)
+{
+    return std::nextafter(static_cast<float>((w - view.origin[axis]) / view.pixel), HUGE_VALF);
 }
 
 constexpr std::size_t kSampleHeader = 2 * sizeof(std::uint32_t);
@@ -107,15 +141,21 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
     std::vector<int> axes = {0, 1, 2};
     if (!gradient) axes = {view_axis(view_bases(roi, Axis::Auto, 1).front())};
     std::vector<View> views;
+    std::vector<std::uint32_t> backward;
     std::array<std::vector<SurfaceVertex>, 3>& vertices = view_vertices_;
     for (std::size_t i = 0; i < axes.size(); ++i) {
         vertices[i].clear();
         const int k = axes[i];
-        const View view = make_view(view_box(roi, box_a, box_b, k), resolution, axis_basis(k));
-        const Aabb selected = pixel_box(view, k);
-        append_surface(a.world, a.triangles, selected, view, 0, vertices[i]);
-        append_surface(b.world, b.triangles, selected, view, kObjectBit, vertices[i]);
+        const Reach reach_a = reach_of(a, box_a, roi, k), reach_b = reach_of(b, box_b, roi, k);
+        Aabb box = roi;
+        box.lo[k] = std::min(reach_a.start, reach_b.start);
+        box.hi[k] = std::max(reach_a.end, reach_b.end);
+        const View view = make_view(box, resolution, axis_basis(k));
+        append_surface(a.world, a.triangles, pixel_box(view, k, reach_a.start, reach_a.end), view, 0, vertices[i]);
+        append_surface(b.world, b.triangles, pixel_box(view, k, reach_b.start, reach_b.end), view, kObjectBit,
+                       vertices[i]);
         report.views.push_back({view, k, 0.0, 0.0, 0.0, {}});
+        backward.push_back((reach_a.backward ? 1u : 0u) | (reach_b.backward ? 2u : 0u));
         views.push_back(view);
     }
     upload(a, b, views);
@@ -145,7 +185,10 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                                  view.height,
                                  static_cast<float>(view.depth / view.pixel),
                                  {vertex_bases_[2 * k], vertex_bases_[2 * k + 1]},
-                                 0});
+                                 backward[k],
+                                 depth_down(view, roi.lo[axes[k]], axes[k]),
+                                 depth_up(view, roi.hi[axes[k]], axes[k]),
+                                 {0.0f, 0.0f}});
         }
         const double pixels = double(layout.width) * layout.height;
         const double room = std::max(0.0, max_bytes - pixels * 2.0 * sizeof(std::uint32_t));
