@@ -82,6 +82,30 @@ struct ABCD_API VolumeStats {
     double total_ms = 0.0;               ///< the whole call
 };
 
+/// Calls f(name, value) for every field of `stats` in declaration order:
+/// the names collide --json and the Python module give, from one list, as
+/// for_each_field(const Stats&) does for the pair query.
+template <class F>
+void for_each_field(const VolumeStats& s, F&& f)
+{
+    f("resolution", s.resolution);
+    f("rounds", s.rounds);
+    f("views", s.views);
+    f("triangles_rendered", s.triangles_rendered);
+    f("fragments", s.fragments);
+    f("max_depth_complexity", s.max_depth_complexity);
+    f("deep_pixels", s.deep_pixels);
+    f("lost_pixels", s.lost_pixels);
+    f("covered_pixels", s.covered_pixels);
+    f("unsettled_pixels", s.unsettled_pixels);
+    f("boundary_samples", s.boundary_samples);
+    f("precision_met", s.precision_met);
+    f("setup_ms", s.setup_ms);
+    f("gpu_wall_ms", s.gpu_wall_ms);
+    f("gradient_ms", s.gradient_ms);
+    f("total_ms", s.total_ms);
+}
+
 /// The net effect of a gradient on a rigid object: `force` = -(sum of the
 /// vertices' gradients), the translation that shrinks the volume fastest,
 /// and `torque` = sum of (x - about) x (-gradient), the same for rotation
