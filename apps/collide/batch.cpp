@@ -38,6 +38,7 @@ struct Query {
     bool self = false;
     abcd::Pose pose_a{1.0}, pose_b{1.0};
     abcd::Options options;
+    std::optional<abcd::VolumeOptions> volume;  // set: the intersection volume too
 };
 
 std::string joined(const std::vector<std::string>& names)
@@ -54,6 +55,12 @@ void only_known(const json& object, const std::vector<std::string>& known, const
     for (const auto& item : object.items())
         if (std::find(known.begin(), known.end(), item.key()) == known.end())
             throw abcd::InputError("unknown key '" + item.key() + "'" + where + " (known: " + joined(known) + ")");
+}
+
+bool boolean(const json& value, const std::string& key)
+{
+    if (!value.is_boolean()) throw abcd::InputError(key + " must be true or false, not " + value.dump());
+    return value.get<bool>();
 }
 
 double finite(const json& value, const std::string& key)
@@ -129,10 +136,6 @@ abcd::Options options_of(const json& value, abcd::Options o)
     std::vector<std::string> known;
     for (const auto& item : written.items()) known.push_back(item.key());
     only_known(value, known, " in options");
-    const auto flag = [](const json& v, const std::string& key) {
-        if (!v.is_boolean()) throw abcd::InputError(key + " must be true or false, not " + v.dump());
-        return v.get<bool>();
-    };
     const auto optional = [](const json& v, const std::string& key) {
         return v.is_null() ? std::optional<double>() : std::optional<double>(finite(v, key));
     };
@@ -154,13 +157,13 @@ abcd::Options options_of(const json& value, abcd::Options o)
         else if (key == "eps")
             o.eps = optional(v, key);
         else if (key == "slope_aware")
-            o.slope_aware = flag(v, key);
+            o.slope_aware = boolean(v, key);
         else if (key == "first_contact")
-            o.first_contact = flag(v, key);
+            o.first_contact = boolean(v, key);
         else if (key == "normals")
-            o.normals = flag(v, key);
+            o.normals = boolean(v, key);
         else if (key == "gpu_timings")
-            o.gpu_timings = flag(v, key);
+            o.gpu_timings = boolean(v, key);
         else if (key == "max_passes")
             o.max_passes = whole(v, key);
         else if (key == "max_memory_mib")
@@ -183,6 +186,44 @@ abcd::Options options_of(const json& value, abcd::Options o)
     return o;
 }
 
+// A line's "volume": true (the command line's volume options), false (no
+// volume), or an object of the keys that volume_options_json writes, over
+// `o`, so that a record's "volume"."options" can be fed back as they are.
+std::optional<abcd::VolumeOptions> volume_of(const json& value, abcd::VolumeOptions o)
+{
+    if (value.is_boolean()) return value.get<bool>() ? std::optional(o) : std::nullopt;
+    if (!value.is_object())
+        throw abcd::InputError("volume must be true, false or an object of volume options, not " + value.dump());
+    const json written = volume_options_json(o);
+    std::vector<std::string> known;
+    for (const auto& item : written.items()) known.push_back(item.key());
+    only_known(value, known, " in volume");
+    for (const auto& item : value.items()) {
+        const std::string key = "volume." + item.key();
+        const json& v = item.value();
+        if (item.key() == "resolution")
+            o.resolution = whole(v, key);
+        else if (item.key() == "precision")
+            o.precision = finite(v, key);
+        else if (item.key() == "max_resolution")
+            o.max_resolution = whole(v, key);
+        else if (item.key() == "max_memory_mib")
+            o.max_memory_mib = whole(v, key);
+        else if (item.key() == "gradient")
+            o.gradient = boolean(v, key);
+        else {
+            std::optional<glm::dvec3> about;
+            if (!v.is_null()) {
+                const std::vector<double> p = numbers_of(v, 3, key);
+                about = glm::dvec3(p[0], p[1], p[2]);
+            }
+            (item.key() == "about_a" ? o.about_a : o.about_b) = about;
+        }
+    }
+    o.validate();
+    return o;
+}
+
 std::string mesh_path(const json& value, const std::string& key, const std::filesystem::path& folder)
 {
     if (!value.is_string() || value.get<std::string>().empty())
@@ -191,7 +232,8 @@ std::string mesh_path(const json& value, const std::string& key, const std::file
     return (path.is_absolute() ? path : folder / path).lexically_normal().string();
 }
 
-Query query_of(const std::string& text, const std::filesystem::path& folder, const abcd::Options& defaults)
+Query query_of(const std::string& text, const std::filesystem::path& folder, const abcd::Options& defaults,
+               const BatchVolume& volume)
 {
     json line;
     try {
@@ -200,7 +242,7 @@ Query query_of(const std::string& text, const std::filesystem::path& folder, con
         throw abcd::InputError(std::string("not JSON: ") + e.what());
     }
     if (!line.is_object()) throw abcd::InputError("a line must be a JSON object, not " + line.dump());
-    only_known(line, {"a", "b", "self", "pose_a", "pose_b", "options"}, "");
+    only_known(line, {"a", "b", "self", "pose_a", "pose_b", "options", "volume"}, "");
     Query q;
     if (line.contains("self")) {
         if (!line["self"].is_boolean())
@@ -218,6 +260,11 @@ Query query_of(const std::string& text, const std::filesystem::path& folder, con
     if (line.contains("pose_a")) q.pose_a = pose_of(line["pose_a"], "pose_a");
     if (line.contains("pose_b")) q.pose_b = pose_of(line["pose_b"], "pose_b");
     q.options = line.contains("options") ? options_of(line["options"], defaults) : defaults;
+    if (line.contains("volume"))
+        q.volume = volume_of(line["volume"], volume.defaults);
+    else if (volume.every_line && !q.self)
+        q.volume = volume.defaults;
+    if (q.self && q.volume) throw abcd::InputError("\"self\": true has one mesh, and \"volume\" needs two");
     return q;
 }
 
@@ -255,6 +302,8 @@ json run_query(const Query& q, Meshes& meshes, abcd::Detector& detector, const a
     const abcd::Result result =
         q.self ? detector.collide_self(a, q.pose_a, q.options) : detector.collide(a, q.pose_a, *b, q.pose_b, q.options);
     json out = result_json(context, q.options, std::move(inputs), q.self, q.pose_a, q.pose_b, result);
+    if (q.volume)
+        out["volume"] = volume_json(detector.intersection_volume(a, q.pose_a, *b, q.pose_b, *q.volume), *q.volume);
     if (!picture_dir.empty())
         out["picture"] =
             write_query_picture(picture_dir, index, context, view, a, q.pose_a, *b, q.pose_b, result, q.self);
@@ -283,8 +332,8 @@ bool read_line(std::istream& in, std::string& text)
 
 }  // namespace
 
-int run_batch(const std::string& path, const abcd::Options& defaults, const std::string& picture_dir,
-              const abcd::PictureOptions& view)
+int run_batch(const std::string& path, const abcd::Options& defaults, const BatchVolume& volume,
+              const std::string& picture_dir, const abcd::PictureOptions& view)
 {
     std::ifstream file;
     if (path != "-") {
@@ -329,8 +378,8 @@ int run_batch(const std::string& path, const abcd::Options& defaults, const std:
         try {
             if (text.size() > kMaxLineBytes)
                 throw abcd::InputError("longer than " + std::to_string(kMaxLineBytes) + " bytes");
-            out.update(
-                run_query(query_of(text, folder, defaults), meshes, *detector, *context, query, picture_dir, view));
+            out.update(run_query(query_of(text, folder, defaults, volume), meshes, *detector, *context, query,
+                                 picture_dir, view));
         } catch (const abcd::Error& e) {
             fail(e.what());
             (error_status(e) == kUsage ? bad_input : cannot_run) = true;

@@ -5,6 +5,8 @@
 //     frame, as a table like the paper's Table 1 or one JSON object a frame
 //   collide --batch FILE [...]: one query a JSON line of FILE (docs/batch.md)
 //     in one context, one JSON line out a query
+//   collide A B --volume [...]: the pairs and the intersection volume of two
+//     closed meshes, its bracket and (--json) its gradient (docs/volume.md)
 //   --picture F.png, --export F.ply, --scene ... --picture-dir D: what a query
 //     found, as pictures and coloured meshes (picture.hpp, docs/pictures.md)
 // Exit status: 0 when it ran (collision or not), 2 for bad input or usage,
@@ -12,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -43,9 +46,41 @@ struct Arguments {
     double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
     bool self = false, json = false, exit_status = false;
-    PictureArguments picture;  // --picture, --picture-dir, --export
-    abcd::Options options;     // the fields that map one to one
+    bool volume = false, no_volume_gradient = false;
+    PictureArguments picture;            // --picture, --picture-dir, --export
+    abcd::Options options;               // the fields that map one to one
+    abcd::VolumeOptions volume_options;  // --volume-*: the same
 };
+
+// --volume and the options of its query (abcd::VolumeOptions).
+void add_volume_options(CLI::App& app, Arguments& args)
+{
+    abcd::VolumeOptions& volume = args.volume_options;
+    app.add_flag("--volume", args.volume,
+                 "the intersection volume of A and B too (closed meshes): its estimate, a bracket [lower, upper] that "
+                 "holds the exact volume, its time, and with --json the gradient at every vertex and the wrenches "
+                 "(docs/volume.md); with --batch, every line's default");
+    app.add_option("--volume-resolution", volume.resolution,
+                   "--volume: pixels across the ROI's longer side in each of its three axis views")
+        ->capture_default_str()
+        ->check(number_in(8, 4096, true));
+    app.add_option("--volume-precision", volume.precision,
+                   "--volume: the bracket's relative width (upper - lower) / volume to reach by doubling the "
+                   "resolution from --volume-resolution; 0: one render at --volume-resolution")
+        ->capture_default_str()
+        ->check(number_in(0, 1e6, false));
+    app.add_option("--volume-max-resolution", volume.max_resolution,
+                   "--volume: the most pixels a side that --volume-precision may raise the resolution to (default: "
+                   "1024, or --volume-resolution where that is more)")
+        ->check(number_in(8, 4096, true));
+    app.add_option("--volume-max-memory-mib", volume.max_memory_mib,
+                   "--volume: bound on the fragment lists' memory; pixels past it widen the bracket, which still "
+                   "holds")
+        ->capture_default_str()
+        ->check(number_in(1, 1 << 20, true));
+    app.add_flag("--no-volume-gradient", args.no_volume_gradient,
+                 "--volume: the volume and bracket alone, without the gradient and the wrenches (less CPU)");
+}
 
 void add_options(CLI::App& app, Arguments& args)
 {
@@ -148,6 +183,7 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");
+    add_volume_options(app, args);
     add_picture_options(app, args.picture);
 }
 
@@ -168,6 +204,28 @@ abcd::Options to_options(const Arguments& args)
                    : args.axis == "skew" ? abcd::Axis::Skew
                                          : abcd::Axis::Auto;
     return options;
+}
+
+// The volume query's options; throws abcd::InputError for a bad combination.
+abcd::VolumeOptions to_volume_options(const CLI::App& app, const Arguments& args)
+{
+    abcd::VolumeOptions volume = args.volume_options;
+    volume.gradient = !args.no_volume_gradient;
+    // The library refuses a max_resolution below resolution: one asked for
+    // by --volume-resolution alone raises the bound that was not given.
+    if (app.count("--volume-max-resolution") == 0)
+        volume.max_resolution = std::max(volume.max_resolution, volume.resolution);
+    volume.validate();
+    return volume;
+}
+
+// The first --volume-* option given, or nullptr.
+const char* volume_option(const CLI::App& app)
+{
+    for (const char* name : {"--volume-resolution", "--volume-precision", "--volume-max-resolution",
+                             "--volume-max-memory-mib", "--no-volume-gradient"})
+        if (app.count(name) > 0) return name;
+    return nullptr;
 }
 
 // --scale-a or --scale-b: one positive factor or three; throws CLI::ValidationError.
@@ -266,6 +324,13 @@ std::string misuse(const CLI::App& app, const Arguments& args)
         if (other) return std::string("--batch takes no ") + other + " (each line says what to run)";
         return picture_misuse(args.picture, PictureUse::Batch);
     }
+    // Outside --batch (where they are the defaults of lines that ask for
+    // the volume), the volume's options without --volume would do nothing.
+    if (!args.volume && volume_option(app)) return std::string(volume_option(app)) + " needs --volume";
+    if (args.volume && !args.scene.empty())
+        return "--scene takes no --volume (a frame's volumes are not offered yet; collide A B --volume or --batch "
+               "with \"volume\" lines give a pair's)";
+    if (args.volume && args.self) return "--volume needs two meshes A and B, not --self";
     if (std::string wrong = picture_misuse(args.picture, args.scene.empty() ? PictureUse::Pair : PictureUse::Scene);
         !wrong.empty())
         return wrong;
@@ -292,8 +357,8 @@ std::string misuse(const CLI::App& app, const Arguments& args)
 }
 
 // A pair of meshes (or one, with --self): the summary or one JSON object.
-int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
-             const abcd::PictureOptions& view)
+int run_pair(const Arguments& args, const abcd::Options& options, const abcd::VolumeOptions& volume_options,
+             const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::PictureOptions& view)
 {
     abcd::Mesh a, b;
     try {
@@ -307,17 +372,24 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Po
         abcd::Context context = abcd::Context::create();
         abcd::Detector detector(context);
         abcd::Result result;
-        for (int run = 0; run < args.repeat; ++run)
+        std::optional<abcd::VolumeResult> volume;
+        // Both queries before any output: a mesh the volume refuses (an
+        // open one) leaves only the error, not half a report.
+        for (int run = 0; run < args.repeat; ++run) {
             result =
                 args.self ? detector.collide_self(a, pose_a, options) : detector.collide(a, pose_a, b, pose_b, options);
+            if (args.volume) volume = detector.intersection_volume(a, pose_a, b, pose_b, volume_options);
+        }
         if (args.json) {
             nlohmann::json inputs = nlohmann::json::array({input_json(args.path_a, a)});
             if (!args.self) inputs.push_back(input_json(args.path_b, b));
-            write_result_json(std::cout, context, options, std::move(inputs), args.self, pose_a, pose_b, result);
+            write_result_json(std::cout, context, options, std::move(inputs), args.self, pose_a, pose_b, result,
+                              volume ? volume_json(*volume, volume_options) : nlohmann::json());
             if (const int failed = check_stdout(); failed != 0) return failed;
         } else {
             print_summary(args.path_a, a, args.self ? args.path_a + " (itself)" : args.path_b, args.self ? a : b,
                           result, context, options);
+            if (volume) print_volume(*volume, volume_options);
         }
         write_pair_outputs(args.picture, context, view, a, pose_a, b, pose_b, result, args.self);
         if (args.exit_status && result.pairs.empty()) return kNothingCollides;
@@ -338,8 +410,10 @@ int run(int argc, char** argv)
     if (const std::optional<int> status = parse(app, argc, argv)) return *status;
     if (const std::string wrong = misuse(app, args); !wrong.empty()) return usage(wrong);
     const abcd::Options options = to_options(args);
+    abcd::VolumeOptions volume_options;
     try {
         options.validate();
+        volume_options = to_volume_options(app, args);
     } catch (const abcd::Error& e) {
         return usage(e.what());
     }
@@ -349,7 +423,8 @@ int run(int argc, char** argv)
     } catch (const CLI::ParseError& e) {
         return usage(e.what());
     }
-    if (!args.batch.empty()) return run_batch(args.batch, options, args.picture.picture_dir, view);
+    if (!args.batch.empty())
+        return run_batch(args.batch, options, BatchVolume{args.volume, volume_options}, args.picture.picture_dir, view);
     if (!args.scene.empty())
         return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view);
     abcd::Pose pose_a(1.0), pose_b(1.0);
@@ -361,7 +436,7 @@ int run(int argc, char** argv)
     } catch (const abcd::InputError& e) {
         return usage(e.what());
     }
-    return run_pair(args, options, pose_a, pose_b, view);
+    return run_pair(args, options, volume_options, pose_a, pose_b, view);
 }
 
 int main(int argc, char** argv)

@@ -1,6 +1,7 @@
 #include "report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <string>
@@ -91,9 +92,91 @@ nlohmann::json result_json(const abcd::Context& context, const abcd::Options& op
     return out;
 }
 
+namespace {
+nlohmann::json vec_json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+nlohmann::json rows_json(const std::vector<glm::dvec3>& rows)
+{
+    nlohmann::json out = nlohmann::json::array();
+    for (const glm::dvec3& v : rows) out.push_back(vec_json(v));
+    return out;
+}
+
+nlohmann::json wrench_json(const abcd::Wrench& w)
+{
+    return {{"force", vec_json(w.force)}, {"torque", vec_json(w.torque)}};
+}
+
+// (upper - lower) / volume; infinite where the estimate is 0 and the bracket is not.
+double relative_width(const abcd::VolumeResult& v)
+{
+    const double width = v.upper - v.lower;
+    return v.volume > 0.0 ? width / v.volume : width > 0.0 ? INFINITY : 0.0;
+}
+}  // namespace
+
+nlohmann::json volume_options_json(const abcd::VolumeOptions& o)
+{
+    const auto about = [](const std::optional<glm::dvec3>& p) { return p ? vec_json(*p) : nlohmann::json(); };
+    return {{"resolution", o.resolution}, {"precision", o.precision},           {"max_resolution", o.max_resolution},
+            {"gradient", o.gradient},     {"max_memory_mib", o.max_memory_mib}, {"about_a", about(o.about_a)},
+            {"about_b", about(o.about_b)}};
+}
+
+nlohmann::json volume_json(const abcd::VolumeResult& v, const abcd::VolumeOptions& o)
+{
+    nlohmann::json stats;
+    abcd::for_each_field(v.stats, [&](const char* name, auto value) { stats[name] = value; });
+    const double width = relative_width(v);
+    return {{"volume", v.volume},
+            {"lower", v.lower},
+            {"upper", v.upper},
+            // JSON has no infinity: null where the estimate is 0 and the bracket is not.
+            {"relative_width", std::isfinite(width) ? nlohmann::json(width) : nlohmann::json()},
+            {"options", volume_options_json(o)},
+            {"stats", std::move(stats)},
+            {"roi",
+             v.roi ? nlohmann::json{{"min", vec_json(v.roi->min)}, {"max", vec_json(v.roi->max)}} : nlohmann::json()},
+            {"wrench_a", wrench_json(v.wrench_a)},
+            {"wrench_b", wrench_json(v.wrench_b)},
+            {"gradient_a", rows_json(v.gradient_a)},
+            {"gradient_b", rows_json(v.gradient_b)}};
+}
+
+void print_volume(const abcd::VolumeResult& v, const abcd::VolumeOptions& o)
+{
+    const abcd::VolumeStats& s = v.stats;
+    if (!v.roi) {
+        std::printf("intersection volume 0: the bounding boxes do not overlap\n");
+        return;
+    }
+    const double width = relative_width(v);
+    char relative[48];
+    if (std::isfinite(width))
+        std::snprintf(relative, sizeof relative, "relative width %.3g%%", 100.0 * width);
+    else
+        std::snprintf(relative, sizeof relative, "the estimate is 0");
+    std::printf("intersection volume %.6g, bracket [%.6g, %.6g] (%s)\n", v.volume, v.lower, v.upper, relative);
+    std::printf("volume: resolution %d, %d view%s, %d round%s", s.resolution, s.views, s.views == 1 ? "" : "s",
+                s.rounds, s.rounds == 1 ? "" : "s");
+    if (o.precision > 0.0)
+        std::printf(", precision %.3g%% %s", 100.0 * o.precision,
+                    s.precision_met
+                        ? "met"
+                        : ("not met by --volume-max-resolution " + std::to_string(o.max_resolution)).c_str());
+    std::printf(", %llu fragments (deepest pixel %u)\n", static_cast<unsigned long long>(s.fragments),
+                s.max_depth_complexity);
+    if (s.deep_pixels + s.lost_pixels + s.unsettled_pixels > 0)
+        std::printf("volume: %llu deep, %llu lost and %llu unsettled pixels count as possibly inside (in upper)\n",
+                    static_cast<unsigned long long>(s.deep_pixels), static_cast<unsigned long long>(s.lost_pixels),
+                    static_cast<unsigned long long>(s.unsettled_pixels));
+    std::printf("volume time: setup %.2f ms, GPU %.2f ms, gradient %.2f ms, total %.2f ms\n", s.setup_ms, s.gpu_wall_ms,
+                s.gradient_ms, s.total_ms);
+}
+
 void write_result_json(std::ostream& out, const abcd::Context& context, const abcd::Options& options,
                        nlohmann::json inputs, bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
-                       const abcd::Result& result)
+                       const abcd::Result& result, const nlohmann::json& volume)
 {
     // Everything but the per-pair arrays as result_json makes it; those are
     // written element by element, so that a query of millions of pairs
@@ -101,6 +184,7 @@ void write_result_json(std::ostream& out, const abcd::Context& context, const ab
     abcd::Result head;
     head.stats = result.stats;
     nlohmann::json rest = result_json(context, options, std::move(inputs), self, pose_a, pose_b, head);
+    if (!volume.is_null()) rest["volume"] = volume;
     const auto vec = [](const glm::dvec3& v) { return nlohmann::json{v.x, v.y, v.z}.dump(); };
     const auto stream = [&](const std::string& key) {
         out << nlohmann::json(key).dump() << ":[";

@@ -12,6 +12,7 @@
 #include "abcd/mesh.hpp"
 #include "abcd/options.hpp"
 #include "abcd/result.hpp"
+#include "abcd/volume.hpp"
 
 namespace collide {
 
@@ -37,11 +38,21 @@ nlohmann::json pose_json(const abcd::Pose& pose);
 nlohmann::json result_json(const abcd::Context& context, const abcd::Options& options, nlohmann::json inputs, bool self,
                            const abcd::Pose& pose_a, const abcd::Pose& pose_b, const abcd::Result& result);
 
+/// Every field of VolumeOptions as it was used (an unset about_a or about_b
+/// is null: each mesh's pose translation).
+nlohmann::json volume_options_json(const abcd::VolumeOptions& o);
+
+/// An intersection-volume query as collide --volume --json prints it under
+/// "volume": volume, lower, upper, options, stats, roi, wrench_a, wrench_b,
+/// gradient_a and gradient_b (a [x, y, z] a vertex, in the meshes' order).
+nlohmann::json volume_json(const abcd::VolumeResult& v, const abcd::VolumeOptions& o);
+
 /// result_json written to `out` as one line, the per-pair arrays streamed
-/// (collide --json: a query's JSON costs its arrays, not a tree of them).
+/// (collide --json: a query's JSON costs its arrays, not a tree of them);
+/// a `volume` that is not null (volume_json) goes under "volume".
 void write_result_json(std::ostream& out, const abcd::Context& context, const abcd::Options& options,
                        nlohmann::json inputs, bool self, const abcd::Pose& pose_a, const abcd::Pose& pose_b,
-                       const abcd::Result& result);
+                       const abcd::Result& result, const nlohmann::json& volume = nullptr);
 
 /// load_mesh, with a warning on stderr when the mesh has degenerate
 /// triangles. Throws abcd::Error as load_mesh does.
@@ -49,6 +60,9 @@ abcd::Mesh load_mesh_warning(const std::string& path);
 
 /// The options on one line, for a terminal.
 std::string describe(const abcd::Options& o);
+
+/// The volume, its bracket and its time on a few lines, for a terminal.
+void print_volume(const abcd::VolumeResult& v, const abcd::VolumeOptions& o);
 
 void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b, const abcd::Mesh& b,
                    const abcd::Result& result, const abcd::Context& context, const abcd::Options& options);
