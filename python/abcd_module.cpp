@@ -15,6 +15,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -31,6 +32,7 @@
 #include "abcd/picture.hpp"
 #include "abcd/result.hpp"
 #include "abcd/version.hpp"
+#include "abcd/volume.hpp"
 #include "abcd/world.hpp"
 
 namespace py = pybind11;
@@ -347,6 +349,75 @@ abcd::Options options_of(const std::optional<abcd::Options>& base, const py::kwa
     return options;
 }
 
+// The intersection volume's options, as Options' above: every field by its
+// C++ (and collide --json's "volume"."options") name.
+struct VolumeOptionField {
+    std::function<void(abcd::VolumeOptions&, py::handle)> set;
+    std::function<py::object(const abcd::VolumeOptions&)> get;
+};
+
+// A point (3,) of real numbers, or None (unset).
+std::optional<glm::dvec3> point_of(py::handle value, const std::string& name)
+{
+    if (value.is_none()) return std::nullopt;
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a || a.ndim() != 1 || a.shape(0) != 3)
+        throw abcd::InputError("volume option " + name + " must be 3 numbers or None");
+    return glm::dvec3(a.at(0), a.at(1), a.at(2));
+}
+
+py::array vector_out(const glm::dvec3& v)
+{
+    py::array_t<double> out(3);
+    std::memcpy(out.mutable_data(), &v.x, 3 * sizeof(double));
+    return out;
+}
+
+const std::map<std::string, VolumeOptionField>& volume_option_fields()
+{
+// clang-format off
+#define ABCD_NUMBER(field, type)                                                                                   \
+    {#field, {[](abcd::VolumeOptions& o, py::handle v) { o.field = v.cast<type>(); },                              \
+              [](const abcd::VolumeOptions& o) -> py::object { return py::cast(o.field); }}}
+#define ABCD_POINT(field)                                                                                          \
+    {#field, {[](abcd::VolumeOptions& o, py::handle v) { o.field = point_of(v, #field); },                         \
+              [](const abcd::VolumeOptions& o) -> py::object {                                                     \
+                  return o.field ? py::object(vector_out(*o.field)) : py::object(py::none()); }}}
+    // clang-format on
+    static const std::map<std::string, VolumeOptionField> fields = {
+        ABCD_NUMBER(resolution, int), ABCD_NUMBER(precision, double),   ABCD_NUMBER(max_resolution, int),
+        ABCD_NUMBER(gradient, bool),  ABCD_NUMBER(max_memory_mib, int), ABCD_POINT(about_a),
+        ABCD_POINT(about_b),
+    };
+#undef ABCD_POINT
+#undef ABCD_NUMBER
+    return fields;
+}
+
+void set_volume_option(abcd::VolumeOptions& options, const std::string& name, py::handle value)
+{
+    const auto& fields = volume_option_fields();
+    const auto it = fields.find(name);
+    if (it == fields.end()) {
+        std::string names;
+        for (const auto& [known, field] : fields) names += (names.empty() ? "" : ", ") + known;
+        throw py::type_error("unknown volume option '" + name + "' (the volume options: " + names + ")");
+    }
+    try {
+        it->second.set(options, value);
+    } catch (const py::cast_error&) {
+        throw py::type_error("volume option " + name + " cannot be " + py::repr(value).cast<std::string>());
+    }
+}
+
+abcd::VolumeOptions volume_options_of(const std::optional<abcd::VolumeOptions>& base, const py::kwargs& kwargs)
+{
+    abcd::VolumeOptions options = base.value_or(abcd::VolumeOptions{});
+    for (const auto& [key, value] : kwargs) set_volume_option(options, key.cast<std::string>(), value);
+    options.validate();
+    return options;
+}
+
 // --- results -----------------------------------------------------------------
 
 // The names of collide --json's "stats": both come from abcd::for_each_field.
@@ -369,14 +440,14 @@ struct PyResult {
     py::dict stats;
 };
 
-template <typename T>
-py::array view_of(const std::shared_ptr<abcd::Result>& owner, const T* data, std::vector<py::ssize_t> shape,
+template <typename T, typename Owner>
+py::array view_of(const std::shared_ptr<Owner>& owner, const T* data, std::vector<py::ssize_t> shape,
                   std::vector<py::ssize_t> strides, const py::dtype& dtype)
 {
     if (shape[0] == 0) return py::array(dtype, shape);  // no data to point at
-    // The capsule holds a reference to the shared Result for the array's life.
-    auto* hold = new std::shared_ptr<abcd::Result>(owner);
-    py::capsule base(hold, [](void* p) { delete static_cast<std::shared_ptr<abcd::Result>*>(p); });
+    // The capsule holds a reference to the shared result for the array's life.
+    auto* hold = new std::shared_ptr<Owner>(owner);
+    py::capsule base(hold, [](void* p) { delete static_cast<std::shared_ptr<Owner>*>(p); });
     return py::array(dtype, shape, strides, data, base);
 }
 
@@ -398,6 +469,50 @@ PyResult to_python(abcd::Result&& result, const abcd::Options& options, std::siz
     out.stats = stats_dict(owner->stats, options);
     out.stats["python_bytes_copied"] = bytes_copied;
     return out;
+}
+
+// What Python sees of an abcd::VolumeResult: the gradients as arrays over
+// its vectors (kept alive as PyResult's are), the rest as values.
+struct PyWrench {
+    py::array force, torque;  // (3,) float64 each
+};
+
+struct PyVolumeResult {
+    double volume, lower, upper;
+    py::array gradient_a, gradient_b;  // (n, 3) float64 a mesh, (0, 3) with gradient off
+    PyWrench wrench_a, wrench_b;
+    py::object roi;  // (2, 3) float64, min then max; None where the boxes do not overlap
+    py::dict stats;
+};
+
+PyVolumeResult volume_to_python(abcd::VolumeResult&& result, std::size_t bytes_copied)
+{
+    auto owner = std::make_shared<abcd::VolumeResult>(std::move(result));
+    static_assert(sizeof(glm::dvec3) == 3 * sizeof(double));
+    const auto rows = [&](const std::vector<glm::dvec3>& g) {
+        return view_of(owner, g.data(), {static_cast<py::ssize_t>(g.size()), 3}, {sizeof(glm::dvec3), sizeof(double)},
+                       py::dtype::of<double>());
+    };
+    const auto wrench = [](const abcd::Wrench& w) { return PyWrench{vector_out(w.force), vector_out(w.torque)}; };
+    py::object roi = py::none();
+    if (owner->roi) {
+        py::array_t<double> box({py::ssize_t(2), py::ssize_t(3)});
+        std::memcpy(box.mutable_data(), &owner->roi->min.x, 3 * sizeof(double));
+        std::memcpy(box.mutable_data() + 3, &owner->roi->max.x, 3 * sizeof(double));
+        roi = box;
+    }
+    py::dict stats;
+    abcd::for_each_field(owner->stats, [&](const char* name, auto value) { stats[name] = value; });
+    stats["python_bytes_copied"] = bytes_copied;
+    return {owner->volume,
+            owner->lower,
+            owner->upper,
+            rows(owner->gradient_a),
+            rows(owner->gradient_b),
+            wrench(owner->wrench_a),
+            wrench(owner->wrench_b),
+            roi,
+            stats};
 }
 
 // --- World ------------------------------------------------------------------
@@ -667,6 +782,81 @@ PYBIND11_MODULE(_abcd, m)
         .def("__repr__",
              [](const PyResult& r) { return "<abcd.Result " + std::to_string(r.pairs.shape(0)) + " pairs>"; });
 
+    py::class_<abcd::VolumeOptions>(m, "VolumeOptions",
+                                    "Intersection-volume options by keyword, with the names and defaults of the C++ "
+                                    "abcd::VolumeOptions (<abcd/volume.hpp>).")
+        .def(py::init([](const py::kwargs& kwargs) { return volume_options_of(std::nullopt, kwargs); }))
+        .def("__getattr__",
+             [](const abcd::VolumeOptions& o, const std::string& name) {
+                 const auto& fields = volume_option_fields();
+                 const auto it = fields.find(name);
+                 if (it == fields.end()) throw py::attribute_error("abcd.VolumeOptions has no option '" + name + "'");
+                 return AnyObject(it->second.get(o));
+             })
+        .def("__setattr__",
+             [](abcd::VolumeOptions& o, const std::string& name, py::object value) {
+                 abcd::VolumeOptions changed = o;
+                 set_volume_option(changed, name, value);
+                 changed.validate();
+                 o = changed;
+             })
+        .def("as_dict",
+             [](const abcd::VolumeOptions& o) {
+                 py::dict d;
+                 for (const auto& [name, field] : volume_option_fields()) d[py::str(name)] = field.get(o);
+                 return d;
+             })
+        .def("__repr__", [](const abcd::VolumeOptions& o) {
+            std::string out = "abcd.VolumeOptions(";
+            bool first = true;
+            for (const auto& [name, field] : volume_option_fields()) {
+                out += (first ? "" : ", ") + name + "=" + py::repr(field.get(o)).cast<std::string>();
+                first = false;
+            }
+            return out + ")";
+        });
+
+    py::class_<PyWrench>(m, "Wrench",
+                         "The net effect of a gradient on a rigid object: force = -(sum of the gradients), torque "
+                         "about a point (VolumeOptions.about_a, about_b).")
+        .def_property_readonly(
+            "force", [](const PyWrench& w) { return NDArray<double>(w.force); }, "(3,) float64")
+        .def_property_readonly(
+            "torque", [](const PyWrench& w) { return NDArray<double>(w.torque); }, "(3,) float64")
+        .def("__repr__", [](const PyWrench& w) {
+            return "<abcd.Wrench force=" + py::repr(w.force).cast<std::string>() +
+                   " torque=" + py::repr(w.torque).cast<std::string>() + ">";
+        });
+
+    py::class_<PyVolumeResult>(m, "VolumeResult",
+                               "The intersection volume of two closed meshes: the estimate, a bracket [lower, upper] "
+                               "that holds the exact volume, the gradient at every vertex, the wrenches, stats.")
+        .def_readonly("volume", &PyVolumeResult::volume, "the estimate (pixel centres, three views)")
+        .def_readonly("lower", &PyVolumeResult::lower, "the exact volume is at least this")
+        .def_readonly("upper", &PyVolumeResult::upper, "and at most this")
+        .def_property_readonly(
+            "gradient_a", [](const PyVolumeResult& r) { return NDArray<double>(r.gradient_a); },
+            "(n, 3) float64: d volume / d position of each vertex of A, world units (gradient=False: (0, 3))")
+        .def_property_readonly(
+            "gradient_b", [](const PyVolumeResult& r) { return NDArray<double>(r.gradient_b); },
+            "(n, 3) float64: the same for B")
+        .def_readonly("wrench_a", &PyVolumeResult::wrench_a, "A's, about VolumeOptions.about_a")
+        .def_readonly("wrench_b", &PyVolumeResult::wrench_b, "B's, about VolumeOptions.about_b")
+        .def_property_readonly(
+            "roi",
+            [](const PyVolumeResult& r) -> std::optional<NDArray<double>> {
+                if (r.roi.is_none()) return std::nullopt;
+                return NDArray<double>(r.roi.cast<py::array>());
+            },
+            "(2, 3) float64, the boxes' overlap (min, max), which holds A and B's intersection; None where "
+            "they do not overlap")
+        .def_readonly("stats", &PyVolumeResult::stats, "dict: the names of collide --volume --json's volume stats")
+        .def("__repr__", [](const PyVolumeResult& r) {
+            char text[128];
+            std::snprintf(text, sizeof text, "<abcd.VolumeResult %.6g in [%.6g, %.6g]>", r.volume, r.lower, r.upper);
+            return std::string(text);
+        });
+
     // No signature lines in the docstrings: stubgen would read them as overloads.
     const char* collide_doc =
         "Colliding triangle pairs of mesh A posed by pose_a against mesh B posed by pose_b. Vertices: (n, 3) "
@@ -712,6 +902,27 @@ PYBIND11_MODULE(_abcd, m)
             },
             py::arg("vertices"), py::arg("triangles"), py::arg("pose") = py::none(), py::arg("options") = py::none(),
             "Intersecting pairs (a < b) of triangles of one mesh that share no vertex index.")
+        .def(
+            "intersection_volume",
+            [](abcd::Detector& d, py::object va, py::object ta, py::object pa, py::object vb, py::object tb,
+               py::object pb, std::optional<abcd::VolumeOptions> base, const py::kwargs& kwargs) {
+                const abcd::VolumeOptions options = volume_options_of(base, kwargs);
+                const char* f = "intersection_volume";
+                const MeshInput a = mesh_of(va, ta, argument(f, "vertices_a"), argument(f, "triangles_a"));
+                const MeshInput b = mesh_of(vb, tb, argument(f, "vertices_b"), argument(f, "triangles_b"));
+                const abcd::Pose pose_a = pose_of(pa, argument(f, "pose_a")),
+                                 pose_b = pose_of(pb, argument(f, "pose_b"));
+                abcd::VolumeResult result;
+                {
+                    py::gil_scoped_release release;
+                    result = d.intersection_volume(a.arrays(), pose_a, b.arrays(), pose_b, options);
+                }
+                return volume_to_python(std::move(result), a.bytes_copied() + b.bytes_copied());
+            },
+            py::arg("vertices_a"), py::arg("triangles_a"), py::arg("pose_a"), py::arg("vertices_b"),
+            py::arg("triangles_b"), py::arg("pose_b"), py::arg("options") = py::none(),
+            "The intersection volume of closed meshes A and B as posed, its bracket and its gradient at every "
+            "vertex; arguments as collide's. Keyword options override `options` (abcd.VolumeOptions).")
         .def_property_readonly("samples", &abcd::Detector::samples);
 
     py::class_<PyObjectResult>(m, "ObjectResult")

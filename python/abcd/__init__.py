@@ -16,7 +16,8 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _abcd
-from ._abcd import Error, Frame, InputError, Mesh, ObjectResult, Options, Result
+from ._abcd import (Error, Frame, InputError, Mesh, ObjectResult, Options, Result, VolumeOptions, VolumeResult,
+                    Wrench)
 
 # The project's version (CMakeLists.txt's project()); stubgen leaves dunders
 # out of the extension's stub, hence the annotation here.
@@ -24,7 +25,8 @@ __version__: str = _abcd.__version__  # type: ignore[attr-defined]
 
 __all__ = [
     "Context", "Detector", "Error", "Frame", "InputError", "Mesh", "MeshLike", "ObjectResult", "Options",
-    "PoseLike", "Result", "World", "load_mesh", "validate", "write_png", "__version__",
+    "PoseLike", "Result", "VolumeOptions", "VolumeResult", "World", "Wrench", "load_mesh", "validate", "write_png",
+    "__version__",
 ]
 
 
@@ -173,6 +175,36 @@ class Detector(_abcd.Detector):
         """
         va, ta, pa, vb, tb, pb = _pair("collide", meshes_and_poses, pose_a, pose_b)
         return super().collide(va, ta, pa, vb, tb, pb, options, **option_values)
+
+    @overload
+    def intersection_volume(self, a: MeshLike, b: MeshLike, /, *, pose_a: PoseLike = None, pose_b: PoseLike = None,
+                            options: Optional[VolumeOptions] = None, **option_values: Any) -> VolumeResult: ...
+
+    @overload
+    def intersection_volume(self, a: MeshLike, pose_a: PoseLike, b: MeshLike, pose_b: PoseLike = None, /, *,
+                            options: Optional[VolumeOptions] = None, **option_values: Any) -> VolumeResult: ...
+
+    @overload
+    def intersection_volume(self, vertices_a: npt.ArrayLike, triangles_a: npt.ArrayLike, vertices_b: npt.ArrayLike,
+                            triangles_b: npt.ArrayLike, /, *, pose_a: PoseLike = None, pose_b: PoseLike = None,
+                            options: Optional[VolumeOptions] = None, **option_values: Any) -> VolumeResult: ...
+
+    @overload
+    def intersection_volume(self, vertices_a: npt.ArrayLike, triangles_a: npt.ArrayLike, pose_a: PoseLike,
+                            vertices_b: npt.ArrayLike, triangles_b: npt.ArrayLike, pose_b: PoseLike = None, /, *,
+                            options: Optional[VolumeOptions] = None, **option_values: Any) -> VolumeResult: ...
+
+    def intersection_volume(self, *meshes_and_poses: Union[MeshLike, npt.ArrayLike, None], pose_a: PoseLike = None,
+                            pose_b: PoseLike = None, options: Optional[VolumeOptions] = None,
+                            **option_values: Any) -> VolumeResult:
+        """The volume of A ∩ B for closed, consistently oriented meshes A and B as posed: the estimate
+        (.volume), a bracket (.lower, .upper) that holds the exact volume, d volume / d position of every
+        vertex (.gradient_a, .gradient_b, (n, 3) float64, world coordinates), each mesh's net force and
+        torque (.wrench_a, .wrench_b), .roi and .stats. Meshes and poses as collide() takes them; keyword
+        options override `options` (abcd.VolumeOptions). An open mesh raises abcd.InputError naming an edge.
+        """
+        va, ta, pa, vb, tb, pb = _pair("intersection_volume", meshes_and_poses, pose_a, pose_b)
+        return super().intersection_volume(va, ta, pa, vb, tb, pb, options, **option_values)
 
     @overload
     def collide_self(self, mesh: MeshLike, /, pose: PoseLike = None, *, options: Optional[Options] = None,

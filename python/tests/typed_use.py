@@ -45,7 +45,16 @@ def main() -> None:
     picture: npt.NDArray[np.uint8] = detector.draw(r, bunny, bunny, pose_b=pose(0.3), width=64, height=48)
     whole: npt.NDArray[np.uint8] = world.draw(world.collide_sets([a], [b]), width=64, height=48)
     assert picture.shape == whole.shape == (48, 64, 4)
-    print(len(pairs), "pairs;", len(frame.collisions), "object pair, stopped:", frame.stopped)
+    volume: abcd.VolumeResult = detector.intersection_volume(bunny, bunny, pose_b=pose(0.3),
+                                                             options=abcd.VolumeOptions(resolution=32))
+    bracket: tuple[float, float, float] = (volume.lower, volume.volume, volume.upper)
+    gradient: npt.NDArray[np.float64] = volume.gradient_b
+    force: npt.NDArray[np.float64] = volume.wrench_b.force
+    roi: Optional[npt.NDArray[np.float64]] = volume.roi
+    assert bracket[0] <= bracket[1] <= bracket[2] and gradient.shape == (len(v), 3) and force.shape == (3,)
+    assert roi is not None and roi.shape == (2, 3)
+    print(len(pairs), "pairs;", len(frame.collisions), "object pair, stopped:", frame.stopped, "; volume",
+          volume.volume)
 
 
 if __name__ == "__main__":
