@@ -3,6 +3,7 @@
 // (docs/volume.md, "From the command line"), and the refusal of an open mesh.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/pose.hpp"
+#include "abcd/shapes.hpp"
 #include "collide_run.hpp"
 #include "exact_volume.hpp"
 #include "gl_fixture.hpp"
@@ -204,8 +206,6 @@ TEST_CASE("collide --volume: options it does not fit are usage errors", "[cli][v
              {bunny + " " + bunny + " --volume --volume-resolution 4", "is not from 8 to 4096"},
              {bunny + " " + bunny + " --volume --volume-resolution 256 --volume-max-resolution 128",
               "max_resolution=128 is outside 256..4096"},
-             {"--scene " + std::string(ABCD_DATA_DIR) + "/scenes/b_deforming.json --volume",
-              "--scene takes no --volume"},
          }) {
         INFO("collide " << arguments);
         const Run run = collide(arguments);
@@ -269,4 +269,50 @@ TEST_CASE("collide --batch: a line's \"volume\" asks for the volume, and the rec
     CHECK_FALSE(again[1].contains("volume"));
     CHECK(again[2].at("volume").at("volume") == lines[2].at("volume").at("volume"));
     CHECK(again[2].at("volume").at("upper") == lines[2].at("volume").at("upper"));
+}
+
+TEST_CASE("collide --scene --volume: each frame's colliding pairs' volumes, brackets that hold the exact ones",
+          "[cli][scene][volume]")
+{
+    // Two default spheres (720 triangles, closed), centres 0.5 apart and
+    // parting at 1 m/s: 0.5, 0.6 and 0.7 apart at frames 0 to 2.
+    const std::string scene = abcd::test::scratch(".json");
+    std::ofstream(scene) << R"({"name": "spheres", "frames": 3, "dt": 0.1, "objects": [
+        {"name": "left", "shape": {"type": "sphere"}, "position": [0, 0, 0]},
+        {"name": "right", "shape": {"type": "sphere"}, "position": [0.5, 0, 0],
+         "motion": {"type": "linear", "velocity": [1, 0, 0]}}]})";
+    const Run json = collide("--scene " + scene + " --volume --volume-resolution 64 --json");
+    const Run table = collide("--scene " + scene + " --volume");
+    std::remove(scene.c_str());
+    REQUIRE(json.status == 0);
+    const abcd::Mesh sphere = abcd::uv_sphere({});
+    std::istringstream lines(json.out);
+    int frames = 0;
+    double previous = INFINITY;
+    for (std::string text; std::getline(lines, text); ++frames) {
+        const auto frame = nlohmann::json::parse(text);
+        INFO("frame " << frames);
+        REQUIRE(frame.at("object_pairs").size() == 1);
+        const auto& v = frame.at("object_pairs").at(0).at("volume");
+        const double exact = bench::exact_intersection_volume(sphere, abcd::Pose(1.0), sphere,
+                                                              abcd::translation({0.5 + 0.1 * frames, 0.0, 0.0}));
+        CHECK(v.at("lower").get<double>() <= exact);
+        CHECK(exact <= v.at("upper").get<double>());
+        CHECK(v.at("stats").at("resolution") == 64);
+        CHECK(v.at("gradient_b").size() == sphere.positions.size());
+        CHECK(exact < previous);  // parting: less each frame
+        previous = exact;
+        CHECK(frame.at("run").at("volume_options").at("resolution") == 64);
+    }
+    CHECK(frames == 3);
+    REQUIRE(table.status == 0);
+    CHECK(table.out.find("| volume ms |") != std::string::npos);
+    CHECK(table.out.find("volume: resolution 128, gradient, summed over") != std::string::npos);
+
+    // A scene with an open object among the colliding ones (the ground) is
+    // refused at the first frame where it collides, naming the object.
+    const Run open = collide("--scene " + std::string(ABCD_DATA_DIR) + "/scenes/a_bunnies.json --frames 10 --volume");
+    CHECK(open.status == 2);
+    CHECK(open.err.find("frame 6: mesh 'object 0' is not a closed") != std::string::npos);
+    CHECK(open.err.find("boundary edges") != std::string::npos);
 }

@@ -59,7 +59,8 @@ void add_volume_options(CLI::App& app, Arguments& args)
     app.add_flag("--volume", args.volume,
                  "the intersection volume of A and B too (closed meshes): its estimate, a bracket [lower, upper] that "
                  "holds the exact volume, its time, and with --json the gradient at every vertex and the wrenches "
-                 "(docs/volume.md); with --batch, every line's default");
+                 "(docs/volume.md); with --batch, every line's default; with --scene, each frame's colliding object "
+                 "pairs'");
     app.add_option("--volume-resolution", volume.resolution,
                    "--volume: pixels across the ROI's longer side in each of its three axis views")
         ->capture_default_str()
@@ -327,9 +328,6 @@ std::string misuse(const CLI::App& app, const Arguments& args)
     // Outside --batch (where they are the defaults of lines that ask for
     // the volume), the volume's options without --volume would do nothing.
     if (!args.volume && volume_option(app)) return std::string(volume_option(app)) + " needs --volume";
-    if (args.volume && !args.scene.empty())
-        return "--scene takes no --volume (a frame's volumes are not offered yet; collide A B --volume or --batch "
-               "with \"volume\" lines give a pair's)";
     if (args.volume && args.self) return "--volume needs two meshes A and B, not --self";
     if (std::string wrong = picture_misuse(args.picture, args.scene.empty() ? PictureUse::Pair : PictureUse::Scene);
         !wrong.empty())
@@ -426,7 +424,8 @@ int run(int argc, char** argv)
     if (!args.batch.empty())
         return run_batch(args.batch, options, BatchVolume{args.volume, volume_options}, args.picture.picture_dir, view);
     if (!args.scene.empty())
-        return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view);
+        return run_scene(args.scene, args.frames, options, args.json, args.picture.picture_dir, view,
+                         args.volume ? std::optional(volume_options) : std::nullopt);
     abcd::Pose pose_a(1.0), pose_b(1.0);
     try {
         pose_a = pose_of_a(args);

@@ -256,6 +256,15 @@ std::string describe(const abcd::Options& o)
            (o.abuffer == abcd::ABufferKind::Stencil ? ", at most " + std::to_string(o.max_passes) + " passes" : "");
 }
 
+std::string describe(const abcd::VolumeOptions& o)
+{
+    char precision[96] = "";
+    if (o.precision > 0.0)
+        std::snprintf(precision, sizeof precision, ", raised to at most %d for a relative width of %g",
+                      o.max_resolution, o.precision);
+    return "resolution " + std::to_string(o.resolution) + precision + (o.gradient ? ", gradient" : ", no gradient");
+}
+
 void print_summary(const std::string& name_a, const abcd::Mesh& a, const std::string& name_b, const abcd::Mesh& b,
                    const abcd::Result& result, const abcd::Context& context, const abcd::Options& options)
 {

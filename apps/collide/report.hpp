@@ -60,6 +60,7 @@ abcd::Mesh load_mesh_warning(const std::string& path);
 
 /// The options on one line, for a terminal.
 std::string describe(const abcd::Options& o);
+std::string describe(const abcd::VolumeOptions& o);
 
 /// The volume, its bracket and its time on a few lines, for a terminal.
 void print_volume(const abcd::VolumeResult& v, const abcd::VolumeOptions& o);

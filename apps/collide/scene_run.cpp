@@ -34,6 +34,7 @@ struct SceneRun {
     const abcd::Options& options;
     const std::string& picture_dir;
     const abcd::PictureOptions& view;
+    const std::optional<abcd::VolumeOptions>& volume;
     std::vector<std::string> names;  // the objects' at frame 0, for the JSON lines' object pairs
     std::string renderer;
     nlohmann::json provenance;  // what produced the rows, in every JSON line so that each stands alone
@@ -45,6 +46,7 @@ nlohmann::json run_json(const SceneRun& run, std::size_t triangles, int count)
     nlohmann::json out = provenance_json(run.context);
     out["mode"] = abcd::name(run.options.mode);
     out["options"] = options_json(run.options);
+    if (run.volume) out["volume_options"] = volume_options_json(*run.volume);
     out["scene"] = {{"path", run.path},
                     {"name", run.scene.name()},
                     {"objects", run.scene.size()},
@@ -62,14 +64,19 @@ void print_header(const SceneRun& run, std::size_t triangles, int count)
     if (!run.scene.description().empty()) std::printf("%s\n", run.scene.description().c_str());
     std::printf("renderer: %s (%s)\n", run.renderer.c_str(), run.context.platform().c_str());
     std::printf("options: %s\n\n", describe(run.options).c_str());
-    std::printf("| frame |   PCSs | collisions |  GPU ms | CPU ms | total ms | box pairs | colliding objects |\n");
-    std::printf("|------:|-------:|-----------:|--------:|-------:|---------:|----------:|------------------:|\n");
+    if (run.volume)
+        std::printf("volume: %s, summed over each frame's colliding object pairs\n\n", describe(*run.volume).c_str());
+    std::printf("| frame |   PCSs | collisions |  GPU ms | CPU ms | total ms | box pairs | colliding objects |%s\n",
+                run.volume ? "     volume |      lower |      upper | volume ms |" : "");
+    std::printf("|------:|-------:|-----------:|--------:|-------:|---------:|----------:|------------------:|%s\n",
+                run.volume ? "-----------:|-----------:|-----------:|----------:|" : "");
 }
 
 // Frame f's query, and its picture; 0, or the exit status for what failed:
 // the scene (2) or the query (error_status). The time to bring the world to
 // the frame goes to scene_ms.
-int run_frame(const SceneRun& run, int f, abcd::Frame& frame, double& scene_ms)
+int run_frame(const SceneRun& run, int f, abcd::Frame& frame, std::vector<abcd::ObjectVolume>& volumes,
+              double& scene_ms)
 {
     using Clock = std::chrono::steady_clock;
     try {
@@ -82,6 +89,7 @@ int run_frame(const SceneRun& run, int f, abcd::Frame& frame, double& scene_ms)
     }
     try {
         frame = run.world.collide(run.options);
+        if (run.volume) volumes = run.world.intersection_volumes(frame, *run.volume);
         if (!run.picture_dir.empty()) write_frame_picture(run.picture_dir, f, run.view, run.world, frame);
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: scene '%s', frame %d: %s\n", run.path.c_str(), f, e.what());
@@ -95,7 +103,8 @@ double gpu_ms(const abcd::Stats& s) { return s.gpu_surface_ms + s.gpu_pcs_ms; }
 double cpu_ms(const abcd::Stats& s) { return s.broadphase_ms + s.narrowphase_ms; }
 
 // --json: a line a frame, each standing alone, so that a reader can stop at any frame.
-nlohmann::json frame_json(const SceneRun& run, int f, const abcd::Frame& frame, double scene_ms)
+nlohmann::json frame_json(const SceneRun& run, int f, const abcd::Frame& frame,
+                          const std::vector<abcd::ObjectVolume>& volumes, double scene_ms)
 {
     const abcd::Stats& s = frame.stats;
     nlohmann::json out;
@@ -105,11 +114,14 @@ nlohmann::json frame_json(const SceneRun& run, int f, const abcd::Frame& frame, 
     out["pcs"] = s.pcs;
     out["collisions"] = s.collisions;
     out["object_pairs"] = nlohmann::json::array();
-    for (const auto& c : frame.collisions)
+    for (const auto& c : frame.collisions) {
         out["object_pairs"].push_back({{"a", c.a},
                                        {"b", c.b},
                                        {"names", {run.names[c.a], run.names[c.b]}},
                                        {"collisions", c.result.pairs.size()}});
+        for (const abcd::ObjectVolume& v : volumes)
+            if (v.a == c.a && v.b == c.b) out["object_pairs"].back()["volume"] = volume_json(v.result, *run.volume);
+    }
     out["gpu_ms"] = gpu_ms(s);
     out["cpu_ms"] = cpu_ms(s);
     out["total_ms"] = s.total_ms;
@@ -122,12 +134,20 @@ nlohmann::json frame_json(const SceneRun& run, int f, const abcd::Frame& frame, 
 }
 
 // The table grows as the frames end: a slow scene shows its progress in the table itself.
-void print_row(int f, const abcd::Frame& frame)
+void print_row(const SceneRun& run, int f, const abcd::Frame& frame, const std::vector<abcd::ObjectVolume>& volumes)
 {
     const abcd::Stats& s = frame.stats;
-    std::printf("| %5d | %6llu | %10llu | %7.2f | %6.2f | %8.2f | %9zu | %17zu |\n", f,
+    std::printf("| %5d | %6llu | %10llu | %7.2f | %6.2f | %8.2f | %9zu | %17zu |", f,
                 static_cast<unsigned long long>(s.pcs), static_cast<unsigned long long>(s.collisions), gpu_ms(s),
                 cpu_ms(s), s.total_ms, frame.box_pairs, frame.collisions.size());
+    if (run.volume) {
+        // The pairs' brackets add up to a bracket of the sum.
+        double volume = 0.0, lower = 0.0, upper = 0.0, ms = 0.0;
+        for (const abcd::ObjectVolume& v : volumes)
+            volume += v.result.volume, lower += v.result.lower, upper += v.result.upper, ms += v.result.stats.total_ms;
+        std::printf(" %10.4g | %10.4g | %10.4g | %9.2f |", volume, lower, upper, ms);
+    }
+    std::printf("\n");
     std::fflush(stdout);  // a row a frame, also through a pipe
 }
 
@@ -176,7 +196,8 @@ struct Tally {
 // Timed as the paper's Table 1: GPU (surface buffering and PCS reduction)
 // and CPU (broad and narrow phase).
 int run_scene(const std::string& path, int frames, const abcd::Options& options, bool json,
-              const std::string& picture_dir, const abcd::PictureOptions& view)
+              const std::string& picture_dir, const abcd::PictureOptions& view,
+              const std::optional<abcd::VolumeOptions>& volume)
 {
     std::optional<abcd::Scene> scene;
     try {
@@ -196,7 +217,7 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
         std::fprintf(stderr, "collide: %s\n", e.what());
         return error_status(e);
     }
-    SceneRun run{path, *scene, *context, *world, options, picture_dir, view, {}, context->renderer(), {}};
+    SceneRun run{path, *scene, *context, *world, options, picture_dir, view, volume, {}, context->renderer(), {}};
     std::size_t triangles = 0;
     for (const auto& object : scene->frame(0)) {
         run.names.push_back(object.name);
@@ -213,13 +234,14 @@ int run_scene(const std::string& path, int frames, const abcd::Options& options,
     for (int f = 0; f < count && !interrupted; ++f, ++done) {
         if (progress) std::fprintf(stderr, "\rframe %d of %d ", f + 1, count);
         abcd::Frame frame;
+        std::vector<abcd::ObjectVolume> volumes;
         double scene_ms = 0.0;
-        if (const int status = run_frame(run, f, frame, scene_ms); status != 0) return status;
+        if (const int status = run_frame(run, f, frame, volumes, scene_ms); status != 0) return status;
         tally.add(f, count, frame.stats);
         if (json)
-            std::cout << frame_json(run, f, frame, scene_ms).dump() << std::endl;
+            std::cout << frame_json(run, f, frame, volumes, scene_ms).dump() << std::endl;
         else
-            print_row(f, frame);
+            print_row(run, f, frame, volumes);
         if (!std::cout || std::ferror(stdout)) {
             std::signal(SIGINT, SIG_DFL);
             return check_stdout();

@@ -103,7 +103,9 @@ def test_options_keywords_and_gradient_off(detector, bunny):
     assert not np.allclose(there.wrench_a.torque, here.wrench_a.torque)
     bare = detector.intersection_volume(bunny, bunny, pose_b=pose_b(), resolution=32, gradient=False)
     assert bare.gradient_a.shape == (0, 3) and bare.gradient_b.shape == (0, 3)
-    assert bare.volume == here.volume
+    # Without the gradient one view is enough; both brackets hold the exact volume, so they meet.
+    assert bare.stats["views"] == 1
+    assert max(bare.lower, here.lower) <= min(bare.upper, here.upper)
 
 
 def test_apart_is_zero_without_a_roi(detector, bunny):
