@@ -522,6 +522,11 @@ struct PyObjectResult {
     PyResult result;
 };
 
+struct PyObjectVolume {
+    abcd::ObjectId a, b;
+    PyVolumeResult result;
+};
+
 struct PyFrame {
     std::vector<PyObjectResult> collisions;
     std::size_t box_pairs, filtered_pairs;
@@ -933,6 +938,14 @@ PYBIND11_MODULE(_abcd, m)
             return "<abcd.ObjectResult " + std::to_string(r.a) + " x " + std::to_string(r.b) + ": " +
                    std::to_string(r.result.pairs.shape(0)) + " pairs>";
         });
+    py::class_<PyObjectVolume>(m, "ObjectVolume")
+        .def_readonly("a", &PyObjectVolume::a)
+        .def_readonly("b", &PyObjectVolume::b)
+        .def_readonly("result", &PyObjectVolume::result)
+        .def("__repr__", [](const PyObjectVolume& v) {
+            return "<abcd.ObjectVolume " + std::to_string(v.a) + " x " + std::to_string(v.b) + ": " +
+                   std::to_string(v.result.volume) + ">";
+        });
     py::class_<PyFrame>(m, "Frame")
         .def_readonly("collisions", &PyFrame::collisions, "list of ObjectResult, sorted by (a, b)")
         .def_readonly("box_pairs", &PyFrame::box_pairs)
@@ -1154,6 +1167,27 @@ PYBIND11_MODULE(_abcd, m)
             py::arg("first"), py::arg("second"), py::arg("options") = py::none(), py::arg("callback") = py::none(),
             "The queries between two sets of object ids: each pair with one object in each set whose boxes overlap "
             "and whose filters meet, once, and the self-collision of a marked object in both")
+        .def(
+            "intersection_volumes",
+            [](PyWorld& w, const PyFrame& frame, std::optional<abcd::VolumeOptions> base, const py::kwargs& kwargs) {
+                const abcd::VolumeOptions options = volume_options_of(base, kwargs);
+                // Only which objects collide: the volumes are of the objects as posed now.
+                abcd::Frame f;
+                for (const PyObjectResult& r : frame.collisions) f.collisions.push_back({r.a, r.b, {}});
+                std::vector<abcd::ObjectVolume> volumes;
+                {
+                    py::gil_scoped_release release;
+                    volumes = w.world.intersection_volumes(f, options);
+                }
+                std::vector<PyObjectVolume> out;
+                for (abcd::ObjectVolume& v : volumes)
+                    out.push_back({v.a, v.b, volume_to_python(std::move(v.result), 0)});
+                return out;
+            },
+            py::arg("frame"), py::arg("options") = py::none(),
+            "The intersection volume (as Detector.intersection_volume) of every colliding pair of distinct objects "
+            "in `frame`, of the objects as posed now: a list of ObjectVolume (a, b, result), in the frame's order. "
+            "Keyword options override `options` (abcd.VolumeOptions)")
         .def(
             "draw",
             [](const PyWorld& w, const PyFrame& frame, std::optional<double> azimuth, std::optional<double> elevation,

@@ -10,21 +10,22 @@ from __future__ import annotations
 
 import operator
 import os
-from typing import Any, Callable, Optional, Protocol, Sequence, Tuple, Union, overload
+from typing import Any, Callable, List, Optional, Protocol, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _abcd
-from ._abcd import (Error, Frame, InputError, Mesh, ObjectResult, Options, Result, VolumeOptions, VolumeResult,
-                    Wrench)
+from ._abcd import (Error, Frame, InputError, Mesh, ObjectResult, ObjectVolume, Options, Result, VolumeOptions,
+                    VolumeResult, Wrench)
 
 # The project's version (CMakeLists.txt's project()); stubgen leaves dunders
 # out of the extension's stub, hence the annotation here.
 __version__: str = _abcd.__version__  # type: ignore[attr-defined]
 
 __all__ = [
-    "Context", "Detector", "Error", "Frame", "InputError", "Mesh", "MeshLike", "ObjectResult", "Options",
+    "Context", "Detector", "Error", "Frame", "InputError", "Mesh", "MeshLike", "ObjectResult", "ObjectVolume",
+    "Options",
     "PoseLike", "Result", "VolumeOptions", "VolumeResult", "World", "Wrench", "load_mesh", "validate", "write_png",
     "__version__",
 ]
@@ -357,6 +358,14 @@ class World(_abcd.World):
         overlap and whose filters meet (each pair once), and the self-collision of a marked object in both
         sets; callback as for collide()."""
         return super().collide_sets(list(first), list(second), options, callback, **option_values)
+
+    def intersection_volumes(self, frame: Frame, options: Optional[VolumeOptions] = None,
+                             **option_values: Any) -> List[ObjectVolume]:
+        """The intersection volume (as Detector.intersection_volume) of every colliding pair of distinct
+        objects in `frame`, of the objects as posed now: ObjectVolume (a, b, result) in the frame's order.
+        An open object that collides raises abcd.InputError naming it."""
+        volumes: List[ObjectVolume] = super().intersection_volumes(frame, options, **option_values)
+        return volumes
 
     def draw(self, frame: Frame, azimuth: Optional[float] = None, elevation: Optional[float] = None,
              width: int = 800, height: int = 600, frame_contact: bool = True) -> Image:

@@ -150,3 +150,18 @@ def test_the_volume_is_collide_volume_json(detector, bunny):
     assert set(cli["stats"]) <= set(r.stats)
     for key in ("resolution", "views", "fragments", "boundary_samples"):
         assert r.stats[key] == cli["stats"][key], key
+
+
+def test_a_world_gives_each_colliding_pair_its_volume(context, detector, bunny):
+    world = abcd.World(context)
+    a = world.add(bunny)
+    far = world.add(bunny, translated(10.0))
+    b = world.add(bunny, pose_b())
+    frame = world.collide()
+    volumes = world.intersection_volumes(frame, resolution=64)
+    assert [(v.a, v.b) for v in volumes] == [(a, b)]
+    alone = detector.intersection_volume(bunny, bunny, pose_b=pose_b(), resolution=64)
+    assert volumes[0].result.volume == alone.volume
+    assert volumes[0].result.upper == alone.upper
+    np.testing.assert_array_equal(volumes[0].result.gradient_b, alone.gradient_b)
+    assert far not in (volumes[0].a, volumes[0].b)
