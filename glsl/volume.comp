@@ -406,7 +406,10 @@ void main()
 #if GRADIENT
     for (int o = 0; o < 2; ++o) {
         for (int c = 0; c < crossings[o]; ++c) {
-            if (centre_winding(1 - o, crossing_depth[o][c]) <= 0) continue;
+            // Outside the ROI's depth nothing is inside both, and the other
+            // object's winding numbers there may lack triangles not taken.
+            const float depth = crossing_depth[o][c];
+            if (depth < near || depth > far || centre_winding(1 - o, depth) <= 0) continue;
             const uint k = atomicAdd(sample_count, 1u);
             if (k < u_sample_capacity) samples[k] = uvec2(pixel, crossing_id[o][c]);
         }
