@@ -10,6 +10,7 @@
 #include "abcd/options.hpp"
 #include "abuffer.hpp"
 #include "fragment_lists.hpp"
+#include "inspect.hpp"
 
 namespace abcd::test {
 
@@ -38,7 +39,7 @@ public:
     }
     std::vector<std::vector<detail::Fragment>> read_fragments() const
     {
-        return kind_ == ABufferKind::Lists ? lists_.read_fragments() : stencil_.read_fragments();
+        return kind_ == ABufferKind::Lists ? detail::Inspect::fragments(lists_) : detail::Inspect::fragments(stencil_);
     }
     std::vector<std::uint32_t> read_counts() const
     {

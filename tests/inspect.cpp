@@ -1,25 +1,39 @@
-// The A-buffers' and the reduction's inspection hooks, for tests only: the
-// member functions that lib/src headers declare "for tests only" are
-// defined here and linked into abcd-tests, never into libabcd. Each reads
-// GPU storage back and stalls the pipeline.
+// The tests' inspection of the stages (inspect.hpp), linked into abcd-tests
+// only. Each reads GPU storage back and stalls the pipeline.
+#include "inspect.hpp"
+
 #include <algorithm>
 #include <bit>
 
 #include <glm/vec4.hpp>
 
-#include "abuffer.hpp"
-#include "fragment_lists.hpp"
 #include "gpu_layout.hpp"
-#include "pcs.hpp"
+
+namespace abcd::test {
+
+detail::ABuffer::Report render(detail::ABuffer& abuffer, const detail::View& view,
+                               std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                               bool conservative)
+{
+    const detail::Cell cell{0, 0, view};
+    return abuffer.render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
+}
+
+detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::FragmentSource& source,
+                                  std::uint32_t max_depth_complexity, float eps, Reduction reduction,
+                                  std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles)
+{
+    const detail::CellPairing cell{eps, self_triangles};
+    std::vector<glm::uvec3> found;
+    const detail::PcsReducer::Report report =
+        reducer.reduce(source, max_depth_complexity, {&cell, 1}, reduction, found);
+    for (const glm::uvec3& pcs : found) out.emplace_back(pcs.y, pcs.z);
+    return report;
+}
+
+}  // namespace abcd::test
 
 namespace abcd::detail {
-
-ABuffer::Report ABuffer::render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware,
-                                int max_passes, bool conservative)
-{
-    const Cell cell{0, 0, view};
-    return render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
-}
 
 namespace {
 
@@ -41,18 +55,18 @@ std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
 
 }  // namespace
 
-std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
+std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& a)
 {
-    const std::size_t per_pixel = capacity();
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const std::size_t per_pixel = a.capacity();
+    const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
     const Program program = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
-    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
-    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
+    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), a.width_, a.height_);
+    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), a.samples_);
     glProgramUniform1ui(program.id(), uniform(program.id(), "u_capacity"), static_cast<GLuint>(per_pixel));
-    glBindTextureUnit(gpu::kUnitFragments, colour_.id());
-    glBindTextureUnit(gpu::kUnitCounts, counts_.id());
-    const auto raw = dump<glm::uvec4>(program.id(), pixels * per_pixel, width_, height_);
-    const auto counts = read_counts();
+    glBindTextureUnit(gpu::kUnitFragments, a.colour_.id());
+    glBindTextureUnit(gpu::kUnitCounts, a.counts_.id());
+    const auto raw = dump<glm::uvec4>(program.id(), pixels * per_pixel, a.width_, a.height_);
+    const auto counts = a.read_counts();
     std::vector<std::vector<Fragment>> pixels_out(pixels);
     for (std::size_t p = 0; p < pixels; ++p) {
         const std::size_t n = std::min<std::size_t>(counts[p], per_pixel);
@@ -64,47 +78,36 @@ std::vector<std::vector<Fragment>> ABuffer::read_fragments() const
     return pixels_out;
 }
 
-std::vector<std::uint8_t> ABuffer::read_stencil() const
+std::vector<std::uint8_t> Inspect::stencil(const ABuffer& a)
 {
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
     const Program program = link_program("abcd stencil dump", {"stencil_dump.comp"});
-    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), width_, height_);
-    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), samples_);
-    glBindTextureUnit(gpu::kUnitStencil, stencil_.id());
-    const auto raw = dump<std::uint32_t>(program.id(), pixels * samples_, width_, height_);
+    glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), a.width_, a.height_);
+    glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), a.samples_);
+    glBindTextureUnit(gpu::kUnitStencil, a.stencil_.id());
+    const auto raw = dump<std::uint32_t>(program.id(), pixels * a.samples_, a.width_, a.height_);
     return {raw.begin(), raw.end()};
 }
 
-std::vector<std::vector<Fragment>> FragmentLists::read_fragments() const
+std::vector<std::vector<Fragment>> Inspect::fragments(const FragmentLists& l)
 {
-    const auto counts = read_counts();
+    const auto counts = l.read_counts();
     std::vector<std::uint32_t> heads(counts.size());
-    glGetNamedBufferSubData(heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
+    glGetNamedBufferSubData(l.heads_.id(), 0, static_cast<GLsizeiptr>(heads.size() * sizeof(std::uint32_t)),
                             heads.data());
-    std::vector<glm::uvec4> raw(held_);
-    if (held_ > 0)
-        glGetNamedBufferSubData(sorted_.id(), 0, static_cast<GLsizeiptr>(held_ * gpu::kFragmentBytes), raw.data());
+    std::vector<glm::uvec4> raw(l.held_);
+    if (l.held_ > 0)
+        glGetNamedBufferSubData(l.sorted_.id(), 0, static_cast<GLsizeiptr>(l.held_ * gpu::kFragmentBytes), raw.data());
     check_errors("reading fragment lists");
     std::vector<std::vector<Fragment>> pixels(counts.size());
     for (std::size_t p = 0; p < counts.size(); ++p) {
         const std::uint64_t first = heads[p];
-        for (std::uint64_t f = first; f < first + counts[p] && f < held_; ++f) {
+        for (std::uint64_t f = first; f < first + counts[p] && f < l.held_; ++f) {
             const glm::uvec4& s = raw[f];
             pixels[p].push_back({s.x, std::bit_cast<float>(s.y), std::bit_cast<float>(s.z), s.w});
         }
     }
     return pixels;
-}
-
-PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps,
-                                      Reduction reduction, std::vector<glm::uvec2>& out,
-                                      std::span<const glm::uvec3> self_triangles)
-{
-    const CellPairing cell{eps, self_triangles};
-    std::vector<glm::uvec3> found;
-    const Report report = reduce(source, max_depth_complexity, {&cell, 1}, reduction, found);
-    for (const glm::uvec3& pcs : found) out.emplace_back(pcs.y, pcs.z);
-    return report;
 }
 
 }  // namespace abcd::detail

@@ -14,6 +14,7 @@
 #include "abuffer.hpp"
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
+#include "inspect.hpp"
 #include "pcs.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
@@ -243,13 +244,13 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u));
 
-    const auto report = abuffer.render(test::window_cell(W, H, layers + 1.0), vertices, true, 16);
+    const auto report = test::render(abuffer, test::window_cell(W, H, layers + 1.0), vertices, true, 16);
     CHECK(report.passes == (layers + K - 1) / K);
     CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     CHECK(report.fragments == static_cast<std::uint64_t>(layers) * W * H);
     CHECK(report.overflowed_pixels == 0);
 
-    const auto pixels = abuffer.read_fragments();
+    const auto pixels = detail::Inspect::fragments(abuffer);
     REQUIRE(pixels.size() == static_cast<std::size_t>(W * H));
     std::size_t wrong = 0;
     for (const auto& fragments : pixels) {
@@ -265,7 +266,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
 
     // The stencil after the last pass: sample i started at i + 2 + K*(P-1)
     // and every fragment decremented it, down to 0 at most.
-    const auto stencil = abuffer.read_stencil();
+    const auto stencil = detail::Inspect::stencil(abuffer);
     const int last = report.passes - 1;
     std::size_t bad_stencil = 0;
     for (std::size_t p = 0; p < static_cast<std::size_t>(W * H); ++p)
@@ -284,11 +285,11 @@ TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l));
-    const auto report = abuffer.render(test::window_cell(W, H, layers + 1.0), vertices, true, 2);
+    const auto report = test::render(abuffer, test::window_cell(W, H, layers + 1.0), vertices, true, 2);
     CHECK(report.passes == 2);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H));
     CHECK(report.fragments_captured == static_cast<std::uint64_t>(2 * K * W * H));
-    const auto pixels = abuffer.read_fragments();
+    const auto pixels = detail::Inspect::fragments(abuffer);
     for (const auto& fragments : pixels) {
         REQUIRE(fragments.size() == static_cast<std::size_t>(2 * K));
         for (int n = 0; n < 2 * K; ++n) REQUIRE(fragments[n].id == static_cast<std::uint32_t>(n));

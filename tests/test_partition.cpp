@@ -15,6 +15,7 @@
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "gpu_layout.hpp"
+#include "inspect.hpp"
 #include "partition.hpp"
 #include "pcs.hpp"
 #include "poses.hpp"

@@ -8,6 +8,7 @@
 #include "abuffer.hpp"
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
+#include "inspect.hpp"
 #include "pcs.hpp"
 #include "views.hpp"
 
@@ -66,7 +67,7 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
             const auto reduced =
-                reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
+                test::reduce(reducer, abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
             auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
@@ -101,7 +102,8 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
     const auto report = abuffer.render(test::window_cell(W, H, 1.0), vertices, false, 64);
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced = reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
+    const auto reduced =
+        test::reduce(reducer, abuffer.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
     // The large variant: 512, or fewer where the GS output limits allow
     // fewer uvec3 points (llvmpipe: 1024 components / 3 = 341).
     GLint max_vertices = 0, max_components = 0;
@@ -142,7 +144,8 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
     REQUIRE(report.fragments == static_cast<std::uint64_t>(W * H * layers));
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced = reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
+    const auto reduced =
+        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
     CHECK(reduced.by_compute);  // asked for, or the lists are too deep for the geometry shader
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 300 * 300));
     auto cpu = cpu_reduce(lists.read_fragments(), 1.0f);
@@ -192,7 +195,7 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
             REQUIRE((same ? a.lo < b.lo : (a.id & kObjectBit) == 0));
         }
         std::vector<glm::uvec2> gpu;
-        reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 2.5e-4f, Reduction::Compute, gpu);
+        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 2.5e-4f, Reduction::Compute, gpu);
         auto cpu = cpu_reduce(pixels, 2.5e-4f);
         sort_pairs(gpu);
         sort_pairs(cpu);
@@ -216,7 +219,8 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
         }
         const auto report = pixel_of(vertices);
         std::vector<glm::uvec2> gpu;
-        reducer.reduce(lists.bind_for_reading(), report.max_depth_complexity, 1.0f, Reduction::Compute, gpu, triangles);
+        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 1.0f, Reduction::Compute, gpu,
+                     triangles);
         std::vector<glm::uvec2> cpu;
         for (std::uint32_t a = 0; a < triangles.size(); ++a)
             for (std::uint32_t b = a + 1; b < triangles.size(); ++b)

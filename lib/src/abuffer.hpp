@@ -51,19 +51,9 @@ public:
     /// Every pixel's fragment count, row-major, from the counter.
     std::vector<std::uint32_t> read_counts() const;
 
-    // For tests only, defined in tests/inspect.cpp and not part of libabcd:
-    // each stalls the pipeline.
-    /// One view alone, in a cell at the A-buffer's corner.
-    Report render(const View& view, std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
-                  bool conservative = false);
-    /// Every pixel's captured fragments, row-major over the whole A-buffer,
-    /// in arrival order.
-    std::vector<std::vector<Fragment>> read_fragments() const;
-    /// The routing stencil of every pixel's samples after the last pass,
-    /// row-major, K values a pixel.
-    std::vector<std::uint8_t> read_stencil() const;
-
 private:
+    friend struct Inspect;  // the tests' reading of the layers and stencil (tests/inspect.hpp)
+
     void reserve(int width, int height, int layers, int most_layers);
     void init_stencil(int pass);
     void reserve_drawn();

@@ -43,11 +43,8 @@ public:
     /// Every pixel's fragment count, row-major.
     std::vector<std::uint32_t> read_counts() const;
 
-    /// For tests only (tests/inspect.cpp, not in libabcd; it stalls): every
-    /// pixel's captured fragments, row-major.
-    std::vector<std::vector<Fragment>> read_fragments() const;
-
 private:
+    friend struct Inspect;  // the tests' reading of the runs (tests/inspect.hpp)
     void reserve(std::uint64_t fragments);
     void reserve_pixels();
     void draw(SurfaceTarget target, bool slope_aware, SurfaceReport& report);

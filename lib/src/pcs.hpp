@@ -56,11 +56,6 @@ public:
     Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, std::span<const CellPairing> cells,
                   Reduction reduction, std::vector<glm::uvec3>& out, std::size_t most_pcs = kUnbounded);
 
-    /// The same for a render of one cell, without the cell index (for tests
-    /// only: tests/inspect.cpp, not in libabcd).
-    Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, float eps, Reduction reduction,
-                  std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
-
 private:
     Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out,
                               std::size_t most_pcs);

@@ -1,0 +1,45 @@
+// The tests' look inside the A-buffers and the reduction: what a test
+// checks against its CPU oracle, read back from GPU storage (each call
+// stalls the pipeline). Inspect is the friend the stages name; the rest
+// are conveniences over their real interfaces. Defined in inspect.cpp,
+// linked into abcd-tests only.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "abuffer.hpp"
+#include "fragment_lists.hpp"
+#include "pcs.hpp"
+
+namespace abcd::detail {
+
+struct Inspect {
+    /// Every pixel's captured fragments, row-major over the whole A-buffer:
+    /// stencil routing's in arrival order, the lists' in their sorted runs.
+    static std::vector<std::vector<Fragment>> fragments(const ABuffer& abuffer);
+    static std::vector<std::vector<Fragment>> fragments(const FragmentLists& lists);
+    /// The routing stencil of every pixel's samples after the last pass,
+    /// row-major, K values a pixel.
+    static std::vector<std::uint8_t> stencil(const ABuffer& abuffer);
+};
+
+}  // namespace abcd::detail
+
+namespace abcd::test {
+
+/// One view alone, in a cell at the A-buffer's corner.
+detail::ABuffer::Report render(detail::ABuffer& abuffer, const detail::View& view,
+                               std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                               bool conservative = false);
+
+/// The reduction of a render of one cell, without the cell index.
+detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::FragmentSource& source,
+                                  std::uint32_t max_depth_complexity, float eps, Reduction reduction,
+                                  std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
+
+}  // namespace abcd::test
