@@ -233,7 +233,10 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
             const GLuint zeros[2] = {0, 0};
             glClearNamedBufferSubData(samples_.id(), GL_RG32UI, 0, kSampleHeader, GL_RG_INTEGER, GL_UNSIGNED_INT,
                                       zeros);
-            glProgramUniform1ui(program, uniform(program, "u_sample_capacity"), static_cast<GLuint>(sample_capacity_));
+            // Without the gradient the shader has no samples to write.
+            if (gradient)
+                glProgramUniform1ui(program, uniform(program, "u_sample_capacity"),
+                                    static_cast<GLuint>(sample_capacity_));
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeSamples, samples_.id());
             glDispatchCompute(static_cast<GLuint>((layout.width + 7) / 8), static_cast<GLuint>((layout.height + 7) / 8),
                               1);
