@@ -14,6 +14,20 @@
 
 namespace abcd {
 
+namespace {
+
+// What a query of two posed meshes checks before any work, by the names
+// its errors give them.
+void check_pair(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b)
+{
+    validate(a, "a");
+    validate(b, "b");
+    detail::check_pose(pose_a, "mesh a");
+    detail::check_pose(pose_b, "mesh b");
+}
+
+}  // namespace
+
 struct Detector::Impl {
     detail::ContextBinding context;
     detail::Pipeline pipeline;
@@ -51,10 +65,7 @@ Result Detector::collide(const MeshArrays& a, const Pose& pose_a, const MeshArra
     impl_->context.require_current("Detector::collide");
     const detail::GlStateGuard gl_state;
     options.validate();
-    validate(a, "a");
-    validate(b, "b");
-    detail::check_pose(pose_a, "mesh a");
-    detail::check_pose(pose_b, "mesh b");
+    check_pair(a, pose_a, b, pose_b);
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
     const detail::Query query = detail::Query::between(posed_a, posed_b);
     Result result = std::move(impl_->pipeline.run({&query, 1}, options).results.front());
@@ -86,10 +97,7 @@ VolumeResult Detector::intersection_volume(const MeshArrays& a, const Pose& pose
     impl_->context.require_current("Detector::intersection_volume");
     const detail::GlStateGuard gl_state;
     options.validate();
-    validate(a, "a");
-    validate(b, "b");
-    detail::check_pose(pose_a, "mesh a");
-    detail::check_pose(pose_b, "mesh b");
+    check_pair(a, pose_a, b, pose_b);
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
     if (!impl_->volume) impl_->volume = std::make_unique<detail::VolumePass>();
     return detail::intersection_volume(*impl_->volume, {posed_a, pose_a, "a"}, {posed_b, pose_b, "b"}, options,
