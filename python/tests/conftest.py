@@ -7,7 +7,7 @@ import pytest
 
 import abcd
 
-DATA = os.environ.get("ABCD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
+from common import DATA
 
 
 @pytest.fixture(scope="module")

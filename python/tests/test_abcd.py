@@ -16,16 +16,7 @@ import pytest
 
 import abcd
 
-DATA = os.environ.get("ABCD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
-BUNNY = os.path.join(DATA, "bunny.obj")
-COLLIDE = os.environ.get("ABCD_COLLIDE_EXE")
-needs_collide = pytest.mark.skipif(not COLLIDE, reason="ABCD_COLLIDE_EXE not set (collide not built)")
-
-
-def pose_b():
-    """collide's --rotate-b 40,0,1,0 --translate-b 0.4,0.05,0.1: T * R, row-major."""
-    c, s = np.cos(np.radians(40.0)), np.sin(np.radians(40.0))
-    return np.array([[c, 0, s, 0.4], [0, 1, 0, 0.05], [-s, 0, c, 0.1], [0, 0, 0, 1.0]])
+from common import BUNNY, COLLIDE, DATA, needs_collide, pose_b
 
 
 def collide_json(*extra):
