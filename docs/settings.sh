@@ -26,7 +26,7 @@ import json, statistics, subprocess, sys
 collide, work, out, bunny = sys.argv[1:]
 
 def box(name, lo, hi):
-    # The triangulation of box_mesh() in tests/shapes.hpp, so that the pairs
+    # The triangulation of box_mesh() in tests/support/shapes.hpp, so that the pairs
     # are those of the stability suite's cases.
     corners = [[hi[k] if i >> k & 1 else lo[k] for k in range(3)] for i in range(8)]
     faces = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]

@@ -1,5 +1,5 @@
 // The data the shaders share with each other and with the C++ side
-// (lib/src/gpu_layout.hpp mirrors every struct here, with static_asserts on
+// (lib/src/gl/gpu_layout.hpp mirrors every struct here, with static_asserts on
 // sizes and offsets): change both together. The numbers both sides use are
 // in shared_constants.h.
 #include "shared_constants.h"

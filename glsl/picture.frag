@@ -1,4 +1,4 @@
-// abcd::draw (lib/src/picture.cpp): the colour picture.vert shaded.
+// abcd::draw (lib/src/picture/picture.cpp): the colour picture.vert shaded.
 in vec3 shaded;
 out vec4 colour;
 

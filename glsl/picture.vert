@@ -1,4 +1,4 @@
-// abcd::draw (lib/src/picture.cpp): a picture's flat-shaded faces. Shading
+// abcd::draw (lib/src/picture/picture.cpp): a picture's flat-shaded faces. Shading
 // scales the colour by ambient..1 and nothing else, so that hue and
 // saturation stay the palette's; the light comes from the camera, a little
 // above and to the left, and lights both sides (meshes need not be closed

@@ -13,7 +13,7 @@ endforeach()
 # The static libabcd is position-independent (abcd_objects) and links in
 # whole; with a shared libabcd the module needs it at run time (RPATH of the
 # build tree, or the installed library).
-target_link_libraries(abcd_python PRIVATE abcd::abcd)
+target_link_libraries(abcd_python PRIVATE abcd::io)
 target_compile_options(abcd_python PRIVATE -Wall -Wextra -Wshadow)
 
 # Under the sanitizers (tools/sanitize.sh) the interpreter itself is not

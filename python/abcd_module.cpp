@@ -28,6 +28,7 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/options.hpp"
 #include "abcd/picture.hpp"
 #include "abcd/result.hpp"

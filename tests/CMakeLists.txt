@@ -10,16 +10,13 @@ if(NOT TARGET collide)
   list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_(cli|picture|output)[.]cpp$")
 endif()
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
-target_link_libraries(abcd-tests PRIVATE ${ABCD_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp
-                      PkgConfig::abcd_epoxy nlohmann_json::nlohmann_json
-                      abcd-bench-peers)  # test_peers.cpp: FCL, Bullet and the exact peer of apps/bench
+# tests/support: the peers (test_peers.cpp), the exact oracles, the meshes and poses.
+target_link_libraries(abcd-tests PRIVATE ${ABCD_IO_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp
+                      PkgConfig::abcd_epoxy nlohmann_json::nlohmann_json abcd-bench-peers)
 # Tests reach internal stages (the A-buffer, the reduction) through lib/src headers.
 target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(abcd-tests PRIVATE -Wall -Wextra)
-target_compile_definitions(abcd-tests PRIVATE
-  ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  ABCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ABCD_TESTMODELS_DIR="/usr/share/assimp/models")
+target_compile_definitions(abcd-tests PRIVATE ABCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The command-line tests run collide, when it is built (ABCD_BUILD_APPS).
 if(TARGET collide)
   target_compile_definitions(abcd-tests PRIVATE ABCD_COLLIDE_EXE="$<TARGET_FILE:collide>")
@@ -28,7 +25,6 @@ if(TARGET collide)
   # (assimp), looking for the colours of abcd::palette (abcd/picture.hpp).
   pkg_check_modules(abcd_png REQUIRED IMPORTED_TARGET libpng)
   target_link_libraries(abcd-tests PRIVATE PkgConfig::abcd_png assimp::assimp)
-  target_include_directories(abcd-tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/collide)
 endif()
 # The default loop while working, `ctest -LE slow` (about a minute on two
 # cores), leaves out the cases labelled slow: those tagged [slow], the
@@ -57,7 +53,7 @@ catch_discover_tests(abcd-tests TEST_SPEC "${ABCD_STENCIL_SLOW}" TEST_PREFIX "st
 # objects flat and its pairs those of a fresh World (docs/robustness.md). The
 # default loop runs 1,000 frames; tools/soak.sh runs 10,000 and charts them.
 add_executable(abcd-soak soak.cpp)
-target_link_libraries(abcd-soak PRIVATE ${ABCD_INTERNAL} PkgConfig::abcd_epoxy)
+target_link_libraries(abcd-soak PRIVATE ${ABCD_IO_INTERNAL} PkgConfig::abcd_epoxy)
 set(ABCD_SOAK_TEST "soak: 1,000 frames of a deforming scene in one World")
 add_test(NAME "${ABCD_SOAK_TEST}" COMMAND abcd-soak
          ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)
@@ -76,7 +72,7 @@ foreach(header IN LISTS ABCD_PUBLIC_HEADERS)
   list(APPEND ABCD_HEADER_UNITS ${file})
 endforeach()
 add_library(abcd-header-check OBJECT ${ABCD_HEADER_UNITS})
-target_link_libraries(abcd-header-check PRIVATE abcd::abcd)
+target_link_libraries(abcd-header-check PRIVATE abcd::io)
 target_compile_options(abcd-header-check PRIVATE -Wall -Wextra -Werror)
 add_dependencies(abcd-tests abcd-header-check)
 

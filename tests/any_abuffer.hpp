@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "abcd/options.hpp"
-#include "abuffer.hpp"
-#include "fragment_lists.hpp"
 #include "inspect.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/fragment_lists.hpp"
 
 namespace abcd::test {
 

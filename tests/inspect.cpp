@@ -7,7 +7,7 @@
 
 #include <glm/vec4.hpp>
 
-#include "gpu_layout.hpp"
+#include "gl/gpu_layout.hpp"
 
 namespace abcd::test {
 

@@ -12,9 +12,9 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "abuffer.hpp"
-#include "fragment_lists.hpp"
-#include "pcs.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/fragment_lists.hpp"
+#include "pipeline/pcs.hpp"
 
 namespace abcd::detail {
 

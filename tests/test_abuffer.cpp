@@ -11,14 +11,14 @@
 
 #include <glm/geometric.hpp>
 
-#include "abuffer.hpp"
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "inspect.hpp"
-#include "pcs.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/pcs.hpp"
+#include "pipeline/triangle_setup.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
-#include "triangle_setup.hpp"
 #include "views.hpp"
 
 using namespace abcd;

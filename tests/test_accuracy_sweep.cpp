@@ -10,9 +10,9 @@
 #include <glm/geometric.hpp>
 
 #include "abcd/detector.hpp"
-#include "abuffer.hpp"
-#include "broadphase.hpp"
 #include "gl_fixture.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/broadphase.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
 #include "test_options.hpp"

@@ -5,7 +5,7 @@
 
 #include <glm/common.hpp>
 
-#include "broadphase.hpp"
+#include "pipeline/broadphase.hpp"
 
 using namespace abcd::detail;
 

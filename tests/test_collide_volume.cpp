@@ -19,6 +19,7 @@
 
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/shapes.hpp"
 #include "collide_run.hpp"

@@ -12,7 +12,8 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
-#include "gl.hpp"
+#include "abcd/mesh_file.hpp"
+#include "gl/gl.hpp"
 #include "gl_fixture.hpp"
 
 using namespace abcd;

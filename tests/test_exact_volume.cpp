@@ -1,4 +1,4 @@
-// The exact reference for intersection volumes (apps/bench/exact_volume.cpp,
+// The exact reference for intersection volumes (tests/support/exact_volume.cpp,
 // CGAL's corefinement): what the intersection volume query will be measured
 // against, checked here on cases whose volume is known.
 #include <catch2/catch.hpp>

@@ -14,8 +14,9 @@
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/world.hpp"
-#include "gl.hpp"
+#include "gl/gl.hpp"
 #include "gl_fixture.hpp"
 #include "test_options.hpp"
 

@@ -22,6 +22,7 @@
 
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;

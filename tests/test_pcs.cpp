@@ -5,11 +5,11 @@
 #include <random>
 #include <vector>
 
-#include "abuffer.hpp"
 #include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "inspect.hpp"
-#include "pcs.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/pcs.hpp"
 #include "views.hpp"
 
 using namespace abcd;

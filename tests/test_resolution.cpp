@@ -9,11 +9,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/detector.hpp"
-#include "broadphase.hpp"
 #include "gl_fixture.hpp"
+#include "pipeline/broadphase.hpp"
+#include "pipeline/resolution.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
-#include "resolution.hpp"
 #include "shapes.hpp"
 #include "test_options.hpp"
 

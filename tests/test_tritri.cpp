@@ -1,4 +1,4 @@
-// Tests of the exact triangle-triangle test (lib/src/tritri.cpp) and of the
+// Tests of the exact triangle-triangle test (lib/src/exact/tritri.cpp) and of the
 // exact predicates under it, against CGAL (exact predicates; exact
 // constructions for the reference intersection sets).
 #include <catch2/catch.hpp>
@@ -20,8 +20,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "exact_predicates.hpp"
-#include "tritri.hpp"
+#include "exact/exact_predicates.hpp"
+#include "exact/tritri.hpp"
 
 namespace {
 

@@ -10,11 +10,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "abcd/detector.hpp"
-#include "broadphase.hpp"
 #include "gl_fixture.hpp"
+#include "pipeline/broadphase.hpp"
+#include "pipeline/view.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
-#include "view.hpp"
 #include "views.hpp"
 
 using namespace abcd;

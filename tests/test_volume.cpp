@@ -1,5 +1,5 @@
 // The intersection-volume query (volume.hpp) against CGAL's exact volume
-// (apps/bench/exact_volume.cpp): the bracket holds it on every case, the
+// (tests/support/exact_volume.cpp): the bracket holds it on every case, the
 // estimate is close and the bracket narrows as the resolution grows, the
 // gradient matches finite differences of the exact volume, and meshes that
 // bound no volume are refused by name.

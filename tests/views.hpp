@@ -3,7 +3,7 @@
 // along an Options::axis.
 #pragma once
 
-#include "view.hpp"
+#include "pipeline/view.hpp"
 
 namespace abcd::test {
 

@@ -3,7 +3,7 @@
 // every side the model prices (SideChooser), refits the model's prices per
 // item by least squares on relative error, and reports per pair the fastest
 // side measured, the side the library chooses and the side the refit prices
-// would choose. The prices in lib/src/resolution.cpp came from this program
+// would choose. The prices in lib/src/pipeline/resolution.cpp came from this program
 // on llvmpipe (docs/settings.md, "The resolution"); on another renderer its
 // output says whether they still choose well, and what to put there.
 #include <time.h>
@@ -24,14 +24,15 @@
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/scene.hpp"
 #include "abcd/shapes.hpp"
-#include "broadphase.hpp"
 #include "data_dir.hpp"
+#include "pipeline/broadphase.hpp"
+#include "pipeline/resolution.hpp"
+#include "pipeline/view.hpp"
 #include "poses.hpp"
-#include "resolution.hpp"
 #include "shapes.hpp"
-#include "view.hpp"
 
 namespace {
 

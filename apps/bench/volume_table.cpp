@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "abcd/detector.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/shapes.hpp"
 #include "data_dir.hpp"
 #include "exact_volume.hpp"

@@ -21,10 +21,11 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "cli.hpp"
+#include "io/strict_json.hpp"
 #include "picture.hpp"
 #include "report.hpp"
-#include "strict_json.hpp"
 
 namespace collide {
 

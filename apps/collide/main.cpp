@@ -25,6 +25,7 @@
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/version.hpp"
 #include "batch.hpp"
 #include "cli.hpp"

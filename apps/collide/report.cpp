@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "abcd/mesh_file.hpp"
 #include "abcd/version.hpp"
 
 namespace collide {

@@ -10,6 +10,7 @@
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/options.hpp"
 #include "abcd/result.hpp"
 #include "abcd/volume.hpp"

@@ -20,6 +20,7 @@
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
+#include "abcd/mesh_file.hpp"
 #include "abcd/picture.hpp"
 #include "abcd/shapes.hpp"
 #include "data_dir.hpp"

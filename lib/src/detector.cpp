@@ -7,10 +7,10 @@
 #include <utility>
 
 #include "abcd/error.hpp"
-#include "context_binding.hpp"
-#include "gl_state.hpp"
-#include "pipeline.hpp"
-#include "volume.hpp"
+#include "gl/context_binding.hpp"
+#include "gl/gl_state.hpp"
+#include "pipeline/pipeline.hpp"
+#include "volume/volume.hpp"
 
 namespace abcd {
 

@@ -10,9 +10,9 @@
 #include <glm/geometric.hpp>
 
 #include "abcd/error.hpp"
+#include "exact/zero_area.hpp"
 #include "mesh_checks.hpp"
 #include "message.hpp"
-#include "zero_area.hpp"
 
 namespace abcd {
 namespace {

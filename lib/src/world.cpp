@@ -10,12 +10,12 @@
 
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
-#include "broadphase.hpp"
-#include "context_binding.hpp"
-#include "gl_state.hpp"
-#include "picture_render.hpp"
-#include "pipeline.hpp"
-#include "volume.hpp"
+#include "gl/context_binding.hpp"
+#include "gl/gl_state.hpp"
+#include "picture/picture_render.hpp"
+#include "pipeline/broadphase.hpp"
+#include "pipeline/pipeline.hpp"
+#include "volume/volume.hpp"
 
 namespace abcd {
 

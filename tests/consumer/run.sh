@@ -2,8 +2,11 @@
 # Builds and runs tests/consumer (a program using abcd as its users do) by
 # every documented route, against this checkout:
 #   1. find_package(abcd) from a prefix that BUILD_DIR was installed into,
-#   2. pkg-config, from the same prefix (static libabcd: --static),
-#   3. add_subdirectory, as a shared libabcd, whose soname and exported
+#   2. pkg-config, from the same prefix (static libraries: --static), for
+#      abcd-io and for the core abcd alone,
+#   3. add_subdirectory, as a shared libabcd built as the library alone
+#      (assimp and nlohmann_json hidden from CMake, so that abcd::io is not
+#      built and the core cannot use them), whose soname and exported
 #      symbols (abcd:: names only) are then checked on the binary.
 # It first configures every combination of the build options.
 # Usage: tests/consumer/run.sh [BUILD_DIR]   (default: build, a built abcd)
@@ -38,16 +41,24 @@ cmake --build "$work/package" -j "$jobs" > "$work/package-build.log" ||
 
 echo "== 2. pkg-config"
 pc=$(dirname "$(find "$prefix" -name abcd.pc | head -1)")
+[ -f "$pc/abcd-io.pc" ] || fail "no abcd-io.pc installed"
 [ -n "$pc" ] || fail "no abcd.pc installed"
 flags=$(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs --static abcd)
 echo "pkg-config --cflags --libs --static abcd: $flags"
 # shellcheck disable=SC2086  # the flags are words
 g++ -std=c++20 -O1 "$root/tests/consumer/main.cpp" $flags -o "$work/pkg-config-consumer"
 "$work/pkg-config-consumer"
+flags=$(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs --static abcd-io)
+echo "pkg-config --cflags --libs --static abcd-io: $flags"
+# shellcheck disable=SC2086  # the flags are words
+g++ -std=c++20 -O1 -DABCD_CONSUMER_IO "$root/tests/consumer/main.cpp" $flags -o "$work/pkg-config-io-consumer"
+"$work/pkg-config-io-consumer"
 
-echo "== 3. add_subdirectory, shared libabcd"
+echo "== 3. add_subdirectory, shared libabcd, the library alone (no assimp, no nlohmann_json)"
 cmake -S "$root/tests/consumer" -B "$work/subdirectory" -DABCD_CONSUMER_ROUTE=subdirectory \
-      -DABCD_SOURCE_DIR="$root" -DBUILD_SHARED_LIBS=ON > "$work/subdirectory.log" ||
+      -DABCD_SOURCE_DIR="$root" -DBUILD_SHARED_LIBS=ON \
+      -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
+      > "$work/subdirectory.log" ||
     { cat "$work/subdirectory.log"; fail "add_subdirectory consumer does not configure"; }
 # abcd leaves the parent's build type alone (the parent set none) and builds
 # none of its programs or tests inside another project.
@@ -59,13 +70,18 @@ for program in collide abcd-bench abcd-tests; do
     [ -z "$(find "$work/subdirectory" -name "$program" -type f)" ] || fail "built $program inside the parent project"
 done
 "$work/subdirectory/consumer"
+grep -q "abcd::io: not built" "$work/subdirectory.log" || fail "abcd::io was built without assimp and nlohmann_json"
+# Its libraries, read once: grep -q stops reading early, and ldd would then
+# fail on a closed pipe (pipefail).
+libraries=$(ldd "$work/subdirectory/consumer")
+! grep -q assimp <<< "$libraries" || fail "the core library loads assimp"
 
 lib=$(find "$work/subdirectory/abcd" -name 'libabcd.so.*.*.*' -type f | head -1)
 [ -n "$lib" ] || fail "no versioned libabcd.so"
 soname=$(readelf -d "$lib" | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p')
 echo "$(basename "$lib"): soname $soname"
 [[ "$soname" =~ ^libabcd\.so\.[0-9]+\.[0-9]+$ ]] || fail "soname '$soname' is not libabcd.so.MAJOR.MINOR"
-ldd "$work/subdirectory/consumer" | grep -q "$soname => " || fail "the consumer does not load $soname"
+grep -q "$soname => " <<< "$libraries" || fail "the consumer does not load $soname"
 # Every defined dynamic symbol is the public API: abcd:: names, their
 # typeinfo and vtables. Nothing of the internals, std or the dependencies.
 nm -D --defined-only -C "$lib" | sed 's/^[0-9a-f]* [A-Za-z] //' > "$work/symbols.txt"

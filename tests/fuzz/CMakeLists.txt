@@ -3,18 +3,18 @@
 # branches guide the fuzzer; only the harnesses get libFuzzer's main().
 foreach(harness fuzz_mesh fuzz_scene)
   add_executable(${harness} ${harness}.cpp)
-  target_link_libraries(${harness} PRIVATE abcd::abcd)
+  target_link_libraries(${harness} PRIVATE abcd::io)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer -Wall -Wextra)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
-# Conservative mode against the exact reference (tests/reference.hpp: CGAL,
+# Conservative mode against the exact reference (tests/support/reference.hpp: CGAL,
 # headers and GMP); it runs queries, so it needs a GL context (llvmpipe).
 find_package(CGAL REQUIRED)
 add_executable(fuzz_collide fuzz_collide.cpp)
-target_link_libraries(fuzz_collide PRIVATE abcd::abcd CGAL::CGAL PkgConfig::abcd_gmp)
-target_include_directories(fuzz_collide PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-# tests/poses.hpp (included by reference.hpp) names the data folders.
+target_link_libraries(fuzz_collide PRIVATE abcd::io CGAL::CGAL PkgConfig::abcd_gmp)
+target_include_directories(fuzz_collide PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# tests/support/poses.hpp (included by reference.hpp) names the data folders.
 target_compile_definitions(fuzz_collide PRIVATE ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            ABCD_TESTMODELS_DIR="/usr/share/assimp/models")
 target_compile_options(fuzz_collide PRIVATE -fsanitize=fuzzer -Wall -Wextra)

@@ -3,7 +3,7 @@
 // vertices and edges, the cases image-space methods lose), at scales from
 // 1e-6 to 1e6, and a setting (view, A-buffer, resolution). The pairs of a
 // conservative query must be exactly those of the exact reference
-// (tests/reference.hpp, CGAL's exact predicates) and the result complete;
+// (tests/support/reference.hpp, CGAL's exact predicates) and the result complete;
 // abcd::Error is the expected answer to a mesh it refuses (every triangle
 // degenerate). Anything else is a finding: a mismatch aborts.
 #include <array>

@@ -10,6 +10,7 @@
 
 #include "abcd/error.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/mesh_file.hpp"
 #include "fuzz_input.hpp"
 
 namespace {

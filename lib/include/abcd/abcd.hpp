@@ -1,4 +1,5 @@
-// abcd: the whole public API in one include (each header also stands alone).
+// abcd: the whole public API in one include (each header also stands alone):
+// the core library's, and abcd::io's (mesh_file, scene, shapes) where installed.
 #pragma once
 
 #include "abcd/context.hpp"
@@ -11,8 +12,14 @@
 #include "abcd/picture.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/result.hpp"
-#include "abcd/scene.hpp"
-#include "abcd/shapes.hpp"
 #include "abcd/version.hpp"
 #include "abcd/volume.hpp"
 #include "abcd/world.hpp"
+
+// A library-only installation has no io headers; one with io gets them here
+// too, so that a program written against the whole API still compiles.
+#if __has_include("abcd/mesh_file.hpp")
+#include "abcd/mesh_file.hpp"
+#include "abcd/scene.hpp"
+#include "abcd/shapes.hpp"
+#endif

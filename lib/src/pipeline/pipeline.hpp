@@ -1,0 +1,95 @@
+// The pipeline behind Detector and World: each query's broad phase and
+// views, their cells packed into shared A-buffers (partition), surface
+// buffering and PCS reduction per A-buffer, the narrow phase per query.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "abcd/options.hpp"
+#include "abcd/result.hpp"
+#include "gl/gl.hpp"
+#include "pipeline/abuffer.hpp"
+#include "pipeline/broadphase.hpp"
+#include "pipeline/fragment_lists.hpp"
+#include "pipeline/partition.hpp"
+#include "pipeline/pcs.hpp"
+#include "pipeline/posed_mesh.hpp"
+
+namespace abcd::detail {
+
+/// One collision query: two posed meshes, or (self) one mesh against
+/// itself, given as both.
+struct Query {
+    std::span<const glm::uvec3> triangles_a;
+    std::span<const glm::dvec3> world_a;
+    Aabb box_a;
+    std::span<const glm::uvec3> triangles_b;
+    std::span<const glm::dvec3> world_b;
+    Aabb box_b;
+    bool self = false;
+
+    static Query between(const PosedMesh& a, const PosedMesh& b)
+    {
+        return {a.triangles.span(), a.world, a.box, b.triangles.span(), b.world, b.box, false};
+    }
+    static Query self_of(const PosedMesh& mesh)
+    {
+        return {mesh.triangles.span(), mesh.world, mesh.box, mesh.triangles.span(), mesh.world, mesh.box, true};
+    }
+};
+
+class Pipeline {
+public:
+    Pipeline();
+
+    struct Run {
+        std::vector<Result> results;  ///< results[i] answers queries[i]
+        Stats totals;                 ///< all the work, shared A-buffers counted once
+        bool stopped = false;         ///< on_result said stop: later queries were not run
+    };
+
+    /// Called with each query's result that has pairs, as soon as its narrow
+    /// phase is done (queries in order, a batch at a time); false stops the
+    /// run there.
+    using ResultCallback = std::function<bool(std::size_t query, const Result& result)>;
+
+    /// Runs every query with the same options. Every view of every query's
+    /// ROI becomes a cell; the cells are packed into A-buffers of at most
+    /// options.abuffer_side pixels a side, each rendered and reduced once.
+    /// A query's stats hold its own sizes and the passes and GPU times of the
+    /// A-buffers its cells were in (shared with the other queries there).
+    Run run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result = {});
+
+    int samples() const { return abuffer_.samples(); }
+
+private:
+    struct CellJob;
+    struct Work;
+
+    void add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Result& result, Work& work);
+    void render_prepared(const Options& options, Work& work);
+    void render(const ABufferLayout& layout, const Options& options, Work& work);
+    void split(const ABufferLayout& layout, const Options& options, Work& work);
+    void skip(const ABufferLayout& layout, double least, double memory, Work& work);
+    void gather(const ABufferLayout& layout, const Work& work);
+    std::optional<SurfaceReport> render_surface(const ABufferLayout& layout, const Options& options, double memory);
+    void distribute(const ABufferLayout& layout, const SurfaceReport& surface, const PcsReducer::Report& reduction,
+                    const Stats& times, Work& work);
+
+    ABuffer abuffer_;
+    FragmentLists lists_;
+    PcsReducer reducer_;
+    GlQuery timers_[3];
+    // Scratch of one render, kept for its storage.
+    std::vector<Cell> cells_;
+    std::vector<CellPairing> pairings_;
+    std::vector<SurfaceVertex> vertices_;
+    std::vector<glm::uvec3> pcs_;
+};
+
+}  // namespace abcd::detail

@@ -1,0 +1,123 @@
+// Surface buffering's shared half (the paper's section 4.2): what both
+// A-buffers do the same way, so that they capture the same fragments. The
+// triangles are prepared on the CPU (triangle_setup.cpp: edge lines, pixel
+// span, depth plane, the drawn triangle enlarged to whole pixels) and
+// uploaded with the cells; each pass then draws them with one program
+// specialised at link time, under a viewport far larger than the A-buffer
+// (the guard band), so that GL's clipper never splits a triangle. Stencil
+// routing draws every triangle in every pass; the fragment lists rasterise
+// the small triangles in a compute pass and draw only the others
+// (list_pass).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gl/gl.hpp"
+#include "gl/gpu_layout.hpp"
+#include "pipeline/triangle_setup.hpp"
+#include "pipeline/view.hpp"
+
+namespace abcd::detail {
+
+/// Where one view lies in the A-buffer: its corner pixel; its size and
+/// depth are the view's.
+struct Cell {
+    int x = 0, y = 0;
+    View view;
+};
+
+/// One captured fragment: triangle ID (with object bit), its depth interval
+/// [lo, hi] (lo == hi without the slope-aware widening) and its cell.
+struct Fragment {
+    std::uint32_t id;
+    float lo, hi;
+    std::uint32_t cell;
+};
+
+/// What one render of either A-buffer received.
+struct SurfaceReport {
+    struct CellReport {
+        std::uint32_t max_depth_complexity = 0;  ///< deepest pixel's fragment count
+        std::uint64_t fragments = 0;
+        std::uint64_t fragments_captured = 0;  ///< of those, held in the A-buffer
+        std::uint64_t overflowed_pixels = 0;
+    };
+    int passes = 0;                          ///< geometry passes drawn (fragment lists: 2)
+    int needed_passes = 0;                   ///< what capturing every fragment needed (> passes: overflow)
+    std::uint32_t max_depth_complexity = 0;  ///< deepest pixel's fragment count
+    std::uint64_t fragments = 0;             ///< all fragments in the A-buffer
+    std::uint64_t fragments_captured = 0;    ///< fragments held
+    std::uint64_t overflowed_pixels = 0;     ///< pixels that lost fragments
+    std::vector<CellReport> cells;           ///< per cell, in the order given
+};
+
+/// What a PCS reduction needs to read an A-buffer's fragments
+/// (abuffer_read.glsl), once the A-buffer has bound its storage.
+struct FragmentSource {
+    bool lists = false;  ///< fragment lists, else stencil-routed layers
+    int width = 0, height = 0;
+    int samples = 1;             ///< stencil routing's K
+    std::uint32_t capacity = 0;  ///< stencil: fragments a pixel holds; lists: fragments the buffer holds
+};
+
+/// Where a pass sends the fragments it keeps (surface.frag's TARGET).
+enum class SurfaceTarget {
+    Route = TARGET_ROUTE,               ///< stencil routing: the routed sample
+    RouteCount = TARGET_ROUTE_COUNT,    ///< stencil routing's pass 0: that, and counted per pixel
+    ListRecord = TARGET_LIST_RECORD,    ///< fragment lists: counted per pixel and recorded in arrival order
+    ListScatter = TARGET_LIST_SCATTER,  ///< fragment lists: straight into the pixel's run
+};
+
+class SurfaceRaster {
+public:
+    SurfaceRaster();
+
+    /// Prepares `vertices` (three a triangle, each tagged with its cell) for
+    /// stencil routing's K samples a pixel or the fragment lists'
+    /// (`single_sample`) one, and uploads them with `cells`
+    /// (non-overlapping, inside width x height). Throws abcd::Error if the
+    /// A-buffer is too large for the guard band.
+    void prepare(std::span<const Cell> cells, int width, int height, std::span<const SurfaceVertex> vertices,
+                 bool conservative, bool single_sample);
+
+    /// Fragment lists (`single_sample`): one pass into the lists bound by
+    /// the caller, holding `capacity` fragments, on the bound draw
+    /// framebuffer: the small triangles rasterised by a compute pass, then
+    /// a draw of the rest.
+    void list_pass(SurfaceTarget target, bool slope_aware, GLuint capacity);
+
+    /// The pass state on the bound draw framebuffer (guard-band viewport,
+    /// scissor to the A-buffer, no depth test, culling or blending) and the
+    /// pass program for `target`, left in use for the caller's uniforms.
+    GLuint begin_pass(SurfaceTarget target, bool slope_aware);
+    /// Stencil routing: draws every prepared triangle.
+    void draw() const;
+    /// Undoes begin_pass's scissor.
+    void end_passes() const;
+
+    /// Per cell: deepest count and fragments, summed from the per-pixel
+    /// counts of the counting pass (the lists' buffer with `lists`, else
+    /// stencil routing's image, bound to texture unit 1 by this call).
+    std::vector<gpu::Totals> total_cells(bool lists, GLuint counts);
+
+    /// Binds the prepared triangles and the cells at their binding points.
+    void bind_storage() const;
+
+    /// Triangles prepared (those that can keep a fragment).
+    std::size_t triangles() const { return triangles_; }
+
+private:
+    ProgramCache programs_;
+    int max_viewport_ = 0;
+    int width_ = 0, height_ = 0, guard_ = 0;
+    bool conservative_ = false;
+    std::size_t triangles_ = 0, drawn_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
+    std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
+    PreparedTriangles prepared_;  ///< kept for its memory: a query's triangles fill pages otherwise fresh
+    Buffer triangles_buffer_, cells_, totals_;
+    VertexArray empty_array_;
+};
+
+}  // namespace abcd::detail
