@@ -10,7 +10,7 @@
 // Shader storage binding points. GlStateGuard restores points
 // 0..BINDING_VOLUME_SAMPLES, so a new point goes below that or moves the end.
 #define BINDING_TOTALS 0        // Totals per cell (surface passes)
-#define BINDING_DUMP 1          // the A-buffer dumps' output (abuffer_dump.comp, stencil_dump.comp)
+#define BINDING_DUMP 1          // the A-buffer dumps' output (tests/glsl/abuffer_dump.comp, stencil_dump.comp)
 #define BINDING_TRIANGLES 3     // Triangle (triangle_setup.cpp's, the passes' input)
 #define BINDING_DRAWN 4         // stencil routing, pass >= 1: the culled corners
 #define BINDING_INDICES 5       // self-collision: the object's triangles, 3 uints each
@@ -42,7 +42,7 @@
 // pass 0 counts into. GlStateGuard restores units 0..TEXTURE_UNIT_COUNTS
 // and image unit IMAGE_UNIT_COUNTS.
 #define TEXTURE_UNIT_FRAGMENTS 0 // the routed samples (usampler2DMSArray)
-#define TEXTURE_UNIT_STENCIL 0   // the routing stencil (stencil_dump.comp)
+#define TEXTURE_UNIT_STENCIL 0   // the routing stencil (tests/glsl/stencil_dump.comp)
 #define TEXTURE_UNIT_COUNTS 1    // fragments per pixel (usampler2D)
 #define IMAGE_UNIT_COUNTS 0      // the same, counted (surface.frag, pass 0)
 

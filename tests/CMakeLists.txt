@@ -9,6 +9,18 @@ list(APPEND ABCD_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/inspect.cpp)
 if(NOT TARGET collide)
   list(FILTER ABCD_TEST_SOURCES EXCLUDE REGEX "test_collide_(cli|picture|output)[.]cpp$")
 endif()
+# The tests' own shaders (tests/glsl: reading an A-buffer back), embedded in
+# the tests only, beside the library's glsl/ files.
+file(GLOB ABCD_TEST_SHADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/glsl/*.comp)
+set(ABCD_TEST_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/test_shaders.cpp)
+string(REPLACE ";" "|" abcd_test_shader_list "${ABCD_TEST_SHADERS}")
+add_custom_command(
+  OUTPUT ${ABCD_TEST_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ABCD_TEST_SHADER_CPP} "-DSHADERS=${abcd_test_shader_list}"
+          -DFUNCTION=abcd::test::shader_sources -DPREFIX=tests/glsl/ -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${ABCD_TEST_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding the tests' GLSL shaders" VERBATIM)
+list(APPEND ABCD_TEST_SOURCES ${ABCD_TEST_SHADER_CPP})
 add_executable(abcd-tests ${ABCD_TEST_SOURCES})
 # tests/support: the peers (test_peers.cpp), the exact oracles, the meshes and poses.
 target_link_libraries(abcd-tests PRIVATE ${ABCD_IO_INTERNAL} Catch2::Catch2 CGAL::CGAL PkgConfig::abcd_gmp

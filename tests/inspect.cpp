@@ -4,12 +4,17 @@
 
 #include <algorithm>
 #include <bit>
+#include <string>
 
 #include <glm/vec4.hpp>
 
+#include "abcd/error.hpp"
 #include "gl/gpu_layout.hpp"
 
 namespace abcd::test {
+
+// tests/glsl, embedded into the tests by cmake/embed_shaders.cmake.
+const std::vector<detail::ShaderSource>& shader_sources();
 
 detail::ABuffer::Report render(detail::ABuffer& abuffer, const detail::View& view,
                                std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
@@ -37,6 +42,14 @@ namespace abcd::detail {
 
 namespace {
 
+// Links one of the tests' own shaders (tests/glsl).
+Program link_test_program(std::string_view label, std::string_view name)
+{
+    for (const ShaderSource& source : test::shader_sources())
+        if (source.name == name) return link_program(label, std::span(&source, 1));
+    throw Error("test shader '" + std::string(name) + "' is not embedded in the tests");
+}
+
 // Runs a dump compute shader over the cell into a fresh buffer and reads it.
 template <class T>
 std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
@@ -59,7 +72,7 @@ std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& a)
 {
     const std::size_t per_pixel = a.capacity();
     const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
-    const Program program = link_program("abcd A-buffer dump", {"abuffer_dump.comp"});
+    const Program program = link_test_program("abcd A-buffer dump", "tests/glsl/abuffer_dump.comp");
     glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), a.width_, a.height_);
     glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), a.samples_);
     glProgramUniform1ui(program.id(), uniform(program.id(), "u_capacity"), static_cast<GLuint>(per_pixel));
@@ -81,7 +94,7 @@ std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& a)
 std::vector<std::uint8_t> Inspect::stencil(const ABuffer& a)
 {
     const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
-    const Program program = link_program("abcd stencil dump", {"stencil_dump.comp"});
+    const Program program = link_test_program("abcd stencil dump", "tests/glsl/stencil_dump.comp");
     glProgramUniform2i(program.id(), uniform(program.id(), "u_cell"), a.width_, a.height_);
     glProgramUniform1i(program.id(), uniform(program.id(), "u_samples"), a.samples_);
     glBindTextureUnit(gpu::kUnitStencil, a.stencil_.id());

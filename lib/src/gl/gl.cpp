@@ -153,7 +153,7 @@ GlQuery make_gl_query(GLenum target)
     return GlQuery(id);
 }
 
-Program link_program(std::string_view name, std::initializer_list<std::string_view> files, std::string_view defines)
+Program link_program(std::string_view name, std::span<const ShaderSource> sources, std::string_view defines)
 {
     Program program(glCreateProgram());
     label(GL_PROGRAM, program.id(), name);
@@ -161,11 +161,11 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
     auto release = [&] {
         for (GLuint shader : shaders) glDeleteShader(shader);
     };
-    for (std::string_view file : files) {
-        const std::string text = expand_includes(find_source(file), file);
-        const GLuint shader = glCreateShader(stage_of(file));
+    for (const ShaderSource& source : sources) {
+        const std::string text = expand_includes(source.text, source.name);
+        const GLuint shader = glCreateShader(stage_of(source.name));
         shaders.push_back(shader);
-        label(GL_SHADER, shader, file);
+        label(GL_SHADER, shader, source.name);
         const std::string head = "#version 450 core\n" + std::string(defines) + "\n#line 1\n";
         const char* parts[] = {head.c_str(), text.data()};
         const GLint lengths[] = {static_cast<GLint>(head.size()), static_cast<GLint>(text.size())};
@@ -174,8 +174,11 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
         GLint ok = GL_FALSE;
         glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
         if (ok != GL_TRUE) {
-            const std::string message =
-                "shader glsl/" + std::string(file) + " failed to compile:\n" + shader_log(shader);
+            // The library's own files are named without their folder.
+            const std::string path = source.name.find('/') == std::string_view::npos
+                                         ? "glsl/" + std::string(source.name)
+                                         : std::string(source.name);
+            const std::string message = "shader " + path + " failed to compile:\n" + shader_log(shader);
             release();
             throw Error(message);
         }
@@ -187,6 +190,13 @@ Program link_program(std::string_view name, std::initializer_list<std::string_vi
     glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
     if (ok != GL_TRUE) throw Error("program '" + std::string(name) + "' failed to link:\n" + program_log(program.id()));
     return program;
+}
+
+Program link_program(std::string_view name, std::initializer_list<std::string_view> files, std::string_view defines)
+{
+    std::vector<ShaderSource> sources;
+    for (std::string_view file : files) sources.push_back({file, find_source(file)});
+    return link_program(name, sources, defines);
 }
 
 const Program& ProgramCache::get(std::string_view label, std::initializer_list<std::string_view> files,

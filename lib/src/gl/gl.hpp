@@ -9,9 +9,12 @@
 
 #include <initializer_list>
 #include <map>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
+
+#include "gl/shaders.hpp"
 
 namespace abcd::detail {
 
@@ -87,6 +90,11 @@ GlQuery make_gl_query(GLenum target);
 /// are the file's. Throws abcd::Error with the file name and the driver's log.
 Program link_program(std::string_view label, std::initializer_list<std::string_view> files,
                      std::string_view defines = {});
+
+/// The same from sources the caller holds (the tests' own shaders), named by
+/// their path from the repository's root; their `#include`s still come from
+/// the embedded glsl/ files.
+Program link_program(std::string_view label, std::span<const ShaderSource> sources, std::string_view defines = {});
 
 /// Programs linked on first use, one per set of files and defines: the
 /// shaders are specialised by link-time constants, and a query links only
