@@ -114,6 +114,29 @@ TEST_CASE("collide --picture of meshes far apart highlights nothing", "[cli][pic
     CHECK(segment_pixels(image) == 0);
 }
 
+TEST_CASE("collide --volume --picture shades each vertex by the volume's gradient", "[cli][picture][volume]")
+{
+    const std::string png = scratch(".png");
+    const Run run = run_collide(quick_start + " --volume --picture " + png + " --picture-size 320,240");
+    REQUIRE(run.status == 0);
+    const Image image = read_png(png);
+    REQUIRE(image.width == 320);
+    CHECK(pixels_of(image, palette::kBaseA) > 500);
+    CHECK(pixels_of(image, palette::kBaseB) > 500);
+    CHECK(segment_pixels(image) == 0);  // the volume's picture has no segments
+    std::size_t towards_a = 0;          // shaded from A's grey-blue towards its red
+    for (std::size_t p = 0; p + 2 < image.rgb.size(); p += 3) towards_a += image.rgb[p] > image.rgb[p + 1] + 30 ? 1 : 0;
+    CHECK(towards_a > 50);
+    // Without the gradient, the pairs' picture.
+    const Run bare =
+        run_collide(quick_start + " --volume --no-volume-gradient --picture " + png + " --picture-size 320,240");
+    REQUIRE(bare.status == 0);
+    const Image pairs = read_png(png);
+    std::remove(png.c_str());
+    CHECK(segment_pixels(pairs) > 100);
+    CHECK(pixels_of(pairs, palette::kHighlightA) > 100);
+}
+
 TEST_CASE("collide --export writes both meshes with a colour a face, and assimp reads them back", "[cli][picture]")
 {
     const std::string ply = scratch(".ply");

@@ -21,6 +21,8 @@
 #include "abcd/error.hpp"
 #include "abcd/picture.hpp"
 #include "abcd/scene.hpp"
+#include "abcd/shapes.hpp"
+#include "abcd/volume.hpp"
 #include "abcd/world.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
@@ -134,6 +136,56 @@ TEST_CASE("draw_self highlights both triangles of each self-colliding pair", "[p
     Result bad;
     bad.pairs.push_back({0, 99999999});
     CHECK_THROWS_AS(draw_self(test::context(), bunny, Pose(1.0), bad), InputError);
+}
+
+TEST_CASE("draw shades each vertex by the intersection volume's gradient, and a shade by its vertex",
+          "[picture][volume]")
+{
+    const Mesh sphere = uv_sphere({0.5, 16, 24});
+    const Pose pose_b = translation({0.6, 0.1, 0.0});
+    Detector detector(test::context());
+    const VolumeResult volume = detector.intersection_volume(sphere, Pose(1.0), sphere, pose_b);
+    REQUIRE(volume.volume > 0.0);
+    PictureOptions side;
+    side.azimuth = 0.0;
+    side.elevation = 20.0;
+    side.width = 320;
+    side.height = 240;
+    const Image image = draw(test::context(), sphere, Pose(1.0), sphere, pose_b, volume, side);
+    // The vertices inside the other sphere move the volume: shaded towards
+    // the highlights; those far from it keep their base colours.
+    CHECK(pixels_of(image, palette::kBaseA) > 100);
+    CHECK(pixels_of(image, palette::kBaseB) > 100);
+    std::size_t shaded = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+        const glm::vec3 c(image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]);
+        shaded += c.r > c.g + 30.0f ? 1 : 0;  // towards A's red, away from the grey-blue and the white
+    }
+    CHECK(shaded > 100);
+    CHECK(draw(test::context(), sphere, Pose(1.0), sphere, pose_b, volume, side).rgba == image.rgba);
+    // The shades are the hits' colours at their ends: all 0 draws the plain
+    // picture, all 1 the picture with every triangle hit.
+    const auto picture = [&](std::vector<bool> hit, std::vector<float> shade) {
+        const PictureObject objects[2] = {
+            {sphere, Pose(1.0), hit, palette::kBaseA, palette::kHighlightA, shade},
+            {sphere, pose_b, hit, palette::kBaseB, palette::kHighlightB, shade},
+        };
+        return draw(test::context(), objects, {}, side).rgba;
+    };
+    const std::size_t n = sphere.positions.size(), t = sphere.triangles.size();
+    CHECK(picture({}, std::vector<float>(n, 0.0f)) == picture({}, {}));
+    CHECK(picture({}, std::vector<float>(n, 1.0f)) == picture(std::vector<bool>(t, true), {}));
+    CHECK(picture({}, std::vector<float>(n, 1.0f)) != picture({}, {}));
+    // Refusals: a shade a vertex, from 0 to 1; a volume without its gradient.
+    CHECK_THROWS_WITH(picture({}, std::vector<float>(n - 1, 0.0f)),
+                      Catch::Contains("shade has " + std::to_string(n - 1) + " entries for " + std::to_string(n)));
+    std::vector<float> wrong(n, 0.5f);
+    wrong[7] = 1.5f;
+    CHECK_THROWS_WITH(picture({}, wrong), Catch::Contains("shade of vertex 7 is 1.5"));
+    VolumeOptions bare;
+    bare.gradient = false;
+    const VolumeResult alone = detector.intersection_volume(sphere, Pose(1.0), sphere, pose_b, bare);
+    CHECK_THROWS_AS(draw(test::context(), sphere, Pose(1.0), sphere, pose_b, alone, side), InputError);
 }
 
 TEST_CASE("write_png writes the image's pixels, and says why it cannot", "[picture]")

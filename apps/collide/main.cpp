@@ -390,7 +390,8 @@ int run_pair(const Arguments& args, const abcd::Options& options, const abcd::Vo
                           result, context, options);
             if (volume) print_volume(*volume, volume_options);
         }
-        write_pair_outputs(args.picture, context, view, a, pose_a, b, pose_b, result, args.self);
+        write_pair_outputs(args.picture, context, view, a, pose_a, b, pose_b, result, args.self,
+                           volume ? &*volume : nullptr);
         if (args.exit_status && result.pairs.empty()) return kNothingCollides;
     } catch (const abcd::Error& e) {
         std::fprintf(stderr, "collide: %s\n", e.what());

@@ -12,7 +12,8 @@ namespace collide {
 void add_picture_options(CLI::App& app, PictureArguments& args)
 {
     app.add_option("--picture", args.picture,
-                   "write a PNG of both meshes, colliding triangles highlighted, intersection segments drawn")
+                   "write a PNG of both meshes, colliding triangles highlighted, intersection segments drawn; with "
+                   "--volume, each vertex shaded instead by the length of the volume's gradient there")
         ->check(non_empty_path());
     app.add_option("--picture-dir", args.picture_dir,
                    "with --scene: write DIR/frame_00000.png, ... one picture a frame; with --batch: "
@@ -66,11 +67,15 @@ abcd::PictureOptions parse_view(const PictureArguments& args)
 
 void write_pair_outputs(const PictureArguments& args, const abcd::Context& context, const abcd::PictureOptions& view,
                         const abcd::MeshArrays& a, const abcd::Pose& pose_a, const abcd::MeshArrays& b,
-                        const abcd::Pose& pose_b, const abcd::Result& result, bool self)
+                        const abcd::Pose& pose_b, const abcd::Result& result, bool self,
+                        const abcd::VolumeResult* volume)
 {
     if (!args.picture.empty()) {
-        const abcd::Image image = self ? abcd::draw_self(context, a, pose_a, result, view)
-                                       : abcd::draw(context, a, pose_a, b, pose_b, result, view);
+        // With the volume's gradient: its picture, each vertex shaded by the gradient's length.
+        const bool shaded = volume != nullptr && !volume->gradient_a.empty();
+        const abcd::Image image = self     ? abcd::draw_self(context, a, pose_a, result, view)
+                                  : shaded ? abcd::draw(context, a, pose_a, b, pose_b, *volume, view)
+                                           : abcd::draw(context, a, pose_a, b, pose_b, result, view);
         abcd::write_png(image, args.picture);
         std::fprintf(stderr, "collide: wrote %s (%dx%d, --picture-view %g,%g)\n", args.picture.c_str(), image.width,
                      image.height, image.azimuth, image.elevation);
@@ -78,10 +83,10 @@ void write_pair_outputs(const PictureArguments& args, const abcd::Context& conte
     if (args.export_path.empty()) return;
     std::vector<abcd::PictureObject> objects;
     objects.push_back(
-        {a, pose_a, std::vector<bool>(a.triangles.size()), abcd::palette::kBaseA, abcd::palette::kHighlightA});
+        {a, pose_a, std::vector<bool>(a.triangles.size()), abcd::palette::kBaseA, abcd::palette::kHighlightA, {}});
     if (!self)
         objects.push_back(
-            {b, pose_b, std::vector<bool>(b.triangles.size()), abcd::palette::kBaseB, abcd::palette::kHighlightB});
+            {b, pose_b, std::vector<bool>(b.triangles.size()), abcd::palette::kBaseB, abcd::palette::kHighlightB, {}});
     abcd::PictureObject& second = objects.back();  // A itself for --self: both triangles of a pair are A's
     for (const abcd::TrianglePair& p : result.pairs) {
         objects.front().hit[p.a] = true;

@@ -37,12 +37,14 @@ std::string picture_misuse(const PictureArguments& args, PictureUse use);
 /// throws CLI::ValidationError.
 abcd::PictureOptions parse_view(const PictureArguments& args);
 
-/// After a query of A and B (B unused with --self): --picture and --export,
+/// After a query of A and B (B unused with --self): --picture (shaded by
+/// `volume`'s gradient where it has one) and --export,
 /// each if asked for; says on stderr which view the picture has. Throws as
 /// abcd::draw, abcd::write_png and write_export do.
 void write_pair_outputs(const PictureArguments& args, const abcd::Context& context, const abcd::PictureOptions& view,
                         const abcd::MeshArrays& a, const abcd::Pose& pose_a, const abcd::MeshArrays& b,
-                        const abcd::Pose& pose_b, const abcd::Result& result, bool self);
+                        const abcd::Pose& pose_b, const abcd::Result& result, bool self,
+                        const abcd::VolumeResult* volume);
 
 /// Creates --picture-dir (and its parents); throws abcd::InputError when it cannot.
 void make_picture_dir(const std::string& dir);

@@ -183,8 +183,8 @@ void picture(const abcd::Context& context, const Body& a, const Body& b, const a
              const fs::path& file)
 {
     std::vector<abcd::PictureObject> objects(2);
-    objects[0] = {a.mesh, a.pose, touched(a.mesh, r.gradient_a), abcd::palette::kBaseA, abcd::palette::kHighlightA};
-    objects[1] = {b.mesh, b.pose, touched(b.mesh, r.gradient_b), abcd::palette::kBaseB, abcd::palette::kHighlightB};
+    objects[0] = {a.mesh, a.pose, touched(a.mesh, r.gradient_a), abcd::palette::kBaseA, abcd::palette::kHighlightA, {}};
+    objects[1] = {b.mesh, b.pose, touched(b.mesh, r.gradient_b), abcd::palette::kBaseB, abcd::palette::kHighlightB, {}};
     abcd::PictureOptions options;
     options.azimuth = 30.0;
     options.elevation = 25.0;

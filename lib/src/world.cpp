@@ -346,9 +346,12 @@ Image World::draw(const Frame& frame, const PictureOptions& options) const
     for (const auto& [id, object] : impl_->objects) {
         const bool even = objects.size() % 2 == 0;  // neighbours in id order tell apart
         index[id] = objects.size();
-        objects.push_back({object.view, object.pose, std::vector<bool>(object.view.triangles.size()),
+        objects.push_back({object.view,
+                           object.pose,
+                           std::vector<bool>(object.view.triangles.size()),
                            even ? palette::kBaseA : palette::kBaseB,
-                           even ? palette::kHighlightA : palette::kHighlightB});
+                           even ? palette::kHighlightA : palette::kHighlightB,
+                           {}});
     }
     std::vector<Segment> segments;
     for (const ObjectResult& c : frame.collisions) {

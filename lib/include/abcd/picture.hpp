@@ -16,6 +16,7 @@
 #include "abcd/mesh.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/result.hpp"
+#include "abcd/volume.hpp"
 
 namespace abcd {
 
@@ -41,6 +42,11 @@ struct PictureObject {
     Pose pose{1.0};
     std::vector<bool> hit;  ///< per triangle; empty: none highlighted
     glm::vec3 base = palette::kBaseA, highlight = palette::kHighlightA;
+    /// Per vertex, 0 to 1: the vertex's colour from `base` (0) to
+    /// `highlight` (1), blended across each face; where it is given, `hit`
+    /// is not drawn. Empty: colours by `hit`. A vertex above 0 counts as
+    /// contact for the framing and the camera.
+    std::vector<float> shade;
 };
 
 /// How a picture is taken. Defaults: 800 x 600, the camera chosen to show
@@ -82,6 +88,15 @@ ABCD_API Image draw(const Context& context, std::span<const PictureObject> objec
 /// result's pairs highlighted and its segments drawn.
 ABCD_API Image draw(const Context& context, const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,
                     const Pose& pose_b, const Result& result, const PictureOptions& options = {});
+
+/// The picture of an intersection volume (abcd/volume.hpp): each vertex of
+/// `a` and `b` shaded from its base colour to its highlight by the length
+/// of its gradient, relative to the longest of both meshes' (a vertex that
+/// does not move the volume keeps its base colour). Throws
+/// abcd::InputError for a result without its gradient (VolumeOptions::gradient)
+/// or one whose gradients do not match the meshes.
+ABCD_API Image draw(const Context& context, const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,
+                    const Pose& pose_b, const VolumeResult& volume, const PictureOptions& options = {});
 
 /// The picture of a self-collision query: both triangles of each pair in A's highlight.
 ABCD_API Image draw_self(const Context& context, const MeshArrays& mesh, const Pose& pose, const Result& result,

@@ -16,6 +16,7 @@
 #include <limits>
 #include <utility>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -86,9 +87,21 @@ Geometry geometry(std::span<const PictureObject> objects, std::span<const Segmen
         if (!o.hit.empty() && o.hit.size() != o.mesh.triangles.size())
             throw InputError(name + ": hit has " + std::to_string(o.hit.size()) + " entries for " +
                              std::to_string(o.mesh.triangles.size()) + " triangles");
+        if (!o.shade.empty() && o.shade.size() != o.mesh.positions.size())
+            throw InputError(name + ": shade has " + std::to_string(o.shade.size()) + " entries for " +
+                             std::to_string(o.mesh.positions.size()) + " vertices");
+        for (std::size_t v = 0; v < o.shade.size(); ++v)
+            if (!(o.shade[v] >= 0.0f && o.shade[v] <= 1.0f))
+                throw InputError(name + ": shade of vertex " + std::to_string(v) + " is " +
+                                 detail::float_text(o.shade[v]) + ", not from 0 to 1");
         posed.emplace_back(o.mesh, o.pose, name);
     }
-    const auto hit = [&](std::size_t i, std::size_t t) { return !objects[i].hit.empty() && objects[i].hit[t]; };
+    const auto hit = [&](std::size_t i, std::size_t t) {
+        const PictureObject& o = objects[i];
+        if (o.shade.empty()) return !o.hit.empty() && o.hit[t];
+        const glm::uvec3& corners = posed[i].triangles.span()[t];
+        return o.shade[corners.x] > 0.0f || o.shade[corners.y] > 0.0f || o.shade[corners.z] > 0.0f;
+    };
     Bounds all, contact;
     for (std::size_t i = 0; i < posed.size(); ++i)
         for (std::size_t t = 0; t < posed[i].triangles.span().size(); ++t)
@@ -117,10 +130,13 @@ Geometry geometry(std::span<const PictureObject> objects, std::span<const Segmen
             const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
             const double length = glm::length(n);
             const glm::vec3 normal = length > 0.0 ? glm::vec3(n / length) : glm::vec3(0.0f);
-            const glm::vec3 colour = hit(i, t) ? objects[i].highlight : objects[i].base;
-            for (const glm::dvec3& q : p) {
-                g.triangles.push_back({glm::vec3(q), normal, colour});
-                g.reach = std::max(g.reach, glm::length(q));
+            const PictureObject& o = objects[i];
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec3 colour = !o.shade.empty() ? glm::mix(o.base, o.highlight, o.shade[triangles[t][k]])
+                                         : hit(i, t)      ? o.highlight
+                                                          : o.base;
+                g.triangles.push_back({glm::vec3(p[k]), normal, colour});
+                g.reach = std::max(g.reach, glm::length(p[k]));
             }
         }
     }
@@ -318,19 +334,23 @@ std::array<std::uint8_t, 3> unorm8(const glm::vec3& c)
             static_cast<std::uint8_t>(std::lround(c.b * 255.0f))};
 }
 
-// Pixels of one of the highlight colours, unlit: what a view shows of the contact.
+// Pixels of neither the background nor a base colour, unlit: what a view
+// shows of the contact (the highlights, or shades towards them).
 std::size_t highlight_pixels(const std::vector<std::uint8_t>& pixels, std::span<const PictureObject> objects)
 {
-    std::vector<std::array<std::uint8_t, 3>> wanted;
-    for (const PictureObject& o : objects) wanted.push_back(unorm8(o.highlight));
+    std::vector<std::array<std::uint8_t, 3>> plain{unorm8(palette::kBackground)};
+    for (const PictureObject& o : objects) plain.push_back(unorm8(o.base));
     std::size_t count = 0;
-    for (std::size_t i = 0; i + 3 < pixels.size(); i += 4)
-        for (const auto& w : wanted)
+    for (std::size_t i = 0; i + 3 < pixels.size(); i += 4) {
+        bool contact = true;
+        for (const auto& w : plain)
             if (std::abs(pixels[i] - w[0]) <= 1 && std::abs(pixels[i + 1] - w[1]) <= 1 &&
                 std::abs(pixels[i + 2] - w[2]) <= 1) {
-                ++count;
+                contact = false;
                 break;
             }
+        count += contact ? 1 : 0;
+    }
     return count;
 }
 
@@ -403,17 +423,41 @@ Image draw(const Context& context, const MeshArrays& a, const Pose& pose_a, cons
            const Result& result, const PictureOptions& options)
 {
     const PictureObject objects[2] = {
-        {a, pose_a, hits(a.triangles.size(), result.pairs, true), palette::kBaseA, palette::kHighlightA},
-        {b, pose_b, hits(b.triangles.size(), result.pairs, false), palette::kBaseB, palette::kHighlightB},
+        {a, pose_a, hits(a.triangles.size(), result.pairs, true), palette::kBaseA, palette::kHighlightA, {}},
+        {b, pose_b, hits(b.triangles.size(), result.pairs, false), palette::kBaseB, palette::kHighlightB, {}},
     };
     return draw(context, objects, result.segments, options);
+}
+
+Image draw(const Context& context, const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,
+           const VolumeResult& volume, const PictureOptions& options)
+{
+    if (volume.gradient_a.size() != a.positions.size() || volume.gradient_b.size() != b.positions.size())
+        throw InputError(volume.gradient_a.empty() && volume.gradient_b.empty()
+                             ? "picture: the volume result has no gradient (VolumeOptions::gradient)"
+                             : "picture: the volume result's gradients do not match the meshes' vertices");
+    double longest = 0.0;
+    for (const auto* gradient : {&volume.gradient_a, &volume.gradient_b})
+        for (const glm::dvec3& g : *gradient) longest = std::max(longest, glm::length(g));
+    const auto shades = [&](const std::vector<glm::dvec3>& gradient) {
+        std::vector<float> shade(gradient.size(), 0.0f);
+        if (longest > 0.0)
+            for (std::size_t v = 0; v < gradient.size(); ++v)
+                shade[v] = static_cast<float>(std::min(1.0, glm::length(gradient[v]) / longest));
+        return shade;
+    };
+    const PictureObject objects[2] = {
+        {a, pose_a, {}, palette::kBaseA, palette::kHighlightA, shades(volume.gradient_a)},
+        {b, pose_b, {}, palette::kBaseB, palette::kHighlightB, shades(volume.gradient_b)},
+    };
+    return draw(context, objects, {}, options);
 }
 
 Image draw_self(const Context& context, const MeshArrays& mesh, const Pose& pose, const Result& result,
                 const PictureOptions& options)
 {
-    PictureObject object{mesh, pose, hits(mesh.triangles.size(), result.pairs, true), palette::kBaseA,
-                         palette::kHighlightA};
+    PictureObject object{
+        mesh, pose, hits(mesh.triangles.size(), result.pairs, true), palette::kBaseA, palette::kHighlightA, {}};
     const std::vector<bool> second = hits(mesh.triangles.size(), result.pairs, false);
     for (std::size_t t = 0; t < second.size(); ++t)
         if (second[t]) object.hit[t] = true;
