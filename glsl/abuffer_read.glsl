@@ -5,7 +5,8 @@
 // (list_sort.comp), with each slot's sweep range (sweep_of(s)); stencil
 // routing holds a pixel's fragments in arrival order.
 // ABUFFER_LISTS 1: the fragment lists (fragment_lists.cpp); 0: the
-// stencil-routed multisample layers (abuffer.cpp).
+// stencil-routed multisample layers (stencil_routing.cpp); each A-buffer
+// names its variant (ABuffer::read_defines).
 uniform int u_width;            // A-buffer width in pixels
 uniform uint u_capacity;        // stencil: K * passes a pixel; lists: fragments the lists hold
 

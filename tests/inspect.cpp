@@ -16,22 +16,24 @@ namespace abcd::test {
 // tests/glsl, embedded into the tests by cmake/embed_shaders.cmake.
 const std::vector<detail::ShaderSource>& shader_sources();
 
-detail::ABuffer::Report render(detail::ABuffer& abuffer, const detail::View& view,
-                               std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
-                               bool conservative)
+detail::SurfaceReport render(detail::ABuffer& abuffer, const detail::View& view,
+                             std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                             bool conservative)
 {
     const detail::Cell cell{0, 0, view};
-    return abuffer.render({&cell, 1}, view.width, view.height, vertices, slope_aware, max_passes, conservative);
+    detail::RenderBounds bounds;
+    bounds.max_passes = max_passes;
+    return abuffer.render({&cell, 1}, view.width, view.height, vertices, slope_aware, conservative, bounds);
 }
 
-detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::FragmentSource& source,
+detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::ABuffer& abuffer,
                                   std::uint32_t max_depth_complexity, float eps, Reduction reduction,
                                   std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles)
 {
     const detail::CellPairing cell{eps, self_triangles};
     std::vector<glm::uvec3> found;
     const detail::PcsReducer::Report report =
-        reducer.reduce(source, max_depth_complexity, {&cell, 1}, reduction, found);
+        reducer.reduce(abuffer, max_depth_complexity, {&cell, 1}, reduction, found);
     for (const glm::uvec3& pcs : found) out.emplace_back(pcs.y, pcs.z);
     return report;
 }
@@ -68,7 +70,13 @@ std::vector<T> dump(GLuint program, std::size_t elements, int width, int height)
 
 }  // namespace
 
-std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& a)
+std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& abuffer)
+{
+    if (const auto* routing = dynamic_cast<const StencilRouting*>(&abuffer)) return routed(*routing);
+    return listed(dynamic_cast<const FragmentLists&>(abuffer));
+}
+
+std::vector<std::vector<Fragment>> Inspect::routed(const StencilRouting& a)
 {
     const std::size_t per_pixel = a.capacity();
     const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
@@ -91,7 +99,7 @@ std::vector<std::vector<Fragment>> Inspect::fragments(const ABuffer& a)
     return pixels_out;
 }
 
-std::vector<std::uint8_t> Inspect::stencil(const ABuffer& a)
+std::vector<std::uint8_t> Inspect::stencil(const StencilRouting& a)
 {
     const std::size_t pixels = static_cast<std::size_t>(a.width_) * a.height_;
     const Program program = link_test_program("abcd stencil dump", "tests/glsl/stencil_dump.comp");
@@ -102,7 +110,7 @@ std::vector<std::uint8_t> Inspect::stencil(const ABuffer& a)
     return {raw.begin(), raw.end()};
 }
 
-std::vector<std::vector<Fragment>> Inspect::fragments(const FragmentLists& l)
+std::vector<std::vector<Fragment>> Inspect::listed(const FragmentLists& l)
 {
     const auto counts = l.read_counts();
     std::vector<std::uint32_t> heads(counts.size());

@@ -15,6 +15,7 @@
 #include "pipeline/abuffer.hpp"
 #include "pipeline/fragment_lists.hpp"
 #include "pipeline/pcs.hpp"
+#include "pipeline/stencil_routing.hpp"
 
 namespace abcd::detail {
 
@@ -22,23 +23,27 @@ struct Inspect {
     /// Every pixel's captured fragments, row-major over the whole A-buffer:
     /// stencil routing's in arrival order, the lists' in their sorted runs.
     static std::vector<std::vector<Fragment>> fragments(const ABuffer& abuffer);
-    static std::vector<std::vector<Fragment>> fragments(const FragmentLists& lists);
     /// The routing stencil of every pixel's samples after the last pass,
     /// row-major, K values a pixel.
-    static std::vector<std::uint8_t> stencil(const ABuffer& abuffer);
+    static std::vector<std::uint8_t> stencil(const StencilRouting& abuffer);
+
+private:
+    static std::vector<std::vector<Fragment>> routed(const StencilRouting& abuffer);
+    static std::vector<std::vector<Fragment>> listed(const FragmentLists& lists);
 };
 
 }  // namespace abcd::detail
 
 namespace abcd::test {
 
-/// One view alone, in a cell at the A-buffer's corner.
-detail::ABuffer::Report render(detail::ABuffer& abuffer, const detail::View& view,
-                               std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
-                               bool conservative = false);
+/// One view alone, in a cell at the A-buffer's corner, in at most
+/// `max_passes` passes (stencil routing) and no memory bound.
+detail::SurfaceReport render(detail::ABuffer& abuffer, const detail::View& view,
+                             std::span<const detail::SurfaceVertex> vertices, bool slope_aware, int max_passes,
+                             bool conservative = false);
 
 /// The reduction of a render of one cell, without the cell index.
-detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::FragmentSource& source,
+detail::PcsReducer::Report reduce(detail::PcsReducer& reducer, const detail::ABuffer& abuffer,
                                   std::uint32_t max_depth_complexity, float eps, Reduction reduction,
                                   std::vector<glm::uvec2>& out, std::span<const glm::uvec3> self_triangles = {});
 

@@ -11,11 +11,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "inspect.hpp"
 #include "pipeline/abuffer.hpp"
+#include "pipeline/fragment_lists.hpp"
 #include "pipeline/pcs.hpp"
+#include "pipeline/stencil_routing.hpp"
 #include "pipeline/triangle_setup.hpp"
 #include "poses.hpp"
 #include "reference.hpp"
@@ -138,12 +139,12 @@ bool in_list_order(const std::vector<Fragment>& run)
 // triangle certainly over the centre is there, nothing that cannot be over it
 // is, in primitive (arrival) order for stencil routing, in their own order
 // for the lists (in_list_order), and the counter agrees with the layers.
-CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
+CpuCheck against_cpu(ABuffer& abuffer, const View& view, const std::vector<SurfaceVertex>& vertices,
                      bool conservative = false)
 {
-    const auto report = abuffer.render(view, vertices, false, 63, conservative);
+    const auto report = test::render(abuffer, view, vertices, false, 63, conservative);
     REQUIRE(report.overflowed_pixels == 0);
-    const auto pixels = abuffer.read_fragments();
+    const auto pixels = Inspect::fragments(abuffer);
     const auto counts = abuffer.read_counts();
     const int W = view.width, H = view.height;
     // Per pixel, the triangles possibly over its centre in primitive order
@@ -204,6 +205,36 @@ CpuCheck against_cpu(test::AnyABuffer& abuffer, const View& view, const std::vec
     return check;
 }
 
+// Bytes of every buffer and texture alive in the current context, from GL's
+// own sizes: each texture's level 0 by its extent, samples and component
+// bits. Names count up from 1, so a young context holds none past 65,535.
+std::uint64_t gl_bytes()
+{
+    std::uint64_t bytes = 0;
+    for (GLuint name = 1; name < 65536; ++name) {
+        if (glIsBuffer(name)) {
+            GLint64 size = 0;
+            glGetNamedBufferParameteri64v(name, GL_BUFFER_SIZE, &size);
+            bytes += static_cast<std::uint64_t>(size);
+        }
+        if (glIsTexture(name)) {
+            const auto level = [&](GLenum what) {
+                GLint value = 0;
+                glGetTextureLevelParameteriv(name, 0, what, &value);
+                return static_cast<std::uint64_t>(value);
+            };
+            std::uint64_t bits = 0;
+            for (GLenum size : {GL_TEXTURE_RED_SIZE, GL_TEXTURE_GREEN_SIZE, GL_TEXTURE_BLUE_SIZE, GL_TEXTURE_ALPHA_SIZE,
+                                GL_TEXTURE_DEPTH_SIZE, GL_TEXTURE_STENCIL_SIZE})
+                bits += level(size);
+            bytes += level(GL_TEXTURE_WIDTH) * level(GL_TEXTURE_HEIGHT) * level(GL_TEXTURE_DEPTH) *
+                     std::max<std::uint64_t>(level(GL_TEXTURE_SAMPLES), 1) * bits / 8;
+        }
+    }
+    check_errors("summing the context's storage");
+    return bytes;
+}
+
 // The quick-start pair (the bunny, and a copy turned and moved), posed, with
 // their ROI; surface(view) gives both meshes' triangles in it for that view.
 struct BunnyPair {
@@ -234,7 +265,7 @@ BunnyPair bunny_pair()
 TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over passes", "[abuffer]")
 {
     test::context();
-    ABuffer abuffer;
+    StencilRouting abuffer;
     const int K = abuffer.samples();
     REQUIRE(K >= 2);
     const int W = 37, H = 23;
@@ -278,7 +309,7 @@ TEST_CASE("stencil routing puts the n-th fragment of a pixel in sample n-1 over 
 TEST_CASE("a pass limit loses fragments and says how many pixels", "[abuffer]")
 {
     test::context();
-    ABuffer abuffer;
+    StencilRouting abuffer;
     const int K = abuffer.samples();
     const int W = 16, H = 16, layers = 3 * K + 1;
     std::vector<SurfaceVertex> vertices;
@@ -302,8 +333,8 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
 {
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name());
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind));
     const int W = 64, H = 48;
     const double depth = 10.0;
     std::mt19937_64 rng(7);
@@ -334,7 +365,7 @@ TEST_CASE("every pixel captures exactly the triangles whose closed area holds it
         add_triangle(vertices, a, a + d + glm::dvec3(0, 0, z(rng) - a.z), a + 0.5 * d + glm::dvec3(0, 0, 1.0), t);
     }
     for (bool conservative : {false, true}) {
-        const auto check = against_cpu(abuffer, test::window_cell(W, H, depth), vertices, conservative);
+        const auto check = against_cpu(*abuffer, test::window_cell(W, H, depth), vertices, conservative);
         INFO((conservative ? "conservative" : "fast")
              << ": pixels with fragments " << check.covered << ", with a centre on an edge " << check.ambiguous);
         CHECK(check.covered > static_cast<std::size_t>(W * H / 2));
@@ -347,14 +378,14 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
 {
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name());
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind));
     const BunnyPair pair = bunny_pair();
     for (int resolution : {64, 200}) {
         const View view = test::axis_view(pair.roi, resolution, Axis::Auto);
         const std::vector<SurfaceVertex> vertices = pair.surface(view);
         for (bool conservative : {false, true}) {
-            const auto check = against_cpu(abuffer, view, vertices, conservative);
+            const auto check = against_cpu(*abuffer, view, vertices, conservative);
             INFO(resolution << " px, " << (conservative ? "conservative" : "fast") << ": pixels with fragments "
                             << check.covered << ", with a centre on an edge " << check.ambiguous << ", passes "
                             << check.passes);
@@ -373,7 +404,7 @@ TEST_CASE("on two real meshes every pixel, silhouettes and the ROI's edge includ
 TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take one pass at any depth", "[abuffer]")
 {
     test::context();
-    test::AnyABuffer stencil(ABufferKind::Stencil), lists(ABufferKind::Lists);
+    const auto stencil = ABuffer::make(ABufferKind::Stencil), lists = ABuffer::make(ABufferKind::Lists);
     const BunnyPair pair = bunny_pair();
     const auto same = [](const Fragment& l, const Fragment& r) {
         return l.id == r.id && std::bit_cast<std::uint32_t>(l.lo) == std::bit_cast<std::uint32_t>(r.lo) &&
@@ -382,18 +413,18 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
     for (const bool conservative : {false, true}) {
         const View view = test::axis_view(pair.roi, 96, Axis::Auto);
         const std::vector<SurfaceVertex> vertices = pair.surface(view);
-        const auto routed = stencil.render(view, vertices, true, 63, conservative);
-        const auto listed = lists.render(view, vertices, true, 63, conservative);
+        const auto routed = test::render(*stencil, view, vertices, true, 63, conservative);
+        const auto listed = test::render(*lists, view, vertices, true, 63, conservative);
         INFO((conservative ? "conservative" : "fast") << ", deepest pixel " << routed.max_depth_complexity);
         CHECK(routed.passes > 2);
         CHECK(listed.passes <= 2);  // one, and one more if the record buffer had to grow
-        CHECK(lists.render(view, vertices, true, 63, conservative).passes == 1);  // it has grown now
+        CHECK(test::render(*lists, view, vertices, true, 63, conservative).passes == 1);  // it has grown now
         CHECK(listed.fragments == routed.fragments);
         CHECK(listed.max_depth_complexity == routed.max_depth_complexity);
         CHECK(listed.fragments_captured == listed.fragments);
         // The same fragments, bit for bit: stencil routing's in primitive
         // order (the IDs grow with it here), the lists' in their own.
-        auto a = stencil.read_fragments(), b = lists.read_fragments();
+        auto a = Inspect::fragments(*stencil), b = Inspect::fragments(*lists);
         REQUIRE(a.size() == b.size());
         std::size_t differ = 0, unordered = 0;
         for (std::size_t p = 0; p < a.size(); ++p) {
@@ -410,23 +441,25 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
 TEST_CASE("fragment lists under a memory bound keep a prefix and count every pixel that lost fragments", "[abuffer]")
 {
     test::context();
-    test::AnyABuffer lists(ABufferKind::Lists);
+    FragmentLists lists;
     const int W = 16, H = 16, layers = 9;
     std::vector<SurfaceVertex> vertices;
     for (int l = 0; l < layers; ++l)
         add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
                      static_cast<std::uint32_t>(l));
     const Cell cell{0, 0, test::window_cell(W, H, layers + 1.0)};
-    // Room for the first 100 pixels (row-major) and 4 fragments of the next.
+    // Room for the first 100 pixels (row-major) and 4 fragments of the next:
+    // the memory arithmetic's bytes for that many.
     const std::uint64_t room = 100 * layers + 4;
-    const auto report = lists.render({&cell, 1}, W, H, vertices, true, 1, false, room);
+    const RenderBounds bounds{double(lists.memory_bytes(W, H, room, false, layers, 1))};
+    const auto report = lists.render({&cell, 1}, W, H, vertices, true, false, bounds);
     CHECK(report.passes == 2);
     CHECK(report.fragments == static_cast<std::uint64_t>(layers * W * H));
     CHECK(report.fragments_captured == room);
     CHECK(report.overflowed_pixels == static_cast<std::uint64_t>(W * H - 100));
     REQUIRE(report.cells.size() == 1);
     CHECK(report.cells[0].fragments_captured == room);
-    const auto pixels = lists.read_fragments();
+    const auto pixels = Inspect::fragments(lists);
     for (std::size_t p = 0; p < pixels.size(); ++p)
         REQUIRE(pixels[p].size() == (p < 100 ? layers : p == 100 ? 4u : 0u));
 }
@@ -440,8 +473,8 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
     // 65,535 iterations without a word.
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name());
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind));
     const int W = 1024, H = 1024, layers = 3 * 4 + 1;
     // The big one last: in the corner it is fragment 14, in stencil
     // routing's fourth pass, which draws it only if the scan of its box finds
@@ -451,11 +484,11 @@ TEST_CASE("large cells and triangles are counted and routed in full, past llvmpi
         add_triangle(vertices, {W - 3.0, H - 3.0, l + 1.5}, {W + 1.0, H - 3.0, l + 1.5}, {W - 3.0, H + 1.0, l + 1.5},
                      static_cast<std::uint32_t>(l + 1) | kObjectBit);
     add_triangle(vertices, {-5, -5, 0.5}, {3 * W, -5, 0.5}, {-5, 3 * H, 0.5}, 0);
-    const auto report = abuffer.render(test::window_cell(W, H, layers + 2.0), vertices, false, 16);
+    const auto report = test::render(*abuffer, test::window_cell(W, H, layers + 2.0), vertices, false, 16);
     CHECK(report.fragments == static_cast<std::uint64_t>(W) * H + layers * 8u);  // 8 pixel centres each
     CHECK(report.max_depth_complexity == static_cast<std::uint32_t>(layers + 1));
     CHECK(report.fragments_captured == report.fragments);
-    const auto pixels = abuffer.read_fragments();
+    const auto pixels = Inspect::fragments(*abuffer);
     const auto& corner = pixels[static_cast<std::size_t>(H - 2) * W + (W - 2)];  // one of the 8
     REQUIRE(corner.size() == static_cast<std::size_t>(layers + 1));
     // The big triangle last in draw order (stencil routing), first in depth
@@ -474,8 +507,8 @@ TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a f
     // must not reach the pixel; at half the slack it still may.
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name());
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind));
     const int W = 4096, H = 8;
     const double L = 1e8;
     const double far = 5 * kConservativeSlack;
@@ -487,12 +520,49 @@ TEST_CASE("the setup's rounding bound: a triangle 1e8 px across that touches a f
         vertices.push_back({a.x, a.y, 4.0, 7u});
         vertices.push_back({b.x, b.y, 4.0, 7u});
         vertices.push_back({d.x, d.y, 4.0, 7u});
-        abuffer.render(test::window_cell(W, H, 8.0), vertices, false, 63, true);
-        const auto counts = abuffer.read_counts();
+        test::render(*abuffer, test::window_cell(W, H, 8.0), vertices, false, 63, true);
+        const auto counts = abuffer->read_counts();
         const std::uint32_t corner = counts[static_cast<std::size_t>(H - 1) * W + (W - 1)];
         if (away == 0.0) CHECK(corner == 1u);
         if (away == far) CHECK(corner == 0u);
         // Its neighbour to the left is inside by a whole pixel's diagonal.
         CHECK(counts[static_cast<std::size_t>(H - 1) * W + (W - 3)] == 1u);
     }
+}
+
+TEST_CASE("each A-buffer's memory arithmetic counts every texture and buffer it allocates, and its bound is exact",
+          "[abuffer]")
+{
+    // A context of its own: every GL object made after `before` is the A-buffer's.
+    const Context own = Context::create();
+    auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
+    INFO(name(kind));
+    const std::uint64_t before = gl_bytes();
+    const auto abuffer = ABuffer::make(kind);
+    // Sides of whole 64s: stencil routing rounds its sides up to those.
+    const int W = 64, H = 64, layers = 9;
+    std::vector<SurfaceVertex> vertices;
+    for (int l = 0; l < layers; ++l)
+        add_triangle(vertices, {-5, -5, l + 0.5}, {3 * W, -5, l + 0.5}, {-5, 3 * H, l + 0.5},
+                     static_cast<std::uint32_t>(l) | (l % 2 ? kObjectBit : 0u));
+    const Cell cell{0, 0, test::window_cell(W, H, layers + 1.0)};
+    const std::uint64_t fragments = std::uint64_t(layers) * W * H;
+    // What holding every fragment takes, by the A-buffer's own arithmetic.
+    std::uint64_t need = 0;
+    if (const auto* routing = dynamic_cast<const StencilRouting*>(abuffer.get()))
+        need = routing->memory_bytes(W, H, (layers + routing->samples() - 1) / routing->samples(), layers, 1);
+    else
+        need = dynamic_cast<const FragmentLists&>(*abuffer).memory_bytes(W, H, fragments, false, layers, 1);
+
+    const auto full = abuffer->render({&cell, 1}, W, H, vertices, false, false, RenderBounds{double(need)});
+    CHECK(full.fragments_captured == fragments);
+    CHECK_FALSE(full.short_of_memory);
+    CHECK(gl_bytes() - before == need);
+
+    const auto tight = abuffer->render({&cell, 1}, W, H, vertices, false, false, RenderBounds{double(need) - 1});
+    CHECK(tight.short_of_memory);
+    CHECK(tight.overflowed_pixels > 0);
+    CHECK(tight.fragments_captured < fragments);
+    // The lists give back what a lowered bound no longer allows.
+    if (kind == ABufferKind::Lists) CHECK(gl_bytes() - before <= need - 1);
 }

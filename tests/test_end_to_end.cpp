@@ -187,10 +187,12 @@ TEST_CASE("reaching the pass or memory bound is reported, never silent", "[e2e]"
             if (limit == 0)
                 capped.max_passes = 2;
             else
-                capped.max_memory_mib =
-                    2;  // its A-buffer share, 1.25 MiB: under two 128 x 128 layers of 4 samples, and 42K fragments
+                // Its A-buffer share, 2.5 MiB: one 118 x 128 layer of 4
+                // samples with the stencil, the counter and the 6,748
+                // triangles' setup (2.2 MiB), but not two; and 29K fragments.
+                capped.max_memory_mib = 4;
             const Result result = detector.collide(bunny, pose_a, bunny, pose_b, capped);
-            INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 2"));
+            INFO((limit == 0 ? "max_passes = 2" : "max_memory_mib = 4"));
             CHECK(result.stats.passes <= 2);
             CHECK(result.stats.fragments == full.stats.fragments);
             if (lists && limit == 0) {

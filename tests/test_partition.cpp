@@ -11,7 +11,6 @@
 
 #include "abcd/error.hpp"
 #include "abcd/world.hpp"
-#include "any_abuffer.hpp"
 #include "gl/gpu_layout.hpp"
 #include "gl_fixture.hpp"
 #include "inspect.hpp"
@@ -67,8 +66,8 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
 {
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name());
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind));
     PcsReducer reducer;
     // Two 32 x 32 cells side by side, two more above them. Every cell holds
     // one object's triangles only, at one depth, each far larger than its
@@ -90,13 +89,13 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         }
     }
     for (const bool conservative : {false, true}) {
-        const auto report = abuffer.render(cells, 2 * side, 2 * side, vertices, true, 8, conservative);
+        const auto report = abuffer->render(cells, 2 * side, 2 * side, vertices, true, conservative, {});
         REQUIRE(report.cells.size() == 4);
         for (const auto& cell : report.cells) {
             CHECK(cell.fragments == 3u * side * side);  // its own three triangles at each of its pixels
             CHECK(cell.max_depth_complexity == 3u);
         }
-        const auto pixels = abuffer.read_fragments();
+        const auto pixels = Inspect::fragments(*abuffer);
         std::size_t foreign = 0;
         for (int y = 0; y < 2 * side; ++y)
             for (int x = 0; x < 2 * side; ++x) {
@@ -107,8 +106,7 @@ TEST_CASE("nothing bleeds between cells: triangles reaching past their cell leav
         CHECK(foreign == 0);
         const CellPairing pairing[4] = {{1.0f, {}}, {1.0f, {}}, {1.0f, {}}, {1.0f, {}}};
         std::vector<glm::uvec3> pcs;
-        reducer.reduce(abuffer.bind_for_reading(), report.max_depth_complexity, pairing, test::options().reduction,
-                       pcs);
+        reducer.reduce(*abuffer, report.max_depth_complexity, pairing, test::options().reduction, pcs);
         CHECK(pcs.empty());
     }
 }

@@ -5,7 +5,6 @@
 #include <random>
 #include <vector>
 
-#include "any_abuffer.hpp"
 #include "gl_fixture.hpp"
 #include "inspect.hpp"
 #include "pipeline/abuffer.hpp"
@@ -46,8 +45,8 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
     auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name() << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind) << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
     PcsReducer reducer;
     const int W = 48, H = 40;
     const double depth = 4.0;
@@ -63,12 +62,11 @@ TEST_CASE("both reductions over both A-buffers emit exactly the CPU's PCSs", "[p
     }
     for (bool slope : {false, true}) {
         for (float eps : {0.0f, 0.05f, 0.5f}) {
-            const auto report = abuffer.render(test::window_cell(W, H, depth), vertices, slope, 64);
+            const auto report = test::render(*abuffer, test::window_cell(W, H, depth), vertices, slope, 64);
             REQUIRE(report.overflowed_pixels == 0);
             std::vector<glm::uvec2> gpu;
-            const auto reduced =
-                test::reduce(reducer, abuffer.bind_for_reading(), report.max_depth_complexity, eps, reduction, gpu);
-            auto cpu = cpu_reduce(abuffer.read_fragments(), eps);
+            const auto reduced = test::reduce(reducer, *abuffer, report.max_depth_complexity, eps, reduction, gpu);
+            auto cpu = cpu_reduce(Inspect::fragments(*abuffer), eps);
             INFO("slope-aware " << slope << ", eps " << eps << ": " << cpu.size() << " PCSs");
             CHECK(reduced.pcs == gpu.size());
             if (reduction == Reduction::TransformFeedback)
@@ -86,8 +84,8 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
     test::context();
     auto kind = GENERATE(ABufferKind::Stencil, ABufferKind::Lists);
     auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
-    test::AnyABuffer abuffer(kind);
-    INFO(abuffer.name() << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
+    const auto abuffer = ABuffer::make(kind);
+    INFO(name(kind) << (reduction == Reduction::Compute ? ", compute" : ", transform feedback"));
     PcsReducer reducer;
     const int W = 40, H = 40;
     const int layers = 46;  // 23 x 23 = 529 cross pairs a pixel: more than one round
@@ -99,11 +97,10 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
         vertices.push_back({3 * W, -5, d, id});
         vertices.push_back({-5, 3 * H, d, id});
     }
-    const auto report = abuffer.render(test::window_cell(W, H, 1.0), vertices, false, 64);
+    const auto report = test::render(*abuffer, test::window_cell(W, H, 1.0), vertices, false, 64);
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced =
-        test::reduce(reducer, abuffer.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
+    const auto reduced = test::reduce(reducer, *abuffer, report.max_depth_complexity, 1.0f, reduction, gpu);
     // The large variant: 512, or fewer where the GS output limits allow
     // fewer uvec3 points (llvmpipe: 1024 components / 3 = 341).
     GLint max_vertices = 0, max_components = 0;
@@ -116,7 +113,7 @@ TEST_CASE("a pixel with more PCSs than one invocation emits, and a full output b
     }
     CHECK(reduced.regrows >= 1);  // 846,400 PCSs outgrow the first 65,536
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 529));
-    auto cpu = cpu_reduce(abuffer.read_fragments(), 1.0f);
+    auto cpu = cpu_reduce(Inspect::fragments(*abuffer), 1.0f);
     sort_pairs(gpu);
     sort_pairs(cpu);
     CHECK(gpu == cpu);
@@ -129,7 +126,7 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
     // shader's loops without a word.
     test::context();
     auto reduction = GENERATE(Reduction::TransformFeedback, Reduction::Compute);
-    test::AnyABuffer lists(ABufferKind::Lists);
+    const auto lists = ABuffer::make(ABufferKind::Lists);
     PcsReducer reducer;
     const int W = 3, H = 2, layers = 600;
     std::vector<SurfaceVertex> vertices;
@@ -140,15 +137,14 @@ TEST_CASE("pixels deeper than llvmpipe's loop budget lose no PCS (fragment lists
         vertices.push_back({50, -5, d, id});
         vertices.push_back({-5, 50, d, id});
     }
-    const auto report = lists.render(test::window_cell(W, H, 1.0), vertices, false, 1);
+    const auto report = test::render(*lists, test::window_cell(W, H, 1.0), vertices, false, 1);
     REQUIRE(report.fragments == static_cast<std::uint64_t>(W * H * layers));
     REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
     std::vector<glm::uvec2> gpu;
-    const auto reduced =
-        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 1.0f, reduction, gpu);
+    const auto reduced = test::reduce(reducer, *lists, report.max_depth_complexity, 1.0f, reduction, gpu);
     CHECK(reduced.by_compute);  // asked for, or the lists are too deep for the geometry shader
     CHECK(gpu.size() == static_cast<std::size_t>(W * H * 300 * 300));
-    auto cpu = cpu_reduce(lists.read_fragments(), 1.0f);
+    auto cpu = cpu_reduce(Inspect::fragments(*lists), 1.0f);
     sort_pairs(gpu);
     sort_pairs(cpu);
     CHECK(gpu == cpu);
@@ -161,11 +157,11 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
     // an invocation, so that no loop nears the 65,535 iterations after
     // which llvmpipe ends it without a word.
     test::context();
-    test::AnyABuffer lists(ABufferKind::Lists);
+    const auto lists = ABuffer::make(ABufferKind::Lists);
     PcsReducer reducer;
     const int layers = 9000;
     const auto pixel_of = [&](const std::vector<SurfaceVertex>& vertices) {
-        const auto report = lists.render(test::window_cell(1, 1, 1.0), vertices, false, 1);
+        const auto report = test::render(*lists, test::window_cell(1, 1, 1.0), vertices, false, 1);
         REQUIRE(report.max_depth_complexity == static_cast<std::uint32_t>(layers));
         return report;
     };
@@ -185,7 +181,7 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
             vertices.push_back({-5, 9, d, id});
         }
         const auto report = pixel_of(vertices);
-        const auto pixels = lists.read_fragments();
+        const auto pixels = Inspect::fragments(*lists);
         REQUIRE(pixels.size() == 1);
         REQUIRE(pixels[0].size() == static_cast<std::size_t>(layers));
         // Object 0's fragments first, then object 1's, each in depth order.
@@ -195,7 +191,7 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
             REQUIRE((same ? a.lo < b.lo : (a.id & kObjectBit) == 0));
         }
         std::vector<glm::uvec2> gpu;
-        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 2.5e-4f, Reduction::Compute, gpu);
+        test::reduce(reducer, *lists, report.max_depth_complexity, 2.5e-4f, Reduction::Compute, gpu);
         auto cpu = cpu_reduce(pixels, 2.5e-4f);
         sort_pairs(gpu);
         sort_pairs(cpu);
@@ -219,8 +215,7 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
         }
         const auto report = pixel_of(vertices);
         std::vector<glm::uvec2> gpu;
-        test::reduce(reducer, lists.bind_for_reading(), report.max_depth_complexity, 1.0f, Reduction::Compute, gpu,
-                     triangles);
+        test::reduce(reducer, *lists, report.max_depth_complexity, 1.0f, Reduction::Compute, gpu, triangles);
         std::vector<glm::uvec2> cpu;
         for (std::uint32_t a = 0; a < triangles.size(); ++a)
             for (std::uint32_t b = a + 1; b < triangles.size(); ++b)

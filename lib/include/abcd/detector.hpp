@@ -23,8 +23,11 @@ namespace abcd {
 /// contexts run on different threads at once (one context per thread).
 class ABCD_API Detector {
 public:
-    /// Compiles the shaders and checks the GL limits it needs. Throws
-    /// abcd::Error if a shader fails (the log names the file).
+    /// Checks the GL limits the PCS reduction needs. The A-buffer of the kind
+    /// a query asks for (Options::abuffer) is built on the first such query,
+    /// its shaders compiled then. Throws abcd::Error if a shader fails (the
+    /// log names the file) or a limit is not met; from a query, where the
+    /// GL lacks what its A-buffer kind needs.
     explicit Detector(const Context& context);
     Detector(Detector&&) noexcept;
     Detector& operator=(Detector&&) noexcept;

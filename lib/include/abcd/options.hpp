@@ -141,8 +141,9 @@ struct ABCD_API Options {
     int max_passes = 64;
 
     /// Upper bound on the memory of a query or World frame, in MiB, shared
-    /// out as: 5/8 the A-buffer (stencil routing's layers, which caps the
-    /// passes too, or fragment lists), 1/8 the PCS buffer on the GPU, 1/8
+    /// out as: 5/8 the A-buffer (every texture and buffer of its kind, its
+    /// copy of the triangles included: stencil routing's layers, which caps
+    /// the passes too, or fragment lists), 1/8 the PCS buffer on the GPU, 1/8
     /// its copy on the CPU and 1/8 the triangles prepared for the GPU, a
     /// batch of cells at a time (docs/settings.md, "The defaults", has the
     /// bytes of each). A frame whose cells do not fit is split into renders that

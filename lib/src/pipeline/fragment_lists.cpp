@@ -1,25 +1,16 @@
 #include "pipeline/fragment_lists.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <string>
-
-#include <glm/vec4.hpp>
 
 #include "abcd/error.hpp"
 
 namespace abcd::detail {
 
 namespace {
-
-Buffer storage(std::string_view label, std::size_t bytes)
-{
-    Buffer buffer = make_buffer(label);
-    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr, 0);
-    return buffer;
-}
 
 // Records the first render makes room for: what a query of this many
 // triangles usually needs (the bunny pair: 5 to 14 fragments a triangle),
@@ -37,52 +28,83 @@ FragmentLists::FragmentLists()
         link_program("abcd fragment list sort (deep runs)", {"list_sort.comp"}, "#define CHUNKED 1\n");
     // No attachment: the passes write storage buffers only; render() sizes it.
     framebuffer_ = make_framebuffer("abcd fragment lists");
-    recorded_ = storage("abcd fragments recorded", sizeof(std::uint32_t));
+    recorded_.reserve(1);
+    assert(record_bytes(1024, false) == 1024 * gpu::kListFragmentBytes);
     check_errors("fragment lists set-up");
 }
 
-void FragmentLists::reserve(std::uint64_t fragments)
+std::uint64_t FragmentLists::record_bytes(std::uint64_t fragments, bool deep) const
 {
-    if (fragments <= capacity_) return;
-    capacity_ = fragments;
-    fragments_ = storage("abcd fragment list records", capacity_ * gpu::kFragmentBytes);
-    pixels_of_ = storage("abcd fragment list record pixels", capacity_ * 2 * sizeof(std::uint32_t));
-    run_keys_ = storage("abcd fragment list run keys", capacity_ * 2 * sizeof(std::uint32_t));
-    run_sources_ = storage("abcd fragment list run records", capacity_ * sizeof(std::uint32_t));
-    run_pixels_ = storage("abcd fragment list run pixels", capacity_ * sizeof(std::uint32_t));
-    sorted_ = storage("abcd fragment list sorted runs", capacity_ * gpu::kFragmentBytes);
-    ranks_ = Buffer();
+    std::uint64_t bytes = deep ? ranks_.bytes_for(fragments) : 0;
+    for (const GrowableBuffer* buffer : {&fragments_, &pixels_of_, &run_keys_, &run_sources_, &run_pixels_, &sorted_})
+        bytes += buffer->bytes_for(fragments);
+    return bytes;
+}
+
+std::uint64_t FragmentLists::fixed_bytes(int width, int height, std::size_t triangles, std::size_t cells) const
+{
+    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    return counts_.bytes_for(pixels) + heads_.bytes_for(pixels) + rows_.bytes_for(std::size_t(height) + 1) +
+           recorded_.bytes_for(1) + raster_.memory_bytes(triangles, cells);
+}
+
+std::uint64_t FragmentLists::memory_bytes(int width, int height, std::uint64_t fragments, bool deep,
+                                          std::size_t triangles, std::size_t cells) const
+{
+    return fixed_bytes(width, height, triangles, cells) + record_bytes(fragments, deep);
+}
+
+// The most fragments whose records fit in `room` bytes, within the GPU's
+// 32-bit list index.
+std::uint64_t FragmentLists::fragments_within(double room, bool deep) const
+{
+    const double per = double(gpu::kListFragmentBytes + (deep ? ranks_.bytes_for(1) : 0));
+    const double most = std::floor(std::clamp(room, 0.0, 1e300) / per);
+    auto fragments = static_cast<std::uint64_t>(std::min(most, double(std::numeric_limits<std::uint32_t>::max())));
+    // Each buffer takes at least 16 bytes: a few fragments may fit fewer.
+    while (fragments > 0 && double(record_bytes(fragments, deep)) > room) --fragments;
+    return fragments;
+}
+
+void FragmentLists::reserve(std::uint64_t fragments, std::uint64_t most)
+{
+    for (GrowableBuffer* buffer : {&fragments_, &pixels_of_, &run_keys_, &run_sources_, &run_pixels_, &sorted_})
+        buffer->reserve(fragments, most);
 }
 
 SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int height,
                                     std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
-                                    std::uint64_t max_fragments, bool stop_if_short)
+                                    const RenderBounds& bounds)
 {
     raster_.prepare(cells, width, height, vertices, conservative, true);
     width_ = width;
     height_ = height;
     reserve_pixels();
-    // The list index is a 32-bit uint on the GPU.
-    const std::uint64_t most = std::min<std::uint64_t>(max_fragments, std::numeric_limits<std::uint32_t>::max());
-    // Storage a larger bound of an earlier query left is given back first.
-    if (capacity_ > most) capacity_ = 0;
-    reserve(std::min(most, std::max<std::uint64_t>(kFragmentsPerTriangle * raster_.triangles(), 1024)));
+    // The records take what the bound leaves past the per-pixel and the
+    // triangles' storage.
+    const double room = bounds.memory - double(fixed_bytes(width, height, raster_.triangles(), cells.size()));
+    const std::uint64_t most = fragments_within(room, false);
+    reserve(std::min(most, std::max<std::uint64_t>(kFragmentsPerTriangle * raster_.triangles(), 1024)), most);
 
     SurfaceReport report;
     record(cells.size(), slope_aware, most, report);
     report.needed_passes = report.passes;
-    const bool short_of_memory = report.fragments > capacity_;
-    if (short_of_memory && stop_if_short) {
+    // Runs too deep to sort in one step take 16 more bytes a slot (ranks_).
+    const bool deep = report.max_depth_complexity > gpu::kListSortChunk;
+    kept_ = fragments_.capacity();
+    if (deep) kept_ = std::min(kept_, fragments_within(room, true));
+    report.short_of_memory = report.fragments > kept_;
+    if (report.short_of_memory && bounds.stop_if_short) {
         check_errors("fragment list recording pass");
         return report;
     }
-    file_records(short_of_memory, slope_aware, report);
+    file_records(report.short_of_memory, slope_aware, report);
     check_errors("fragment list passes");
-    held_ = std::min<std::uint64_t>(report.fragments, capacity_);
+    held_ = std::min<std::uint64_t>(report.fragments, kept_);
 
     report.fragments_captured = report.fragments;
     for (auto& cell : report.cells) cell.fragments_captured = cell.fragments;
-    if (short_of_memory) count_lost(cells, report);
+    if (report.short_of_memory) count_lost(cells, report);
     return report;
 }
 
@@ -90,15 +112,9 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
 void FragmentLists::reserve_pixels()
 {
     const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
-    if (pixels > pixel_capacity_) {
-        pixel_capacity_ = std::max(pixels, 2 * pixel_capacity_);
-        counts_ = storage("abcd fragment list counts", pixel_capacity_ * sizeof(std::uint32_t));
-        heads_ = storage("abcd fragment list heads", pixel_capacity_ * sizeof(std::uint32_t));
-    }
-    if (static_cast<std::size_t>(height_) + 1 > row_capacity_) {
-        row_capacity_ = std::max<std::size_t>(height_ + 1, 2 * row_capacity_);
-        rows_ = storage("abcd fragment list rows", row_capacity_ * sizeof(std::uint32_t));
-    }
+    counts_.reserve(pixels);
+    heads_.reserve(pixels);
+    rows_.reserve(static_cast<std::size_t>(height_) + 1);
     // Exactly the A-buffer's size: llvmpipe bins and clears per tile of the
     // framebuffer, scissor or not.
     if (width_ != framebuffer_width_ || height_ != framebuffer_height_) {
@@ -110,10 +126,10 @@ void FragmentLists::reserve_pixels()
     }
 }
 
-void FragmentLists::draw(SurfaceTarget target, bool slope_aware, SurfaceReport& report)
+void FragmentLists::draw(SurfaceTarget target, bool slope_aware, GLuint capacity, SurfaceReport& report)
 {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_.id());
-    raster_.list_pass(target, slope_aware, static_cast<GLuint>(capacity_));
+    raster_.list_pass(target, slope_aware, capacity);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     ++report.passes;
 }
@@ -137,7 +153,7 @@ void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t mo
         glClearNamedBufferSubData(recorded_.id(), GL_R32UI, 0, sizeof(std::uint32_t), GL_RED_INTEGER, GL_UNSIGNED_INT,
                                   &zero);
         bind_buffers();
-        draw(SurfaceTarget::ListRecord, slope_aware, report);
+        draw(SurfaceTarget::ListRecord, slope_aware, static_cast<GLuint>(fragments_.capacity()), report);
 
         const GLuint offsets = offsets_program_.id();
         glProgramUniform1i(offsets, uniform(offsets, "u_width"), width_);
@@ -150,7 +166,10 @@ void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t mo
             glDispatchCompute(step == 2 ? 1 : static_cast<GLuint>((height_ + 7) / 8), 1, 1);
         }
 
-        const std::vector<gpu::Totals> totals = raster_.total_cells(true, counts_.id());
+        const std::vector<gpu::Totals> totals = raster_.total_cells(read_defines(), [&](GLuint program) {
+            glProgramUniform1i(program, uniform(program, "u_width"), width_);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts_.id());
+        });
         report.cells.assign(cells, {});
         report.max_depth_complexity = 0;
         report.fragments = 0;
@@ -160,8 +179,8 @@ void FragmentLists::record(std::size_t cells, bool slope_aware, std::uint64_t mo
             report.max_depth_complexity = std::max(report.max_depth_complexity, totals[c].max_depth_complexity);
             report.fragments += totals[c].fragments;
         }
-        if (report.fragments <= capacity_ || capacity_ >= most) break;
-        reserve(std::min<std::uint64_t>(std::bit_ceil(report.fragments), most));
+        if (report.fragments <= fragments_.capacity() || fragments_.capacity() >= most) break;
+        reserve(report.fragments, most);
     }
 }
 
@@ -183,11 +202,11 @@ void FragmentLists::file_records(bool short_of_memory, bool slope_aware, Surface
         // runs are the first ones, the same on every run.
         clear_counts();
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        draw(SurfaceTarget::ListScatter, slope_aware, report);
+        draw(SurfaceTarget::ListScatter, slope_aware, static_cast<GLuint>(kept_), report);
         report.needed_passes = report.passes + 1;
     }
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    sort_runs(std::min<std::uint64_t>(report.fragments, capacity_), report.max_depth_complexity);
+    sort_runs(std::min<std::uint64_t>(report.fragments, kept_), report.max_depth_complexity);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
 }
 
@@ -205,10 +224,12 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
     glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(slots));
     glUseProgram(program);
     if (!chunked) {
+        // Only a deep render holds ranks (memory_bytes counts them then).
+        ranks_.release();
         glDispatchCompute(columns, rows, 1);
         return;
     }
-    if (ranks_.id() == 0) ranks_ = storage("abcd fragment list ranks", capacity_ * 4 * sizeof(std::uint32_t));
+    ranks_.reserve(slots, kept_);
     const GLuint zero = 0;
     glClearNamedBufferSubData(ranks_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(slots * 4 * sizeof(std::uint32_t)),
                               GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
@@ -264,10 +285,26 @@ void FragmentLists::bind_buffers() const
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListSorted, sorted_.id());
 }
 
-FragmentSource FragmentLists::bind_for_reading() const
+FragmentSource FragmentLists::source() const { return {width_, height_, static_cast<std::uint32_t>(held_)}; }
+
+void FragmentLists::bind_for_reading(GLuint program) const
 {
     bind_buffers();
-    return {true, width_, height_, 1, static_cast<std::uint32_t>(held_)};
+    glProgramUniform1i(program, uniform(program, "u_width"), width_);
+    glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(held_));
+}
+
+// pcs_reduce.comp: 64 slots a workgroup, rows of 65535 workgroups, and a
+// layer per chunk of later fragments of the deepest pixel.
+void FragmentLists::dispatch_reduction(GLuint program, std::uint32_t max_depth_complexity) const
+{
+    bind_buffers();
+    glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(held_));
+    glUseProgram(program);
+    const std::uint64_t groups = std::max<std::uint64_t>((held_ + 63) / 64, 1);
+    const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
+    glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
+                      std::max<GLuint>(1, (max_depth_complexity + gpu::kPcsReduceChunk - 1) / gpu::kPcsReduceChunk));
 }
 
 std::vector<std::uint32_t> FragmentLists::read_counts() const

@@ -13,7 +13,9 @@
 
 #include "abcd/options.hpp"
 #include "gl/gl.hpp"
-#include "pipeline/surface_raster.hpp"
+#include "gl/gpu_layout.hpp"
+#include "gl/growable.hpp"
+#include "pipeline/abuffer.hpp"
 
 namespace abcd::detail {
 
@@ -43,32 +45,32 @@ public:
     };
 
     /// Appends to `out` one (cell, triangle of object 0, triangle of object
-    /// 1) per PCS of the A-buffer that `source` describes (its storage bound
-    /// by its bind_for_reading()), in GPU order (not de-duplicated), pairing
+    /// 1) per PCS of `abuffer`'s last render, in GPU order (not de-duplicated), pairing
     /// each cell's fragments as `cells` (one per cell of the render) says; in
     /// a self-collision cell the PCSs are (cell, lower, higher) of triangles
     /// that share no vertex index. `max_depth_complexity` is the deepest pixel's
     /// fragment count from the render. The transform-feedback reduction
-    /// takes fragment lists up to 256 fragments deep; deeper ones are
-    /// reduced by the compute shader (Report::by_compute).
-    /// The output buffer grows to at most `most_pcs` PCSs; past that the
-    /// rest is dropped and counted (Report::dropped).
-    Report reduce(const FragmentSource& source, std::uint32_t max_depth_complexity, std::span<const CellPairing> cells,
+    /// takes pixels up to 256 fragments deep (stencil routing's hold 252 at
+    /// most); deeper lists are reduced by the compute shader
+    /// (Report::by_compute). The output buffer grows (growable.hpp) to at
+    /// most `most_pcs` PCSs; past that the rest is dropped and counted
+    /// (Report::dropped).
+    Report reduce(const ABuffer& abuffer, std::uint32_t max_depth_complexity, std::span<const CellPairing> cells,
                   Reduction reduction, std::vector<glm::uvec3>& out, std::size_t most_pcs = kUnbounded);
 
 private:
-    Report reduce_by_feedback(const FragmentSource& source, std::uint64_t most, std::vector<glm::uvec3>& out,
+    Report reduce_by_feedback(const ABuffer& abuffer, std::uint64_t most, std::vector<glm::uvec3>& out,
                               std::size_t most_pcs);
-    Report reduce_by_compute(const FragmentSource& source, std::uint32_t max_depth_complexity,
-                             std::vector<glm::uvec3>& out, std::size_t most_pcs);
+    Report reduce_by_compute(const ABuffer& abuffer, std::uint32_t max_depth_complexity, std::vector<glm::uvec3>& out,
+                             std::size_t most_pcs);
 
     ProgramCache programs_;
     int most_per_round_ = 0;  ///< geometry-shader output limit, in PCSs
-    Buffer feedback_, appended_, indices_, pairings_;
-    std::size_t index_capacity_ = 0;  ///< triangles the index buffer holds
-    std::size_t pairing_capacity_ = 0;
-    std::size_t feedback_capacity_ = 0;  ///< PCSs the feedback buffer holds
-    std::size_t appended_capacity_ = 0;  ///< PCSs the compute output holds
+    GrowableBuffer feedback_{"abcd PCS feedback", sizeof(glm::uvec3), 0, 0};
+    /// The compute output: its count and cut (2 uints), then the PCSs.
+    GrowableBuffer appended_{"abcd PCS output", sizeof(glm::uvec3), 2 * sizeof(std::uint32_t)};
+    GrowableBuffer indices_{"abcd self-collision indices", sizeof(glm::uvec3)};
+    GrowableBuffer pairings_{"abcd cell pairings", sizeof(gpu::Pairing)};
     GlQuery generated_, written_;
     Framebuffer framebuffer_;
     VertexArray empty_array_;

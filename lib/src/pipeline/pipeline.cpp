@@ -138,9 +138,18 @@ struct Pipeline::Work {
     Stats abuffers;                                 ///< every A-buffer's work, once
 };
 
-Pipeline::Pipeline()
+Pipeline::Pipeline() : samples_(stencil_samples())
 {
     for (auto& timer : timers_) timer = make_gl_query(GL_TIMESTAMP);
+}
+
+ABuffer& Pipeline::abuffer(ABufferKind kind)
+{
+    if (!abuffer_ || abuffer_->kind() != kind) {
+        abuffer_.reset();
+        abuffer_ = ABuffer::make(kind);
+    }
+    return *abuffer_;
 }
 
 Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result)
@@ -217,10 +226,8 @@ void Pipeline::add_cells(std::size_t query, const Query& q, const Options& optio
     const bool conservative = options.mode == Mode::Conservative;
     const double scale = roi_scale(*roi0, q.box_a, q.box_b);
     const bool automatic = options.resolution == 0 && !options.pixel_size;
-    // The model is fitted on the fragment lists; stencil routing pays a pass
-    // per K fragments of the deepest pixel, which coarse sides pile up, and
-    // keeps the edge rule.
-    const bool priced = automatic && conservative && options.abuffer == ABufferKind::Lists;
+    // Only where the cost model fits the A-buffer's costs (prices_sides).
+    const bool priced = automatic && conservative && abuffer(options.abuffer).prices_sides();
     const std::vector<Basis> bases = view_bases(*roi0, options.axis, options.views);
     const std::optional<double> median = automatic && !priced ? median_edge(*roi0, q) : std::nullopt;
     const int resolution =
@@ -282,11 +289,10 @@ void Pipeline::render_prepared(const Options& options, Work& work)
 void Pipeline::render(const ABufferLayout& layout, const Options& options, Work& work)
 {
     const MemoryBudget budget(options);
-    const bool lists = options.abuffer == ABufferKind::Lists;
-    // What a render needs before its first fragment: the per-pixel counts and
-    // heads of the lists, one layer of stencil routing.
-    const double pixels = double(layout.width) * layout.height;
-    const double least = lists ? pixels * 2.0 * sizeof(std::uint32_t) : pixels * samples() * gpu::kFragmentBytes;
+    std::size_t triangles = 0;
+    for (const std::size_t c : layout.cells) triangles += work.jobs[c].vertices.size() / 3;
+    const double least =
+        double(abuffer(options.abuffer).least_bytes(layout.width, layout.height, triangles, layout.cells.size()));
     if (least > budget.abuffer) {
         if (layout.cells.size() > 1) return split(layout, options, work);
         return skip(layout, least, budget.abuffer, work);
@@ -305,9 +311,8 @@ void Pipeline::render(const ABufferLayout& layout, const Options& options, Work&
                                    "be missed");
 
     pcs_.clear();
-    const FragmentSource source = lists ? lists_.bind_for_reading() : abuffer_.bind_for_reading();
     const auto reduction =
-        reducer_.reduce(source, surface->max_depth_complexity, pairings_, options.reduction, pcs_, budget.pcs);
+        reducer_.reduce(*abuffer_, surface->max_depth_complexity, pairings_, options.reduction, pcs_, budget.pcs);
     if (reduction.dropped > 0)
         log(LogLevel::Warning, "the PCS buffer reached its share of max_memory_mib (" + std::to_string(budget.pcs) +
                                    " PCSs): " + std::to_string(reduction.dropped) +
@@ -375,27 +380,12 @@ void Pipeline::gather(const ABufferLayout& layout, const Work& work)
 std::optional<SurfaceReport> Pipeline::render_surface(const ABufferLayout& layout, const Options& options,
                                                       double memory)
 {
-    const bool conservative = options.mode == Mode::Conservative;
     const bool many = layout.cells.size() > 1;
-    const int width = layout.width, height = layout.height;
-    if (options.abuffer == ABufferKind::Lists) {
-        // The memory bound holds the per-pixel heads and counts and the fragments.
-        const double per_pixel = 2.0 * sizeof(std::uint32_t);
-        const double room = std::max(0.0, memory - double(width) * height * per_pixel);
-        const auto most = static_cast<std::uint64_t>(room / gpu::kListFragmentBytes);
-        SurfaceReport surface =
-            lists_.render(cells_, width, height, vertices_, options.slope_aware, conservative, most, many);
-        if (surface.fragments > most && many) return std::nullopt;
-        return surface;
-    }
-    // The pass bound, lowered so that the layers fit max_memory_mib.
-    const double layer = double(width) * height * samples() * gpu::kFragmentBytes;
-    const int fit = static_cast<int>(memory / layer);
-    const int pass_bound = std::min(options.max_passes, abuffer_.max_passes());
-    const int passes = std::max(1, std::min(pass_bound, fit));
-    SurfaceReport surface =
-        abuffer_.render(cells_, width, height, vertices_, options.slope_aware, passes, conservative);
-    if (surface.needed_passes > passes && passes < pass_bound && many) return std::nullopt;
+    const RenderBounds bounds{memory, options.max_passes, many};
+    SurfaceReport surface = abuffer(options.abuffer)
+                                .render(cells_, layout.width, layout.height, vertices_, options.slope_aware,
+                                        options.mode == Mode::Conservative, bounds);
+    if (surface.short_of_memory && many) return std::nullopt;
     return surface;
 }
 

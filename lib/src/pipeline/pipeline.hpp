@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -15,7 +16,6 @@
 #include "gl/gl.hpp"
 #include "pipeline/abuffer.hpp"
 #include "pipeline/broadphase.hpp"
-#include "pipeline/fragment_lists.hpp"
 #include "pipeline/partition.hpp"
 #include "pipeline/pcs.hpp"
 #include "pipeline/posed_mesh.hpp"
@@ -65,12 +65,17 @@ public:
     /// A-buffers its cells were in (shared with the other queries there).
     Run run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result = {});
 
-    int samples() const { return abuffer_.samples(); }
+    /// K, stencil routing's samples a pixel per pass on this context
+    /// (Stats::samples), whichever A-buffer runs.
+    int samples() const { return samples_; }
 
 private:
     struct CellJob;
     struct Work;
 
+    /// The A-buffer of the kind asked for, built on first use and again when
+    /// the kind changes (the other's storage given back).
+    ABuffer& abuffer(ABufferKind kind);
     void add_cells(std::size_t query, const Query& q, const Options& options, Stats& stats, Result& result, Work& work);
     void render_prepared(const Options& options, Work& work);
     void render(const ABufferLayout& layout, const Options& options, Work& work);
@@ -81,8 +86,8 @@ private:
     void distribute(const ABufferLayout& layout, const SurfaceReport& surface, const PcsReducer::Report& reduction,
                     const Stats& times, Work& work);
 
-    ABuffer abuffer_;
-    FragmentLists lists_;
+    int samples_ = 0;
+    std::unique_ptr<ABuffer> abuffer_;
     PcsReducer reducer_;
     GlQuery timers_[3];
     // Scratch of one render, kept for its storage.

@@ -38,22 +38,9 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     triangles_ = drawn_ + prepared_.rastered.size();
     cells_in_use_ = cells.size();
 
-    if (triangles_ > triangle_capacity_) {
-        triangle_capacity_ = std::max(triangles_, 2 * triangle_capacity_);
-        triangles_buffer_ = make_buffer("abcd prepared triangles");
-        glNamedBufferStorage(triangles_buffer_.id(),
-                             static_cast<GLsizeiptr>(triangle_capacity_ * sizeof(gpu::Triangle)), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-    }
-    if (cells.size() > cell_capacity_) {
-        cell_capacity_ = std::max(cells.size(), 2 * cell_capacity_);
-        cells_ = make_buffer("abcd A-buffer cells");
-        glNamedBufferStorage(cells_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(gpu::Cell)), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-        totals_ = make_buffer("abcd fragment totals per cell");
-        glNamedBufferStorage(totals_.id(), static_cast<GLsizeiptr>(cell_capacity_ * sizeof(gpu::Totals)), nullptr,
-                             GL_DYNAMIC_STORAGE_BIT);
-    }
+    triangles_buffer_.reserve(triangles_);
+    cells_.reserve(cells.size());
+    totals_.reserve(cells.size());
     std::vector<gpu::Cell> gpu_cells;
     gpu_cells.reserve(cells.size());
     most_cell_pixels_ = 0;
@@ -138,18 +125,16 @@ void SurfaceRaster::draw() const { glDrawArrays(GL_TRIANGLES, 0, static_cast<GLs
 
 void SurfaceRaster::end_passes() const { glDisable(GL_SCISSOR_TEST); }
 
-std::vector<gpu::Totals> SurfaceRaster::total_cells(bool lists, GLuint counts)
+std::uint64_t SurfaceRaster::memory_bytes(std::size_t triangles, std::size_t cells) const
 {
-    const GLuint program =
-        programs_
-            .get("abcd cell totals", {"cell_totals.comp"}, std::string("#define ABUFFER_LISTS ") + (lists ? "1" : "0"))
-            .id();
-    if (lists) {
-        glProgramUniform1i(program, uniform(program, "u_width"), width_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListCounts, counts);
-    } else {
-        glBindTextureUnit(gpu::kUnitCounts, counts);
-    }
+    return triangles_buffer_.bytes_for(triangles) + cells_.bytes_for(cells) + totals_.bytes_for(cells);
+}
+
+std::vector<gpu::Totals> SurfaceRaster::total_cells(const std::string& read_defines,
+                                                    const std::function<void(GLuint program)>& bind_counts)
+{
+    const GLuint program = programs_.get("abcd cell totals", {"cell_totals.comp"}, read_defines).id();
+    bind_counts(program);
     const GLuint zero = 0;
     glClearNamedBufferSubData(totals_.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(cells_in_use_ * sizeof(gpu::Totals)),
                               GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);

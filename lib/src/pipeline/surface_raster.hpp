@@ -11,11 +11,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "gl/gl.hpp"
 #include "gl/gpu_layout.hpp"
+#include "gl/growable.hpp"
 #include "pipeline/triangle_setup.hpp"
 #include "pipeline/view.hpp"
 
@@ -50,16 +53,17 @@ struct SurfaceReport {
     std::uint64_t fragments = 0;             ///< all fragments in the A-buffer
     std::uint64_t fragments_captured = 0;    ///< fragments held
     std::uint64_t overflowed_pixels = 0;     ///< pixels that lost fragments
-    std::vector<CellReport> cells;           ///< per cell, in the order given
+    /// RenderBounds::memory, not the pass bound, cost fragments; with
+    /// RenderBounds::stop_if_short the render ended once that was known.
+    bool short_of_memory = false;
+    std::vector<CellReport> cells;  ///< per cell, in the order given
 };
 
-/// What a PCS reduction needs to read an A-buffer's fragments
-/// (abuffer_read.glsl), once the A-buffer has bound its storage.
+/// An A-buffer's last render as the shaders that read it see it
+/// (abuffer_read.glsl), whichever the kind.
 struct FragmentSource {
-    bool lists = false;  ///< fragment lists, else stencil-routed layers
     int width = 0, height = 0;
-    int samples = 1;             ///< stencil routing's K
-    std::uint32_t capacity = 0;  ///< stencil: fragments a pixel holds; lists: fragments the buffer holds
+    std::uint32_t pixel_capacity = 0;  ///< most fragments one pixel holds
 };
 
 /// Where a pass sends the fragments it keeps (surface.frag's TARGET).
@@ -98,9 +102,11 @@ public:
     void end_passes() const;
 
     /// Per cell: deepest count and fragments, summed from the per-pixel
-    /// counts of the counting pass (the lists' buffer with `lists`, else
-    /// stencil routing's image, bound to texture unit 1 by this call).
-    std::vector<gpu::Totals> total_cells(bool lists, GLuint counts);
+    /// counts of the counting pass by cell_totals.comp built with
+    /// `read_defines` (the A-buffer's), once `bind_counts` has bound the
+    /// counts for that program and set its uniforms.
+    std::vector<gpu::Totals> total_cells(const std::string& read_defines,
+                                         const std::function<void(GLuint program)>& bind_counts);
 
     /// Binds the prepared triangles and the cells at their binding points.
     void bind_storage() const;
@@ -108,15 +114,20 @@ public:
     /// Triangles prepared (those that can keep a fragment).
     std::size_t triangles() const { return triangles_; }
 
+    /// Bytes of the buffers a render of `triangles` prepared triangles in
+    /// `cells` cells holds: the triangles, the cells and their totals.
+    std::uint64_t memory_bytes(std::size_t triangles, std::size_t cells) const;
+
 private:
     ProgramCache programs_;
     int max_viewport_ = 0;
     int width_ = 0, height_ = 0, guard_ = 0;
     bool conservative_ = false;
     std::size_t triangles_ = 0, drawn_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
-    std::size_t triangle_capacity_ = 0, cell_capacity_ = 0;
     PreparedTriangles prepared_;  ///< kept for its memory: a query's triangles fill pages otherwise fresh
-    Buffer triangles_buffer_, cells_, totals_;
+    GrowableBuffer triangles_buffer_{"abcd prepared triangles", sizeof(gpu::Triangle)};
+    GrowableBuffer cells_{"abcd A-buffer cells", sizeof(gpu::Cell)};
+    GrowableBuffer totals_{"abcd fragment totals per cell", sizeof(gpu::Totals)};
     VertexArray empty_array_;
 };
 

@@ -21,23 +21,6 @@ namespace {
 
 int view_axis(const Basis& basis) { return basis.w.x == 1.0 ? 0 : basis.w.y == 1.0 ? 1 : 2; }
 
-Buffer storage(std::string_view label, std::size_t bytes, GLbitfield flags = GL_DYNAMIC_STORAGE_BIT)
-{
-    Buffer buffer = make_buffer(label);
-    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr, flags);
-    return buffer;
-}
-
-// Grows `buffer` to hold `need` items of `size` bytes (after `header`
-// bytes), at least doubling.
-void reserve(Buffer& buffer, std::size_t& capacity, std::size_t need, std::size_t size, std::string_view label,
-             std::size_t header = 0)
-{
-    if (need <= capacity && buffer) return;
-    capacity = std::max(need, 2 * capacity);
-    buffer = storage(label, header + capacity * size);
-}
-
 // How far along a view's axis an object's triangles are taken. A ray's
 // winding number at a depth needs every crossing in front of it, or every
 // crossing behind it (past its far side nothing is inside the object):
@@ -120,10 +103,10 @@ void VolumePass::upload(const VolumeObject& a, const VolumeObject& b, std::span<
             }
         }
     }
-    reserve(vertices_, vertex_capacity_, vertices.size(), sizeof(float), "abcd volume vertices");
+    vertices_.reserve(vertices.size());
     glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data());
     const std::size_t indices = 3 * (a.triangles.size() + b.triangles.size());
-    reserve(indices_, index_capacity_, indices, sizeof(std::uint32_t), "abcd volume indices");
+    indices_.reserve(indices);
     glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(a.triangles.size() * sizeof(glm::uvec3)),
                          a.triangles.data());
     glNamedBufferSubData(indices_.id(), static_cast<GLintptr>(a.triangles.size() * sizeof(glm::uvec3)),
@@ -190,21 +173,18 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                                  depth_up(view, roi.hi[axes[k]], axes[k]),
                                  {0.0f, 0.0f}});
         }
-        const double pixels = double(layout.width) * layout.height;
-        const double room = std::max(0.0, max_bytes - pixels * 2.0 * sizeof(std::uint32_t));
-        const auto most = static_cast<std::uint64_t>(room / gpu::kListFragmentBytes);
-        const SurfaceReport surface = lists_.render(cells, layout.width, layout.height, drawn, true, true, most, false);
+        const SurfaceReport surface =
+            lists_.render(cells, layout.width, layout.height, drawn, true, true, RenderBounds{max_bytes});
         report.triangles += drawn.size() / 3;
         report.fragments += surface.fragments;
         report.max_depth_complexity = std::max(report.max_depth_complexity, surface.max_depth_complexity);
 
-        reserve(cells_, cell_capacity_, gpu_cells.size(), sizeof(gpu::VolumeCell), "abcd volume cells");
+        cells_.reserve(gpu_cells.size());
         glNamedBufferSubData(cells_.id(), 0, static_cast<GLsizeiptr>(gpu_cells.size() * sizeof(gpu::VolumeCell)),
                              gpu_cells.data());
         const std::size_t pixel_count = static_cast<std::size_t>(layout.width) * layout.height;
-        reserve(pixels_, pixel_capacity_, pixel_count, sizeof(glm::vec4), "abcd volume pixels");
-        if (!samples_)
-            reserve(samples_, sample_capacity_, 4096, sizeof(glm::uvec2), "abcd volume samples", kSampleHeader);
+        pixels_.reserve(pixel_count);
+        samples_.reserve(4096);
 
         // The pass keeps each object's fragments of a pixel in arrays of a
         // size fixed at link time, which llvmpipe pays for in every
@@ -215,13 +195,11 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
         const GLuint program =
             programs_
                 .get("abcd intersection volume", {"volume.comp"},
-                     "#define ABUFFER_LISTS 1\n#define GRADIENT " + std::string(gradient ? "1" : "0") +
+                     lists_.read_defines() + "#define GRADIENT " + std::string(gradient ? "1" : "0") +
                          "\n#define MAX_FRAGMENTS " + std::to_string(bound) + "\n")
                 .id();
-        const FragmentSource source = lists_.bind_for_reading();
-        glProgramUniform1i(program, uniform(program, "u_width"), source.width);
-        glProgramUniform1i(program, uniform(program, "u_height"), source.height);
-        glProgramUniform1ui(program, uniform(program, "u_capacity"), source.capacity);
+        lists_.bind_for_reading(program);
+        glProgramUniform1i(program, uniform(program, "u_height"), layout.height);
         glProgramUniform1ui(program, uniform(program, "u_index_base_b"), index_base_b_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeCells, cells_.id());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeVertices, vertices_.id());
@@ -236,19 +214,16 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
             // Without the gradient the shader has no samples to write.
             if (gradient)
                 glProgramUniform1ui(program, uniform(program, "u_sample_capacity"),
-                                    static_cast<GLuint>(sample_capacity_));
+                                    static_cast<GLuint>(samples_.capacity()));
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeSamples, samples_.id());
             glDispatchCompute(static_cast<GLuint>((layout.width + 7) / 8), static_cast<GLuint>((layout.height + 7) / 8),
                               1);
             glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
             glGetNamedBufferSubData(samples_.id(), 0, kSampleHeader, header);
-            if (header[0] <= sample_capacity_) break;
+            if (header[0] <= samples_.capacity()) break;
             // Samples past the buffer were not written: a buffer that holds
             // them all, and the pass again (its sums are the same).
-            const std::size_t need = std::bit_ceil(std::size_t(header[0]));
-            samples_ = Buffer();
-            sample_capacity_ = 0;
-            reserve(samples_, sample_capacity_, need, sizeof(glm::uvec2), "abcd volume samples", kSampleHeader);
+            samples_.reserve(header[0]);
         }
         std::vector<glm::vec4>& results = results_;
         results.resize(pixel_count);

@@ -16,6 +16,8 @@
 #include <glm/vec4.hpp>
 
 #include "gl/gl.hpp"
+#include "gl/gpu_layout.hpp"
+#include "gl/growable.hpp"
 #include "pipeline/broadphase.hpp"
 #include "pipeline/fragment_lists.hpp"
 #include "pipeline/view.hpp"
@@ -70,9 +72,13 @@ private:
 
     FragmentLists lists_;
     ProgramCache programs_;
-    Buffer cells_, vertices_, indices_, pixels_, samples_;
-    std::size_t cell_capacity_ = 0, vertex_capacity_ = 0, index_capacity_ = 0, pixel_capacity_ = 0,
-                sample_capacity_ = 0;
+    GrowableBuffer cells_{"abcd volume cells", sizeof(gpu::VolumeCell)};
+    GrowableBuffer vertices_{"abcd volume vertices", sizeof(float)};
+    GrowableBuffer indices_{"abcd volume indices", sizeof(std::uint32_t)};
+    GrowableBuffer pixels_{"abcd volume pixels", sizeof(glm::vec4)};
+    /// volume.comp's gradient samples: their count and cut (2 uints), then
+    /// (pixel, fragment ID) each.
+    GrowableBuffer samples_{"abcd volume samples", sizeof(glm::uvec2), 2 * sizeof(std::uint32_t)};
     std::vector<std::uint32_t> vertex_bases_;
     // Scratch of one run, kept for its storage: fresh pages for these cost
     // more than filling them (a quarter of a bunny pair's query).
