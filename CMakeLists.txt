@@ -173,7 +173,8 @@ function(abcd_objects target)
                         CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 endfunction()
 abcd_objects(abcd_objects ${ABCD_SOURCES} ${ABCD_SHADER_CPP})
-set(ABCD_CORE_PRIVATE PkgConfig::abcd_epoxy PkgConfig::abcd_gmp PkgConfig::abcd_png)
+# dlopen (CMAKE_DL_LIBS): a GLX context is asked for only where the process has loaded libGLX.
+set(ABCD_CORE_PRIVATE PkgConfig::abcd_epoxy PkgConfig::abcd_gmp PkgConfig::abcd_png ${CMAKE_DL_LIBS})
 target_link_libraries(abcd_objects PUBLIC glm::glm PRIVATE ${ABCD_CORE_PRIVATE})
 
 # What a library's users see: the headers, C++20, GLM (and for io the

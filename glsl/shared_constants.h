@@ -7,8 +7,9 @@
 #ifndef ABCD_SHARED_CONSTANTS_H
 #define ABCD_SHARED_CONSTANTS_H
 
-// Shader storage binding points. GlStateGuard restores points
-// 0..BINDING_VOLUME_SAMPLES, so a new point goes below that or moves the end.
+// Shader storage binding points. An adopted context's points
+// 0..BINDING_VOLUME_SAMPLES are saved and restored (lib/src/gl/gl_state.cpp),
+// so a new point goes below that or moves the end.
 #define BINDING_TOTALS 0        // Totals per cell (surface passes)
 #define BINDING_DUMP 1          // the A-buffer dumps' output (tests/glsl/abuffer_dump.comp, stencil_dump.comp)
 #define BINDING_TRIANGLES 3     // Triangle (triangle_setup.cpp's, the passes' input)
@@ -39,8 +40,8 @@
 #define FEEDBACK_BUFFER 0
 
 // Texture units of stencil routing's textures, and the image unit that
-// pass 0 counts into. GlStateGuard restores units 0..TEXTURE_UNIT_COUNTS
-// and image unit IMAGE_UNIT_COUNTS.
+// pass 0 counts into. An adopted context's units 0..TEXTURE_UNIT_COUNTS and
+// image unit IMAGE_UNIT_COUNTS are saved and restored (lib/src/gl/gl_state.cpp).
 #define TEXTURE_UNIT_FRAGMENTS 0 // the routed samples (usampler2DMSArray)
 #define TEXTURE_UNIT_STENCIL 0   // the routing stencil (tests/glsl/stencil_dump.comp)
 #define TEXTURE_UNIT_COUNTS 1    // fragments per pixel (usampler2D)

@@ -71,6 +71,25 @@ add_test(NAME "${ABCD_SOAK_TEST}" COMMAND abcd-soak
          ${PROJECT_SOURCE_DIR}/data/scenes/b_deforming.json --frames 1000 --every 100)
 set_tests_properties("${ABCD_SOAK_TEST}" PROPERTIES LABELS slow)
 
+# A GLFW window's context (GLX on X11) adopted: the pair query finds what it
+# finds on abcd's own EGL context and leaves the window's GL state as it was.
+# Under a headless X server (xvfb-run, a second or two), or on $DISPLAY
+# where xvfb-run is missing; exit 77 (skipped) with no X display at all.
+find_package(glfw3 3.3 REQUIRED)
+add_executable(abcd-glx-adopt glx_adopt.cpp)
+target_link_libraries(abcd-glx-adopt PRIVATE ${ABCD_IO_INTERNAL} glfw PkgConfig::abcd_epoxy)
+target_include_directories(abcd-glx-adopt PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_compile_options(abcd-glx-adopt PRIVATE -Wall -Wextra)
+target_compile_definitions(abcd-glx-adopt PRIVATE ABCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+find_program(ABCD_XVFB_RUN xvfb-run)
+set(ABCD_GLX_TEST "adopt: a GLFW window's GLX context")
+if(ABCD_XVFB_RUN)
+  add_test(NAME "${ABCD_GLX_TEST}" COMMAND ${ABCD_XVFB_RUN} -a -s "-screen 0 640x480x24" $<TARGET_FILE:abcd-glx-adopt>)
+else()
+  add_test(NAME "${ABCD_GLX_TEST}" COMMAND abcd-glx-adopt)
+endif()
+set_tests_properties("${ABCD_GLX_TEST}" PROPERTIES SKIP_RETURN_CODE 77)
+
 # Every public header compiles by itself (one translation unit each, built
 # with the tests), and so does the umbrella <abcd/abcd.hpp>.
 file(GLOB ABCD_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/lib/include CONFIGURE_DEPENDS

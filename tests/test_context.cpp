@@ -81,7 +81,7 @@ TEST_CASE("with no current context, adopting is a clear error", "[context]")
     const EGLDisplay display = eglGetCurrentDisplay();
     const EGLContext current = eglGetCurrentContext();
     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    CHECK_THROWS_WITH(Context::adopt_current(), Catch::Contains("no EGL context is current"));
+    CHECK_THROWS_WITH(Context::adopt_current(), Catch::Contains("no EGL or GLX context is current"));
     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, current);
 }
 

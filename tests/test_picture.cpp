@@ -238,44 +238,47 @@ TEST_CASE("draw refuses bad options and meshes with errors that name them", "[pi
     CHECK_THROWS_AS(draw(test::context(), pair.mesh, Pose(1.0), pair.mesh, pair.pose_b, other), InputError);
 }
 
-TEST_CASE("draw gives the caller's GL state back, including what only a picture sets", "[picture]")
+TEST_CASE("draw gives an adopted context's GL state back, including what only a picture sets", "[picture]")
 {
     const BunnyPair pair;
-    glDepthFunc(GL_GREATER);
-    glDepthMask(GL_FALSE);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(3.0f, 5.0f);
-    glPixelStorei(GL_PACK_ALIGNMENT, 8);
-    glEnable(GL_CULL_FACE);
-    glViewport(1, 2, 30, 40);
-    PictureOptions small;
-    small.width = 32;
-    small.height = 32;
-    draw(test::context(), pair.mesh, Pose(1.0), pair.mesh, pair.pose_b, pair.result, small);
-    GLint func = 0, alignment = 0, viewport[4] = {};
-    GLboolean mask = GL_TRUE;
-    GLfloat factor = 0.0f, units = 0.0f;
-    glGetIntegerv(GL_DEPTH_FUNC, &func);
-    glGetBooleanv(GL_DEPTH_WRITEMASK, &mask);
-    glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &factor);
-    glGetFloatv(GL_POLYGON_OFFSET_UNITS, &units);
-    glGetIntegerv(GL_PACK_ALIGNMENT, &alignment);
-    glGetIntegerv(GL_VIEWPORT, viewport);
-    CHECK(func == GL_GREATER);
-    CHECK(mask == GL_FALSE);
-    CHECK(glIsEnabled(GL_POLYGON_OFFSET_FILL) == GL_TRUE);
-    CHECK(factor == 3.0f);
-    CHECK(units == 5.0f);
-    CHECK(alignment == 8);
-    CHECK(glIsEnabled(GL_CULL_FACE) == GL_TRUE);
-    CHECK((viewport[0] == 1 && viewport[1] == 2 && viewport[2] == 30 && viewport[3] == 40));
-    CHECK(glGetError() == GL_NO_ERROR);
-    glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(0.0f, 0.0f);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glDisable(GL_CULL_FACE);
+    {
+        const Context own = Context::create();
+        const Context adopted = Context::adopt_current();
+        glDepthFunc(GL_GREATER);
+        glDepthMask(GL_FALSE);
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(3.0f, 5.0f);
+        glPixelStorei(GL_PACK_ALIGNMENT, 8);
+        glEnable(GL_CULL_FACE);
+        glViewport(1, 2, 30, 40);
+        PictureOptions small;
+        small.width = 32;
+        small.height = 32;
+        const Image image = draw(adopted, pair.mesh, Pose(1.0), pair.mesh, pair.pose_b, pair.result, small);
+        GLint func = 0, alignment = 0, viewport[4] = {};
+        GLboolean mask = GL_TRUE;
+        GLfloat factor = 0.0f, units = 0.0f;
+        glGetIntegerv(GL_DEPTH_FUNC, &func);
+        glGetBooleanv(GL_DEPTH_WRITEMASK, &mask);
+        glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &factor);
+        glGetFloatv(GL_POLYGON_OFFSET_UNITS, &units);
+        glGetIntegerv(GL_PACK_ALIGNMENT, &alignment);
+        glGetIntegerv(GL_VIEWPORT, viewport);
+        CHECK(func == GL_GREATER);
+        CHECK(mask == GL_FALSE);
+        CHECK(glIsEnabled(GL_POLYGON_OFFSET_FILL) == GL_TRUE);
+        CHECK(factor == 3.0f);
+        CHECK(units == 5.0f);
+        CHECK(alignment == 8);
+        CHECK(glIsEnabled(GL_CULL_FACE) == GL_TRUE);
+        CHECK((viewport[0] == 1 && viewport[1] == 2 && viewport[2] == 30 && viewport[3] == 40));
+        CHECK(glGetError() == GL_NO_ERROR);
+        // And the caller's state changed nothing in the picture.
+        test::context().make_current();
+        CHECK(draw(test::context(), pair.mesh, Pose(1.0), pair.mesh, pair.pose_b, pair.result, small).rgba ==
+              image.rgba);
+    }
+    test::context().make_current();
 }
 
 TEST_CASE("a result says its region of interest and the cells the A-buffer rendered", "[picture]")

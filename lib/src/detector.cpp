@@ -41,7 +41,7 @@ struct Detector::Impl {
 Detector::Detector(const Context& context)
 {
     detail::ContextBinding binding(context, "Detector");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(binding);
     impl_ = std::make_unique<Impl>(std::move(binding));
 }
 Detector::Detector(Detector&&) noexcept = default;
@@ -63,7 +63,7 @@ Result Detector::collide(const MeshArrays& a, const Pose& pose_a, const MeshArra
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::collide");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(impl_->context);
     options.validate();
     check_pair(a, pose_a, b, pose_b);
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
@@ -78,7 +78,7 @@ Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Op
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::collide_self");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(impl_->context);
     options.validate();
     validate(mesh, "mesh");
     detail::check_pose(pose, "mesh");
@@ -95,7 +95,7 @@ VolumeResult Detector::intersection_volume(const MeshArrays& a, const Pose& pose
 {
     const auto start = std::chrono::steady_clock::now();
     impl_->context.require_current("Detector::intersection_volume");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(impl_->context);
     options.validate();
     check_pair(a, pose_a, b, pose_b);
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");

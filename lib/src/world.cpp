@@ -79,7 +79,7 @@ struct World::Impl {
 World::World(const Context& context)
 {
     detail::ContextBinding binding(context, "World");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(binding);
     impl_ = std::make_unique<Impl>(std::move(binding));
 }
 World::World(World&&) noexcept = default;
@@ -370,7 +370,7 @@ Image World::draw(const Frame& frame, const PictureOptions& options) const
         }
         segments.insert(segments.end(), c.result.segments.begin(), c.result.segments.end());
     }
-    return detail::draw_on_current(objects, segments, options);
+    return detail::draw_on_current(impl_->context, objects, segments, options);
 }
 
 void World::debug_draw(const Frame& frame, DebugDraw& out, const DebugDrawOptions& options) const
@@ -428,7 +428,7 @@ Frame World::run_frame(const Options& options, const Sets* sets, const ContactCa
         explicit Colliding(bool& f) : flag(f) { flag = true; }
         ~Colliding() { flag = false; }
     } colliding(impl_->colliding);
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(impl_->context);
     options.validate();
     const PosedObjects posed(impl_->objects);
     const auto limit = static_cast<std::size_t>(options.max_queries);
@@ -474,7 +474,7 @@ std::vector<ObjectVolume> World::intersection_volumes(const Frame& frame, const 
 {
     impl_->require_idle("World::intersection_volumes");
     impl_->context.require_current("World::intersection_volumes");
-    const detail::GlStateGuard gl_state;
+    const detail::CallerStateGuard caller_state(impl_->context);
     options.validate();
     std::vector<ObjectVolume> volumes;
     for (const ObjectResult& collision : frame.collisions) {

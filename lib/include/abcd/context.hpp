@@ -2,6 +2,7 @@
 #pragma once
 #include "abcd/export.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -9,7 +10,8 @@ namespace abcd {
 
 namespace detail {
 class ContextBinding;
-}
+struct ContextToken;
+}  // namespace detail
 
 /// How a headless context is found.
 enum class Platform {
@@ -66,10 +68,25 @@ public:
     /// was found).
     static Context create(const ContextOptions& options = {});
 
-    /// Wraps the EGL context that is current on this thread (the caller's own,
-    /// e.g. a GPU simulation's); abcd never destroys it. Throws abcd::Error
-    /// if none is current or it is below OpenGL 4.5 core.
+    /// Wraps the OpenGL 4.5 core context current on this thread, the
+    /// caller's own (a window's, a GPU simulation's), found as the current
+    /// EGL context, else the current GLX one (GLFW, SDL and Qt make one or
+    /// the other on Linux). abcd never destroys it, and every call on it
+    /// gives the caller's GL state back as it found it (docs/robustness.md).
+    /// Throws abcd::Error if neither EGL nor GLX has a context current
+    /// (another window system's: use the overload below) or it is below
+    /// OpenGL 4.5 core.
     static Context adopt_current();
+
+    /// The same for a context of any window system: `current_context`
+    /// returns the handle of the context current on the calling thread, or
+    /// null for none (glfwGetCurrentContext, SDL_GL_GetCurrentContext, or a
+    /// lambda around QOpenGLContext::currentContext). abcd calls it here and
+    /// at every call of a Detector, World or picture on the Context, which
+    /// it refuses where the handle is not the one it had here. GL itself is
+    /// reached through libepoxy, which on Linux finds it in EGL and GLX
+    /// contexts.
+    static Context adopt_current(std::function<const void*()> current_context);
 
     Context(Context&&) noexcept;
     Context& operator=(Context&&) noexcept;
@@ -92,6 +109,7 @@ private:
     friend class detail::ContextBinding;
     struct State;
     explicit Context(std::unique_ptr<State> state);
+    std::shared_ptr<const detail::ContextToken> token() const;  // null once moved from
     std::unique_ptr<State> state_;
 };
 

@@ -1,6 +1,6 @@
 // Headless OpenGL 4.5 core through EGL: the device platform for a GPU, Mesa's
-// surfaceless platform for llvmpipe. Only epoxy's headers: adding <EGL/egl.h>
-// beside them redeclares the khronos types.
+// surfaceless platform for llvmpipe; and the caller's context, adopted. Only
+// epoxy's headers: adding <EGL/egl.h> beside them redeclares the khronos types.
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
@@ -21,12 +21,13 @@
 namespace abcd {
 
 struct Context::State {
+    // An owned context's; an adopted one is known by its token only.
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
     std::string platform;
     bool owned = false;
     // Expires with the context: what a Detector or World checks before it calls GL.
-    std::shared_ptr<const void> alive = std::make_shared<int>(0);
+    std::shared_ptr<const detail::ContextToken> token;
     // An owned context: what was current (OpenGL API) on the creating
     // thread before create() made this one current, given back when it ends.
     struct Binding {
@@ -240,21 +241,36 @@ Context Context::create(const ContextOptions& options)
         throw Error("cannot make the OpenGL context current: " + egl_error_text());
     require_gl45("the EGL " + state->platform + " display");
     if (options.debug) detail::install_debug_callback();
+    state->token = std::make_shared<const detail::ContextToken>(
+        detail::ContextToken{[] { return static_cast<const void*>(eglGetCurrentContext()); }, state->context, false});
     return Context(std::move(state));
 }
 
 Context Context::adopt_current()
 {
-    // Only an EGL context can be detected safely: GL calls without any
-    // context are undefined, so a GLX one is refused rather than guessed at.
-    if (eglGetCurrentContext() == EGL_NO_CONTEXT) throw Error("no EGL context is current on this thread");
+    std::optional<detail::CurrentContext> current = detail::find_current_context();
+    if (!current)
+        throw Error("no EGL or GLX context is current on this thread (for another window system's, pass "
+                    "Context::adopt_current a function that returns its current context)");
+    return adopt_current(std::move(*current));
+}
+
+Context Context::adopt_current(std::function<const void*()> current_context)
+{
+    // GL calls without a current context are undefined: the window system
+    // is asked first.
+    const void* handle = current_context ? current_context() : nullptr;
+    if (handle == nullptr)
+        throw Error("Context::adopt_current: the function it was given finds no context current on this thread");
+    require_gl45("the current context");
     auto state = std::make_unique<State>();
     state->platform = "adopted";
-    state->display = eglGetCurrentDisplay();
-    state->context = eglGetCurrentContext();
-    require_gl45("the current context");
+    state->token =
+        std::make_shared<const detail::ContextToken>(detail::ContextToken{std::move(current_context), handle, true});
     return Context(std::move(state));
 }
+
+std::shared_ptr<const detail::ContextToken> Context::token() const { return state_ ? state_->token : nullptr; }
 
 void Context::make_current() const
 {
@@ -291,29 +307,5 @@ int Context::renderer_threads() const
     }
     return workers;
 }
-
-namespace detail {
-
-ContextBinding::ContextBinding(const Context& context, const char* user)
-    : alive_(context.state_ ? context.state_->alive : nullptr),
-      egl_context_(context.state_ ? context.state_->context : EGL_NO_CONTEXT)
-{
-    if (!context.state_) throw Error(std::string(user) + ": the Context was moved from");
-    if (eglGetCurrentContext() != egl_context_)
-        throw Error(std::string(user) + ": its Context is not current on this thread (Context::make_current)");
-}
-
-bool ContextBinding::current() const { return !alive_.expired() && eglGetCurrentContext() == egl_context_; }
-
-void ContextBinding::require_current(const char* call) const
-{
-    if (alive_.expired()) throw Error(std::string(call) + ": its Context was destroyed");
-    if (eglGetCurrentContext() != egl_context_)
-        throw Error(std::string(call) +
-                    ": its Context is not current on this thread (make it current there, or give each thread "
-                    "its own Context and Detector)");
-}
-
-}  // namespace detail
 
 }  // namespace abcd

@@ -1,8 +1,8 @@
 // Move-only RAII wrappers for GL objects, checked calls and program building.
 // Objects are made and filled through GL 4.5 direct state access; the stages
-// still bind what they draw or dispatch with and set their own state first,
-// and leave it set: each public entry point holds a GlStateGuard
-// (gl_state.hpp), which gives the caller's context back as it was found.
+// still bind what they draw or dispatch with and set their own state first
+// (gl_state.hpp), and leave it set: on a context adopted from the caller,
+// each public entry point gives its state back as it was found.
 #pragma once
 
 #include <epoxy/gl.h>

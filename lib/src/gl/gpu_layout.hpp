@@ -39,7 +39,7 @@ enum Binding : unsigned {
     kVolumePixels = BINDING_VOLUME_PIXELS,
     kVolumeSamples = BINDING_VOLUME_SAMPLES,
 };
-// One past the highest binding point (GlStateGuard restores that many).
+// One past the highest binding point (the state table, gl_state.cpp, saves that many).
 constexpr unsigned kBindingCount = kVolumeSamples + 1;
 
 constexpr unsigned kFeedbackBuffer = FEEDBACK_BUFFER;
@@ -49,7 +49,7 @@ constexpr unsigned kUnitFragments = TEXTURE_UNIT_FRAGMENTS;
 constexpr unsigned kUnitStencil = TEXTURE_UNIT_STENCIL;
 constexpr unsigned kUnitCounts = TEXTURE_UNIT_COUNTS;
 constexpr unsigned kImageCounts = IMAGE_UNIT_COUNTS;
-// One past the highest texture unit (GlStateGuard restores that many).
+// One past the highest texture unit (the state table, gl_state.cpp, saves that many).
 constexpr unsigned kTextureUnitCount = kUnitCounts + 1;
 static_assert(kUnitFragments < kTextureUnitCount && kUnitStencil < kTextureUnitCount);
 

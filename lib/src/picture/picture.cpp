@@ -1,6 +1,6 @@
 // abcd::draw: the picture renderer (docs/pictures.md). It renders through
 // the query's own context into framebuffers it makes and frees, and reads
-// the pixels back; the caller's GL state is given back as found.
+// the pixels back; an adopted context's GL state is given back as found.
 #include "abcd/picture.hpp"
 
 #include <epoxy/gl.h>
@@ -193,41 +193,6 @@ std::vector<Vertex> segment_quads(const Geometry& g, const Camera& c, int width,
     return quads;
 }
 
-// The state a picture sets that GlStateGuard, which covers what the
-// pipeline's stages touch, does not give back.
-class PictureState {
-public:
-    PictureState()
-    {
-        glGetIntegerv(GL_DEPTH_FUNC, &depth_func_);
-        glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask_);
-        offset_fill_ = glIsEnabled(GL_POLYGON_OFFSET_FILL);
-        glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &offset_factor_);
-        glGetFloatv(GL_POLYGON_OFFSET_UNITS, &offset_units_);
-        glGetIntegerv(GL_PACK_ALIGNMENT, &pack_alignment_);
-        glGetIntegerv(GL_PIXEL_PACK_BUFFER_BINDING, &pack_buffer_);
-    }
-    ~PictureState()
-    {
-        glDepthFunc(static_cast<GLenum>(depth_func_));
-        glDepthMask(depth_mask_);
-        if (offset_fill_)
-            glEnable(GL_POLYGON_OFFSET_FILL);
-        else
-            glDisable(GL_POLYGON_OFFSET_FILL);
-        glPolygonOffset(offset_factor_, offset_units_);
-        glPixelStorei(GL_PACK_ALIGNMENT, pack_alignment_);
-        glBindBuffer(GL_PIXEL_PACK_BUFFER, static_cast<GLuint>(pack_buffer_));
-    }
-    PictureState(const PictureState&) = delete;
-    PictureState& operator=(const PictureState&) = delete;
-
-private:
-    GLint depth_func_ = GL_LESS, pack_alignment_ = 4, pack_buffer_ = 0;
-    GLboolean depth_mask_ = GL_TRUE, offset_fill_ = GL_FALSE;
-    GLfloat offset_factor_ = 0.0f, offset_units_ = 0.0f;
-};
-
 Texture target_texture(int samples, GLenum format, int width, int height, std::string_view label)
 {
     Texture t = make_texture(samples > 0 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D, label);
@@ -259,6 +224,7 @@ public:
 
     std::vector<std::uint8_t> render(const Camera& c, int width, int height, int samples, bool lit, bool lines)
     {
+        set_stage_defaults();
         const Texture colour = target_texture(samples, GL_RGBA8, width, height, "abcd picture colour");
         const Texture depth = target_texture(samples, GL_DEPTH_COMPONENT24, width, height, "abcd picture depth");
         const Framebuffer target = make_framebuffer("abcd picture");
@@ -314,8 +280,6 @@ public:
         }
         std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 4);
         glBindFramebuffer(GL_FRAMEBUFFER, read);
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
         glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
         check_errors("picture: rendering");
         return pixels;
@@ -369,13 +333,12 @@ std::vector<bool> hits(std::size_t triangles, std::span<const TrianglePair> pair
 
 }  // namespace
 
-Image detail::draw_on_current(std::span<const PictureObject> objects, std::span<const Segment> segments,
-                              const PictureOptions& options)
+Image detail::draw_on_current(const ContextBinding& context, std::span<const PictureObject> objects,
+                              std::span<const Segment> segments, const PictureOptions& options)
 {
     options.validate();
     const Geometry g = geometry(objects, segments, options.frame_contact);
-    const GlStateGuard gl_state;
-    const PictureState picture_state;
+    const CallerStateGuard caller_state(context);
     Renderer renderer(g);
     Image image;
     image.width = options.width;
@@ -416,7 +379,7 @@ Image draw(const Context& context, std::span<const PictureObject> objects, std::
            const PictureOptions& options)
 {
     const ContextBinding binding(context, "abcd::draw");
-    return draw_on_current(objects, segments, options);
+    return draw_on_current(binding, objects, segments, options);
 }
 
 Image draw(const Context& context, const MeshArrays& a, const Pose& pose_a, const MeshArrays& b, const Pose& pose_b,

@@ -8,8 +8,10 @@
 
 namespace abcd::detail {
 
-/// abcd::draw on the context current on this thread.
-Image draw_on_current(std::span<const PictureObject> objects, std::span<const Segment> segments,
-                      const PictureOptions& options);
+class ContextBinding;
+
+/// abcd::draw on `context`, which the caller has checked is current on this thread.
+Image draw_on_current(const ContextBinding& context, std::span<const PictureObject> objects,
+                      std::span<const Segment> segments, const PictureOptions& options);
 
 }  // namespace abcd::detail

@@ -8,6 +8,7 @@
 #include <glm/vec4.hpp>
 
 #include "abcd/error.hpp"
+#include "gl/gl_state.hpp"
 
 namespace abcd::detail {
 
@@ -123,6 +124,7 @@ ABuffer::Report ABuffer::render(std::span<const Cell> cells, int width, int heig
                                 std::span<const SurfaceVertex> vertices, bool slope_aware, int max_passes,
                                 bool conservative)
 {
+    set_stage_defaults();
     raster_.prepare(cells, width, height, vertices, conservative, false);
     width_ = width;
     height_ = height;

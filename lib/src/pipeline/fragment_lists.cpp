@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "abcd/error.hpp"
+#include "gl/gl_state.hpp"
 
 namespace abcd::detail {
 
@@ -58,6 +59,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
                                     std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
                                     std::uint64_t max_fragments, bool stop_if_short)
 {
+    set_stage_defaults();
     raster_.prepare(cells, width, height, vertices, conservative, true);
     width_ = width;
     height_ = height;

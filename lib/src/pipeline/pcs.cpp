@@ -5,6 +5,7 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "gl/gl_state.hpp"
 #include "gl/gpu_layout.hpp"
 
 namespace abcd::detail {
@@ -67,6 +68,7 @@ PcsReducer::Report PcsReducer::reduce(const FragmentSource& source, std::uint32_
                                       std::span<const CellPairing> cells, Reduction reduction,
                                       std::vector<glm::uvec3>& out, std::size_t most_pcs)
 {
+    set_stage_defaults();
     most_pcs = std::clamp<std::size_t>(most_pcs, 1, kUnbounded);
     // Self-collision cells index their object's triangles in one buffer; the
     // views of one object share its copy.

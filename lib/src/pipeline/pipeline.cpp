@@ -11,6 +11,7 @@
 
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
+#include "gl/gl_state.hpp"
 #include "gl/gpu_layout.hpp"
 #include "pipeline/narrowphase.hpp"
 #include "pipeline/resolution.hpp"
@@ -145,6 +146,8 @@ Pipeline::Pipeline()
 
 Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result)
 {
+    // The timer queries are read to client memory (no query buffer).
+    set_stage_defaults();
     const auto start = Clock::now();
     const MemoryBudget budget(options);
     Work work;
