@@ -7,6 +7,7 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "gl/gl_state.hpp"
 
 namespace abcd::detail {
 
@@ -76,6 +77,7 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
                                     std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
                                     const RenderBounds& bounds)
 {
+    set_stage_defaults();
     raster_.prepare(cells, width, height, vertices, conservative, true);
     width_ = width;
     height_ = height;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "abcd/error.hpp"
+#include "gl/gl_state.hpp"
 
 namespace abcd::detail {
 
@@ -147,6 +148,7 @@ SurfaceReport StencilRouting::render(std::span<const Cell> cells, int width, int
                                      std::span<const SurfaceVertex> vertices, bool slope_aware, bool conservative,
                                      const RenderBounds& bounds)
 {
+    set_stage_defaults();
     raster_.prepare(cells, width, height, vertices, conservative, false);
     width_ = width;
     height_ = height;
