@@ -21,7 +21,10 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "abcd/context.hpp"
@@ -245,125 +248,28 @@ abcd::Pose pose_of(py::handle object, const std::string& name)
 
 // --- options ---------------------------------------------------------------
 
-// The value among `names` (in enum order), else abcd.InputError listing them.
-template <typename E, std::size_t N>
-E enum_of(py::handle value, const char* option, const char* const (&names)[N])
+// The value among `words` (in enum order), else abcd.InputError listing them.
+std::size_t word_of(py::handle value, const std::string& option, std::span<const char* const> words)
 {
     const std::string text = py::str(value);
-    for (std::size_t i = 0; i < N; ++i)
-        if (text == names[i]) return static_cast<E>(i);
+    for (std::size_t i = 0; i < words.size(); ++i)
+        if (text == words[i]) return i;
     std::string list;
-    for (std::size_t i = 0; i < N; ++i) list += (i ? ", '" : "'") + std::string(names[i]) + "'";
-    throw abcd::InputError("option " + std::string(option) + "='" + text + "' is not one of " + list);
+    for (std::size_t i = 0; i < words.size(); ++i) list += (i ? ", '" : "'") + std::string(words[i]) + "'";
+    throw abcd::InputError(option + "='" + text + "' is not one of " + list);
 }
 
 std::optional<double> optional_of(py::handle value)
 {
     return value.is_none() ? std::nullopt : std::optional<double>(value.cast<double>());
 }
-py::object optional_out(const std::optional<double>& v)
-{
-    return v ? py::object(py::float_(*v)) : py::object(py::none());
-}
-
-// Every option by its C++ (and collide --json) name: how to set it from a
-// Python value and how to read it back.
-struct OptionField {
-    std::function<void(abcd::Options&, py::handle)> set;
-    std::function<py::object(const abcd::Options&)> get;
-};
-
-const std::map<std::string, OptionField>& option_fields()
-{
-// clang-format cannot lay out a macro that expands to a braced entry.
-// clang-format off
-#define ABCD_NUMBER(field, type)                                                                                   \
-    {#field, {[](abcd::Options& o, py::handle v) { o.field = v.cast<type>(); },                                    \
-              [](const abcd::Options& o) -> py::object { return py::cast(o.field); }}}
-    // clang-format on
-    static const std::map<std::string, OptionField> fields = {
-        {"mode",
-         {[](abcd::Options& o, py::handle v) { o.mode = enum_of<abcd::Mode>(v, "mode", abcd::kModeNames); },
-          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.mode)); }}},
-        {"axis",
-         {[](abcd::Options& o, py::handle v) { o.axis = enum_of<abcd::Axis>(v, "axis", abcd::kAxisNames); },
-          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.axis)); }}},
-        {"abuffer",
-         {[](abcd::Options& o, py::handle v) {
-              o.abuffer = enum_of<abcd::ABufferKind>(v, "abuffer", abcd::kABufferNames);
-          },
-          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.abuffer)); }}},
-        {"reduction",
-         {[](abcd::Options& o, py::handle v) {
-              o.reduction = enum_of<abcd::Reduction>(v, "reduction", abcd::kReductionNames);
-          },
-          [](const abcd::Options& o) -> py::object { return py::str(abcd::name(o.reduction)); }}},
-        {"pixel_size",
-         {[](abcd::Options& o, py::handle v) { o.pixel_size = optional_of(v); },
-          [](const abcd::Options& o) { return optional_out(o.pixel_size); }}},
-        {"eps",
-         {[](abcd::Options& o, py::handle v) { o.eps = optional_of(v); },
-          [](const abcd::Options& o) { return optional_out(o.eps); }}},
-        ABCD_NUMBER(resolution, int),
-        ABCD_NUMBER(abuffer_side, int),
-        ABCD_NUMBER(edge_pixels, double),
-        ABCD_NUMBER(pixel_budget, int),
-        ABCD_NUMBER(slope_aware, bool),
-        ABCD_NUMBER(max_passes, int),
-        ABCD_NUMBER(max_memory_mib, int),
-        ABCD_NUMBER(max_queries, int),
-        ABCD_NUMBER(views, int),
-        ABCD_NUMBER(first_contact, bool),
-        ABCD_NUMBER(normals, bool),
-        ABCD_NUMBER(gpu_timings, bool),
-    };
-#undef ABCD_NUMBER
-    return fields;
-}
-
-std::string option_names()
-{
-    std::string out;
-    for (const auto& [name, field] : option_fields()) out += (out.empty() ? "" : ", ") + name;
-    return out;
-}
-
-void set_option(abcd::Options& options, const std::string& name, py::handle value)
-{
-    const auto& fields = option_fields();
-    const auto it = fields.find(name);
-    if (it == fields.end()) throw py::type_error("unknown option '" + name + "' (the options: " + option_names() + ")");
-    try {
-        it->second.set(options, value);
-    } catch (const py::cast_error&) {
-        throw py::type_error("option " + name + " cannot be " + py::repr(value).cast<std::string>());
-    }
-}
-
-// Options from keyword arguments, over a base (an abcd.Options or defaults);
-// validated here so that a bad value is refused before any work.
-abcd::Options options_of(const std::optional<abcd::Options>& base, const py::kwargs& kwargs)
-{
-    abcd::Options options = base.value_or(abcd::Options{});
-    for (const auto& [key, value] : kwargs) set_option(options, key.cast<std::string>(), value);
-    options.validate();
-    return options;
-}
-
-// The intersection volume's options, as Options' above: every field by its
-// C++ (and collide --json's "volume"."options") name.
-struct VolumeOptionField {
-    std::function<void(abcd::VolumeOptions&, py::handle)> set;
-    std::function<py::object(const abcd::VolumeOptions&)> get;
-};
 
 // A point (3,) of real numbers, or None (unset).
-std::optional<glm::dvec3> point_of(py::handle value, const std::string& name)
+std::optional<glm::dvec3> point_of(py::handle value, const std::string& option)
 {
     if (value.is_none()) return std::nullopt;
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-    if (!a || a.ndim() != 1 || a.shape(0) != 3)
-        throw abcd::InputError("volume option " + name + " must be 3 numbers or None");
+    if (!a || a.ndim() != 1 || a.shape(0) != 3) throw abcd::InputError(option + " must be 3 numbers or None");
     return glm::dvec3(a.at(0), a.at(1), a.at(2));
 }
 
@@ -374,49 +280,126 @@ py::array vector_out(const glm::dvec3& v)
     return out;
 }
 
-const std::map<std::string, VolumeOptionField>& volume_option_fields()
+// An option of abcd.Options or abcd.VolumeOptions: how to set it from a
+// Python value and how to read it back.
+template <class S>
+struct OptionField {
+    std::function<void(S&, py::handle)> set;
+    std::function<py::object(const S&)> get;
+};
+
+// Every option of S's table by its name (S::for_each_option), in name order:
+// `what` ("option", "volume option") is how errors call one.
+template <class S>
+const std::map<std::string, OptionField<S>>& option_fields(const char* what)
 {
-// clang-format off
-#define ABCD_NUMBER(field, type)                                                                                   \
-    {#field, {[](abcd::VolumeOptions& o, py::handle v) { o.field = v.cast<type>(); },                              \
-              [](const abcd::VolumeOptions& o) -> py::object { return py::cast(o.field); }}}
-#define ABCD_POINT(field)                                                                                          \
-    {#field, {[](abcd::VolumeOptions& o, py::handle v) { o.field = point_of(v, #field); },                         \
-              [](const abcd::VolumeOptions& o) -> py::object {                                                     \
-                  return o.field ? py::object(vector_out(*o.field)) : py::object(py::none()); }}}
-    // clang-format on
-    static const std::map<std::string, VolumeOptionField> fields = {
-        ABCD_NUMBER(resolution, int), ABCD_NUMBER(precision, double),   ABCD_NUMBER(max_resolution, int),
-        ABCD_NUMBER(gradient, bool),  ABCD_NUMBER(max_memory_mib, int), ABCD_POINT(about_a),
-        ABCD_POINT(about_b),
-    };
-#undef ABCD_POINT
-#undef ABCD_NUMBER
+    static const std::map<std::string, OptionField<S>> fields = [what] {
+        std::map<std::string, OptionField<S>> out;
+        S::for_each_option([&](const auto& row) {
+            using Row = std::remove_cvref_t<decltype(row)>;
+            const auto member = row.member;
+            const auto words = row.words;
+            const std::string option = std::string(what) + " " + row.name;
+            OptionField<S>& field = out[row.name];
+            using T = std::remove_cvref_t<decltype(std::declval<S&>().*member)>;
+            if constexpr (Row::kind == abcd::OptionKind::Word) {
+                field.set = [=](S& o, py::handle v) { o.*member = static_cast<T>(word_of(v, option, words)); };
+                field.get = [=](const S& o) -> py::object {
+                    return py::str(words[static_cast<std::size_t>(o.*member)]);
+                };
+            } else if constexpr (Row::kind == abcd::OptionKind::MaybeNumber) {
+                field.set = [=](S& o, py::handle v) { o.*member = optional_of(v); };
+                field.get = [=](const S& o) -> py::object {
+                    return o.*member ? py::object(py::float_(*(o.*member))) : py::object(py::none());
+                };
+            } else if constexpr (Row::kind == abcd::OptionKind::MaybePoint) {
+                field.set = [=](S& o, py::handle v) { o.*member = point_of(v, option); };
+                field.get = [=](const S& o) -> py::object {
+                    return o.*member ? py::object(vector_out(*(o.*member))) : py::object(py::none());
+                };
+            } else {
+                field.set = [=](S& o, py::handle v) { o.*member = v.cast<T>(); };
+                field.get = [=](const S& o) -> py::object { return py::cast(o.*member); };
+            }
+        });
+        return out;
+    }();
     return fields;
 }
 
-void set_volume_option(abcd::VolumeOptions& options, const std::string& name, py::handle value)
+template <class S>
+void set_option(S& options, const char* what, const std::string& name, py::handle value)
 {
-    const auto& fields = volume_option_fields();
+    const auto& fields = option_fields<S>(what);
     const auto it = fields.find(name);
     if (it == fields.end()) {
         std::string names;
         for (const auto& [known, field] : fields) names += (names.empty() ? "" : ", ") + known;
-        throw py::type_error("unknown volume option '" + name + "' (the volume options: " + names + ")");
+        throw py::type_error("unknown " + std::string(what) + " '" + name + "' (the " + what + "s: " + names + ")");
     }
     try {
         it->second.set(options, value);
     } catch (const py::cast_error&) {
-        throw py::type_error("volume option " + name + " cannot be " + py::repr(value).cast<std::string>());
+        throw py::type_error(std::string(what) + " " + name + " cannot be " + py::repr(value).cast<std::string>());
     }
+}
+
+// Options from keyword arguments, over a base (an abcd.Options or defaults);
+// validated here so that a bad value is refused before any work.
+template <class S>
+S options_of(const char* what, const std::optional<S>& base, const py::kwargs& kwargs)
+{
+    S options = base.value_or(S{});
+    for (const auto& [key, value] : kwargs) set_option(options, what, py::cast<std::string>(key), value);
+    options.validate();
+    return options;
+}
+
+abcd::Options options_of(const std::optional<abcd::Options>& base, const py::kwargs& kwargs)
+{
+    return options_of("option", base, kwargs);
 }
 
 abcd::VolumeOptions volume_options_of(const std::optional<abcd::VolumeOptions>& base, const py::kwargs& kwargs)
 {
-    abcd::VolumeOptions options = base.value_or(abcd::VolumeOptions{});
-    for (const auto& [key, value] : kwargs) set_volume_option(options, key.cast<std::string>(), value);
-    options.validate();
-    return options;
+    return options_of("volume option", base, kwargs);
+}
+
+// abcd.Options and abcd.VolumeOptions: construction by keyword, attributes,
+// as_dict and repr, all from the table; `what` as for option_fields.
+template <class S>
+void define_options(py::class_<S>& c, const char* what, const std::string& python_name)
+{
+    c.def(py::init([what](const py::kwargs& kwargs) { return options_of<S>(what, std::nullopt, kwargs); }))
+        .def("__getattr__",
+             [what, python_name](const S& o, const std::string& name) {
+                 const auto& fields = option_fields<S>(what);
+                 const auto it = fields.find(name);
+                 if (it == fields.end()) throw py::attribute_error(python_name + " has no option '" + name + "'");
+                 return AnyObject(it->second.get(o));
+             })
+        .def("__setattr__",
+             [what](S& o, const std::string& name, py::object value) {
+                 S changed = o;
+                 set_option(changed, what, name, value);
+                 changed.validate();
+                 o = changed;
+             })
+        .def("as_dict",
+             [what](const S& o) {
+                 py::dict d;
+                 for (const auto& [name, field] : option_fields<S>(what)) d[py::str(name)] = field.get(o);
+                 return d;
+             })
+        .def("__repr__", [what, python_name](const S& o) {
+            std::string out = python_name + "(";
+            bool first = true;
+            for (const auto& [name, field] : option_fields<S>(what)) {
+                out += (first ? "" : ", ") + name + "=" + py::cast<std::string>(py::repr(field.get(o)));
+                first = false;
+            }
+            return out + ")";
+        });
 }
 
 // --- results -----------------------------------------------------------------
@@ -739,39 +722,10 @@ PYBIND11_MODULE(_abcd, m)
         .def("__repr__",
              [](const abcd::Context& c) { return "<abcd.Context " + c.platform() + ": " + c.renderer() + ">"; });
 
-    py::class_<abcd::Options>(
+    py::class_<abcd::Options> options_class(
         m, "Options",
-        "Query options by keyword, with the names and defaults of the C++ abcd::Options (<abcd/options.hpp>).")
-        .def(py::init([](const py::kwargs& kwargs) { return options_of(std::nullopt, kwargs); }))
-        .def("__getattr__",
-             [](const abcd::Options& o, const std::string& name) {
-                 const auto& fields = option_fields();
-                 const auto it = fields.find(name);
-                 if (it == fields.end()) throw py::attribute_error("abcd.Options has no option '" + name + "'");
-                 return AnyObject(it->second.get(o));
-             })
-        .def("__setattr__",
-             [](abcd::Options& o, const std::string& name, py::object value) {
-                 abcd::Options changed = o;
-                 set_option(changed, name, value);
-                 changed.validate();
-                 o = changed;
-             })
-        .def("as_dict",
-             [](const abcd::Options& o) {
-                 py::dict d;
-                 for (const auto& [name, field] : option_fields()) d[py::str(name)] = field.get(o);
-                 return d;
-             })
-        .def("__repr__", [](const abcd::Options& o) {
-            std::string out = "abcd.Options(";
-            bool first = true;
-            for (const auto& [name, field] : option_fields()) {
-                out += (first ? "" : ", ") + name + "=" + py::repr(field.get(o)).cast<std::string>();
-                first = false;
-            }
-            return out + ")";
-        });
+        "Query options by keyword, with the names and defaults of the C++ abcd::Options (<abcd/options.hpp>).");
+    define_options(options_class, "option", "abcd.Options");
 
     py::class_<PyResult>(m, "Result", "Colliding triangle pairs, their segments (world coordinates) and stats.")
         .def_property_readonly(
@@ -788,39 +742,11 @@ PYBIND11_MODULE(_abcd, m)
         .def("__repr__",
              [](const PyResult& r) { return "<abcd.Result " + std::to_string(r.pairs.shape(0)) + " pairs>"; });
 
-    py::class_<abcd::VolumeOptions>(m, "VolumeOptions",
-                                    "Intersection-volume options by keyword, with the names and defaults of the C++ "
-                                    "abcd::VolumeOptions (<abcd/volume.hpp>).")
-        .def(py::init([](const py::kwargs& kwargs) { return volume_options_of(std::nullopt, kwargs); }))
-        .def("__getattr__",
-             [](const abcd::VolumeOptions& o, const std::string& name) {
-                 const auto& fields = volume_option_fields();
-                 const auto it = fields.find(name);
-                 if (it == fields.end()) throw py::attribute_error("abcd.VolumeOptions has no option '" + name + "'");
-                 return AnyObject(it->second.get(o));
-             })
-        .def("__setattr__",
-             [](abcd::VolumeOptions& o, const std::string& name, py::object value) {
-                 abcd::VolumeOptions changed = o;
-                 set_volume_option(changed, name, value);
-                 changed.validate();
-                 o = changed;
-             })
-        .def("as_dict",
-             [](const abcd::VolumeOptions& o) {
-                 py::dict d;
-                 for (const auto& [name, field] : volume_option_fields()) d[py::str(name)] = field.get(o);
-                 return d;
-             })
-        .def("__repr__", [](const abcd::VolumeOptions& o) {
-            std::string out = "abcd.VolumeOptions(";
-            bool first = true;
-            for (const auto& [name, field] : volume_option_fields()) {
-                out += (first ? "" : ", ") + name + "=" + py::repr(field.get(o)).cast<std::string>();
-                first = false;
-            }
-            return out + ")";
-        });
+    py::class_<abcd::VolumeOptions> volume_options_class(
+        m, "VolumeOptions",
+        "Intersection-volume options by keyword, with the names and defaults of the C++ abcd::VolumeOptions "
+        "(<abcd/volume.hpp>).");
+    define_options(volume_options_class, "volume option", "abcd.VolumeOptions");
 
     py::class_<PyWrench>(m, "Wrench",
                          "The net effect of a gradient on a rigid object: force = -(sum of the gradients), torque "

@@ -2,10 +2,12 @@
 // docs/robustness.md ("Exit codes of collide") promise.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,8 +20,10 @@
 #include "abcd/detector.hpp"
 #include "abcd/mesh.hpp"
 #include "abcd/mesh_file.hpp"
+#include "abcd/options.hpp"
 #include "abcd/pose.hpp"
 #include "abcd/version.hpp"
+#include "abcd/volume.hpp"
 #include "collide_run.hpp"
 #include "gl_fixture.hpp"
 #include "poses.hpp"
@@ -277,6 +281,48 @@ TEST_CASE("collide --json records what produced it: version, mode, options, inpu
     CHECK(j.at("pose_b").size() == 16);
     CHECK(j.at("pose_b")[3] == 0.4);  // row-major: row 0, column 3
     CHECK(j.at("self") == false);
+}
+
+TEST_CASE("collide: a flag and a --json key for every option of the tables", "[cli]")
+{
+    // Each table row is a flag --name ('-' for '_'), its help line the
+    // row's; collide spells these itself or sets them.
+    const std::set<std::string> own = {"gpu_timings", "gradient", "about_a", "about_b"};
+    const Run help = collide("--help");
+    REQUIRE(help.status == 0);
+    const auto flag = [](std::string prefix, std::string name) {
+        std::replace(name.begin(), name.end(), '_', '-');
+        return "\n  --" + prefix + name + " ";
+    };
+    std::set<std::string> names, volume_names;
+    abcd::Options::for_each_option([&](const auto& row) {
+        names.insert(row.name);
+        if (own.count(row.name)) return;
+        INFO(row.name);
+        CHECK_THAT(help.out, Catch::Contains(flag("", row.name)));
+        CHECK_THAT(help.out, Catch::Contains(row.help));
+    });
+    abcd::VolumeOptions::for_each_option([&](const auto& row) {
+        volume_names.insert(row.name);
+        if (own.count(row.name)) return;
+        INFO(row.name);
+        CHECK_THAT(help.out, Catch::Contains(flag("volume-", row.name)));
+        CHECK_THAT(help.out, Catch::Contains(std::string("--volume: ") + row.help));
+    });
+    CHECK_THAT(help.out, Catch::Contains("\n  --no-volume-gradient "));
+    CHECK_THAT(help.out, Catch::Contains("\n  --slope-aware BOOLEAN=1 "));  // on by default: true|false
+    CHECK_THAT(help.out, Catch::Contains("\n  --mode TEXT:{fast,conservative}=conservative"));
+    CHECK_THAT(help.out, Catch::Contains("\n  --views INT:INT from 1 to 3:{1,3}=1"));
+
+    const Run run = collide(bunny + " " + bunny + " --translate-b 0.4,0.05,0.1 --volume --json");
+    REQUIRE(run.status == 0);
+    const auto j = nlohmann::json::parse(run.out);
+    std::set<std::string> keys, volume_keys;
+    for (const auto& item : j.at("options").items()) keys.insert(item.key());
+    for (const auto& item : j.at("volume").at("options").items()) volume_keys.insert(item.key());
+    CHECK(keys == names);
+    CHECK(volume_keys == volume_names);
+    CHECK(j.at("options").at("gpu_timings") == true);  // collide's reports print the GPU stages' times
 }
 
 TEST_CASE("collide --first-contact gives the first pair only, --normals each pair's planes", "[cli]")

@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +11,9 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <unistd.h>
@@ -88,14 +89,13 @@ std::vector<double> numbers_of(const json& value, std::size_t count, const std::
     return out;
 }
 
-// The inverse of abcd::name: the value whose name is `value`.
-template <typename Enum, std::size_t N>
-Enum named(const json& value, const std::string& key, const std::array<Enum, N>& values, const char* (*name)(Enum))
+// The index of the word `value` among `words` (an enum's, in enum order).
+std::size_t named(const json& value, const std::string& key, std::span<const char* const> words)
 {
     std::vector<std::string> names;
-    for (Enum v : values) {
-        if (value.is_string() && value.get<std::string>() == name(v)) return v;
-        names.push_back(std::string("\"") + name(v) + "\"");
+    for (std::size_t i = 0; i < words.size(); ++i) {
+        if (value.is_string() && value.get<std::string>() == words[i]) return i;
+        names.push_back(std::string("\"") + words[i] + "\"");
     }
     throw abcd::InputError(key + " must be one of " + joined(names) + ", not " + value.dump());
 }
@@ -128,101 +128,63 @@ abcd::Pose pose_of(const json& value, const std::string& key)
     }
 }
 
-// `options` over `defaults`, with the names and values that options_json
-// writes, so that a record's "options" can be fed back as they are.
-abcd::Options options_of(const json& value, abcd::Options o)
+// `value`'s keys over `o`, field by field: the names and values that
+// table_json writes, so that a record's "options" (or "volume"."options")
+// can be fed back as they are. `where` names the object in errors
+// ("options"), `prefix` each key ("volume.").
+template <class S>
+S table_of(const json& value, S o, const std::string& where, const std::string& prefix)
 {
-    if (!value.is_object()) throw abcd::InputError("options must be an object, not " + value.dump());
-    const json written = options_json(o);
     std::vector<std::string> known;
-    for (const auto& item : written.items()) known.push_back(item.key());
-    only_known(value, known, " in options");
-    const auto optional = [](const json& v, const std::string& key) {
-        return v.is_null() ? std::optional<double>() : std::optional<double>(finite(v, key));
-    };
+    S::for_each_option([&](const auto& row) { known.push_back(row.name); });
+    std::sort(known.begin(), known.end());
+    only_known(value, known, " in " + where);
     for (const auto& item : value.items()) {
-        const std::string& key = item.key();
-        const json& v = item.value();
-        if (key == "mode")
-            o.mode = named(v, key, std::array{abcd::Mode::Fast, abcd::Mode::Conservative}, abcd::name);
-        else if (key == "resolution")
-            o.resolution = whole(v, key);
-        else if (key == "pixel_size")
-            o.pixel_size = optional(v, key);
-        else if (key == "abuffer_side")
-            o.abuffer_side = whole(v, key);
-        else if (key == "edge_pixels")
-            o.edge_pixels = finite(v, key);
-        else if (key == "pixel_budget")
-            o.pixel_budget = whole(v, key);
-        else if (key == "eps")
-            o.eps = optional(v, key);
-        else if (key == "slope_aware")
-            o.slope_aware = boolean(v, key);
-        else if (key == "first_contact")
-            o.first_contact = boolean(v, key);
-        else if (key == "normals")
-            o.normals = boolean(v, key);
-        else if (key == "gpu_timings")
-            o.gpu_timings = boolean(v, key);
-        else if (key == "max_passes")
-            o.max_passes = whole(v, key);
-        else if (key == "max_memory_mib")
-            o.max_memory_mib = whole(v, key);
-        else if (key == "max_queries")
-            o.max_queries = whole(v, key);
-        else if (key == "abuffer")
-            o.abuffer = named(v, key, std::array{abcd::ABufferKind::Lists, abcd::ABufferKind::Stencil}, abcd::name);
-        else if (key == "reduction")
-            o.reduction =
-                named(v, key, std::array{abcd::Reduction::Compute, abcd::Reduction::TransformFeedback}, abcd::name);
-        else if (key == "axis")
-            o.axis = named(v, key,
-                           std::array{abcd::Axis::Auto, abcd::Axis::X, abcd::Axis::Y, abcd::Axis::Z, abcd::Axis::Skew},
-                           abcd::name);
-        else if (key == "views")
-            o.views = whole(v, key);
+        S::for_each_option([&](const auto& row) {
+            if (item.key() != row.name) return;
+            using Row = std::remove_cvref_t<decltype(row)>;
+            const std::string key = prefix + row.name;
+            const json& v = item.value();
+            auto& field = o.*row.member;
+            using T = std::remove_cvref_t<decltype(field)>;
+            if constexpr (Row::kind == abcd::OptionKind::Whole)
+                field = whole(v, key);
+            else if constexpr (Row::kind == abcd::OptionKind::Number)
+                field = finite(v, key);
+            else if constexpr (Row::kind == abcd::OptionKind::MaybeNumber)
+                field = v.is_null() ? std::optional<double>() : std::optional<double>(finite(v, key));
+            else if constexpr (Row::kind == abcd::OptionKind::Flag)
+                field = boolean(v, key);
+            else if constexpr (Row::kind == abcd::OptionKind::Word)
+                field = static_cast<T>(named(v, key, row.words));
+            else if constexpr (Row::kind == abcd::OptionKind::MaybePoint) {
+                field.reset();
+                if (!v.is_null()) {
+                    const std::vector<double> p = numbers_of(v, 3, key);
+                    field = glm::dvec3(p[0], p[1], p[2]);
+                }
+            }
+        });
     }
     o.validate();
     return o;
 }
 
-// A line's "volume": true (the command line's volume options), false (no
-// volume), or an object of the keys that volume_options_json writes, over
-// `o`, so that a record's "volume"."options" can be fed back as they are.
-std::optional<abcd::VolumeOptions> volume_of(const json& value, abcd::VolumeOptions o)
+// A line's "options" over the command line's.
+abcd::Options options_of(const json& value, const abcd::Options& defaults)
 {
-    if (value.is_boolean()) return value.get<bool>() ? std::optional(o) : std::nullopt;
+    if (!value.is_object()) throw abcd::InputError("options must be an object, not " + value.dump());
+    return table_of(value, defaults, "options", "");
+}
+
+// A line's "volume": true (the command line's volume options), false (no
+// volume), or an object of volume options over them.
+std::optional<abcd::VolumeOptions> volume_of(const json& value, const abcd::VolumeOptions& defaults)
+{
+    if (value.is_boolean()) return value.get<bool>() ? std::optional(defaults) : std::nullopt;
     if (!value.is_object())
         throw abcd::InputError("volume must be true, false or an object of volume options, not " + value.dump());
-    const json written = volume_options_json(o);
-    std::vector<std::string> known;
-    for (const auto& item : written.items()) known.push_back(item.key());
-    only_known(value, known, " in volume");
-    for (const auto& item : value.items()) {
-        const std::string key = "volume." + item.key();
-        const json& v = item.value();
-        if (item.key() == "resolution")
-            o.resolution = whole(v, key);
-        else if (item.key() == "precision")
-            o.precision = finite(v, key);
-        else if (item.key() == "max_resolution")
-            o.max_resolution = whole(v, key);
-        else if (item.key() == "max_memory_mib")
-            o.max_memory_mib = whole(v, key);
-        else if (item.key() == "gradient")
-            o.gradient = boolean(v, key);
-        else {
-            std::optional<glm::dvec3> about;
-            if (!v.is_null()) {
-                const std::vector<double> p = numbers_of(v, 3, key);
-                about = glm::dvec3(p[0], p[1], p[2]);
-            }
-            (item.key() == "about_a" ? o.about_a : o.about_b) = about;
-        }
-    }
-    o.validate();
-    return o;
+    return table_of(value, defaults, "volume", "volume.");
 }
 
 std::string mesh_path(const json& value, const std::string& key, const std::filesystem::path& folder)

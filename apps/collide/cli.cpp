@@ -13,6 +13,13 @@
 
 namespace collide {
 
+std::string flag_of(std::string_view prefix, std::string_view name)
+{
+    std::string flag = "--" + std::string(prefix) + std::string(name);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    return flag;
+}
+
 CLI::Validator non_empty_path()
 {
     return CLI::Validator([](std::string& path) { return path.empty() ? std::string("an empty path") : std::string(); },

@@ -2,12 +2,17 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstddef>
+#include <initializer_list>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
+#include "abcd/option_table.hpp"
 
 namespace collide {
 
@@ -23,6 +28,65 @@ int error_status(const abcd::Error& e);
 /// CLI11's numeric ranges let NaN through and print DBL_MAX in full: this
 /// check parses the text itself and states its bounds in plain numbers.
 CLI::Validator number_in(double lo, double hi, bool whole, bool above = false);
+
+/// collide's flag for the option `name` of a table: "--", `prefix`, then
+/// the name with '-' for '_' ("max_passes" is --max-passes).
+std::string flag_of(std::string_view prefix, std::string_view name);
+
+/// Every option of S's table (S::for_each_option) as a flag bound to its
+/// field of `options`, in table order, but those named in `skip` (which
+/// collide sets or spells itself): a number checked against its row's
+/// range, an enum as its words, a bool that is off by default as a flag
+/// that turns it on, one that is on as --name true|false. Each help line
+/// is `help_prefix` and the row's help. Returns the flags added.
+template <class S>
+std::vector<std::string> add_table_options(CLI::App& app, S& options, std::string_view prefix,
+                                           const std::string& help_prefix, std::initializer_list<std::string_view> skip)
+{
+    std::vector<std::string> flags;
+    S::for_each_option([&](const auto& row) {
+        if (std::find(skip.begin(), skip.end(), row.name) != skip.end()) return;
+        using Row = std::remove_cvref_t<decltype(row)>;
+        const std::string flag = flag_of(prefix, row.name), help = help_prefix + row.help;
+        const auto member = row.member;
+        const abcd::OptionRange range = row.range;
+        const auto in_range = [&](bool whole) { return number_in(range.lo, range.hi, whole, range.above); };
+        if constexpr (Row::kind == abcd::OptionKind::Whole) {
+            CLI::Option* option =
+                app.add_option(flag, options.*member, help)->capture_default_str()->check(in_range(true));
+            if (!range.only.empty())
+                option->check(CLI::IsMember(std::vector<int>(range.only.begin(), range.only.end())));
+        } else if constexpr (Row::kind == abcd::OptionKind::Number) {
+            app.add_option(flag, options.*member, help)->capture_default_str()->check(in_range(false));
+        } else if constexpr (Row::kind == abcd::OptionKind::MaybeNumber) {
+            app.add_option_function<double>(
+                   flag, [&options, member](const double& value) { options.*member = value; }, help)
+                ->check(in_range(false));
+        } else if constexpr (Row::kind == abcd::OptionKind::Flag) {
+            if (options.*member)
+                app.add_option(flag, options.*member, help)->capture_default_str();
+            else
+                app.add_flag(flag, options.*member, help);
+        } else if constexpr (Row::kind == abcd::OptionKind::Word) {
+            const std::vector<std::string> words(row.words.begin(), row.words.end());
+            using Enum = std::remove_cvref_t<decltype(options.*member)>;
+            app.add_option_function<std::string>(
+                   flag,
+                   [&options, member, words](const std::string& word) {
+                       const auto at = std::find(words.begin(), words.end(), word) - words.begin();
+                       options.*member = static_cast<Enum>(at);
+                   },
+                   help)
+                ->default_str(words.at(static_cast<std::size_t>(options.*member)))
+                ->check(CLI::IsMember(words));
+        } else {
+            // A point has no command-line form: name it in `skip`.
+            throw std::logic_error(std::string("collide: option ") + row.name + " has no command-line form");
+        }
+        flags.push_back(flag);
+    });
+    return flags;
+}
 
 /// A path that must not be empty (an empty one would write or read nothing).
 CLI::Validator non_empty_path();

@@ -39,121 +39,50 @@ namespace {
 
 constexpr int kMaxFrames = 1000000;
 
-// Everything the command line says, before it becomes abcd::Options.
+// Everything the command line says.
 struct Arguments {
     std::string path_a, path_b, scene, batch;
-    std::string mode = abcd::name(abcd::Options{}.mode), axis = "auto", abuffer = "lists", reduction = "compute";
     std::string translate, rotate, pose_a, pose_b, scale_a, scale_b;
-    double eps = -1.0, pixel_size = 0.0;
     int repeat = 1, frames = 0;
     bool self = false, json = false, exit_status = false;
     bool volume = false, no_volume_gradient = false;
-    PictureArguments picture;            // --picture, --picture-dir, --export
-    abcd::Options options;               // the fields that map one to one
-    abcd::VolumeOptions volume_options;  // --volume-*: the same
+    PictureArguments picture;               // --picture, --picture-dir, --export
+    abcd::Options options;                  // the table's options (Options::for_each_option)
+    abcd::VolumeOptions volume_options;     // --volume-*: VolumeOptions::for_each_option's
+    std::vector<std::string> volume_flags;  // those --volume-* flags
 };
 
 // --volume and the options of its query (abcd::VolumeOptions).
 void add_volume_options(CLI::App& app, Arguments& args)
 {
-    abcd::VolumeOptions& volume = args.volume_options;
     app.add_flag("--volume", args.volume,
                  "the intersection volume of A and B too (closed meshes): its estimate, a bracket [lower, upper] that "
                  "holds the exact volume, its time, and with --json the gradient at every vertex and the wrenches "
                  "(docs/volume.md); with --batch, every line's default; with --scene, each frame's colliding object "
                  "pairs'");
-    app.add_option("--volume-resolution", volume.resolution,
-                   "--volume: pixels across the ROI's longer side in each of its three axis views")
-        ->capture_default_str()
-        ->check(number_in(8, 4096, true));
-    app.add_option("--volume-precision", volume.precision,
-                   "--volume: the bracket's relative width (upper - lower) / volume to reach by doubling the "
-                   "resolution from --volume-resolution; 0: one render at --volume-resolution")
-        ->capture_default_str()
-        ->check(number_in(0, 1e6, false));
-    app.add_option("--volume-max-resolution", volume.max_resolution,
-                   "--volume: the most pixels a side that --volume-precision may raise the resolution to (default: "
-                   "1024, or --volume-resolution where that is more)")
-        ->check(number_in(8, 4096, true));
-    app.add_option("--volume-max-memory-mib", volume.max_memory_mib,
-                   "--volume: bound on the fragment lists' memory; pixels past it widen the bracket, which still "
-                   "holds")
-        ->capture_default_str()
-        ->check(number_in(1, 1 << 20, true));
+    // The wrenches are about each mesh's pose translation here; the gradient
+    // is on unless --no-volume-gradient says otherwise.
+    args.volume_flags =
+        add_table_options(app, args.volume_options, "volume-", "--volume: ", {"gradient", "about_a", "about_b"});
+    // to_volume_options raises the bound that was not given to --volume-resolution.
+    CLI::Option* most = app.get_option("--volume-max-resolution");
+    most->default_str("")->description(most->get_description() +
+                                       " (default: " + std::to_string(abcd::VolumeOptions{}.max_resolution) +
+                                       ", or --volume-resolution where that is more)");
     app.add_flag("--no-volume-gradient", args.no_volume_gradient,
                  "--volume: the volume and bracket alone, without the gradient and the wrenches (less CPU)");
+    args.volume_flags.push_back("--no-volume-gradient");
 }
 
 void add_options(CLI::App& app, Arguments& args)
 {
-    abcd::Options& options = args.options;
     app.set_version_flag("--version",
                          std::string("collide ") + ABCD_VERSION_STRING + " (abcd " + abcd::version() + ")");
     app.add_option("A", args.path_a, "first mesh file (any format assimp reads)");
     app.add_option("B", args.path_b, "second mesh file (not with --self)");
     app.add_flag("--self", args.self, "self-collision of A: pairs ia < ib of triangles that share no vertex");
-    app.add_option("--resolution", options.resolution,
-                   "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size")
-        ->capture_default_str()
-        ->check(number_in(0, 4096, true));
-    app.add_option("--pixel-size", args.pixel_size,
-                   "cell side from the ROI's extent instead: world units per pixel (overrides --resolution)")
-        ->check(number_in(0, abcd::kMaxCoordinate, false, true));
-    app.add_option("--edge-pixels", options.edge_pixels,
-                   "resolution 0, fast mode and stencil routing: pixels the ROI's median triangle edge spans")
-        ->capture_default_str()
-        ->check(number_in(0, 1e6, false, true));
-    app.add_option("--pixel-budget", options.pixel_budget,
-                   "resolution 0: most pixels of a cell (its largest side is the square root, at most 4096)")
-        ->capture_default_str()
-        ->check(number_in(256, 4096.0 * 4096.0, true));
-    app.add_option("--slope-aware", options.slope_aware,
-                   "fast mode: a fragment's depth interval spans its plane over the pixel (true) or is the "
-                   "centre's depth (false); conservative mode always spans it")
-        ->capture_default_str();
-    app.add_option("--abuffer-side", options.abuffer_side,
-                   "largest side of the A-buffers that the cells of all ROIs are packed into")
-        ->capture_default_str()
-        ->check(number_in(16, 4096, true));
-    app.add_option("--eps", args.eps, "depth threshold in world units (default: one pixel)")
-        ->check(number_in(0, abcd::kMaxCoordinate, false));
-    app.add_option("--mode", args.mode,
-                   "conservative (every pixel touched: every pair, exactly) or fast (pixel centres only, the "
-                   "paper's: misses pairs)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"fast", "conservative"}));
-    app.add_option("--axis", args.axis,
-                   "view axis: auto, x, y, z or skew (an oblique one that sees no axis-aligned face edge-on)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"auto", "x", "y", "z", "skew"}));
-    app.add_option("--views", options.views,
-                   "1: one view (along --axis); 3: along x, y and z (--axis skew: a skew orthogonal triple)")
-        ->capture_default_str()
-        ->check(number_in(1, 3, true))
-        ->check(CLI::IsMember({1, 3}));
-    app.add_option("--abuffer", args.abuffer,
-                   "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's "
-                   "stencil routing, K fragments a pixel a pass)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"lists", "stencil"}));
-    app.add_option("--reduction", args.reduction,
-                   "how PCSs are compacted on the GPU: compute (a compute shader) or feedback (the paper's "
-                   "transform-feedback geometry shader)")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"compute", "feedback"}));
-    app.add_option("--max-passes", options.max_passes,
-                   "bound on stencil-routing passes (K fragments a pixel each; the 8-bit stencil runs at most "
-                   "254/K of them whatever the bound: 63 at K = 4)")
-        ->capture_default_str()
-        ->check(number_in(1, abcd::Options::kMaxPasses, true));
-    app.add_option("--max-memory-mib", options.max_memory_mib,
-                   "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
-                   "reported)")
-        ->capture_default_str()
-        ->check(number_in(1, 1 << 20, true));
-    app.add_option("--max-queries", options.max_queries, "with --scene: bound on the queries a frame runs")
-        ->capture_default_str()
-        ->check(number_in(1, 10000000, true));
+    // collide's reports print the GPU stages' times: to_options turns gpu_timings on.
+    add_table_options(app, args.options, "", "", {"gpu_timings"});
     app.add_option("--translate-b", args.translate, "move B by X,Y,Z (after --rotate-b)");
     app.add_option("--rotate-b", args.rotate, "rotate B by DEG about the axis X,Y,Z through the origin");
     app.add_option("--pose-a", args.pose_a,
@@ -179,9 +108,6 @@ void add_options(CLI::App& app, Arguments& args)
     app.add_flag("--exit-status", args.exit_status,
                  "exit 0 when any pair collides and 3 when none does (as grep -q for a match), for scripts; "
                  "1 and 2 keep their meanings");
-    app.add_flag("--first-contact", options.first_contact,
-                 "stop at the first colliding pair (\"do they touch at all?\"): at most one pair a query");
-    app.add_flag("--normals", options.normals, "with --json: each pair's two triangle normals (world coordinates)");
     app.add_flag("--json", args.json,
                  "print one JSON object: pairs, segments, stats, options, inputs, version (--scene: one a frame, a "
                  "line each)");
@@ -189,22 +115,11 @@ void add_options(CLI::App& app, Arguments& args)
     add_picture_options(app, args.picture);
 }
 
-// The enumerations and optional values that the command line spells out.
 abcd::Options to_options(const Arguments& args)
 {
     abcd::Options options = args.options;
     // The reports print the GPU stages' times; a timer costs 1 to 25 us a render.
     options.gpu_timings = true;
-    options.mode = args.mode == "conservative" ? abcd::Mode::Conservative : abcd::Mode::Fast;
-    if (args.eps >= 0.0) options.eps = args.eps;
-    options.abuffer = args.abuffer == "stencil" ? abcd::ABufferKind::Stencil : abcd::ABufferKind::Lists;
-    options.reduction = args.reduction == "feedback" ? abcd::Reduction::TransformFeedback : abcd::Reduction::Compute;
-    if (args.pixel_size > 0.0) options.pixel_size = args.pixel_size;
-    options.axis = args.axis == "x"      ? abcd::Axis::X
-                   : args.axis == "y"    ? abcd::Axis::Y
-                   : args.axis == "z"    ? abcd::Axis::Z
-                   : args.axis == "skew" ? abcd::Axis::Skew
-                                         : abcd::Axis::Auto;
     return options;
 }
 
@@ -222,11 +137,10 @@ abcd::VolumeOptions to_volume_options(const CLI::App& app, const Arguments& args
 }
 
 // The first --volume-* option given, or nullptr.
-const char* volume_option(const CLI::App& app)
+const char* volume_option(const CLI::App& app, const Arguments& args)
 {
-    for (const char* name : {"--volume-resolution", "--volume-precision", "--volume-max-resolution",
-                             "--volume-max-memory-mib", "--no-volume-gradient"})
-        if (app.count(name) > 0) return name;
+    for (const std::string& flag : args.volume_flags)
+        if (app.count(flag) > 0) return flag.c_str();
     return nullptr;
 }
 
@@ -328,7 +242,7 @@ std::string misuse(const CLI::App& app, const Arguments& args)
     }
     // Outside --batch (where they are the defaults of lines that ask for
     // the volume), the volume's options without --volume would do nothing.
-    if (!args.volume && volume_option(app)) return std::string(volume_option(app)) + " needs --volume";
+    if (!args.volume && volume_option(app, args)) return std::string(volume_option(app, args)) + " needs --volume";
     if (args.volume && args.self) return "--volume needs two meshes A and B, not --self";
     if (std::string wrong = picture_misuse(args.picture, args.scene.empty() ? PictureUse::Pair : PictureUse::Scene);
         !wrong.empty())

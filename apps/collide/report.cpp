@@ -19,30 +19,7 @@ nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o)
     return out;
 }
 
-nlohmann::json options_json(const abcd::Options& o)
-{
-    const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
-    return {
-        {"mode", abcd::name(o.mode)},
-        {"resolution", o.resolution},
-        {"pixel_size", optional(o.pixel_size)},
-        {"abuffer_side", o.abuffer_side},
-        {"edge_pixels", o.edge_pixels},
-        {"pixel_budget", o.pixel_budget},
-        {"eps", optional(o.eps)},
-        {"slope_aware", o.slope_aware},
-        {"max_passes", o.max_passes},
-        {"max_memory_mib", o.max_memory_mib},
-        {"max_queries", o.max_queries},
-        {"abuffer", abcd::name(o.abuffer)},
-        {"reduction", abcd::name(o.reduction)},
-        {"axis", abcd::name(o.axis)},
-        {"views", o.views},
-        {"first_contact", o.first_contact},
-        {"normals", o.normals},
-        {"gpu_timings", o.gpu_timings},
-    };
-}
+nlohmann::json options_json(const abcd::Options& o) { return table_json(o); }
 
 nlohmann::json provenance_json(const abcd::Context& context)
 {
@@ -116,13 +93,7 @@ double relative_width(const abcd::VolumeResult& v)
 }
 }  // namespace
 
-nlohmann::json volume_options_json(const abcd::VolumeOptions& o)
-{
-    const auto about = [](const std::optional<glm::dvec3>& p) { return p ? vec_json(*p) : nlohmann::json(); };
-    return {{"resolution", o.resolution}, {"precision", o.precision},           {"max_resolution", o.max_resolution},
-            {"gradient", o.gradient},     {"max_memory_mib", o.max_memory_mib}, {"about_a", about(o.about_a)},
-            {"about_b", about(o.about_b)}};
-}
+nlohmann::json volume_options_json(const abcd::VolumeOptions& o) { return table_json(o); }
 
 nlohmann::json volume_json(const abcd::VolumeResult& v, const abcd::VolumeOptions& o)
 {

@@ -3,9 +3,10 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <iosfwd>
-
 #include <string>
+#include <type_traits>
 
 #include "abcd/context.hpp"
 #include "abcd/detector.hpp"
@@ -19,6 +20,28 @@ namespace collide {
 
 /// Stats as JSON, with the A-buffer and reduction that produced them.
 nlohmann::json stats_json(const abcd::Stats& s, const abcd::Options& o);
+
+/// Every field of an options struct by its table (S::for_each_option), by
+/// the row's name: numbers and bools as they are, an enum as its word, an
+/// unset optional as null, a point as [x, y, z].
+template <class S>
+nlohmann::json table_json(const S& options)
+{
+    nlohmann::json out = nlohmann::json::object();
+    S::for_each_option([&](const auto& row) {
+        using Row = std::remove_cvref_t<decltype(row)>;
+        const auto& value = options.*row.member;
+        if constexpr (Row::kind == abcd::OptionKind::Word)
+            out[row.name] = row.words[static_cast<std::size_t>(value)];
+        else if constexpr (Row::kind == abcd::OptionKind::MaybeNumber)
+            out[row.name] = value ? nlohmann::json(*value) : nlohmann::json();
+        else if constexpr (Row::kind == abcd::OptionKind::MaybePoint)
+            out[row.name] = value ? nlohmann::json{value->x, value->y, value->z} : nlohmann::json();
+        else
+            out[row.name] = value;
+    });
+    return out;
+}
 
 /// Every field of Options as it was used (an unset eps or pixel size is null:
 /// the library chose it, and stats says what it chose).

@@ -8,6 +8,7 @@
 #include "abcd/error.hpp"
 #include "abcd/log.hpp"
 #include "abcd/mesh.hpp"
+#include "abcd/option_table.hpp"
 #include "abcd/options.hpp"
 #include "abcd/picture.hpp"
 #include "abcd/pose.hpp"

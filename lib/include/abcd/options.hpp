@@ -4,6 +4,9 @@
 
 #include <optional>
 
+#include "abcd/mesh.hpp"
+#include "abcd/option_table.hpp"
+
 namespace abcd {
 
 /// The direction the ROI is viewed along (the A-buffer's depth axis).
@@ -60,7 +63,8 @@ enum class Reduction {
 };
 
 /// The word for each value of the enums above, in enum order: how collide's
-/// options, its --json and batch lines, and the Python module spell them.
+/// options, its --json and batch lines, and the Python module spell them
+/// (Options::for_each_option names them).
 inline constexpr const char* kAxisNames[] = {"auto", "x", "y", "z", "skew"};
 inline constexpr const char* kModeNames[] = {"fast", "conservative"};
 inline constexpr const char* kABufferNames[] = {"stencil", "lists"};
@@ -93,8 +97,10 @@ struct ABCD_API Options {
 
     /// Cell side from the ROI's extent instead: world units per pixel, the
     /// cell's longest side then ceil(ROI's longest side / pixel_size) (for
-    /// a skew view, of its box around the ROI), within 1 to 4096. Unset by default (resolution decides); set, it
-    /// overrides resolution, so that pixels are the same size in every ROI.
+    /// a skew view, of its box around the ROI), within 1 to 4096. Above 0
+    /// and at most kMaxCoordinate. Unset by default (resolution decides);
+    /// set, it overrides resolution, so that pixels are the same size in
+    /// every ROI.
     std::optional<double> pixel_size;
 
     /// The shared A-buffer's largest side in pixels: the cells of all ROIs
@@ -105,11 +111,12 @@ struct ABCD_API Options {
     int abuffer_side = 1024;
 
     /// With resolution 0 in fast mode or with stencil routing: pixels the
-    /// median longest triangle edge in the ROI should span.
+    /// median longest triangle edge in the ROI should span. Above 0, at
+    /// most 10^6.
     double edge_pixels = 6.0;
 
     /// With resolution 0: most pixels a cell may have (side at most its
-    /// square root, and at least 16).
+    /// square root, and at least 16). Range 256 to 4096^2.
     int pixel_budget = 512 * 512;
 
     /// Depth threshold in world units: two fragments of one pixel form a PCS
@@ -117,7 +124,8 @@ struct ABCD_API Options {
     /// one pixel, i.e. the ROI's longest side / resolution, which scales with
     /// the scene and the resolution (docs/accuracy.md has the measurements
     /// behind it); in conservative mode 1e-4 of that side, a margin for float
-    /// rounding, since the intervals already hold the true depths.
+    /// rounding, since the intervals already hold the true depths. Set: 0
+    /// to kMaxCoordinate.
     std::optional<double> eps;
 
     /// Widens each fragment's depth by half its depth change across the
@@ -151,6 +159,7 @@ struct ABCD_API Options {
     /// single layer or list header does not fit is not rendered
     /// (Stats::cells_skipped). PCSs past their share are dropped and counted
     /// (Stats::pcs_dropped). Every such loss makes Stats::complete() false.
+    /// Range 1 to 2^20 (1 TiB).
     int max_memory_mib = 1024;
 
     /// World: at most this many queries a frame (overlapping object pairs and
@@ -211,8 +220,98 @@ struct ABCD_API Options {
     /// them, is always measured.
     bool gpu_timings = false;
 
-    /// Throws abcd::Error naming the first option out of range.
+    /// Throws abcd::InputError naming the first option outside its row of
+    /// for_each_option.
     void validate() const;
+
+    /// The table of the options: f(OptionRow{name, member, help, range,
+    /// words}) for each field, in declaration order. validate(), collide's
+    /// command line, --help, --json and --batch lines and the Python
+    /// keywords are made from it, so that a new option is its declaration
+    /// above and one row here.
+    template <class F>
+    static constexpr void for_each_option(F&& f);
 };
+
+/// Options::views' values.
+inline constexpr int kViewCounts[] = {1, 3};
+
+template <class F>
+constexpr void Options::for_each_option(F&& f)
+{
+    using O = Options;
+    f(OptionRow{"mode",
+                &O::mode,
+                "conservative (every pixel touched: every pair, exactly) or fast (pixel centres only, the paper's: "
+                "misses pairs)",
+                {},
+                kModeNames});
+    f(OptionRow{"resolution",
+                &O::resolution,
+                "A-buffer cell side in pixels; 0: chosen per ROI from its triangles' size",
+                {0, 4096}});
+    f(OptionRow{"pixel_size",
+                &O::pixel_size,
+                "cell side from the ROI's extent instead: world units per pixel (overrides resolution)",
+                {0, kMaxCoordinate, true}});
+    f(OptionRow{"abuffer_side",
+                &O::abuffer_side,
+                "largest side of the A-buffers that the cells of all ROIs are packed into",
+                {16, 4096}});
+    f(OptionRow{"edge_pixels",
+                &O::edge_pixels,
+                "resolution 0, fast mode and stencil routing: pixels the ROI's median triangle edge spans",
+                {0, 1e6, true}});
+    f(OptionRow{"pixel_budget",
+                &O::pixel_budget,
+                "resolution 0: most pixels of a cell (its largest side is the square root, at most 4096)",
+                {256, 4096.0 * 4096.0}});
+    f(OptionRow{"eps",
+                &O::eps,
+                "depth threshold in world units (unset: one pixel in fast mode, 1e-4 of the ROI's side in "
+                "conservative mode)",
+                {0, kMaxCoordinate}});
+    f(OptionRow{"slope_aware", &O::slope_aware,
+                "fast mode: a fragment's depth interval spans its plane over the pixel (true) or is the centre's "
+                "depth (false); conservative mode always spans it"});
+    f(OptionRow{"max_passes",
+                &O::max_passes,
+                "bound on stencil-routing passes (K fragments a pixel each; the 8-bit stencil runs at most 254/K of "
+                "them whatever the bound: 63 at K = 4)",
+                {1, kMaxPasses}});
+    f(OptionRow{"max_memory_mib",
+                &O::max_memory_mib,
+                "bound on a query's or frame's memory: A-buffer, PCSs, prepared triangles (what it costs is "
+                "reported)",
+                {1, 1 << 20}});
+    f(OptionRow{"max_queries", &O::max_queries, "bound on the queries a World frame (collide --scene) runs", {1, 1e7}});
+    f(OptionRow{"abuffer",
+                &O::abuffer,
+                "lists (count, prefix sum, scatter: every fragment in two passes) or stencil (the paper's stencil "
+                "routing, K fragments a pixel a pass)",
+                {},
+                kABufferNames});
+    f(OptionRow{"reduction",
+                &O::reduction,
+                "how PCSs are compacted on the GPU: compute (a compute shader) or feedback (the paper's "
+                "transform-feedback geometry shader)",
+                {},
+                kReductionNames});
+    f(OptionRow{"axis",
+                &O::axis,
+                "view axis: auto, x, y, z or skew (an oblique one that sees no axis-aligned face edge-on)",
+                {},
+                kAxisNames});
+    f(OptionRow{"views",
+                &O::views,
+                "1: one view (along axis); 3: along x, y and z (axis skew: a skew orthogonal triple)",
+                {1, 3, false, kViewCounts}});
+    f(OptionRow{"first_contact", &O::first_contact,
+                "stop at the first colliding pair (\"do they touch at all?\"): at most one pair a query"});
+    f(OptionRow{"normals", &O::normals,
+                "each pair's two triangle normals (world coordinates), beside its segment (collide: in --json)"});
+    f(OptionRow{"gpu_timings", &O::gpu_timings,
+                "the GPU stages' times (gpu_surface_ms, gpu_pcs_ms) from timer queries, 1 to 25 us a render"});
+}
 
 }  // namespace abcd

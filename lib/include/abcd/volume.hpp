@@ -10,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "abcd/option_table.hpp"
 #include "abcd/result.hpp"
 
 namespace abcd {
@@ -26,6 +27,7 @@ struct ABCD_API VolumeOptions {
     /// (the default) runs once at `resolution`; above 0 the resolution is
     /// doubled from `resolution` until the bracket is that narrow or
     /// `max_resolution` is reached (VolumeStats::precision_met says which).
+    /// Range 0 to 10^6.
     double precision = 0.0;
 
     /// The most pixels a side that `precision` may raise the resolution to.
@@ -41,16 +43,52 @@ struct ABCD_API VolumeOptions {
 
     /// Upper bound on the fragment lists' memory, in MiB. Pixels whose
     /// fragments do not fit are counted (VolumeStats::lost_pixels) and the
-    /// bracket widened over them, so that it still holds.
+    /// bracket widened over them, so that it still holds. Range 1 to 2^20.
     int max_memory_mib = 1024;
 
     /// Where the torques of VolumeResult are taken about, world units;
     /// unset: each mesh's pose translation (the origin of its own frame).
     std::optional<glm::dvec3> about_a, about_b;
 
-    /// Throws abcd::InputError naming the first option out of range.
+    /// Throws abcd::InputError naming the first option outside its row of
+    /// for_each_option, or a max_resolution below resolution.
     void validate() const;
+
+    /// The table of the volume options, as Options::for_each_option: from
+    /// it come validate(), collide's --volume-* options, the "volume"
+    /// object of --json and --batch lines and the Python keywords.
+    template <class F>
+    static constexpr void for_each_option(F&& f);
 };
+
+template <class F>
+constexpr void VolumeOptions::for_each_option(F&& f)
+{
+    using O = VolumeOptions;
+    f(OptionRow{"resolution",
+                &O::resolution,
+                "pixels across the ROI's longer side in each of its three axis views",
+                {8, 4096}});
+    f(OptionRow{"precision",
+                &O::precision,
+                "the bracket's relative width (upper - lower) / volume to reach by doubling the resolution; 0: one "
+                "render at the resolution",
+                {0, 1e6}});
+    f(OptionRow{"max_resolution",
+                &O::max_resolution,
+                "the most pixels a side that the precision may raise the resolution to",
+                {8, 4096}});
+    f(OptionRow{"gradient", &O::gradient,
+                "the gradient at every vertex and the wrenches (false: the volume and bracket alone, less CPU)"});
+    f(OptionRow{"max_memory_mib",
+                &O::max_memory_mib,
+                "bound on the fragment lists' memory; pixels past it widen the bracket, which still holds",
+                {1, 1 << 20}});
+    f(OptionRow{"about_a", &O::about_a,
+                "the point A's torque is taken about, world units (unset: A's pose translation)"});
+    f(OptionRow{"about_b", &O::about_b,
+                "the point B's torque is taken about, world units (unset: B's pose translation)"});
+}
 
 /// What one intersection-volume query did.
 struct ABCD_API VolumeStats {

@@ -16,26 +16,17 @@
 #include "abcd/log.hpp"
 #include "mesh_checks.hpp"
 #include "message.hpp"
+#include "option_checks.hpp"
 
 namespace abcd {
 
 void VolumeOptions::validate() const
 {
-    if (resolution < 8 || resolution > 4096)
-        throw InputError("volume option resolution=" + std::to_string(resolution) + " is outside 8..4096");
-    if (!(std::isfinite(precision) && precision >= 0.0))
-        throw InputError("volume option precision=" + detail::number(precision) + " must be finite and not negative");
-    if (max_resolution < resolution || max_resolution > 4096)
+    detail::check_options(*this, "volume option");
+    // A bound that depends on another option, which a row cannot state.
+    if (max_resolution < resolution)
         throw InputError("volume option max_resolution=" + std::to_string(max_resolution) + " is outside " +
                          std::to_string(resolution) + "..4096 (resolution..4096)");
-    if (max_memory_mib < 1)
-        throw InputError("volume option max_memory_mib=" + std::to_string(max_memory_mib) + " must be at least 1");
-    for (const auto* about : {&about_a, &about_b}) {
-        if (*about &&
-            !(std::isfinite(about->value().x) && std::isfinite(about->value().y) && std::isfinite(about->value().z)))
-            throw InputError(std::string("volume option ") + (about == &about_a ? "about_a" : "about_b") +
-                             " must be finite");
-    }
 }
 
 Wrench wrench_of(const std::vector<glm::dvec3>& gradient, const std::vector<glm::dvec3>& positions,
