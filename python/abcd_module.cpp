@@ -514,7 +514,6 @@ struct PyObjectVolume {
 struct PyFrame {
     std::vector<PyObjectResult> collisions;
     std::size_t box_pairs, filtered_pairs;
-    double broadphase_ms, total_ms;
     bool stopped;
     py::dict stats;
 };
@@ -604,13 +603,7 @@ PyFrame world_frame(PyWorld& w, const abcd::Options& options, const char* functi
         throw std::move(e);
     }
     if (callback_error) throw std::move(*callback_error);
-    PyFrame out{{},
-                frame.box_pairs,
-                frame.filtered_pairs,
-                frame.broadphase_ms,
-                frame.total_ms,
-                frame.stopped,
-                stats_dict(frame.stats, options)};
+    PyFrame out{{}, frame.box_pairs, frame.filtered_pairs, frame.stopped, stats_dict(frame.stats, options)};
     for (abcd::ObjectResult& r : frame.collisions)
         out.collisions.push_back({r.a, r.b, to_python(std::move(r.result), options, 0)});
     return out;
@@ -877,8 +870,6 @@ PYBIND11_MODULE(_abcd, m)
         .def_readonly("collisions", &PyFrame::collisions, "list of ObjectResult, sorted by (a, b)")
         .def_readonly("box_pairs", &PyFrame::box_pairs)
         .def_readonly("filtered_pairs", &PyFrame::filtered_pairs)
-        .def_readonly("broadphase_ms", &PyFrame::broadphase_ms)
-        .def_readonly("total_ms", &PyFrame::total_ms)
         .def_readonly("stopped", &PyFrame::stopped, "a contact callback stopped the frame")
         .def_readonly("stats", &PyFrame::stats)
         .def(

@@ -529,7 +529,7 @@ TEST_CASE("conservative mode on the bundled scenes: every colliding pair, no fal
             std::printf("[scene] %-18s frame %2d: %2zu colliding object pairs, %5zu true triangle pairs, %5llu found, "
                         "%6llu PCSs, %7.1f ms\n",
                         file, f, truth.size(), true_pairs, static_cast<unsigned long long>(frame.stats.collisions),
-                        static_cast<unsigned long long>(frame.stats.pcs), frame.total_ms);
+                        static_cast<unsigned long long>(frame.stats.pcs), frame.stats.total_ms);
             INFO(file << " frame " << f);
             CHECK(frame.stats.complete());
             CHECK(true_pairs > 0);

@@ -48,6 +48,39 @@ TEST_CASE("a world collides every overlapping object pair, as the pair API does"
     CHECK_THROWS_AS(world.set_pose(c, Pose(1.0)), abcd::Error);
 }
 
+TEST_CASE("a frame's stats hold its queries' work, the world's posing and sweep, and the whole call's time", "[world]")
+{
+    const Mesh& bunny = test::mesh(test::data("bunny.obj"));
+    const test::Box box = test::box(bunny);
+    World world(test::context());
+    for (int k = 0; k < 3; ++k)
+        world.add(bunny, test::fit(bunny, box.diagonal(), box.centre() + box.diagonal() * glm::dvec3(0.1 * k, 0, 0),
+                                   20.0 * k));
+    const Frame frame = world.collide(test::options());
+    REQUIRE(frame.collisions.size() == 3);
+    const Stats& s = frame.stats;
+    // Every object posed once a frame, in doubles; its packed indices read in place.
+    CHECK(s.bytes_copied == 3 * bunny.positions.size() * sizeof(glm::dvec3));
+    CHECK(s.total_ms >= s.broadphase_ms + s.gpu_wall_ms + s.narrowphase_ms);
+    double query_broadphase_ms = 0.0;
+    std::uint64_t pcs = 0, collisions = 0;
+    for (const ObjectResult& c : frame.collisions) {
+        CHECK(c.result.stats.bytes_copied == 0);  // the frame's posing, not the query's
+        CHECK(c.result.stats.total_ms == s.total_ms);
+        query_broadphase_ms += c.result.stats.broadphase_ms;
+        pcs += c.result.stats.pcs;
+        collisions += c.result.stats.collisions;
+    }
+    CHECK(s.broadphase_ms >= query_broadphase_ms);  // and the world's sweep
+    CHECK(s.pcs == pcs);
+    CHECK(s.collisions == collisions);
+
+    Detector detector(test::context());
+    const Result r = detector.collide(bunny, Pose(1.0), bunny, Pose(1.0), test::options());
+    CHECK(r.stats.bytes_copied == 2 * bunny.positions.size() * sizeof(glm::dvec3));
+    CHECK(r.stats.total_ms >= r.stats.broadphase_ms + r.stats.gpu_wall_ms + r.stats.narrowphase_ms);
+}
+
 TEST_CASE("a world follows deforming vertices and changing triangles with no rebuild", "[world]")
 {
     const Mesh& bunny = test::mesh(test::data("bunny.obj"));

@@ -67,11 +67,9 @@ Result Detector::collide(const MeshArrays& a, const Pose& pose_a, const MeshArra
     options.validate();
     check_pair(a, pose_a, b, pose_b);
     const detail::PosedMesh posed_a(a, pose_a, "mesh a"), posed_b(b, pose_b, "mesh b");
-    const detail::Query query = detail::Query::between(posed_a, posed_b);
-    Result result = std::move(impl_->pipeline.run({&query, 1}, options).results.front());
-    result.stats.bytes_copied = posed_a.bytes_copied() + posed_b.bytes_copied();
-    result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return result;
+    detail::Query query = detail::Query::between(posed_a, posed_b);
+    query.bytes_copied = posed_a.bytes_copied() + posed_b.bytes_copied();
+    return std::move(impl_->pipeline.run({&query, 1}, options, {start}).results.front());
 }
 
 Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Options& options)
@@ -83,11 +81,9 @@ Result Detector::collide_self(const MeshArrays& mesh, const Pose& pose, const Op
     validate(mesh, "mesh");
     detail::check_pose(pose, "mesh");
     const detail::PosedMesh posed(mesh, pose, "mesh");
-    const detail::Query query = detail::Query::self_of(posed);
-    Result result = std::move(impl_->pipeline.run({&query, 1}, options).results.front());
-    result.stats.bytes_copied = posed.bytes_copied();
-    result.stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return result;
+    detail::Query query = detail::Query::self_of(posed);
+    query.bytes_copied = posed.bytes_copied();
+    return std::move(impl_->pipeline.run({&query, 1}, options, {start}).results.front());
 }
 
 VolumeResult Detector::intersection_volume(const MeshArrays& a, const Pose& pose_a, const MeshArrays& b,

@@ -446,27 +446,24 @@ Frame World::run_frame(const Options& options, const Sets* sets, const ContactCa
     Frame frame;
     frame.box_pairs = plan.box_pairs;
     frame.filtered_pairs = plan.filtered;
-    frame.broadphase_ms = ms_since(start);
+    const detail::Caller caller{start, posed.bytes_copied, plan.selves + plan.box_pairs - plan.queries.size(),
+                                ms_since(start)};
+    if (caller.queries_skipped > 0)
+        log(LogLevel::Warning, std::to_string(caller.queries_skipped) + " of " +
+                                   std::to_string(plan.selves + plan.box_pairs) +
+                                   " queries not run (Options::max_queries): their pairs are missed");
 
     detail::Pipeline::ResultCallback on_result;
     if (on_contact)
         on_result = [&](std::size_t t, const Result& result) {
             return on_contact(plan.owners[t].first, plan.owners[t].second, result);
         };
-    auto run = impl_->pipeline.run(plan.queries, options, on_result);
+    auto run = impl_->pipeline.run(plan.queries, options, caller, on_result);
     frame.stopped = run.stopped;
     for (std::size_t t = 0; t < plan.queries.size(); ++t)
         if (!run.results[t].pairs.empty())
             frame.collisions.push_back({plan.owners[t].first, plan.owners[t].second, std::move(run.results[t])});
     frame.stats = run.totals;
-    frame.stats.bytes_copied = posed.bytes_copied;
-    frame.stats.queries_skipped = plan.selves + plan.box_pairs - plan.queries.size();
-    if (frame.stats.queries_skipped > 0)
-        log(LogLevel::Warning, std::to_string(frame.stats.queries_skipped) + " of " +
-                                   std::to_string(plan.selves + plan.box_pairs) +
-                                   " queries not run (Options::max_queries): their pairs are missed");
-    frame.stats.broadphase_ms += frame.broadphase_ms;
-    frame.total_ms = frame.stats.total_ms = ms_since(start);
     return frame;
 }
 

@@ -31,13 +31,12 @@ struct ABCD_API Frame {
     std::size_t box_pairs = 0;       ///< object pairs whose boxes overlap and whose filters let them meet (all queried
                                      ///< unless Stats::queries_skipped)
     std::size_t filtered_pairs = 0;  ///< object pairs whose boxes overlap but a filter kept apart
-    double broadphase_ms = 0.0;      ///< world boxes and sort and sweep over them
-    double total_ms = 0.0;
     /// A contact callback asked to stop: the queries after that one were not
     /// run, and `collisions` holds what was found until then.
     bool stopped = false;
     /// The whole frame's work: sizes and times added up over every query
-    /// (colliding or not); total_ms includes the world broad phase.
+    /// (colliding or not), each shared A-buffer once; broadphase_ms
+    /// includes the World's sweep over the boxes, total_ms is the whole call.
     Stats stats;
 
     /// The result of objects a and b (in either order; a == b for a

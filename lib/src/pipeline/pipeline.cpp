@@ -143,9 +143,9 @@ Pipeline::Pipeline()
     for (auto& timer : timers_) timer = make_gl_query(GL_TIMESTAMP);
 }
 
-Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result)
+Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& options, const Caller& caller,
+                            const ResultCallback& on_result)
 {
-    const auto start = Clock::now();
     const MemoryBudget budget(options);
     Work work;
     work.shared.resize(queries.size());
@@ -180,7 +180,6 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
     // phase.
     for (std::size_t i = 0; i < queries.size(); ++i) {
         const auto query_start = Clock::now();
-        own[i].samples = samples();
         add_cells(i, queries[i], options, own[i], run.results[i], work);
         own[i].broadphase_ms = ms_since(query_start);
         if (work.prepared_bytes > budget.prepared) {
@@ -194,15 +193,24 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
         narrow_up_to(queries.size());
     }
 
-    run.totals.samples = samples();
-    run.totals.add(work.abuffers);
+    // Every field of the Stats is set here, once: a query's from its own
+    // sizes and times and its share of the A-buffers, the totals from every
+    // A-buffer once, every query's own and the caller's part.
+    Stats& totals = run.totals;
+    totals.samples = samples();
+    totals.bytes_copied = caller.bytes_copied;
+    totals.queries_skipped = caller.queries_skipped;
+    totals.broadphase_ms = caller.broadphase_ms;
+    totals.add(work.abuffers);
     for (std::size_t i = 0; i < queries.size(); ++i) {
-        run.totals.add(own[i]);
+        own[i].samples = samples();
+        own[i].bytes_copied = queries[i].bytes_copied;
+        totals.add(own[i]);
         run.results[i].stats = own[i];
         run.results[i].stats.add(work.shared[i]);
     }
-    run.totals.total_ms = ms_since(start);
-    for (Result& result : run.results) result.stats.total_ms = run.totals.total_ms;
+    totals.total_ms = ms_since(caller.start);
+    for (Result& result : run.results) result.stats.total_ms = totals.total_ms;
     return run;
 }
 

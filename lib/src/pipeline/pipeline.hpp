@@ -3,6 +3,8 @@
 // buffering and PCS reduction per A-buffer, the narrow phase per query.
 #pragma once
 
+#include <chrono>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <span>
@@ -32,6 +34,10 @@ struct Query {
     std::span<const glm::dvec3> world_b;
     Aabb box_b;
     bool self = false;
+    /// Stats::bytes_copied of this query alone: what posing its meshes for
+    /// it copied (a Detector's); 0 where they are posed for many (a World
+    /// frame's objects, the Caller's).
+    std::uint64_t bytes_copied = 0;
 
     static Query between(const PosedMesh& a, const PosedMesh& b)
     {
@@ -43,13 +49,22 @@ struct Query {
     }
 };
 
+/// What the caller of a run did before it, for the run's Stats, which
+/// Pipeline::run assembles in one place from these and its stages' parts.
+struct Caller {
+    std::chrono::steady_clock::time_point start;  ///< the public call's start: Stats::total_ms counts from here
+    std::uint64_t bytes_copied = 0;               ///< posing shared by the queries (a World frame's objects)
+    std::uint64_t queries_skipped = 0;            ///< queries not run (Options::max_queries)
+    double broadphase_ms = 0.0;                   ///< the caller's own broad phase (a World's sweep over the boxes)
+};
+
 class Pipeline {
 public:
     Pipeline();
 
     struct Run {
         std::vector<Result> results;  ///< results[i] answers queries[i]
-        Stats totals;                 ///< all the work, shared A-buffers counted once
+        Stats totals;                 ///< all the work, the caller's included, shared A-buffers counted once
         bool stopped = false;         ///< on_result said stop: later queries were not run
     };
 
@@ -62,8 +77,10 @@ public:
     /// ROI becomes a cell; the cells are packed into A-buffers of at most
     /// options.abuffer_side pixels a side, each rendered and reduced once.
     /// A query's stats hold its own sizes and the passes and GPU times of the
-    /// A-buffers its cells were in (shared with the other queries there).
-    Run run(std::span<const Query> queries, const Options& options, const ResultCallback& on_result = {});
+    /// A-buffers its cells were in (shared with the other queries there),
+    /// and the whole call's total_ms; the totals add the caller's part.
+    Run run(std::span<const Query> queries, const Options& options, const Caller& caller,
+            const ResultCallback& on_result = {});
 
     int samples() const { return abuffer_.samples(); }
 
