@@ -39,8 +39,8 @@ std::span<const StateItem> state_items();
 
 /// Resets every item of the table that has a reset: what each stage calls
 /// first at its entry, so that neither the caller nor an earlier stage can
-/// change what it finds. Costs some 40 state calls, which GL drivers skip
-/// where the value is already set.
+/// change what it finds. Some 45 state calls, most of which Mesa returns
+/// from at once where the value is already set.
 void set_stage_defaults();
 
 /// On an adopted context, saves every item of the table on construction and
