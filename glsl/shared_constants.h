@@ -30,11 +30,10 @@
 #define BINDING_LIST_RANKS 18   // fragment lists deeper than LIST_SORT_CHUNK: each slot's ranks (uvec4)
 #define BINDING_LIST_RUN_SOURCES 19 // fragment lists: per slot of the runs in arrival order, its record
 #define BINDING_LIST_SORTED 20  // fragment lists: the runs, each sorted (list_sort.comp): the A-buffer
-#define BINDING_VOLUME_CELLS 21    // volume.comp: per cell its corner, size, depth and vertex bases
-#define BINDING_VOLUME_VERTICES 22 // volume.comp: both objects' vertices in each cell's pixels
-#define BINDING_VOLUME_INDICES 23  // volume.comp: both objects' triangles, 3 uints each
-#define BINDING_VOLUME_PIXELS 24   // volume.comp: per pixel its depths inside both (vec4)
-#define BINDING_VOLUME_SAMPLES 25  // volume.comp: the gradient's samples
+#define BINDING_VOLUME_CELLS 21     // volume.comp: per cell its corner, size, depth and first triangle
+#define BINDING_VOLUME_TRIANGLES 22 // volume.comp: each view's drawn triangles' corners in its pixels
+#define BINDING_VOLUME_PIXELS 23    // volume.comp: per pixel its depths inside both (vec4)
+#define BINDING_VOLUME_SAMPLES 24   // volume.comp: the gradient's samples
 
 // The transform feedback buffer of the PCS reduction (pcs_reduce.geom).
 #define FEEDBACK_BUFFER 0

@@ -28,7 +28,6 @@ layout(local_size_x = 8, local_size_y = 8) in;
 
 uniform int u_height;
 uniform uint u_sample_capacity;
-uniform uint u_index_base_b;  // object 1's first index in volume_indices
 
 // Bounds of one pixel's work: fragments of one object (MAX_FRAGMENTS, the
 // includer's), and pieces.
@@ -44,15 +43,16 @@ const uint FLAG_COVERED = 8u;
 struct VolumeCell {
     int x, y, width, height;
     float depth;
-    uint vertex_base[2];  // each object's first vertex in volume_vertices (3 floats a vertex)
-    uint backward;        // bit o: object o's winding numbers are counted from behind
+    uint triangle_base;  // its view's first triangle in volume_triangles
+    uint backward;       // bit o: object o's winding numbers are counted from behind
     float roi_near, roi_far;  // the ROI's depth range, pixels, where the volume is integrated
-    float pad[2];
+    float pad[3];
 };
 
 layout(std430, binding = BINDING_VOLUME_CELLS) readonly buffer VolumeCells { VolumeCell volume_cells[]; };
-layout(std430, binding = BINDING_VOLUME_VERTICES) readonly buffer VolumeVertices { float volume_vertices[]; };
-layout(std430, binding = BINDING_VOLUME_INDICES) readonly buffer VolumeIndices { uint volume_indices[]; };
+// Each view's drawn triangles (the fragments' IDs number them in their
+// view, with the object bit), their corners in its pixels: 9 floats each.
+layout(std430, binding = BINDING_VOLUME_TRIANGLES) readonly buffer VolumeTriangles { float volume_triangles[]; };
 // Per A-buffer pixel: depth (pixels) surely, possibly and at the centre
 // inside both; flags | pieces << 8, for the CPU's rounding bound.
 layout(std430, binding = BINDING_VOLUME_PIXELS) writeonly buffer VolumePixels { vec4 volume_pixels[]; };
@@ -70,10 +70,11 @@ uint crossing_id[2][MAX_FRAGMENTS];
 int crossing_sign[2][MAX_FRAGMENTS];
 int crossings[2];
 
-vec3 corner(VolumeCell cell, uint object, uint index)
+// Corner k of the triangle of fragment ID `id`.
+vec3 corner(VolumeCell cell, uint id, uint k)
 {
-    const uint at = 3u * (cell.vertex_base[object] + index);
-    return vec3(volume_vertices[at], volume_vertices[at + 1u], volume_vertices[at + 2u]);
+    const uint at = 9u * (cell.triangle_base + (id & ~OBJECT_BIT)) + 3u * k;
+    return vec3(volume_triangles[at], volume_triangles[at + 1u], volume_triangles[at + 2u]);
 }
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
@@ -138,15 +139,12 @@ bool push_piece(int o, float end, ivec3 w)
 // areas' sum is not near a whole number.
 int covered_crossings(uint o, VolumeCell cell, vec2 square, uint first, uint last, out bool settled)
 {
-    const uint index_base = o == 0u ? 0u : u_index_base_b;
     float coverage = 0.0;
     for (uint f = first; f <= last; ++f) {
         const uvec4 frag = fragment(f);
-        if (((frag.x & OBJECT_BIT) != 0u) != (o == 1u)) continue;
-        const uint at = index_base + 3u * (frag.x & ~OBJECT_BIT);
-        const vec2 pa = corner(cell, o, volume_indices[at]).xy - square;
-        const vec2 pb = corner(cell, o, volume_indices[at + 1u]).xy - square;
-        const vec2 pc = corner(cell, o, volume_indices[at + 2u]).xy - square;
+        const vec2 pa = corner(cell, frag.x, 0u).xy - square;
+        const vec2 pb = corner(cell, frag.x, 1u).xy - square;
+        const vec2 pc = corner(cell, frag.x, 2u).xy - square;
         // Counter-clockwise seen along +w: the ray leaves there.
         coverage -= clipped_area(pa, pb, pc);
     }
@@ -170,14 +168,15 @@ float depth_margin(VolumeCell cell) { return max(cell.depth, 1.0) * 1e-6; }
 // "Any winding number": neither surely nor possibly ruled out.
 const int kUnknown = 1 << 20;
 
-// Object o's pieces from the pixel's n fragments; false where they pass
+// Object o's pieces from its fragments begin..end-1 of the pixel; false where they pass
 // the bounds (a deep pixel). Forward (the object's triangles taken from
 // its near side), a gap's winding number is that of the gap before it plus
 // the cluster's net crossings; backward (taken from the ROI's near side to
 // its far side), minus those of every cluster behind it, since past its far
 // side nothing is inside it. `unsettled` is set where a cluster's crossings
 // that count could not be counted.
-bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unsettled, inout bool covered)
+bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, inout bool unsettled,
+                  inout bool covered)
 {
     const int k = int(o);
     const bool backward = (cell.backward & (1u << o)) != 0u;
@@ -187,18 +186,16 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
     bool open = false, close_call = false;
     uint first = 0u, last = 0u;
     int entries = 0, exits = 0, net = 0, cluster_first = 0;
-    const uint index_base = o == 0u ? 0u : u_index_base_b;
     const float margin = depth_margin(cell);
-    for (uint f = 0u; f <= n; ++f) {
+    for (uint f = begin; f <= end; ++f) {
         uvec4 frag = uvec4(0u);
         float lo = kFar, hi = kFar;
-        if (f < n) {
+        if (f < end) {
             frag = fragment(f);
-            if (((frag.x & OBJECT_BIT) != 0u) != (o == 1u)) continue;
             lo = uintBitsToFloat(frag.y);
             hi = uintBitsToFloat(frag.z);
         }
-        if (open && (f == n || lo > cluster_end[clusters])) {
+        if (open && (f == end || lo > cluster_end[clusters])) {
             // The cluster closes. The centre's crossings count its net
             // crossings for every ray of the pixel where each test was
             // certain; else the covered areas do.
@@ -215,7 +212,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
             ++clusters;
             open = false;
         }
-        if (f == n) break;
+        if (f == end) break;
         if (crossings[k] >= MAX_FRAGMENTS || clusters >= MAX_FRAGMENTS) return false;
         if (!open) {
             open = true;
@@ -229,10 +226,9 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint n, inout bool unset
         cluster_end[clusters] = max(cluster_end[clusters], hi);
         last = f;
 
-        const uint at = index_base + 3u * (frag.x & ~OBJECT_BIT);
-        const vec3 a = corner(cell, o, volume_indices[at]);
-        const vec3 b = corner(cell, o, volume_indices[at + 1u]);
-        const vec3 c = corner(cell, o, volume_indices[at + 2u]);
+        const vec3 a = corner(cell, frag.x, 0u);
+        const vec3 b = corner(cell, frag.x, 1u);
+        const vec3 c = corner(cell, frag.x, 2u);
         const vec2 pa = a.xy - square, pb = b.xy - square, pc = c.xy - square;
         // Seen along +w, a counter-clockwise triangle faces away from the
         // eye: the ray leaves the object there. A nearly edge-on triangle
@@ -354,10 +350,18 @@ void main()
         volume_pixels[pixel] = vec4(0.0);
         return;
     }
+    // A run holds object 0's fragments, then object 1's (list_sort.comp):
+    // where object 1's part starts.
+    uint split = 0u, end = n;
+    while (split < end) {
+        const uint mid = (split + end) / 2u;
+        if ((fragment(mid).x & OBJECT_BIT) != 0u)
+            end = mid;
+        else
+            split = mid + 1u;
+    }
     // Where one object has no fragment, nothing is inside both.
-    uint objects = 0u;
-    for (uint f = 0u; f < n && objects != 3u; ++f) objects |= (fragment(f).x & OBJECT_BIT) != 0u ? 2u : 1u;
-    if (objects != 3u && n == list_counts[pixel]) {
+    if ((split == 0u || split == n) && n == list_counts[pixel]) {
         volume_pixels[pixel] = vec4(0.0);
         return;
     }
@@ -365,8 +369,8 @@ void main()
     const vec2 square = vec2(p - ivec2(cell.x, cell.y));
     uint flags = n < list_counts[pixel] ? FLAG_LOST : 0u;
     bool unsettled = false, covered = false;
-    const bool fits = build_pieces(0u, cell, square, n, unsettled, covered) &&
-                      build_pieces(1u, cell, square, n, unsettled, covered);
+    const bool fits = build_pieces(0u, cell, square, 0u, split, unsettled, covered) &&
+                      build_pieces(1u, cell, square, split, n, unsettled, covered);
     if (unsettled) flags |= FLAG_UNSETTLED;
     if (covered) flags |= FLAG_COVERED;
     if (!fits) flags |= FLAG_DEEP;

@@ -34,8 +34,7 @@ enum Binding : unsigned {
     kListRunSources = BINDING_LIST_RUN_SOURCES,
     kListSorted = BINDING_LIST_SORTED,
     kVolumeCells = BINDING_VOLUME_CELLS,
-    kVolumeVertices = BINDING_VOLUME_VERTICES,
-    kVolumeIndices = BINDING_VOLUME_INDICES,
+    kVolumeTriangles = BINDING_VOLUME_TRIANGLES,
     kVolumePixels = BINDING_VOLUME_PIXELS,
     kVolumeSamples = BINDING_VOLUME_SAMPLES,
 };
@@ -64,18 +63,18 @@ struct Cell {
 };
 static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
 
-// volume.comp's cell: corner, size, depth (pixels), each object's first vertex,
+// volume.comp's cell: corner, size, depth (pixels), its view's first triangle,
 // which objects are counted from behind, the ROI's depth range (pixels).
 struct VolumeCell {
     std::int32_t x, y, width, height;
     float depth;
-    std::uint32_t vertex_base[2];
+    std::uint32_t triangle_base;
     std::uint32_t backward;
     float roi_near, roi_far;
-    float pad[2];
+    float pad[3];
 };
-static_assert(sizeof(VolumeCell) == 48 && offsetof(VolumeCell, vertex_base) == 20 &&
-              offsetof(VolumeCell, roi_near) == 32);
+static_assert(sizeof(VolumeCell) == 48 && offsetof(VolumeCell, triangle_base) == 20 &&
+              offsetof(VolumeCell, roi_near) == 28);
 
 struct Totals {
     std::uint32_t max_depth_complexity, fragments;

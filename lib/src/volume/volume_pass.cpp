@@ -86,32 +86,25 @@ constexpr std::uint32_t kMostFragments = 128;
 
 VolumePass::VolumePass() { check_errors("volume pass set-up"); }
 
-void VolumePass::upload(const VolumeObject& a, const VolumeObject& b, std::span<const View> views)
+// Every view's drawn triangles, their corners in its pixels as floats, one
+// after the other: 9 floats a triangle, read where a fragment's ID points
+// (without a load of each corner's index through the meshes). A vertex
+// rounds to the same floats in every triangle it is a corner of, so the
+// triangles of an edge see that edge alike (volume.comp's centre tests).
+void VolumePass::upload(std::size_t views)
 {
-    // Each view's projection of every vertex of both objects, in its pixels.
-    std::vector<float>& vertices = projected_;
-    vertices.clear();
-    vertex_bases_.clear();
-    for (const View& view : views) {
-        for (const VolumeObject* object : {&a, &b}) {
-            vertex_bases_.push_back(static_cast<std::uint32_t>(vertices.size() / 3));
-            for (const glm::dvec3& p : object->world) {
-                const glm::dvec3 local = p - view.origin;
-                vertices.push_back(static_cast<float>(glm::dot(local, view.basis.u) / view.pixel));
-                vertices.push_back(static_cast<float>(glm::dot(local, view.basis.v) / view.pixel));
-                vertices.push_back(static_cast<float>(glm::dot(local, view.basis.w) / view.pixel));
-            }
+    std::vector<float>& corners = corners_;
+    corners.clear();
+    for (std::size_t i = 0; i < views; ++i) {
+        triangle_bases_[i] = static_cast<std::uint32_t>(corners.size() / 9);
+        for (const SurfaceVertex& v : view_vertices_[i]) {
+            corners.push_back(static_cast<float>(v.x));
+            corners.push_back(static_cast<float>(v.y));
+            corners.push_back(static_cast<float>(v.depth));
         }
     }
-    vertices_.reserve(vertices.size());
-    glNamedBufferSubData(vertices_.id(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data());
-    const std::size_t indices = 3 * (a.triangles.size() + b.triangles.size());
-    indices_.reserve(indices);
-    glNamedBufferSubData(indices_.id(), 0, static_cast<GLsizeiptr>(a.triangles.size() * sizeof(glm::uvec3)),
-                         a.triangles.data());
-    glNamedBufferSubData(indices_.id(), static_cast<GLintptr>(a.triangles.size() * sizeof(glm::uvec3)),
-                         static_cast<GLsizeiptr>(b.triangles.size() * sizeof(glm::uvec3)), b.triangles.data());
-    index_base_b_ = static_cast<std::uint32_t>(3 * a.triangles.size());
+    triangles_.reserve(corners.size() / 9);
+    glNamedBufferSubData(triangles_.id(), 0, static_cast<GLsizeiptr>(corners.size() * sizeof(float)), corners.data());
 }
 
 VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const VolumeObject& b, const Aabb& box_b,
@@ -137,11 +130,20 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
         append_surface(a.world, a.triangles, pixel_box(view, k, reach_a.start, reach_a.end), view, 0, vertices[i]);
         append_surface(b.world, b.triangles, pixel_box(view, k, reach_b.start, reach_b.end), view, kObjectBit,
                        vertices[i]);
+        // Fragment IDs number the view's drawn triangles, each object's in
+        // the order of its triangles (so the lists sort them as before).
+        std::vector<std::uint32_t>& ids = view_ids_[i];
+        ids.clear();
+        for (std::size_t t = 0; 3 * t < vertices[i].size(); ++t) {
+            ids.push_back(vertices[i][3 * t].id);
+            const std::uint32_t id = (ids.back() & kObjectBit) | static_cast<std::uint32_t>(t);
+            for (std::size_t c = 0; c < 3; ++c) vertices[i][3 * t + c].id = id;
+        }
         report.views.push_back({view, k, 0.0, 0.0, 0.0, {}});
         backward.push_back((reach_a.backward ? 1u : 0u) | (reach_b.backward ? 2u : 0u));
         views.push_back(view);
     }
-    upload(a, b, views);
+    upload(views.size());
 
     std::vector<glm::ivec2> sizes;
     int side = 1024;
@@ -167,11 +169,11 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                                  view.width,
                                  view.height,
                                  static_cast<float>(view.depth / view.pixel),
-                                 {vertex_bases_[2 * k], vertex_bases_[2 * k + 1]},
+                                 triangle_bases_[k],
                                  backward[k],
                                  depth_down(view, roi.lo[axes[k]], axes[k]),
                                  depth_up(view, roi.hi[axes[k]], axes[k]),
-                                 {0.0f, 0.0f}});
+                                 {0.0f, 0.0f, 0.0f}});
         }
         const SurfaceReport surface =
             lists_.render(cells, layout.width, layout.height, drawn, true, true, RenderBounds{max_bytes});
@@ -200,10 +202,8 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                 .id();
         lists_.bind_for_reading(program);
         glProgramUniform1i(program, uniform(program, "u_height"), layout.height);
-        glProgramUniform1ui(program, uniform(program, "u_index_base_b"), index_base_b_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeCells, cells_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeVertices, vertices_.id());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeIndices, indices_.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeTriangles, triangles_.id());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumePixels, pixels_.id());
         glUseProgram(program);
         std::uint32_t header[2] = {0, 0};
@@ -273,7 +273,7 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                 const glm::ivec2 at = glm::ivec2(x, y) - layout.corners[c];
                 if (at.x < 0 || at.y < 0 || at.x >= view.width || at.y >= view.height) continue;
                 report.views[layout.cells[c]].samples.emplace_back(static_cast<std::uint32_t>(at.y * view.width + at.x),
-                                                                   s.y);
+                                                                   view_ids_[layout.cells[c]][s.y & ~kObjectBit]);
                 break;
             }
         }

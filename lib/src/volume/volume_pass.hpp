@@ -68,26 +68,27 @@ public:
                      const Aabb& roi, int resolution, bool gradient, double max_bytes);
 
 private:
-    void upload(const VolumeObject& a, const VolumeObject& b, std::span<const View> views);
+    void upload(std::size_t views);
 
     FragmentLists lists_;
     ProgramCache programs_;
     GrowableBuffer cells_{"abcd volume cells", sizeof(gpu::VolumeCell)};
-    GrowableBuffer vertices_{"abcd volume vertices", sizeof(float)};
-    GrowableBuffer indices_{"abcd volume indices", sizeof(std::uint32_t)};
+    GrowableBuffer triangles_{"abcd volume triangles", 9 * sizeof(float)};
     GrowableBuffer pixels_{"abcd volume pixels", sizeof(glm::vec4)};
     /// volume.comp's gradient samples: their count and cut (2 uints), then
     /// (pixel, fragment ID) each.
     GrowableBuffer samples_{"abcd volume samples", sizeof(glm::uvec2), 2 * sizeof(std::uint32_t)};
-    std::vector<std::uint32_t> vertex_bases_;
     // Scratch of one run, kept for its storage: fresh pages for these cost
     // more than filling them (a quarter of a bunny pair's query).
-    std::vector<float> projected_;
+    std::vector<float> corners_;
     std::array<std::vector<SurfaceVertex>, 3> view_vertices_;
+    /// Per view, the fragment ID each drawn triangle had (its triangle and
+    /// object bit) before it was numbered in its view.
+    std::array<std::vector<std::uint32_t>, 3> view_ids_;
+    std::array<std::uint32_t, 3> triangle_bases_{};
     std::vector<SurfaceVertex> drawn_;
     std::vector<glm::vec4> results_;
     std::vector<glm::uvec2> samples_read_;
-    std::uint32_t index_base_b_ = 0;
 };
 
 }  // namespace abcd::detail
