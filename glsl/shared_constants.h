@@ -72,5 +72,9 @@
 #define CELL_TOTALS_CHUNK (8u * 512u)
 #define LIST_SORT_CHUNK 4096u
 #define PCS_REDUCE_CHUNK 4096u
+// list_sort.comp: runs of LIST_SORT_LONG slots or more are filed
+// LIST_SORT_SLOTS slots an invocation.
+#define LIST_SORT_SLOTS 8u
+#define LIST_SORT_LONG 64u
 
 #endif

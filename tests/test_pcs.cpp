@@ -226,3 +226,63 @@ TEST_CASE("runs deeper than llvmpipe's loop budget are sorted and swept in chunk
         CHECK(gpu == cpu);
     }
 }
+
+TEST_CASE("long runs are sorted a block of slots an invocation, short ones a slot (fragment lists)", "[pcs]")
+{
+    // A row of pixels holding runs of 1 to 211 fragments (list_sort.comp
+    // files runs of 64 or more 8 slots an invocation, where a block of 8
+    // slots lies in one run, and the slots of the blocks across two runs one
+    // an invocation), both objects, depths shuffled and some tied: each run
+    // must come out exactly as a sort on the CPU orders it.
+    test::context();
+    const auto lists = ABuffer::make(ABufferKind::Lists);
+    PcsReducer reducer;
+    const std::vector<int> lengths = {1, 63, 64, 65, 7, 130, 8, 211, 72, 3};
+    const int width = static_cast<int>(lengths.size());
+    std::mt19937 rng(17);
+    std::vector<SurfaceVertex> vertices;
+    std::vector<std::vector<Fragment>> expected(lengths.size());
+    std::uint32_t id = 0;
+    for (int x = 0; x < width; ++x) {
+        std::vector<int> order(static_cast<std::size_t>(lengths[static_cast<std::size_t>(x)]));
+        for (std::size_t l = 0; l < order.size(); ++l) order[l] = static_cast<int>(l);
+        std::shuffle(order.begin(), order.end(), rng);
+        for (const int l : order) {
+            // A triangle over pixel x's centre alone; every fourth depth tied
+            // with the one before, so that IDs break ties.
+            const std::uint32_t tagged = id++ | (l % 3 == 0 ? kObjectBit : 0u);
+            const float d = 0.001f * static_cast<float>(l - (l % 4 == 3 ? 1 : 0));
+            const auto fx = static_cast<float>(x);
+            vertices.push_back({fx + 0.2f, 0.2f, d, tagged});
+            vertices.push_back({fx + 1.2f, 0.2f, d, tagged});
+            vertices.push_back({fx + 0.2f, 1.2f, d, tagged});
+            expected[static_cast<std::size_t>(x)].push_back({tagged, d, d, 0});
+        }
+    }
+    for (auto& run : expected)
+        std::sort(run.begin(), run.end(), [](const Fragment& a, const Fragment& b) {
+            const bool a_second = (a.id & kObjectBit) != 0, b_second = (b.id & kObjectBit) != 0;
+            if (a_second != b_second) return b_second;
+            return a.lo != b.lo ? a.lo < b.lo : a.id < b.id;
+        });
+    const auto report = test::render(*lists, test::window_cell(width, 1, 1.0), vertices, false, 1);
+    REQUIRE(report.max_depth_complexity == 211);
+    const auto pixels = Inspect::fragments(*lists);
+    REQUIRE(pixels.size() == lengths.size());
+    for (std::size_t x = 0; x < pixels.size(); ++x) {
+        INFO("pixel " << x << ", " << lengths[x] << " fragments");
+        REQUIRE(pixels[x].size() == expected[x].size());
+        for (std::size_t f = 0; f < pixels[x].size(); ++f) {
+            CHECK(pixels[x][f].id == expected[x][f].id);
+            CHECK(pixels[x][f].lo == expected[x][f].lo);
+        }
+    }
+    // The sweeps too: the compute reduction's pairs are the CPU's.
+    std::vector<glm::uvec2> gpu;
+    test::reduce(reducer, *lists, report.max_depth_complexity, 0.0025f, Reduction::Compute, gpu);
+    auto cpu = cpu_reduce(pixels, 0.0025f);
+    sort_pairs(gpu);
+    sort_pairs(cpu);
+    CHECK(cpu.size() > 500);
+    CHECK(gpu == cpu);
+}

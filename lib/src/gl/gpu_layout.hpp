@@ -56,6 +56,8 @@ static_assert(kUnitFragments < kTextureUnitCount && kUnitStencil < kTextureUnitC
 constexpr std::uint32_t kCellTotalsChunk = CELL_TOTALS_CHUNK;
 constexpr std::uint32_t kListSortChunk = LIST_SORT_CHUNK;
 constexpr std::uint32_t kPcsReduceChunk = PCS_REDUCE_CHUNK;
+constexpr std::uint32_t kListSortSlots = LIST_SORT_SLOTS;
+constexpr std::uint32_t kListSortLong = LIST_SORT_LONG;
 
 struct Cell {
     std::int32_t x, y, width, height;

@@ -24,9 +24,12 @@ FragmentLists::FragmentLists()
 {
     offsets_program_ = link_program("abcd fragment list offsets", {"list_offsets.comp"});
     bucket_program_ = link_program("abcd fragment list buckets", {"list_bucket.comp"});
-    sort_program_ = link_program("abcd fragment list sort", {"list_sort.comp"}, "#define CHUNKED 0\n");
-    chunked_sort_program_ =
-        link_program("abcd fragment list sort (deep runs)", {"list_sort.comp"}, "#define CHUNKED 1\n");
+    sort_program_ =
+        link_program("abcd fragment list sort", {"list_sort.comp"}, "#define CHUNKED 0\n#define BLOCKED 0\n");
+    blocked_sort_program_ = link_program("abcd fragment list sort (long runs)", {"list_sort.comp"},
+                                         "#define CHUNKED 0\n#define BLOCKED 1\n");
+    chunked_sort_program_ = link_program("abcd fragment list sort (deep runs)", {"list_sort.comp"},
+                                         "#define CHUNKED 1\n#define BLOCKED 0\n");
     // No attachment: the passes write storage buffers only; render() sizes it.
     framebuffer_ = make_framebuffer("abcd fragment lists");
     recorded_.reserve(1);
@@ -226,9 +229,20 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
     glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(slots));
     glUseProgram(program);
     if (!chunked) {
+        glProgramUniform1ui(program, uniform(program, "u_long"),
+                            deepest < gpu::kListSortLong ? ~0u : gpu::kListSortLong);
         // Only a deep render holds ranks (memory_bytes counts them then).
         ranks_.release();
         glDispatchCompute(columns, rows, 1);
+        // The long runs, kListSortSlots slots an invocation, where there are.
+        if (deepest < gpu::kListSortLong) return;
+        const GLuint blocked = blocked_sort_program_.id();
+        const std::uint64_t blocked_groups = (slots + 64 * gpu::kListSortSlots - 1) / (64 * gpu::kListSortSlots);
+        const auto blocked_columns = static_cast<GLuint>(std::min<std::uint64_t>(blocked_groups, 65535));
+        glProgramUniform1ui(blocked, uniform(blocked, "u_slots"), static_cast<GLuint>(slots));
+        glUseProgram(blocked);
+        glDispatchCompute(blocked_columns,
+                          static_cast<GLuint>((blocked_groups + blocked_columns - 1) / blocked_columns), 1);
         return;
     }
     ranks_.reserve(slots, kept_);

@@ -78,7 +78,7 @@ private:
     void bind_buffers() const;  ///< every buffer of the lists, at layout.glsl's binding points
 
     SurfaceRaster raster_;
-    Program offsets_program_, bucket_program_, sort_program_, chunked_sort_program_;
+    Program offsets_program_, bucket_program_, sort_program_, blocked_sort_program_, chunked_sort_program_;
     Framebuffer framebuffer_;
     GrowableBuffer counts_{"abcd fragment list counts", sizeof(std::uint32_t), 0, 0};
     GrowableBuffer heads_{"abcd fragment list heads", sizeof(std::uint32_t), 0, 0};
