@@ -263,12 +263,12 @@ void run_volume_table(const abcd::Context& context, bool quick, const fs::path& 
         names.push_back(p.name);
     }
     // The sweep: a sphere of growing size against a fixed one of 20K
-    // triangles (the 82K against 20K among them), at the default
+    // triangles (80K against it: 100K in all, near the 82K + 20K), at the default
     // resolution. Fewer rounds: CGAL takes seconds at the top.
     std::vector<Row> sizes;
     const abcd::Mesh fixed = sphere_of(quick ? 2000 : 20000);
     for (const std::size_t n :
-         quick ? std::vector<std::size_t>{2000} : std::vector<std::size_t>{2000, 8000, 32000, 128000}) {
+         quick ? std::vector<std::size_t>{2000} : std::vector<std::size_t>{2000, 8000, 32000, 80000, 128000}) {
         const Pair p{"sweep",
                      sphere_of(n),
                      fixed,
