@@ -303,9 +303,11 @@ TEST_CASE("a contact callback sees each colliding object pair as it is found, an
     REQUIRE(whole.collisions.size() > 2);
     std::vector<std::pair<ObjectId, ObjectId>> seen;
     std::size_t pairs = 0;
+    std::vector<Stats> stats_seen;
     const Frame streamed = world.collide(test::options(), [&](ObjectId a, ObjectId b, const Result& r) {
         seen.emplace_back(a, b);
         pairs += r.pairs.size();
+        stats_seen.push_back(r.stats);
         return true;
     });
     CHECK(!streamed.stopped);
@@ -314,6 +316,18 @@ TEST_CASE("a contact callback sees each colliding object pair as it is found, an
     for (std::size_t k = 0; k < seen.size(); ++k) {
         CHECK(seen[k] == std::pair(whole.collisions[k].a, whole.collisions[k].b));  // the frame's order
         whole_pairs += whole.collisions[k].result.pairs.size();
+        // The callback's result carries its query's stats, as the frame's
+        // does (only times differ).
+        const Stats& in_call = stats_seen[k];
+        const Stats& in_frame = streamed.collisions[k].result.stats;
+        CHECK(in_call.collisions == streamed.collisions[k].result.pairs.size());
+        CHECK(in_call.fragments > 0);
+        CHECK(in_call.fragments == in_frame.fragments);
+        CHECK(in_call.pcs == in_frame.pcs);
+        CHECK(in_call.views == in_frame.views);
+        CHECK(in_call.samples == in_frame.samples);
+        CHECK(in_call.total_ms > 0.0);
+        CHECK(in_call.total_ms <= in_frame.total_ms);
     }
     CHECK(pairs == whole_pairs);
     // "Does anything touch?": stop at the first.

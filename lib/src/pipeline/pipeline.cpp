@@ -166,6 +166,15 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
 
     Run run;
     run.results.resize(queries.size());
+    // A query's stats: its own sizes and times and its share of the
+    // A-buffers (complete once its narrow phase is done).
+    const auto query_stats = [&](std::size_t i) {
+        own[i].samples = samples();
+        own[i].bytes_copied = queries[i].bytes_copied;
+        Stats stats = own[i];
+        stats.add(work.shared[i]);
+        return stats;
+    };
     // The narrow phase of every query whose cells are all rendered, its
     // PCSs freed then: a frame's PCSs never pile up beyond a batch's.
     std::size_t narrowed = 0;
@@ -180,6 +189,10 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
             std::vector<std::uint64_t>().swap(work.found[i]);
             own[i].collisions = result.pairs.size();
             own[i].narrowphase_ms = ms_since(narrow_start);
+            // The callback sees the query's stats as they stand, total_ms
+            // the frame's time so far; the Frame's are final.
+            result.stats = query_stats(i);
+            result.stats.total_ms = ms_since(caller.start);
             if (on_result && !result.pairs.empty() && !on_result(i, result)) {
                 run.stopped = true;
                 return;
@@ -205,9 +218,8 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
         narrow_up_to(queries.size());
     }
 
-    // Every field of the Stats is set here, once: a query's from its own
-    // sizes and times and its share of the A-buffers, the totals from every
-    // A-buffer once, every query's own and the caller's part.
+    // The totals from every A-buffer once, every query's own and the
+    // caller's part; each query's stats again, final.
     Stats& totals = run.totals;
     totals.samples = samples();
     totals.bytes_copied = caller.bytes_copied;
@@ -215,11 +227,8 @@ Pipeline::Run Pipeline::run(std::span<const Query> queries, const Options& optio
     totals.broadphase_ms = caller.broadphase_ms;
     totals.add(work.abuffers);
     for (std::size_t i = 0; i < queries.size(); ++i) {
-        own[i].samples = samples();
-        own[i].bytes_copied = queries[i].bytes_copied;
+        run.results[i].stats = query_stats(i);
         totals.add(own[i]);
-        run.results[i].stats = own[i];
-        run.results[i].stats.add(work.shared[i]);
     }
     totals.total_ms = ms_since(caller.start);
     for (Result& result : run.results) result.stats.total_ms = totals.total_ms;
