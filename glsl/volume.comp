@@ -41,18 +41,20 @@ const uint FLAG_UNSETTLED = 4u;
 const uint FLAG_COVERED = 8u;
 
 struct VolumeCell {
-    int x, y, width, height;
+    int x, y;
     float depth;
-    uint triangle_base;  // its view's first triangle in volume_triangles
-    uint backward;       // bit o: object o's winding numbers are counted from behind
+    uint triangle_base;       // its view's first triangle in volume_triangles
+    uint backward;            // bit o: object o's winding numbers are counted from behind
     float roi_near, roi_far;  // the ROI's depth range, pixels, where the volume is integrated
-    float pad[3];
 };
 
-layout(std430, binding = BINDING_VOLUME_CELLS) readonly buffer VolumeCells { VolumeCell volume_cells[]; };
+// The cells as gpu::VolumeCell lays them out, 3 uvec4 a cell: read whole
+// (on llvmpipe a load costs a loop over the SIMD lanes, whatever its width).
+layout(std430, binding = BINDING_VOLUME_CELLS) readonly buffer VolumeCells { uvec4 volume_cells[]; };
 // Each view's drawn triangles (the fragments' IDs number them in their
-// view, with the object bit), their corners in its pixels: 9 floats each.
-layout(std430, binding = BINDING_VOLUME_TRIANGLES) readonly buffer VolumeTriangles { float volume_triangles[]; };
+// view, with the object bit), their corners in its pixels: a vec4 a corner
+// (x, y, depth, unused), 3 a triangle.
+layout(std430, binding = BINDING_VOLUME_TRIANGLES) readonly buffer VolumeTriangles { vec4 volume_triangles[]; };
 // Per A-buffer pixel: depth (pixels) surely, possibly and at the centre
 // inside both; flags | pieces << 8, for the CPU's rounding bound.
 layout(std430, binding = BINDING_VOLUME_PIXELS) writeonly buffer VolumePixels { vec4 volume_pixels[]; };
@@ -70,11 +72,17 @@ uint crossing_id[2][MAX_FRAGMENTS];
 int crossing_sign[2][MAX_FRAGMENTS];
 int crossings[2];
 
+VolumeCell cell_of(uint c)
+{
+    const uvec4 size = volume_cells[3u * c], view = volume_cells[3u * c + 1u], range = volume_cells[3u * c + 2u];
+    return VolumeCell(int(size.x), int(size.y), uintBitsToFloat(view.x), view.y, view.z, uintBitsToFloat(view.w),
+                      uintBitsToFloat(range.x));
+}
+
 // Corner k of the triangle of fragment ID `id`.
 vec3 corner(VolumeCell cell, uint id, uint k)
 {
-    const uint at = 9u * (cell.triangle_base + (id & ~OBJECT_BIT)) + 3u * k;
-    return vec3(volume_triangles[at], volume_triangles[at + 1u], volume_triangles[at + 2u]);
+    return volume_triangles[3u * (cell.triangle_base + (id & ~OBJECT_BIT)) + k].xyz;
 }
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
@@ -361,13 +369,14 @@ void main()
             split = mid + 1u;
     }
     // Where one object has no fragment, nothing is inside both.
-    if ((split == 0u || split == n) && n == list_counts[pixel]) {
+    const uint count = list_counts[pixel];
+    if ((split == 0u || split == n) && n == count) {
         volume_pixels[pixel] = vec4(0.0);
         return;
     }
-    const VolumeCell cell = volume_cells[fragment(0u).w];
+    const VolumeCell cell = cell_of(fragment(0u).w);
     const vec2 square = vec2(p - ivec2(cell.x, cell.y));
-    uint flags = n < list_counts[pixel] ? FLAG_LOST : 0u;
+    uint flags = n < count ? FLAG_LOST : 0u;
     bool unsettled = false, covered = false;
     const bool fits = build_pieces(0u, cell, square, 0u, split, unsettled, covered) &&
                       build_pieces(1u, cell, square, split, n, unsettled, covered);

@@ -87,8 +87,9 @@ constexpr std::uint32_t kMostFragments = 128;
 VolumePass::VolumePass() { check_errors("volume pass set-up"); }
 
 // Every view's drawn triangles, their corners in its pixels as floats, one
-// after the other: 9 floats a triangle, read where a fragment's ID points
-// (without a load of each corner's index through the meshes). A vertex
+// after the other: a vec4 a corner (the fourth float unused: one load a
+// corner), read where a fragment's ID points (without a load of each
+// corner's index through the meshes). A vertex
 // rounds to the same floats in every triangle it is a corner of, so the
 // triangles of an edge see that edge alike (volume.comp's centre tests).
 void VolumePass::upload(std::size_t views)
@@ -96,14 +97,15 @@ void VolumePass::upload(std::size_t views)
     std::vector<float>& corners = corners_;
     corners.clear();
     for (std::size_t i = 0; i < views; ++i) {
-        triangle_bases_[i] = static_cast<std::uint32_t>(corners.size() / 9);
+        triangle_bases_[i] = static_cast<std::uint32_t>(corners.size() / 12);
         for (const SurfaceVertex& v : view_vertices_[i]) {
             corners.push_back(static_cast<float>(v.x));
             corners.push_back(static_cast<float>(v.y));
             corners.push_back(static_cast<float>(v.depth));
+            corners.push_back(0.0f);
         }
     }
-    triangles_.reserve(corners.size() / 9);
+    triangles_.reserve(corners.size() / 12);
     glNamedBufferSubData(triangles_.id(), 0, static_cast<GLsizeiptr>(corners.size() * sizeof(float)), corners.data());
 }
 

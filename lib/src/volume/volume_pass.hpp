@@ -73,7 +73,7 @@ private:
     FragmentLists lists_;
     ProgramCache programs_;
     GrowableBuffer cells_{"abcd volume cells", sizeof(gpu::VolumeCell)};
-    GrowableBuffer triangles_{"abcd volume triangles", 9 * sizeof(float)};
+    GrowableBuffer triangles_{"abcd volume triangles", 3 * sizeof(glm::vec4)};
     GrowableBuffer pixels_{"abcd volume pixels", sizeof(glm::vec4)};
     /// volume.comp's gradient samples: their count and cut (2 uints), then
     /// (pixel, fragment ID) each.
