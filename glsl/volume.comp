@@ -141,11 +141,11 @@ bool push_piece(int o, float end, ivec3 w)
     return true;
 }
 
-// The net crossings of object o's fragments first..last of the pixel (one
-// cluster) from the area they cover in the pixel square, for a cluster
+// The net crossings of fragments first..last of the pixel (one cluster of
+// one object) from the area they cover in the pixel square, for a cluster
 // where some centre test was too close to call; `settled` false where the
 // areas' sum is not near a whole number.
-int covered_crossings(uint o, VolumeCell cell, vec2 square, uint first, uint last, out bool settled)
+int covered_crossings(VolumeCell cell, vec2 square, uint first, uint last, out bool settled)
 {
     float coverage = 0.0;
     for (uint f = first; f <= last; ++f) {
@@ -176,8 +176,8 @@ float depth_margin(VolumeCell cell) { return max(cell.depth, 1.0) * 1e-6; }
 // "Any winding number": neither surely nor possibly ruled out.
 const int kUnknown = 1 << 20;
 
-// Object o's pieces from its fragments begin..end-1 of the pixel; false where they pass
-// the bounds (a deep pixel). Forward (the object's triangles taken from
+// Object o's pieces from its fragments, begin..end-1 of the pixel's; false
+// where they pass the bounds (a deep pixel). Forward (the object's triangles taken from
 // its near side), a gap's winding number is that of the gap before it plus
 // the cluster's net crossings; backward (taken from the ROI's near side to
 // its far side), minus those of every cluster behind it, since past its far
@@ -209,7 +209,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
             // certain; else the covered areas do.
             bool settled = true;
             if (close_call) {
-                net = covered_crossings(o, cell, square, first, last, settled);
+                net = covered_crossings(cell, square, first, last, settled);
                 covered = true;
             }
             cluster_net[clusters] = net;

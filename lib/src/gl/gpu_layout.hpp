@@ -65,8 +65,9 @@ struct Cell {
 };
 static_assert(sizeof(Cell) == 24 && offsetof(Cell, depth) == 16);
 
-// volume.comp's cell (read there as 3 uvec4): corner, size, depth (pixels), its view's first triangle,
-// which objects are counted from behind, the ROI's depth range (pixels).
+// volume.comp's cell (read there as 3 uvec4): corner, size, depth (pixels),
+// its view's first triangle, which objects are counted from behind, the
+// ROI's depth range (pixels).
 struct VolumeCell {
     std::int32_t x, y, width, height;
     float depth;

@@ -89,9 +89,9 @@ VolumePass::VolumePass() { check_errors("volume pass set-up"); }
 // Every view's drawn triangles, their corners in its pixels as floats, one
 // after the other: a vec4 a corner (the fourth float unused: one load a
 // corner), read where a fragment's ID points (without a load of each
-// corner's index through the meshes). A vertex
-// rounds to the same floats in every triangle it is a corner of, so the
-// triangles of an edge see that edge alike (volume.comp's centre tests).
+// corner's index through the meshes). A vertex rounds to the same floats in
+// every triangle it is a corner of, so the triangles of an edge see that
+// edge alike (volume.comp's centre tests).
 void VolumePass::upload(std::size_t views)
 {
     std::vector<float>& corners = corners_;
