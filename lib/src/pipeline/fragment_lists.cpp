@@ -18,6 +18,16 @@ namespace {
 // so that few first renders draw twice.
 constexpr std::uint64_t kFragmentsPerTriangle = 16;
 
+// A pass over `items` items, `per_invocation` an invocation, 64 invocations
+// a workgroup, the workgroups in rows of at most 65535 (GL's least bound on
+// a dispatch's width), `layers` deep.
+void dispatch_in_rows(std::uint64_t items, std::uint64_t per_invocation, GLuint layers = 1)
+{
+    const std::uint64_t groups = std::max<std::uint64_t>((items + 64 * per_invocation - 1) / (64 * per_invocation), 1);
+    const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
+    glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns), layers);
+}
+
 }  // namespace
 
 FragmentLists::FragmentLists()
@@ -220,10 +230,6 @@ void FragmentLists::file_records(bool short_of_memory, bool slope_aware, Surface
 void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
 {
     if (slots == 0) return;
-    // 64 slots a workgroup, in rows of at most 65535 workgroups.
-    const std::uint64_t groups = (slots + 63) / 64;
-    const auto columns = static_cast<GLuint>(std::min<std::uint64_t>(groups, 65535));
-    const auto rows = static_cast<GLuint>((groups + columns - 1) / columns);
     const bool chunked = deepest > gpu::kListSortChunk;
     const GLuint program = chunked ? chunked_sort_program_.id() : sort_program_.id();
     glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(slots));
@@ -233,16 +239,13 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
                             deepest < gpu::kListSortLong ? ~0u : gpu::kListSortLong);
         // Only a deep render holds ranks (memory_bytes counts them then).
         ranks_.release();
-        glDispatchCompute(columns, rows, 1);
+        dispatch_in_rows(slots, 1);
         // The long runs, kListSortSlots slots an invocation, where there are.
         if (deepest < gpu::kListSortLong) return;
         const GLuint blocked = blocked_sort_program_.id();
-        const std::uint64_t blocked_groups = (slots + 64 * gpu::kListSortSlots - 1) / (64 * gpu::kListSortSlots);
-        const auto blocked_columns = static_cast<GLuint>(std::min<std::uint64_t>(blocked_groups, 65535));
         glProgramUniform1ui(blocked, uniform(blocked, "u_slots"), static_cast<GLuint>(slots));
         glUseProgram(blocked);
-        glDispatchCompute(blocked_columns,
-                          static_cast<GLuint>((blocked_groups + blocked_columns - 1) / blocked_columns), 1);
+        dispatch_in_rows(slots, gpu::kListSortSlots);
         return;
     }
     ranks_.reserve(slots, kept_);
@@ -252,10 +255,10 @@ void FragmentLists::sort_runs(std::uint64_t slots, std::uint32_t deepest)
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kListRanks, ranks_.id());
     glProgramUniform1i(program, uniform(program, "u_step"), 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    glDispatchCompute(columns, rows, (deepest + gpu::kListSortChunk - 1) / gpu::kListSortChunk);
+    dispatch_in_rows(slots, 1, (deepest + gpu::kListSortChunk - 1) / gpu::kListSortChunk);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     glProgramUniform1i(program, uniform(program, "u_step"), 2);
-    glDispatchCompute(columns, rows, 1);
+    dispatch_in_rows(slots, 1);
 }
 
 // Rare path (a memory bound was reached): what was lost, per cell, walking
@@ -310,17 +313,15 @@ void FragmentLists::bind_for_reading(GLuint program) const
     glProgramUniform1ui(program, uniform(program, "u_capacity"), static_cast<GLuint>(held_));
 }
 
-// pcs_reduce.comp: 64 slots a workgroup, rows of 65535 workgroups, and a
-// layer per chunk of later fragments of the deepest pixel.
+// pcs_reduce.comp: a slot an invocation, and a layer per chunk of later
+// fragments of the deepest pixel.
 void FragmentLists::dispatch_reduction(GLuint program, std::uint32_t max_depth_complexity) const
 {
     bind_buffers();
     glProgramUniform1ui(program, uniform(program, "u_slots"), static_cast<GLuint>(held_));
     glUseProgram(program);
-    const std::uint64_t groups = std::max<std::uint64_t>((held_ + 63) / 64, 1);
-    const std::uint64_t columns = std::min<std::uint64_t>(groups, 65535);
-    glDispatchCompute(static_cast<GLuint>(columns), static_cast<GLuint>((groups + columns - 1) / columns),
-                      std::max<GLuint>(1, (max_depth_complexity + gpu::kPcsReduceChunk - 1) / gpu::kPcsReduceChunk));
+    dispatch_in_rows(held_, 1,
+                     std::max<GLuint>(1, (max_depth_complexity + gpu::kPcsReduceChunk - 1) / gpu::kPcsReduceChunk));
 }
 
 std::vector<std::uint32_t> FragmentLists::read_counts() const
