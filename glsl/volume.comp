@@ -65,11 +65,15 @@ layout(std430, binding = BINDING_VOLUME_SAMPLES) buffer VolumeSamples {
 };
 
 float piece_end[2][MAX_PIECES];
-ivec3 piece_w[2][MAX_PIECES];  // lowest, highest, centre winding number
+// Whether the piece's lowest (bit 0), highest (1) and centre (2) winding
+// numbers are positive: all the merge asks of them, in one store a piece
+// (on llvmpipe each store to a per-lane place is a loop over the lanes).
+uint piece_inside[2][MAX_PIECES];
 int pieces[2];
 float crossing_depth[2][MAX_FRAGMENTS];
+// A crossing's fragment ID, its object bit (the array's object tells it)
+// standing for whether the ray enters there: one array less to keep sorted.
 uint crossing_id[2][MAX_FRAGMENTS];
-int crossing_sign[2][MAX_FRAGMENTS];
 int crossings[2];
 
 VolumeCell cell_of(uint c)
@@ -136,7 +140,7 @@ bool push_piece(int o, float end, ivec3 w)
 {
     if (pieces[o] >= MAX_PIECES) return false;
     piece_end[o][pieces[o]] = end;
-    piece_w[o][pieces[o]] = w;
+    piece_inside[o][pieces[o]] = (w.x > 0 ? 1u : 0u) | (w.y > 0 ? 2u : 0u) | (w.z > 0 ? 4u : 0u);
     ++pieces[o];
     return true;
 }
@@ -269,15 +273,13 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         // Sorted into the cluster's crossings by depth: they are few.
         int i = crossings[k]++;
         crossing_depth[k][i] = depth;
-        crossing_sign[k][i] = sign;
-        crossing_id[k][i] = frag.x;
+        const uint entry = (frag.x & ~OBJECT_BIT) | (sign > 0 ? OBJECT_BIT : 0u);
+        crossing_id[k][i] = entry;
         for (; i > cluster_first && crossing_depth[k][i - 1] > depth; --i) {
             crossing_depth[k][i] = crossing_depth[k][i - 1];
-            crossing_sign[k][i] = crossing_sign[k][i - 1];
             crossing_id[k][i] = crossing_id[k][i - 1];
             crossing_depth[k][i - 1] = depth;
-            crossing_sign[k][i - 1] = sign;
-            crossing_id[k][i - 1] = frag.x;
+            crossing_id[k][i - 1] = entry;
         }
     }
 
@@ -330,7 +332,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         for (; crossing < cluster_crossings[i]; ++crossing) {
             if (!push_piece(k, crossing_depth[k][crossing], ivec3(least, most, clamp(centre, least, most))))
                 return false;
-            centre += crossing_sign[k][crossing];
+            centre += (crossing_id[k][crossing] & OBJECT_BIT) != 0u ? 1 : -1;
         }
         if (!push_piece(k, cluster_end[i], ivec3(least, most, clamp(centre, least, most)))) return false;
         relative += cluster_net[i];
@@ -340,12 +342,12 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
     return push_piece(k, kFar, beyond ? ivec3(relative + shift) : ivec3(-kUnknown, kUnknown, 0));
 }
 
-// Object o's centre winding number at depth z.
-int centre_winding(int o, float z)
+// Whether object o's centre winding number at depth z is positive.
+bool centre_inside(int o, float z)
 {
     for (int i = 0; i < pieces[o]; ++i)
-        if (z <= piece_end[o][i]) return piece_w[o][i].z;
-    return 0;
+        if (z <= piece_end[o][i]) return (piece_inside[o][i] & 4u) != 0u;
+    return false;
 }
 
 void main()
@@ -403,11 +405,11 @@ void main()
     while (z < far && i < pieces[0] && j < pieces[1]) {
         const float e = min(min(piece_end[0][i], piece_end[1][j]), far);
         if (e > z) {
-            const ivec3 a = piece_w[0][i], b = piece_w[1][j];
+            const uint both = piece_inside[0][i] & piece_inside[1][j];
             const float length = e - z;
-            if (a.x > 0 && b.x > 0) lower += max(min(e, far - 2.0 * margin) - max(z, near + 2.0 * margin), 0.0);
-            if (a.y > 0 && b.y > 0) upper += length;
-            if (a.z > 0 && b.z > 0) estimate += length;
+            if ((both & 1u) != 0u) lower += max(min(e, far - 2.0 * margin) - max(z, near + 2.0 * margin), 0.0);
+            if ((both & 2u) != 0u) upper += length;
+            if ((both & 4u) != 0u) estimate += length;
             z = e;
         }
         if (piece_end[0][i] <= e) ++i;
@@ -422,9 +424,9 @@ void main()
             // Outside the ROI's depth nothing is inside both, and the other
             // object's winding numbers there may lack triangles not taken.
             const float depth = crossing_depth[o][c];
-            if (depth < near || depth > far || centre_winding(1 - o, depth) <= 0) continue;
+            if (depth < near || depth > far || !centre_inside(1 - o, depth)) continue;
             const uint k = atomicAdd(sample_count, 1u);
-            if (k < u_sample_capacity) samples[k] = uvec2(pixel, crossing_id[o][c]);
+            if (k < u_sample_capacity) samples[k] = uvec2(pixel, (crossing_id[o][c] & ~OBJECT_BIT) | (o == 1 ? OBJECT_BIT : 0u));
         }
     }
 #endif
