@@ -110,6 +110,8 @@ std::vector<std::uint8_t> Inspect::stencil(const StencilRouting& a)
     return {raw.begin(), raw.end()};
 }
 
+std::uint64_t Inspect::record_capacity(const FragmentLists& lists) { return lists.fragments_.capacity(); }
+
 std::vector<std::vector<Fragment>> Inspect::listed(const FragmentLists& l)
 {
     const auto counts = l.read_counts();

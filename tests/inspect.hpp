@@ -26,6 +26,8 @@ struct Inspect {
     /// The routing stencil of every pixel's samples after the last pass,
     /// row-major, K values a pixel.
     static std::vector<std::uint8_t> stencil(const StencilRouting& abuffer);
+    /// The records the lists have room for.
+    static std::uint64_t record_capacity(const FragmentLists& lists);
 
 private:
     static std::vector<std::vector<Fragment>> routed(const StencilRouting& abuffer);

@@ -438,6 +438,32 @@ TEST_CASE("both A-buffers hold the same fragments in every pixel, and lists take
     }
 }
 
+TEST_CASE("fragment lists make room for no more records than the triangles' pixel boxes hold", "[abuffer]")
+{
+    // Two triangles well inside each pixel, on 4 layers: each touches one
+    // pixel square, so its box is one pixel, where the first render's rule
+    // of thumb alone (16 records a triangle) would reserve 16.
+    test::context();
+    FragmentLists lists;
+    const int W = 64, H = 64, layers = 4;
+    std::vector<SurfaceVertex> vertices;
+    std::uint32_t id = 0;
+    for (int l = 0; l < layers; ++l)
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const double z = l + 0.5;
+                add_triangle(vertices, {x + 0.2, y + 0.2, z}, {x + 0.8, y + 0.2, z}, {x + 0.2, y + 0.8, z}, id++);
+                add_triangle(vertices, {x + 0.8, y + 0.3, z}, {x + 0.8, y + 0.8, z}, {x + 0.3, y + 0.8, z}, id++);
+            }
+    const Cell cell{0, 0, test::window_cell(W, H, layers + 1.0)};
+    const auto report = lists.render({&cell, 1}, W, H, vertices, true, true, RenderBounds{});
+    const std::uint64_t triangles = vertices.size() / 3;
+    CHECK(report.fragments == triangles);
+    // Drawn once: the room was there from the start.
+    CHECK(report.passes == 1);
+    CHECK(Inspect::record_capacity(lists) == triangles);
+}
+
 TEST_CASE("fragment lists under a memory bound keep a prefix and count every pixel that lost fragments", "[abuffer]")
 {
     test::context();

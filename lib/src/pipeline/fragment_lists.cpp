@@ -15,7 +15,10 @@ namespace {
 
 // Records the first render makes room for: what a query of this many
 // triangles usually needs (the bunny pair: 5 to 14 fragments a triangle),
-// so that few first renders draw twice.
+// so that few first renders draw twice; but never more than the triangles'
+// pixel boxes hold, which is less where they are smaller than a pixel (a
+// 100K-triangle pair's volume, three views: 0.67M, not 1.9M records, which
+// llvmpipe zero-fills).
 constexpr std::uint64_t kFragmentsPerTriangle = 16;
 
 // A pass over `items` items, `per_invocation` an invocation, 64 invocations
@@ -99,7 +102,8 @@ SurfaceReport FragmentLists::render(std::span<const Cell> cells, int width, int 
     // triangles' storage.
     const double room = bounds.memory - double(fixed_bytes(width, height, raster_.triangles(), cells.size()));
     const std::uint64_t most = fragments_within(room, false);
-    reserve(std::min(most, std::max<std::uint64_t>(kFragmentsPerTriangle * raster_.triangles(), 1024)), most);
+    const std::uint64_t likely = std::min(kFragmentsPerTriangle * raster_.triangles(), raster_.box_pixels());
+    reserve(std::min(most, std::max<std::uint64_t>(likely, 1024)), most);
 
     SurfaceReport report;
     record(cells.size(), slope_aware, most, report);

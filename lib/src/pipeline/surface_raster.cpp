@@ -37,6 +37,10 @@ void SurfaceRaster::prepare(std::span<const Cell> cells, int width, int height, 
     drawn_ = prepared_.drawn.size();
     triangles_ = drawn_ + prepared_.rastered.size();
     cells_in_use_ = cells.size();
+    box_pixels_ = 0;
+    for (const std::vector<gpu::Triangle>* part : {&prepared_.drawn, &prepared_.rastered})
+        for (const gpu::Triangle& t : *part)
+            box_pixels_ += std::uint64_t(t.span[2] - t.span[0] + 1) * std::uint64_t(t.span[3] - t.span[1] + 1);
 
     triangles_buffer_.reserve(triangles_);
     cells_.reserve(cells.size());

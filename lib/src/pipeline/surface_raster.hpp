@@ -113,6 +113,9 @@ public:
 
     /// Triangles prepared (those that can keep a fragment).
     std::size_t triangles() const { return triangles_; }
+    /// The pixels of the prepared triangles' pixel boxes, summed: more than
+    /// the fragments they can keep.
+    std::uint64_t box_pixels() const { return box_pixels_; }
 
     /// Bytes of the buffers a render of `triangles` prepared triangles in
     /// `cells` cells holds: the triangles, the cells and their totals.
@@ -124,6 +127,7 @@ private:
     int width_ = 0, height_ = 0, guard_ = 0;
     bool conservative_ = false;
     std::size_t triangles_ = 0, drawn_ = 0, cells_in_use_ = 0, most_cell_pixels_ = 0;
+    std::uint64_t box_pixels_ = 0;
     PreparedTriangles prepared_;  ///< kept for its memory: a query's triangles fill pages otherwise fresh
     GrowableBuffer triangles_buffer_{"abcd prepared triangles", sizeof(gpu::Triangle)};
     GrowableBuffer cells_{"abcd A-buffer cells", sizeof(gpu::Cell)};
