@@ -28,6 +28,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 
 uniform int u_height;
 uniform uint u_sample_capacity;
+uniform uint u_canary;  // 2: the iterations of the loop that finds a cut (main)
 
 // Bounds of one pixel's work: fragments of one object (MAX_FRAGMENTS, the
 // includer's), and pieces.
@@ -39,6 +40,7 @@ const uint FLAG_DEEP = 1u;
 const uint FLAG_LOST = 2u;
 const uint FLAG_UNSETTLED = 4u;
 const uint FLAG_COVERED = 8u;
+const uint FLAG_CUT = 16u;
 
 struct VolumeCell {
     int x, y;
@@ -169,16 +171,26 @@ int covered_crossings(VolumeCell cell, vec2 square, uint first, uint last, out b
 // entries and exits (each a bound on what part of the cluster a ray
 // crosses), whether the net is a whole number, where its centre crossings
 // end in crossing_*[o].
+// The counts packed (on llvmpipe each store to a per-lane place is a loop
+// over the lanes): entries | -exits << 16 in cluster_counts, net + 32768 |
+// crossings' end << 16 | settled << 31 in cluster_state; kMostFragmentsHeld
+// keeps them below 1 << 15.
 float cluster_start[MAX_FRAGMENTS], cluster_end[MAX_FRAGMENTS];
-int cluster_net[MAX_FRAGMENTS], cluster_entries[MAX_FRAGMENTS], cluster_exits[MAX_FRAGMENTS];
-int cluster_crossings[MAX_FRAGMENTS];
-bool cluster_settled[MAX_FRAGMENTS];
+uint cluster_counts[MAX_FRAGMENTS], cluster_state[MAX_FRAGMENTS];
+int entries_of(uint counts) { return int(counts & 0xFFFFu); }
+int exits_of(uint counts) { return -int(counts >> 16); }
+int net_of(uint state) { return int(state & 0xFFFFu) - 32768; }
+int crossings_of(uint state) { return int((state >> 16) & 0x7FFFu); }
+bool settled_of(uint state) { return (state >> 31) != 0u; }
 
 // Margin for depth comparisons against the ROI's sides: eight units of
 // the last place of the cell's depth, above the rounding of any depth in it.
 float depth_margin(VolumeCell cell) { return max(cell.depth, 1.0) * 1e-6; }
 // "Any winding number": neither surely nor possibly ruled out.
 const int kUnknown = 1 << 20;
+// The most fragments a pixel takes (more: a deep pixel), so that the
+// clusters' counts fit their packing.
+const uint kMostFragmentsHeld = 32767u;
 
 // Object o's pieces from its fragments, begin..end-1 of the pixel's; false
 // where they pass the bounds (a deep pixel). Forward (the object's triangles taken from
@@ -198,6 +210,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
     bool open = false, close_call = false;
     uint first = 0u, last = 0u;
     int entries = 0, exits = 0, net = 0, cluster_first = 0;
+    float open_start = 0.0, open_end = 0.0;  // the open cluster's depth range
     const float margin = depth_margin(cell);
     for (uint f = begin; f <= end; ++f) {
         uvec4 frag = uvec4(0u);
@@ -207,7 +220,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
             lo = uintBitsToFloat(frag.y);
             hi = uintBitsToFloat(frag.z);
         }
-        if (open && (f == end || lo > cluster_end[clusters])) {
+        if (open && (f == end || lo > open_end)) {
             // The cluster closes. The centre's crossings count its net
             // crossings for every ray of the pixel where each test was
             // certain; else the covered areas do.
@@ -216,11 +229,10 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
                 net = covered_crossings(cell, square, first, last, settled);
                 covered = true;
             }
-            cluster_net[clusters] = net;
-            cluster_entries[clusters] = entries;
-            cluster_exits[clusters] = exits;
-            cluster_settled[clusters] = settled;
-            cluster_crossings[clusters] = crossings[k];
+            cluster_start[clusters] = open_start;
+            cluster_end[clusters] = open_end;
+            cluster_counts[clusters] = uint(entries) | uint(-exits) << 16;
+            cluster_state[clusters] = uint(net + 32768) | uint(crossings[k]) << 16 | (settled ? 1u << 31 : 0u);
             ++clusters;
             open = false;
         }
@@ -229,13 +241,13 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         if (!open) {
             open = true;
             close_call = false;
-            cluster_start[clusters] = lo;
-            cluster_end[clusters] = hi;
+            open_start = lo;
+            open_end = hi;
             first = f;
             entries = exits = net = 0;
             cluster_first = crossings[k];
         }
-        cluster_end[clusters] = max(cluster_end[clusters], hi);
+        open_end = max(open_end, hi);
         last = f;
 
         const vec3 a = corner(cell, frag.x, 0u);
@@ -294,10 +306,11 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
     int total = 0;
     int last_unknown = -1;  // backward: the last cluster whose net could not be counted
     for (int i = 0; i < clusters; ++i) {
-        total += cluster_net[i];
+        const uint state = cluster_state[i];
+        total += net_of(state);
         const bool counts = backward ? cluster_start[i] > cell.roi_near + margin
                                      : cluster_end[i] < cell.roi_far - margin;
-        if (!cluster_settled[i] && counts) {
+        if (!settled_of(state) && counts) {
             unsettled = true;
             last_unknown = i;
         }
@@ -313,40 +326,46 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         const bool before = backward ? i > last_unknown : known;
         const bool complete_front = !backward || cluster_start[i] > cell.roi_near + margin;
         const bool complete_back = backward || cluster_end[i] < cell.roi_far - margin;
-        const bool settled = cluster_settled[i] || (backward ? !complete_front : !complete_back);
+        const uint state = cluster_state[i];
+        const bool settled = settled_of(state) || (backward ? !complete_front : !complete_back);
         const bool after = backward ? i >= last_unknown : known && settled;
-        const int wb = relative + shift, wa = wb + cluster_net[i];
+        const int net_i = net_of(state);
+        const uint counts = cluster_counts[i];
+        const int wb = relative + shift, wa = wb + net_i;
         if (!push_piece(k, cluster_start[i], before ? ivec3(wb) : ivec3(-kUnknown, kUnknown, 0))) return false;
         int least = -kUnknown, most = kUnknown;
         // Each side's bound needs the cluster's triangles all there.
         if (before && complete_front) {
-            least = wb + cluster_exits[i];
-            most = wb + cluster_entries[i];
+            least = wb + exits_of(counts);
+            most = wb + entries_of(counts);
         }
         if (after && complete_back) {
-            least = max(least, wa - cluster_entries[i]);
-            most = min(most, wa + -cluster_exits[i]);
+            least = max(least, wa - entries_of(counts));
+            most = min(most, wa + -exits_of(counts));
         }
         most = max(most, least);
         int centre = wb;
-        for (; crossing < cluster_crossings[i]; ++crossing) {
+        const int crossings_end = crossings_of(state);
+        for (; crossing < crossings_end; ++crossing) {
             if (!push_piece(k, crossing_depth[k][crossing], ivec3(least, most, clamp(centre, least, most))))
                 return false;
             centre += (crossing_id[k][crossing] & OBJECT_BIT) != 0u ? 1 : -1;
         }
         if (!push_piece(k, cluster_end[i], ivec3(least, most, clamp(centre, least, most)))) return false;
-        relative += cluster_net[i];
+        relative += net_i;
         known = known && settled;
     }
     const bool beyond = backward || known;
     return push_piece(k, kFar, beyond ? ivec3(relative + shift) : ivec3(-kUnknown, kUnknown, 0));
 }
 
-// Whether object o's centre winding number at depth z is positive.
-bool centre_inside(int o, float z)
+// Whether object o's centre winding number at depth z is positive, from
+// its piece `from` on (z at or past the pieces before it), and the piece z
+// ends in: depths in order walk the pieces once.
+bool centre_inside(int o, float z, inout int from)
 {
-    for (int i = 0; i < pieces[o]; ++i)
-        if (z <= piece_end[o][i]) return (piece_inside[o][i] & 4u) != 0u;
+    for (; from < pieces[o]; ++from)
+        if (z <= piece_end[o][from]) return (piece_inside[o][from] & 4u) != 0u;
     return false;
 }
 
@@ -380,7 +399,7 @@ void main()
     const vec2 square = vec2(p - ivec2(cell.x, cell.y));
     uint flags = n < count ? FLAG_LOST : 0u;
     bool unsettled = false, covered = false;
-    const bool fits = build_pieces(0u, cell, square, 0u, split, unsettled, covered) &&
+    const bool fits = n <= kMostFragmentsHeld && build_pieces(0u, cell, square, 0u, split, unsettled, covered) &&
                       build_pieces(1u, cell, square, split, n, unsettled, covered);
     if (unsettled) flags |= FLAG_UNSETTLED;
     if (covered) flags |= FLAG_COVERED;
@@ -416,18 +435,35 @@ void main()
         if (piece_end[1][j] <= e) ++j;
     }
     upper += 4.0 * margin;
-    volume_pixels[pixel] = vec4(lower, upper, estimate, uintBitsToFloat(flags | uint(pieces[0] + pieces[1]) << 8));
 
 #if GRADIENT
     for (int o = 0; o < 2; ++o) {
+        // The crossings are in depth order (clusters do not overlap).
+        int piece = 0;
         for (int c = 0; c < crossings[o]; ++c) {
             // Outside the ROI's depth nothing is inside both, and the other
             // object's winding numbers there may lack triangles not taken.
             const float depth = crossing_depth[o][c];
-            if (depth < near || depth > far || !centre_inside(1 - o, depth)) continue;
+            if (depth < near || depth > far || !centre_inside(1 - o, depth, piece)) continue;
             const uint k = atomicAdd(sample_count, 1u);
-            if (k < u_sample_capacity) samples[k] = uvec2(pixel, (crossing_id[o][c] & ~OBJECT_BIT) | (o == 1 ? OBJECT_BIT : 0u));
+            if (k < u_sample_capacity)
+                samples[k] = uvec2(pixel, (crossing_id[o][c] & ~OBJECT_BIT) | (o == 1 ? OBJECT_BIT : 0u));
         }
     }
 #endif
+
+    // llvmpipe ends the loops of a SIMD group of invocations (8 pixels on
+    // 256 bits) after 65,535 iterations in all, without a word, the divergent
+    // ones counted once for the group; past that every loop runs once. A
+    // loop of two iterations that runs once says so: the pixel's results (and
+    // its gradient samples, which the CPU drops) may be cut short, and only
+    // the trivial bounds hold. A real GPU has no such budget.
+    uint canary = 0u;
+    for (uint q = 0u; q < u_canary; ++q) ++canary;
+    if (canary != u_canary) {
+        volume_pixels[pixel] = vec4(0.0, cell.roi_far - cell.roi_near + 4.0 * depth_margin(cell), 0.0,
+                                    uintBitsToFloat(flags | FLAG_DEEP | FLAG_CUT));
+        return;
+    }
+    volume_pixels[pixel] = vec4(lower, upper, estimate, uintBitsToFloat(flags | uint(pieces[0] + pieces[1]) << 8));
 }

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "abcd/detector.hpp"
 #include "abcd/error.hpp"
 #include "abcd/pose.hpp"
@@ -338,6 +340,44 @@ TEST_CASE("volume: 1,000 random poses of closed pairs, the bracket holds CGAL's 
     }
     CHECK(checked == 1000);
     CHECK(overlapping > 500);
+}
+
+TEST_CASE("volume: where llvmpipe cuts the pass's loops short the pixels are deep, and the bracket holds", "[volume]")
+{
+    // A flat double cone of 10,000 segments on an ellipse, 1 x 0.08 x 0.04:
+    // every triangle meets an apex, and seen along z (the ROI's shortest
+    // side) at 9 pixels across, it lies in one row of pixels, its apexes in
+    // one pixel that then holds 20,000 fragments. llvmpipe ends the loops of
+    // 8 pixels' invocations after 65,535 iterations in all, without a word:
+    // the pass finds that and gives those pixels the trivial bounds (before,
+    // their whole depth counted as outside). In a box, the intersection is
+    // the cone, its volume exact from its tetrahedra.
+    const unsigned segments = 10000;
+    Mesh cone;
+    cone.positions = {{0.0f, 0.0f, 0.02f}, {0.0f, 0.0f, -0.02f}};
+    for (unsigned i = 0; i < segments; ++i) {
+        const double angle = 2.0 * std::numbers::pi * i / segments;
+        cone.positions.emplace_back(0.5 * std::cos(angle), 0.04 * std::sin(angle), 0.0);
+    }
+    for (unsigned i = 0; i < segments; ++i) {
+        const unsigned a = 2 + i, b = 2 + (i + 1) % segments;
+        cone.triangles.emplace_back(0, a, b);
+        cone.triangles.emplace_back(1, b, a);
+    }
+    double v = 0.0;
+    for (const glm::uvec3& t : cone.triangles) {
+        const glm::dvec3 p(cone.positions[t.x]), q(cone.positions[t.y]), r(cone.positions[t.z]);
+        v += glm::dot(p, glm::cross(q, r)) / 6.0;
+    }
+    REQUIRE(v > 0.0);
+    const Mesh box = test::box_mesh({-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f});
+    const VolumeResult r = measure({"cone in a box", cone, Pose(1.0), box, Pose(1.0)}, 9, false);
+    INFO("exact " << v << " in [" << r.lower << ", " << r.upper << "], estimate " << r.volume << ", deepest "
+                  << r.stats.max_depth_complexity << ", " << r.stats.deep_pixels << " deep pixels");
+    CHECK(r.stats.max_depth_complexity >= 20000);
+    CHECK(r.stats.deep_pixels >= 1);
+    CHECK(r.lower <= v);
+    CHECK(v <= r.upper);
 }
 
 TEST_CASE("volume: a World gives every colliding object pair's volume, as the Detector does", "[volume]")

@@ -98,9 +98,13 @@ struct ABCD_API VolumeStats {
     std::uint64_t triangles_rendered = 0;    ///< triangles of both meshes in the views, last round
     std::uint64_t fragments = 0;             ///< fragments the views held, last round
     std::uint32_t max_depth_complexity = 0;  ///< most fragments of one pixel, last round
-    /// Pixels whose fragments of one object passed the per-pixel bound of
-    /// the volume pass (VolumeStats are the last round's): their whole depth
-    /// counts as possibly inside, in `upper`.
+    /// Pixels past the volume pass's per-pixel bounds (VolumeStats are the
+    /// last round's): more than 32,767 fragments, or crossings or clusters of
+    /// one object past its arrays, or loops cut short by llvmpipe's budget
+    /// of 65,535 iterations for 8 pixels (docs/volume.md, "Nothing is lost
+    /// silently"). Their
+    /// whole depth counts as possibly inside, in `upper`, none as surely
+    /// inside, and they give no gradient samples.
     std::uint64_t deep_pixels = 0;
     /// Pixels that lost fragments to max_memory_mib: as deep_pixels.
     std::uint64_t lost_pixels = 0;

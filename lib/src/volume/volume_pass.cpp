@@ -204,6 +204,7 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
                 .id();
         lists_.bind_for_reading(program);
         glProgramUniform1i(program, uniform(program, "u_height"), layout.height);
+        glProgramUniform1ui(program, uniform(program, "u_canary"), 2u);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeCells, cells_.id());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumeTriangles, triangles_.id());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::kVolumePixels, pixels_.id());
@@ -268,6 +269,10 @@ VolumeReport VolumePass::run(const VolumeObject& a, const Aabb& box_a, const Vol
             out.estimate = estimate * cube;
         }
         for (const glm::uvec2& s : samples) {
+            // A cut pixel's samples may stand on cut loops.
+            std::uint32_t bits = 0;
+            std::memcpy(&bits, &results[s.x].w, sizeof bits);
+            if (bits & kVolumeCut) continue;
             const int x = static_cast<int>(s.x % std::uint32_t(layout.width));
             const int y = static_cast<int>(s.x / std::uint32_t(layout.width));
             for (std::size_t c = 0; c < layout.cells.size(); ++c) {

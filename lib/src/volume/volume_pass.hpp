@@ -26,10 +26,11 @@ namespace abcd::detail {
 
 /// Per-pixel flags of volume.comp.
 enum VolumeFlag : std::uint32_t {
-    kVolumeDeep = 1,       ///< an object's fragments passed the pass's per-pixel bound
+    kVolumeDeep = 1,       ///< past the pass's per-pixel bounds (or cut: kVolumeCut)
     kVolumeLost = 2,       ///< fragments lost to the memory bound
     kVolumeUnsettled = 4,  ///< coverage did not add up to whole crossings
     kVolumeCovered = 8,    ///< a cluster's crossings counted from covered areas
+    kVolumeCut = 16,       ///< the pass's loops were cut short (llvmpipe's loop budget): its samples dropped
 };
 
 /// One object as the volume pass takes it: posed positions and triangles.
