@@ -47,6 +47,10 @@ TEST_CASE("the cost model's fragment estimates hold what the A-buffer holds, and
           "[resolution]")
 {
     Detector detector(test::context());
+    // The model prices the fragment lists' sides (ABuffer::prices_sides):
+    // the lists, whatever ABCD_TEST_PIPELINE chooses.
+    Options lists = test::options();
+    lists.abuffer = ABufferKind::Lists;
     for (const Pair& p : pairs()) {
         const auto world_a = test::world_positions(p.a, p.pose_a), world_b = test::world_positions(p.b, p.pose_b);
         const Aabb roi = *overlap(bounds(world_a), bounds(world_b));
@@ -61,7 +65,7 @@ TEST_CASE("the cost model's fragment estimates hold what the A-buffer holds, and
         CHECK(estimates.back().side <= 512);
         for (const CellEstimate& e : estimates) {
             if (e.side > 256) continue;
-            Options options = test::options();
+            Options options = lists;
             options.resolution = e.side;
             const Result r = detector.collide(p.a, p.pose_a, p.b, p.pose_b, options);
             INFO(p.name << " at " << e.side << ": " << r.stats.fragments << " fragments, " << e.fragments
@@ -75,7 +79,7 @@ TEST_CASE("the cost model's fragment estimates hold what the A-buffer holds, and
         const auto priced =
             std::find_if(estimates.begin(), estimates.end(), [&](const CellEstimate& e) { return e.side == side; });
         REQUIRE(priced != estimates.end());
-        Options automatic = test::options();
+        Options automatic = lists;
         automatic.resolution = 0;
         CHECK(detector.collide(p.a, p.pose_a, p.b, p.pose_b, automatic).stats.resolution == side);
         // Neither end of the range: the time is U-shaped in the side here.
