@@ -54,8 +54,10 @@ struct VolumeCell {
 // (on llvmpipe a load costs a loop over the SIMD lanes, whatever its width).
 layout(std430, binding = BINDING_VOLUME_CELLS) readonly buffer VolumeCells { uvec4 volume_cells[]; };
 // Each view's drawn triangles (the fragments' IDs number them in their
-// view, with the object bit), their corners in its pixels: a vec4 a corner
-// (x, y, depth, unused), 3 a triangle.
+// view, with the object bit), their corners a, b, c in its pixels, 3 vec4 a
+// triangle: (a.x, a.y, b.x, b.y), (c.x, c.y, a's depth, b's depth), (c's
+// depth, unused): the centre test takes two loads, a crossing's depth one
+// more.
 layout(std430, binding = BINDING_VOLUME_TRIANGLES) readonly buffer VolumeTriangles { vec4 volume_triangles[]; };
 // Per A-buffer pixel: depth (pixels) surely, possibly and at the centre
 // inside both; flags | pieces << 8, for the CPU's rounding bound.
@@ -85,11 +87,8 @@ VolumeCell cell_of(uint c)
                       uintBitsToFloat(range.x));
 }
 
-// Corner k of the triangle of fragment ID `id`.
-vec3 corner(VolumeCell cell, uint id, uint k)
-{
-    return volume_triangles[3u * (cell.triangle_base + (id & ~OBJECT_BIT)) + k].xyz;
-}
+// Where the triangle of fragment ID `id` starts in volume_triangles.
+uint triangle_at(VolumeCell cell, uint id) { return 3u * (cell.triangle_base + (id & ~OBJECT_BIT)); }
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
@@ -155,10 +154,9 @@ int covered_crossings(VolumeCell cell, vec2 square, uint first, uint last, out b
 {
     float coverage = 0.0;
     for (uint f = first; f <= last; ++f) {
-        const uvec4 frag = fragment(f);
-        const vec2 pa = corner(cell, frag.x, 0u).xy - square;
-        const vec2 pb = corner(cell, frag.x, 1u).xy - square;
-        const vec2 pc = corner(cell, frag.x, 2u).xy - square;
+        const uint t = triangle_at(cell, fragment(f).x);
+        const vec4 ab = volume_triangles[t], c = volume_triangles[t + 1u];
+        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c.xy - square;
         // Counter-clockwise seen along +w: the ray leaves there.
         coverage -= clipped_area(pa, pb, pc);
     }
@@ -250,10 +248,9 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         open_end = max(open_end, hi);
         last = f;
 
-        const vec3 a = corner(cell, frag.x, 0u);
-        const vec3 b = corner(cell, frag.x, 1u);
-        const vec3 c = corner(cell, frag.x, 2u);
-        const vec2 pa = a.xy - square, pb = b.xy - square, pc = c.xy - square;
+        const uint t = triangle_at(cell, frag.x);
+        const vec4 ab = volume_triangles[t], c = volume_triangles[t + 1u];
+        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c.xy - square;
         // Seen along +w, a counter-clockwise triangle faces away from the
         // eye: the ray leaves the object there. A nearly edge-on triangle
         // may be either.
@@ -281,7 +278,8 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         const int sign = ea > 0.0 ? -1 : 1;
         net += sign;
         // Barycentric depth: a corner's weight is the opposite edge's function.
-        const float depth = clamp((ea * a.z + eb * b.z + ec * c.z) / (ea + eb + ec), lo, hi);
+        const float depth =
+            clamp((ea * c.z + eb * c.w + ec * volume_triangles[t + 2u].x) / (ea + eb + ec), lo, hi);
         // Sorted into the cluster's crossings by depth: they are few.
         int i = crossings[k]++;
         crossing_depth[k][i] = depth;

@@ -87,22 +87,25 @@ constexpr std::uint32_t kMostFragments = 128;
 VolumePass::VolumePass() { check_errors("volume pass set-up"); }
 
 // Every view's drawn triangles, their corners in its pixels as floats, one
-// after the other: a vec4 a corner (the fourth float unused: one load a
-// corner), read where a fragment's ID points (without a load of each
-// corner's index through the meshes). A vertex rounds to the same floats in
-// every triangle it is a corner of, so the triangles of an edge see that
-// edge alike (volume.comp's centre tests).
+// after the other, 12 floats a triangle as volume.comp reads them (the
+// corners' x and y first, then the depths), where a fragment's ID points
+// (without a load of each corner's index through the meshes). A vertex
+// rounds to the same floats in every triangle it is a corner of, so the
+// triangles of an edge see that edge alike (volume.comp's centre tests).
 void VolumePass::upload(std::size_t views)
 {
     std::vector<float>& corners = corners_;
     corners.clear();
     for (std::size_t i = 0; i < views; ++i) {
         triangle_bases_[i] = static_cast<std::uint32_t>(corners.size() / 12);
-        for (const SurfaceVertex& v : view_vertices_[i]) {
-            corners.push_back(static_cast<float>(v.x));
-            corners.push_back(static_cast<float>(v.y));
-            corners.push_back(static_cast<float>(v.depth));
-            corners.push_back(0.0f);
+        const std::vector<SurfaceVertex>& v = view_vertices_[i];
+        for (std::size_t t = 0; t + 2 < v.size(); t += 3) {
+            for (std::size_t k = 0; k < 3; ++k) {
+                corners.push_back(static_cast<float>(v[t + k].x));
+                corners.push_back(static_cast<float>(v[t + k].y));
+            }
+            for (std::size_t k = 0; k < 3; ++k) corners.push_back(static_cast<float>(v[t + k].depth));
+            corners.insert(corners.end(), 3, 0.0f);
         }
     }
     triangles_.reserve(corners.size() / 12);
