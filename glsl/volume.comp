@@ -155,8 +155,8 @@ int covered_crossings(VolumeCell cell, vec2 square, uint first, uint last, out b
     float coverage = 0.0;
     for (uint f = first; f <= last; ++f) {
         const uint t = triangle_at(cell, fragment(f).x);
-        const vec4 ab = volume_triangles[t], c = volume_triangles[t + 1u];
-        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c.xy - square;
+        const vec4 ab = volume_triangles[t], c_depths = volume_triangles[t + 1u];
+        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c_depths.xy - square;
         // Counter-clockwise seen along +w: the ray leaves there.
         coverage -= clipped_area(pa, pb, pc);
     }
@@ -249,8 +249,8 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         last = f;
 
         const uint t = triangle_at(cell, frag.x);
-        const vec4 ab = volume_triangles[t], c = volume_triangles[t + 1u];
-        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c.xy - square;
+        const vec4 ab = volume_triangles[t], c_depths = volume_triangles[t + 1u];
+        const vec2 pa = ab.xy - square, pb = ab.zw - square, pc = c_depths.xy - square;
         // Seen along +w, a counter-clockwise triangle faces away from the
         // eye: the ray leaves the object there. A nearly edge-on triangle
         // may be either.
@@ -279,7 +279,7 @@ bool build_pieces(uint o, VolumeCell cell, vec2 square, uint begin, uint end, in
         net += sign;
         // Barycentric depth: a corner's weight is the opposite edge's function.
         const float depth =
-            clamp((ea * c.z + eb * c.w + ec * volume_triangles[t + 2u].x) / (ea + eb + ec), lo, hi);
+            clamp((ea * c_depths.z + eb * c_depths.w + ec * volume_triangles[t + 2u].x) / (ea + eb + ec), lo, hi);
         // Sorted into the cluster's crossings by depth: they are few.
         int i = crossings[k]++;
         crossing_depth[k][i] = depth;

@@ -102,9 +102,8 @@ struct ABCD_API VolumeStats {
     /// last round's): more than 32,767 fragments, or crossings or clusters of
     /// one object past its arrays, or loops cut short by llvmpipe's budget
     /// of 65,535 iterations for 8 pixels (docs/volume.md, "Nothing is lost
-    /// silently"). Their
-    /// whole depth counts as possibly inside, in `upper`, none as surely
-    /// inside, and they give no gradient samples.
+    /// silently"). Their whole depth counts as possibly inside, in `upper`,
+    /// none as surely inside, and they give no gradient samples.
     std::uint64_t deep_pixels = 0;
     /// Pixels that lost fragments to max_memory_mib: as deep_pixels.
     std::uint64_t lost_pixels = 0;
