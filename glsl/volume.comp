@@ -184,6 +184,12 @@ bool settled_of(uint state) { return (state >> 31) != 0u; }
 // Margin for depth comparisons against the ROI's sides: eight units of
 // the last place of the cell's depth, above the rounding of any depth in it.
 float depth_margin(VolumeCell cell) { return max(cell.depth, 1.0) * 1e-6; }
+// A pixel's result where only the trivial bounds hold: none of its depth
+// surely inside both, all of the ROI's possibly, no estimate.
+vec4 trivial_bounds(VolumeCell cell, uint flags)
+{
+    return vec4(0.0, cell.roi_far - cell.roi_near + 4.0 * depth_margin(cell), 0.0, uintBitsToFloat(flags));
+}
 // "Any winding number": neither surely nor possibly ruled out.
 const int kUnknown = 1 << 20;
 // The most fragments a pixel takes (more: a deep pixel), so that the
@@ -404,8 +410,7 @@ void main()
     if (!fits) flags |= FLAG_DEEP;
     if ((flags & (FLAG_DEEP | FLAG_LOST)) != 0u) {
         // Fragments left out: only the trivial bounds hold.
-        volume_pixels[pixel] =
-            vec4(0.0, cell.roi_far - cell.roi_near + 4.0 * depth_margin(cell), 0.0, uintBitsToFloat(flags));
+        volume_pixels[pixel] = trivial_bounds(cell, flags);
         return;
     }
 
@@ -459,8 +464,7 @@ void main()
     uint canary = 0u;
     for (uint q = 0u; q < u_canary; ++q) ++canary;
     if (canary != u_canary) {
-        volume_pixels[pixel] = vec4(0.0, cell.roi_far - cell.roi_near + 4.0 * depth_margin(cell), 0.0,
-                                    uintBitsToFloat(flags | FLAG_DEEP | FLAG_CUT));
+        volume_pixels[pixel] = trivial_bounds(cell, flags | FLAG_DEEP | FLAG_CUT);
         return;
     }
     volume_pixels[pixel] = vec4(lower, upper, estimate, uintBitsToFloat(flags | uint(pieces[0] + pieces[1]) << 8));
